@@ -1,0 +1,261 @@
+//! Relaxed reachability over the discrete part of the instance: a domain-independent
+//! additive heuristic (h_add) for the search, and the compile-time proof that a goal is
+//! unreachable (with the reason).
+//!
+//! The relaxation keeps the discrete equalities of requirements and effects, drops every
+//! continuous quantity, and treats a contract as satisfiable unless its provider proves it
+//! impossible from static facts (heights, fixed footprints). A goal the relaxation cannot
+//! reach is unreachable by any plan.
+
+use super::{same, Instance, State, Value};
+use crate::model::{Cond, Term};
+use std::collections::HashMap;
+
+/// One goal item: a discrete atom, or a contract test that actions can make true by writing
+/// one of the variables it reads.
+#[derive(Clone, Debug)]
+enum GoalItem {
+    Atom(usize),
+    Test { writers: Vec<usize> },
+}
+
+pub struct Relaxation {
+    atoms: HashMap<(usize, i64), usize>,
+    atom_labels: Vec<String>,
+    /// Per grounded action: precondition atoms, added atoms.
+    pre: Vec<Vec<usize>>,
+    add: Vec<Vec<usize>>,
+    goal: Vec<GoalItem>,
+    /// Atoms of the discrete variables, in order, for reading a state.
+    var_atoms: Vec<Vec<(Value, usize)>>,
+}
+
+fn vkey(v: &Value) -> i64 {
+    match v {
+        Value::Obj(o) => *o as i64,
+        Value::None => -1,
+        _ => -2,
+    }
+}
+
+impl Relaxation {
+    pub fn new(inst: &Instance) -> Relaxation {
+        let types = &inst.domain.types;
+        let mut atoms = HashMap::new();
+        let mut atom_labels = vec![];
+        let mut var_atoms = vec![vec![]; inst.vars.len()];
+        for (g, gv) in inst.vars.iter().enumerate() {
+            let var = &inst.domain.variables[gv.var];
+            let mut values: Vec<Value> = (0..inst.problem.objects.len())
+                .filter(|o| types.ty_within(&inst.problem.objects[*o].1, &var.value))
+                .map(Value::Obj)
+                .collect();
+            if var.value.0.iter().any(|t| types.root(*t) == crate::model::types::Builtin::None) {
+                values.push(Value::None);
+            }
+            for v in values {
+                let id = atom_labels.len();
+                atoms.insert((g, vkey(&v)), id);
+                atom_labels.push(format!("(= {} {})", gv.label, inst.value_text(&v)));
+                var_atoms[g].push((v, id));
+            }
+        }
+        let mut pre = vec![];
+        let mut add = vec![];
+        let mut writes: Vec<Vec<usize>> = vec![]; // grounded vars each action writes
+        for ga in &inst.actions {
+            let a = &inst.domain.actions[ga.action];
+            pre.push(ga.pre.iter().filter_map(|(g, v)| atoms.get(&(*g, vkey(v))).copied()).collect());
+            let mut adds = vec![];
+            let mut w = vec![];
+            for e in &a.effects {
+                let objs: Option<Vec<usize>> = e.args.iter().map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj())).collect();
+                let Some(g) = objs.and_then(|o| inst.var_index.get(&(e.var, o)).copied()) else { continue };
+                w.push(g);
+                match inst.static_value(&e.value, &ga.binding) {
+                    Some(v) if v.is_discrete() => adds.extend(atoms.get(&(g, vkey(&v))).copied()),
+                    Some(_) => {}
+                    // Unknown at compile time: any value of the variable.
+                    None => adds.extend(var_atoms[g].iter().map(|(_, id)| *id)),
+                }
+            }
+            add.push(adds);
+            writes.push(w);
+        }
+        let mut goal = vec![];
+        for c in inst.goal() {
+            let item = match &c.cond {
+                Cond::Eq(x, y) => atom_for(inst, x, y, &atoms).or_else(|| atom_for(inst, y, x, &atoms)).map(GoalItem::Atom),
+                _ => None,
+            };
+            let item = item.unwrap_or_else(|| {
+                let mut reads = vec![];
+                for t in c.cond.terms() {
+                    t.visit_vars(&mut |v, args| {
+                        let objs: Option<Vec<usize>> = args.iter().map(|a| inst.static_value(a, &[]).and_then(|x| x.as_obj())).collect();
+                        if let Some(g) = objs.and_then(|o| inst.var_index.get(&(v, o)).copied()) {
+                            reads.push(g);
+                        }
+                    });
+                }
+                let writers = (0..inst.actions.len()).filter(|a| writes[*a].iter().any(|g| reads.contains(g))).collect();
+                GoalItem::Test { writers }
+            });
+            goal.push(item);
+        }
+        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms }
+    }
+
+    /// Cost of every atom from a state (h_add), `None` = unreachable; plus per-action cost.
+    fn costs(&self, s: &State) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+        let mut cost = vec![None; self.atom_labels.len()];
+        for (g, list) in self.var_atoms.iter().enumerate() {
+            if let Some(v) = s.0.get(g) {
+                for (val, id) in list {
+                    if same(val, v) {
+                        cost[*id] = Some(0.0);
+                    }
+                }
+            }
+        }
+        let mut act = vec![None; self.pre.len()];
+        loop {
+            let mut changed = false;
+            for a in 0..self.pre.len() {
+                let mut c = 1.0;
+                let mut ok = true;
+                for p in &self.pre[a] {
+                    match cost[*p] {
+                        Some(x) => c += x,
+                        None => {
+                            ok = false;
+                            break;
+                        }
+                    }
+                }
+                if !ok {
+                    continue;
+                }
+                if act[a].is_none_or(|x| c < x) {
+                    act[a] = Some(c);
+                }
+                for q in &self.add[a] {
+                    if cost[*q].is_none_or(|x| c < x - 1e-12) {
+                        cost[*q] = Some(c);
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        (cost, act)
+    }
+
+    /// h_add of a state; `None` if the relaxation proves the goal unreachable from it.
+    /// `goal_holds[i]` says whether goal condition i already holds in the state.
+    pub fn h(&self, s: &State, goal_holds: &[bool]) -> Option<f64> {
+        let (cost, act) = self.costs(s);
+        let mut h = 0.0;
+        for (i, g) in self.goal.iter().enumerate() {
+            if goal_holds.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            match g {
+                GoalItem::Atom(a) => h += cost[*a]?,
+                GoalItem::Test { writers, .. } => {
+                    h += writers.iter().filter_map(|w| act[*w]).fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))?
+                }
+            }
+        }
+        Some(h)
+    }
+
+    /// Explains each goal the relaxation cannot reach from the initial state.
+    pub fn explain_unreachable(&self, inst: &Instance, goal_holds: &[bool]) -> Vec<(usize, String)> {
+        let (cost, act) = self.costs(&inst.init);
+        let mut out = vec![];
+        for (i, g) in self.goal.iter().enumerate() {
+            if goal_holds.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            let text = inst.cond_text(&inst.goal()[i].cond, &[]);
+            match g {
+                GoalItem::Atom(a) if cost[*a].is_none() => {
+                    let mut why = vec![];
+                    let achievers: Vec<usize> = (0..self.add.len()).filter(|x| self.add[*x].contains(a)).collect();
+                    for x in &achievers {
+                        let missing: Vec<&str> = self.pre[*x].iter().filter(|p| cost[**p].is_none()).map(|p| self.atom_labels[*p].as_str()).collect();
+                        why.push(format!("{} needs {}, which is unreachable", inst.actions[*x].label, missing.join(" and ")));
+                    }
+                    let (var, value) = self.atom_parts(*a);
+                    let pruned = self.pruned_achievers(inst, var, value);
+                    why.extend(pruned);
+                    if why.is_empty() {
+                        why.push("no action assigns this value".into());
+                    }
+                    out.push((i, format!("goal `{text}` is unreachable: {}", why.join("; "))));
+                }
+                GoalItem::Test { writers, .. } if writers.iter().all(|w| act[*w].is_none()) => {
+                    let reason = if writers.is_empty() {
+                        "no action changes what it reads".to_string()
+                    } else {
+                        let names: Vec<&str> = writers.iter().map(|w| inst.actions[*w].label.as_str()).collect();
+                        format!("the actions that could make it true ({}) can never apply", names.join(", "))
+                    };
+                    out.push((i, format!("goal `{text}` is unreachable: {reason}")));
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    fn atom_parts(&self, a: usize) -> (usize, i64) {
+        self.atoms.iter().find(|(_, id)| **id == a).map(|(k, _)| *k).unwrap_or((0, 0))
+    }
+
+    /// Pruned groundings whose effects would have achieved (var = value), with their reasons.
+    fn pruned_achievers(&self, inst: &Instance, g: usize, value: i64) -> Vec<String> {
+        let mut out = vec![];
+        for p in &inst.pruned {
+            let a = &inst.domain.actions[p.action];
+            let gv = &inst.vars[g];
+            let writes = a.effects.iter().any(|e| {
+                e.var == gv.var
+                    && match &e.value {
+                        Term::Object(o) => *o as i64 == value,
+                        Term::None => value == -1,
+                        _ => true,
+                    }
+            });
+            if writes && label_mentions_value(&p.label, inst, value) {
+                out.push(format!("{} is impossible: {}", p.label, p.reason));
+            }
+        }
+        out
+    }
+
+    /// Whether the goal items of the relaxation are all reachable from the initial state.
+    pub fn reachable_actions(&self, inst: &Instance) -> Vec<bool> {
+        let (_, act) = self.costs(&inst.init);
+        act.iter().map(Option::is_some).collect()
+    }
+}
+
+fn label_mentions_value(label: &str, inst: &Instance, value: i64) -> bool {
+    if value < 0 {
+        return true;
+    }
+    let name = &inst.problem.objects[value as usize].0;
+    label.split(['(', ')', ',', ' ']).any(|w| w == name)
+}
+
+fn atom_for(inst: &Instance, var: &Term, value: &Term, atoms: &HashMap<(usize, i64), usize>) -> Option<usize> {
+    let Term::Var(v, args) = var else { return None };
+    let objs: Option<Vec<usize>> = args.iter().map(|t| inst.static_value(t, &[]).and_then(|x| x.as_obj())).collect();
+    let g = *inst.var_index.get(&(*v, objs?))?;
+    let val = inst.static_value(value, &[])?;
+    atoms.get(&(g, vkey(&val))).copied()
+}

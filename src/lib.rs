@@ -1,0 +1,18 @@
+//! c3c: a compiler and planner for C3 (continuous constraint contract) domains.
+//!
+//! The pipeline: [`syntax`] (text → AST) → [`model`] (checked, typed domain and problem) →
+//! [`compile`] (grounded instance) → [`planning`] (lazy weighted A* over sampled parameters) →
+//! [`validate`] (replay before printing). [`geometry`], [`contracts`] and [`samplers`] are
+//! their own layers; [`driver`] ties the phases together for the command line.
+
+pub mod builtins;
+pub mod compile;
+pub mod contracts;
+pub mod diagnostics;
+pub mod driver;
+pub mod geometry;
+pub mod model;
+pub mod planning;
+pub mod samplers;
+pub mod syntax;
+pub mod validate;

@@ -1,0 +1,236 @@
+//! The `c3c` command line: argument parsing and output only; the work is in `c3c::driver`.
+
+use c3c::compile::Instance;
+use c3c::contracts::Mode;
+use c3c::diagnostics::{render_human, render_json};
+use c3c::driver;
+use c3c::planning::{Options, Status};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+const EXIT_HELP: &str = "\
+Exit codes:
+  0  success: a plan was found (plan), no findings (lint), output written (world)
+  1  no plan (status unsolved or infeasible), or lint findings
+  2  usage or input error: bad arguments, unreadable or invalid files
+  3  internal error: a bug in c3c";
+
+#[derive(Parser)]
+#[command(name = "c3c", version, about = "Compiler and planner for C3 (continuous constraint contract) domains", after_help = EXIT_HELP)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum PlanFormat {
+    Text,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum LintFormat {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum WorldFormat {
+    Json,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Compile a domain and a problem, plan, re-validate and print the plan.
+    #[command(after_help = EXIT_HELP)]
+    Plan {
+        domain: PathBuf,
+        problem: PathBuf,
+        /// Contract provider for motion and pushing: global (freespace components) or local (straight-line sweeps).
+        #[arg(long, value_enum, default_value = "global")]
+        contracts: Mode,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Planning time limit in seconds.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Stop after drawing this many samples in all.
+        #[arg(long)]
+        max_samples: Option<u64>,
+        /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
+        #[arg(long, default_value_t = 8)]
+        initial_samples: usize,
+        /// Heuristic weight w in f = g + w h.
+        #[arg(long, default_value_t = 2.0)]
+        weight: f64,
+        #[arg(long, value_enum, default_value = "text")]
+        format: PlanFormat,
+        /// Write the plan to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Check a domain (and a problem) and report errors and lint findings.
+    #[command(after_help = EXIT_HELP)]
+    Lint {
+        domain: PathBuf,
+        problem: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "human")]
+        format: LintFormat,
+        /// List every diagnostic code and exit.
+        #[arg(long)]
+        list: bool,
+    },
+    /// Print the world of a problem as compiled (c3c-world/1 JSON).
+    #[command(after_help = EXIT_HELP)]
+    World {
+        problem: PathBuf,
+        /// The domain the problem is written for (by default `domains/DOMAIN.c3` next to the problem's folder).
+        #[arg(long)]
+        domain: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "json")]
+        format: WorldFormat,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+fn write_output(path: &Option<PathBuf>, text: &str) -> Result<(), ExitCode> {
+    match path {
+        Some(p) => std::fs::write(p, text).map_err(|e| {
+            eprintln!("error: cannot write `{}`: {e}", p.display());
+            ExitCode::from(2)
+        }),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn report(loaded: &driver::Loaded) {
+    let color = std::io::stderr().is_terminal();
+    eprint!("{}", render_human(&loaded.diagnostics, &loaded.sources, color));
+}
+
+fn run(cli: Cli) -> ExitCode {
+    match cli.command {
+        Command::Plan { domain, problem, contracts, seed, timeout, max_samples, initial_samples, weight, format, output } => {
+            if !(timeout.is_finite() && timeout > 0.0) || !(weight.is_finite() && weight >= 0.0) || initial_samples == 0 {
+                eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
+                return ExitCode::from(2);
+            }
+            let loaded = driver::load(&domain, Some(&problem));
+            if loaded.has_errors() {
+                report(&loaded);
+                return ExitCode::from(2);
+            }
+            let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) else {
+                report(&loaded);
+                return ExitCode::from(2);
+            };
+            let inst = Instance::compile(d, p);
+            let opts = Options { mode: contracts, seed, timeout: Some(Duration::from_secs_f64(timeout)), max_samples, initial_samples, weight, ..Options::default() };
+            let (outcome, validation) = driver::plan(&inst, &opts);
+            let run = driver::PlanRun { inst: &inst, opts: &opts, outcome: &outcome, validation: &validation };
+            let text = match format {
+                PlanFormat::Text => driver::plan_text(&run),
+                PlanFormat::Json => format!("{:#}\n", driver::plan_json(&run)),
+            };
+            if let Err(code) = write_output(&output, &text) {
+                return code;
+            }
+            if outcome.status == Status::Solved {
+                ExitCode::SUCCESS
+            } else {
+                if output.is_some() || format == PlanFormat::Json {
+                    eprintln!("{}: {}", match outcome.status { Status::Infeasible => "infeasible", _ => "unsolved" }, outcome.reason.clone().unwrap_or_default());
+                }
+                ExitCode::from(1)
+            }
+        }
+        Command::Lint { domain, problem, format, list } => {
+            if list {
+                for c in c3c::diagnostics::codes::ALL {
+                    println!("{}  {:<28} {}", c.code, c.name, c.summary);
+                }
+                return ExitCode::SUCCESS;
+            }
+            let mut loaded = driver::load(&domain, problem.as_deref());
+            if !loaded.has_errors() {
+                if let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) {
+                    let inst = Instance::compile(d, p);
+                    loaded.diagnostics.extend(driver::instance_lints(&inst));
+                }
+            }
+            match format {
+                LintFormat::Human => {
+                    let color = std::io::stdout().is_terminal();
+                    print!("{}", render_human(&loaded.diagnostics, &loaded.sources, color));
+                    if loaded.diagnostics.is_empty() {
+                        println!("no findings");
+                    }
+                }
+                LintFormat::Json => println!("{:#}", render_json(&loaded.diagnostics, &loaded.sources)),
+            }
+            if loaded.diagnostics.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Command::World { problem, domain, format: _, output } => {
+            let domain = domain.or_else(|| guess_domain(&problem));
+            let Some(domain) = domain else {
+                eprintln!("error: cannot tell which domain `{}` is for; pass --domain FILE", problem.display());
+                return ExitCode::from(2);
+            };
+            let loaded = driver::load(&domain, Some(&problem));
+            if loaded.has_errors() {
+                report(&loaded);
+                return ExitCode::from(2);
+            }
+            let Some(p) = &loaded.problem else {
+                report(&loaded);
+                return ExitCode::from(2);
+            };
+            match write_output(&output, &format!("{:#}\n", driver::world_json(p))) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(c) => c,
+            }
+        }
+    }
+}
+
+/// `problems/x.c3` names its domain `(:domain NAME)`: look for `domains/NAME.c3` beside the
+/// problem's folder, then in the problem's folder.
+fn guess_domain(problem: &std::path::Path) -> Option<PathBuf> {
+    let text = std::fs::read_to_string(problem).ok()?;
+    let at = text.find("(:domain")?;
+    let name: String = text[at + 8..].trim_start().chars().take_while(|c| !c.is_whitespace() && *c != ')').collect();
+    let dir = problem.parent()?;
+    let candidates = [dir.join("..").join("domains").join(format!("{name}.c3")), dir.join(format!("{name}.c3")), PathBuf::from("domains").join(format!("{name}.c3"))];
+    candidates.into_iter().find(|c| c.is_file())
+}
+
+fn main() -> ExitCode {
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error: this is a bug in c3c {}, please report it", env!("CARGO_PKG_VERSION"));
+        eprintln!("  {info}");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+        }
+    };
+    // Deep recursion is bounded by the reader; a bigger stack is a second line of defence.
+    let worker = std::thread::Builder::new().stack_size(64 * 1024 * 1024).spawn(move || run(cli));
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        _ => ExitCode::from(3),
+    }
+}

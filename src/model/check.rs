@@ -1,0 +1,918 @@
+//! Checks a domain AST into a [`Domain`], and resolves terms and conditions (shared with the
+//! problem checker).
+
+use super::types::{builtin_id, Builtin, Ty, TypeTable};
+use super::*;
+use crate::builtins::{self, Slot};
+use crate::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
+use crate::syntax::ast;
+use std::collections::HashMap;
+
+/// Names visible to a term: action parameters and (in problems) objects.
+pub struct Scope<'a> {
+    pub params: &'a [(String, Ty, Span)],
+    pub objects: &'a [(String, Ty, Span)],
+    pub what: &'a str,
+}
+
+pub struct Checker<'d> {
+    pub types: &'d TypeTable,
+    pub variables: &'d [Variable],
+    pub contracts: &'d [Contract],
+    pub diags: &'d mut Diagnostics,
+}
+
+fn unknown(span: Span, kind: &str, name: &str, candidates: Vec<&str>) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        codes::UNKNOWN_NAME,
+        format!("unknown {kind} `{name}`"),
+        Label::new(span, format!("no {kind} of this name")),
+    );
+    if let Some(s) = did_you_mean(name, candidates.iter().copied()) {
+        d = d.with_help(format!("did you mean `{s}`?"));
+    }
+    d
+}
+
+impl Checker<'_> {
+    pub fn resolve_type(&mut self, t: &ast::TypeExpr) -> Option<Ty> {
+        let mut out = vec![];
+        for n in &t.names {
+            match self.types.lookup(&n.name) {
+                Some(id) => out.push(id),
+                None => {
+                    self.diags.push(unknown(
+                        n.span,
+                        "type",
+                        &n.name,
+                        self.types.names.iter().map(String::as_str).collect(),
+                    ));
+                    return None;
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Some(Ty(out))
+    }
+
+    pub fn params(&mut self, ps: &[ast::Param], what: &str) -> Option<Vec<(String, Ty, Span)>> {
+        let mut out: Vec<(String, Ty, Span)> = vec![];
+        let mut ok = true;
+        for p in ps {
+            if let Some((_, _, first)) = out.iter().find(|(n, _, _)| *n == p.name.name) {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("parameter `?{}` is declared twice in {what}", p.name.name),
+                        Label::new(p.name.span, "declared again here"),
+                    )
+                    .with_secondary(Label::new(*first, "first declared here")),
+                );
+                ok = false;
+                continue;
+            }
+            match self.resolve_type(&p.ty) {
+                Some(ty) => out.push((p.name.name.clone(), ty, p.name.span)),
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    /// Resolves a term and returns it with its type.
+    pub fn term(&mut self, e: &ast::Expr, scope: &Scope) -> Option<(Term, Ty)> {
+        match e {
+            ast::Expr::Param(id) => match scope.params.iter().position(|(n, _, _)| *n == id.name) {
+                Some(i) => Some((Term::Param(i), scope.params[i].1.clone())),
+                None => {
+                    self.diags.push(unknown(
+                        id.span,
+                        "parameter",
+                        &format!("?{}", id.name),
+                        scope.params.iter().map(|(n, _, _)| n.as_str()).collect(),
+                    ));
+                    None
+                }
+            },
+            ast::Expr::Name(id) if id.name == "none" => Some((Term::None, Ty::of(Builtin::None))),
+            ast::Expr::Name(id) => match scope.objects.iter().position(|(n, _, _)| *n == id.name) {
+                Some(i) => Some((Term::Object(i), scope.objects[i].1.clone())),
+                None => {
+                    let mut d = unknown(
+                        id.span,
+                        "object",
+                        &id.name,
+                        scope.objects.iter().map(|(n, _, _)| n.as_str()).collect(),
+                    );
+                    if d.help.is_none() && scope.params.iter().any(|(n, _, _)| *n == id.name) {
+                        d = d.with_help(format!("parameters start with `?`: did you mean `?{}`?", id.name));
+                    } else if d.help.is_none() && scope.objects.is_empty() {
+                        d = d.with_help("a domain knows no objects: use a `?parameter` or `none`");
+                    }
+                    self.diags.push(d);
+                    None
+                }
+            },
+            ast::Expr::Number(n, _) => Some((Term::Number(*n), Ty::of(Builtin::Real))),
+            ast::Expr::Pose(p, _) => Some((Term::Pose(Pose::new(p[0], p[1], p[2])), Ty::of(Builtin::Pose))),
+            ast::Expr::Call(c) => self.call_term(c, scope),
+        }
+    }
+
+    fn call_term(&mut self, c: &ast::Call, scope: &Scope) -> Option<(Term, Ty)> {
+        if let Some(vi) = self.variables.iter().position(|v| v.name == c.name.name) {
+            let v = &self.variables[vi];
+            let expected: Vec<(String, Ty)> = v.params.iter().map(|t| (String::new(), t.clone())).collect();
+            let args = self.args(c, &expected, "state variable", v.span, scope)?;
+            return Some((Term::Var(vi, args), v.value.clone()));
+        }
+        if let Some(f) = builtins::function(&c.name.name) {
+            let expected: Vec<(String, Ty)> = f.params.iter().map(|t| (String::new(), Ty::from_builtins(t))).collect();
+            let args = self.args_builtin(c, &expected, "function", scope)?;
+            return Some((Term::Func(f.func, args), Ty::of(f.result)));
+        }
+        if self.contracts.iter().any(|k| k.name == c.name.name) {
+            self.diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!("contract `{}` is a condition, not a value", c.name.name),
+                Label::new(c.name.span, "used as a value here"),
+            ));
+            return None;
+        }
+        let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
+        cands.extend(builtins::FUNCTIONS.iter().map(|f| f.name));
+        self.diags.push(unknown(c.name.span, "state variable or function", &c.name.name, cands));
+        None
+    }
+
+    fn args_builtin(&mut self, c: &ast::Call, expected: &[(String, Ty)], kind: &str, scope: &Scope) -> Option<Vec<Term>> {
+        if c.args.len() != expected.len() {
+            self.diags.push(Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!("{kind} `{}` takes {} argument(s), but {} were given", c.name.name, expected.len(), c.args.len()),
+                Label::new(c.span, format!("{} argument(s) here", c.args.len())),
+            ));
+            return None;
+        }
+        self.typed_args(c, expected, scope)
+    }
+
+    /// Checks arity and argument types of a call against a declaration.
+    pub fn args(&mut self, c: &ast::Call, expected: &[(String, Ty)], kind: &str, decl: Span, scope: &Scope) -> Option<Vec<Term>> {
+        if c.args.len() != expected.len() {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!("{kind} `{}` takes {} argument(s), but {} were given", c.name.name, expected.len(), c.args.len()),
+                    Label::new(c.span, format!("{} argument(s) here", c.args.len())),
+                )
+                .with_secondary(Label::new(decl, format!("`{}` is declared here", c.name.name))),
+            );
+            return None;
+        }
+        let r = self.typed_args(c, expected, scope);
+        if r.is_none() {
+            if let Some(last) = self.diags.items.last_mut() {
+                if last.code == codes::TYPE_MISMATCH && last.secondary.is_empty() {
+                    last.secondary.push(Label::new(decl, format!("`{}` is declared here", c.name.name)));
+                }
+            }
+        }
+        r
+    }
+
+    fn typed_args(&mut self, c: &ast::Call, expected: &[(String, Ty)], scope: &Scope) -> Option<Vec<Term>> {
+        let mut out = vec![];
+        let mut ok = true;
+        for (i, (a, (pname, ety))) in c.args.iter().zip(expected).enumerate() {
+            match self.term(a, scope) {
+                Some((t, ty)) => {
+                    if !self.types.ty_within(&ty, ety) {
+                        let which = if pname.is_empty() {
+                            format!("argument {}", i + 1)
+                        } else {
+                            format!("argument {} (`{pname}`)", i + 1)
+                        };
+                        self.diags.push(Diagnostic::error(
+                            codes::TYPE_MISMATCH,
+                            format!(
+                                "{which} of `{}` must be {}, but this is {}",
+                                c.name.name,
+                                self.types.display(ety),
+                                self.types.display(&ty)
+                            ),
+                            Label::new(a.span(), format!("this is {}", self.types.display(&ty))),
+                        ));
+                        ok = false;
+                    }
+                    out.push(t);
+                }
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    pub fn condition(&mut self, c: &ast::Condition, scope: &Scope) -> Option<CondAt> {
+        let span = c.span();
+        match c {
+            ast::Condition::Eq(a, b, _) | ast::Condition::Neq(a, b, _) => {
+                let (ta, tya) = self.term(a, scope)?;
+                let (tb, tyb) = self.term(b, scope)?;
+                if !self.types.ty_overlaps(&tya, &tyb) {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::TYPE_MISMATCH,
+                            format!(
+                                "cannot compare {} with {}: the two sides can never be equal",
+                                self.types.display(&tya),
+                                self.types.display(&tyb)
+                            ),
+                            Label::new(b.span(), format!("this is {}", self.types.display(&tyb))),
+                        )
+                        .with_secondary(Label::new(a.span(), format!("this is {}", self.types.display(&tya)))),
+                    );
+                    return None;
+                }
+                let cond = if matches!(c, ast::Condition::Eq(..)) {
+                    Cond::Eq(ta, tb)
+                } else {
+                    Cond::Neq(ta, tb)
+                };
+                Some(CondAt { cond, span })
+            }
+            ast::Condition::Call(call) => {
+                let Some(ci) = self.contracts.iter().position(|k| k.name == call.name.name) else {
+                    if self.variables.iter().any(|v| v.name == call.name.name) {
+                        self.diags.push(
+                            Diagnostic::error(
+                                codes::TYPE_MISMATCH,
+                                format!("state variable `{}` is a value, not a condition", call.name.name),
+                                Label::new(call.span, "used as a condition here"),
+                            )
+                            .with_help(format!("compare it: `(= ({} ...) VALUE)`", call.name.name)),
+                        );
+                    } else {
+                        self.diags.push(unknown(
+                            call.name.span,
+                            "contract",
+                            &call.name.name,
+                            self.contracts.iter().map(|k| k.name.as_str()).collect(),
+                        ));
+                    }
+                    return None;
+                };
+                let k = &self.contracts[ci];
+                let expected = k.params.clone();
+                let decl = k.span;
+                let args = self.args(call, &expected, "contract", decl, scope)?;
+                Some(CondAt {
+                    cond: Cond::Contract(ci, args),
+                    span,
+                })
+            }
+        }
+    }
+}
+
+fn duplicate(kind: &str, name: &str, span: Span, first: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::DUPLICATE,
+        format!("{kind} `{name}` is declared twice"),
+        Label::new(span, "declared again here"),
+    )
+    .with_secondary(Label::new(first, "first declared here"))
+}
+
+fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        codes::UNKNOWN_PROVIDER,
+        format!("unknown {kind} provider `{}`", id.name),
+        Label::new(id.span, "no built-in provider of this name"),
+    );
+    d = match did_you_mean(&id.name, names.iter().copied()) {
+        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+        None => d.with_help(format!("the built-in {kind} providers are: {}", names.join(", "))),
+    };
+    d
+}
+
+/// Checks a domain. Returns the model (if no errors) and every diagnostic (errors and lints).
+pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
+    let mut diags = Diagnostics::default();
+    // Types first: `(:types a - b)` in any order.
+    let mut types = TypeTable::default();
+    let mut pending: Vec<&ast::TypeDecl> = d.types.iter().collect();
+    for td in &pending {
+        if let Some(existing) = types.lookup(&td.name.name) {
+            match types.spans[existing] {
+                Some(first) => diags.push(duplicate("type", &td.name.name, td.name.span, first)),
+                None => diags.push(Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("type `{}` is built in and cannot be redeclared", td.name.name),
+                    Label::new(td.name.span, "redeclared here"),
+                )),
+            }
+            continue;
+        }
+        types.names.push(td.name.name.clone());
+        types.parent.push(None);
+        types.spans.push(Some(td.name.span));
+    }
+    pending.retain(|td| types.lookup(&td.name.name).is_some_and(|i| types.spans[i] == Some(td.name.span)));
+    for td in pending {
+        let id = types.lookup(&td.name.name).unwrap_or(0);
+        if td.parent.names.len() != 1 {
+            diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                "a type has exactly one parent type",
+                Label::new(td.parent.span, "expected one type name"),
+            ));
+            continue;
+        }
+        let pn = &td.parent.names[0];
+        match types.lookup(&pn.name) {
+            Some(p) if types.is_subtype(p, id) => diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!("type `{}` cannot be its own ancestor", td.name.name),
+                Label::new(pn.span, "this makes a cycle"),
+            )),
+            Some(p) if !types.is_object_type(p) || p == builtin_id(Builtin::Robot) => diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!("`{}` cannot have subtypes", pn.name),
+                Label::new(pn.span, "only body, surface, static, movable and region take subtypes"),
+            )),
+            Some(p) => types.parent[id] = Some(p),
+            None => diags.push(unknown(pn.span, "type", &pn.name, types.names.iter().map(String::as_str).collect())),
+        }
+    }
+
+    let mut variables: Vec<Variable> = vec![];
+    {
+        let mut ck = Checker { types: &types, variables: &[], contracts: &[], diags: &mut diags };
+        for v in &d.variables {
+            if let Some(first) = variables.iter().find(|x| x.name == v.name.name) {
+                let first = first.span;
+                ck.diags.push(duplicate("state variable", &v.name.name, v.name.span, first));
+                continue;
+            }
+            let Some(params) = ck.params(&v.params, &format!("state variable `{}`", v.name.name)) else { continue };
+            let Some(value) = ck.resolve_type(&v.value) else { continue };
+            for (n, t, s) in &params {
+                if !ck.types.is_object_type(t.0[0]) {
+                    ck.diags.push(Diagnostic::error(
+                        codes::TYPE_MISMATCH,
+                        format!("state variables are indexed by objects, but `?{n}` is {}", ck.types.display(t)),
+                        Label::new(*s, "not an object type"),
+                    ));
+                }
+            }
+            let world = match &v.world {
+                Some(w) => match WorldRole::parse(&w.name) {
+                    Some(r) => Some(r),
+                    None => {
+                        ck.diags.push(unknown(w.span, "world binding", &w.name, WorldRole::NAMES.to_vec()));
+                        None
+                    }
+                },
+                None => None,
+            };
+            variables.push(Variable {
+                name: v.name.name.clone(),
+                params: params.into_iter().map(|(_, t, _)| t).collect(),
+                value,
+                world,
+                span: v.name.span,
+            });
+        }
+    }
+    check_world_bindings(&types, &variables, d, &mut diags);
+
+    // Contracts.
+    let mut contracts: Vec<Contract> = vec![];
+    {
+        let mut ck = Checker { types: &types, variables: &variables, contracts: &[], diags: &mut diags };
+        for c in &d.contracts {
+            if let Some(first) = contracts.iter().find(|x| x.name == c.name.name) {
+                let first = first.span;
+                ck.diags.push(duplicate("contract", &c.name.name, c.name.span, first));
+                continue;
+            }
+            let Some(sig) = builtins::contract(&c.provider.name) else {
+                ck.diags.push(unknown_provider(&c.provider, "contract", builtins::CONTRACTS.iter().map(|s| s.name).collect()));
+                continue;
+            };
+            let Some(params) = ck.params(&c.params, &format!("contract `{}`", c.name.name)) else { continue };
+            if !signature_fits(&mut ck, &params, sig.params, &c.name, &c.provider, "contract", c.span) {
+                continue;
+            }
+            contracts.push(Contract {
+                name: c.name.name.clone(),
+                params: params.into_iter().map(|(n, t, _)| (n, t)).collect(),
+                provider: sig.kind,
+                span: c.name.span,
+            });
+        }
+    }
+
+    // Samplers.
+    let mut samplers: Vec<Sampler> = vec![];
+    {
+        let mut ck = Checker { types: &types, variables: &variables, contracts: &contracts, diags: &mut diags };
+        for s in &d.samplers {
+            if let Some(first) = samplers.iter().find(|x| x.name == s.name.name) {
+                let first = first.span;
+                ck.diags.push(duplicate("sampler", &s.name.name, s.name.span, first));
+                continue;
+            }
+            let Some(sig) = builtins::sampler(&s.provider.name) else {
+                ck.diags.push(unknown_provider(&s.provider, "sampler", builtins::SAMPLERS.iter().map(|s| s.name).collect()));
+                continue;
+            };
+            let what = format!("sampler `{}`", s.name.name);
+            let Some(inputs) = ck.params(&s.inputs, &what) else { continue };
+            let Some(outputs) = ck.params(&s.outputs, &what) else { continue };
+            if let Some((n, _, sp)) = inputs.iter().find(|(n, _, _)| outputs.iter().any(|(m, _, _)| m == n)) {
+                ck.diags.push(Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("`?{n}` is both an input and an output of sampler `{}`", s.name.name),
+                    Label::new(*sp, "declared as input here"),
+                ));
+                continue;
+            }
+            if !signature_fits(&mut ck, &inputs, sig.inputs, &s.name, &s.provider, "sampler (inputs)", s.span)
+                || !signature_fits(&mut ck, &outputs, sig.outputs, &s.name, &s.provider, "sampler (outputs)", s.span)
+            {
+                continue;
+            }
+            // Certified facts: each must be guaranteed by the provider.
+            let mut certified = vec![];
+            let all: Vec<(String, Ty, Span)> = inputs.iter().chain(outputs.iter()).cloned().collect();
+            for fact in &s.certified {
+                let scope = Scope { params: &all, objects: &[], what: "sampler" };
+                let Some(CondAt { cond: Cond::Contract(ci, args), .. }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope) else {
+                    continue;
+                };
+                let mut slots = vec![];
+                let mut ok = true;
+                for a in &args {
+                    match a {
+                        Term::Param(i) if *i < inputs.len() => slots.push(Slot::In(*i)),
+                        Term::Param(i) => slots.push(Slot::Out(*i - inputs.len())),
+                        _ => ok = false,
+                    }
+                }
+                let kind = contracts[ci].provider;
+                let guaranteed = ok && sig.certifies.iter().any(|(k, sl)| *k == kind && *sl == slots.as_slice());
+                if !guaranteed {
+                    let offers: Vec<String> = sig
+                        .certifies
+                        .iter()
+                        .map(|(k, sl)| {
+                            let args: Vec<String> = sl
+                                .iter()
+                                .map(|x| match x {
+                                    Slot::In(i) => inputs.get(*i).map(|p| format!("?{}", p.0)).unwrap_or_default(),
+                                    Slot::Out(i) => outputs.get(*i).map(|p| format!("?{}", p.0)).unwrap_or_default(),
+                                })
+                                .collect();
+                            format!("({} {})", builtins::contract_sig(*k).name, args.join(" "))
+                        })
+                        .collect();
+                    ck.diags.push(
+                        Diagnostic::error(
+                            codes::BAD_CERTIFICATE,
+                            format!("sampler provider `{}` does not guarantee this fact", sig.name),
+                            Label::new(fact.span, "not certified by the provider"),
+                        )
+                        .with_note(format!(
+                            "`{}` is bound to the `{}` contract provider",
+                            contracts[ci].name,
+                            builtins::contract_sig(kind).name
+                        ))
+                        .with_help(format!(
+                            "`{}` certifies, with a contract bound to that provider: {}",
+                            sig.name,
+                            offers.join(", ")
+                        )),
+                    );
+                    continue;
+                }
+                certified.push(Certified { contract: ci, args: slots });
+            }
+            for (oi, (n, _, sp)) in outputs.iter().enumerate() {
+                if !certified.iter().any(|c| c.args.contains(&Slot::Out(oi))) {
+                    ck.diags.push(
+                        Diagnostic::warning(
+                            codes::UNCERTIFIED_OUTPUT,
+                            format!("output `?{n}` of sampler `{}` is not mentioned by any certified fact", s.name.name),
+                            Label::new(*sp, "uncertified output"),
+                        )
+                        .with_help("declare what the samples satisfy with `:certified (...)`, so that actions can rely on it without checking it"),
+                    );
+                }
+            }
+            samplers.push(Sampler {
+                name: s.name.name.clone(),
+                inputs: inputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
+                outputs: outputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
+                provider: sig.kind,
+                certified,
+                span: s.name.span,
+            });
+        }
+    }
+
+    // Actions.
+    let mut actions: Vec<Action> = vec![];
+    {
+        let mut ck = Checker { types: &types, variables: &variables, contracts: &contracts, diags: &mut diags };
+        for a in &d.actions {
+            if let Some(first) = actions.iter().find(|x| x.name == a.name.name) {
+                let first = first.span;
+                ck.diags.push(duplicate("action", &a.name.name, a.name.span, first));
+                continue;
+            }
+            if let Some(act) = check_action(&mut ck, a, &samplers) {
+                actions.push(act);
+            }
+        }
+    }
+    for s in &d.samplers {
+        if !d.actions.iter().any(|a| a.samples.iter().any(|b| b.call.name.name == s.name.name)) {
+            diags.push(Diagnostic::warning(
+                codes::UNUSED_SAMPLER,
+                format!("sampler `{}` is never used", s.name.name),
+                Label::new(s.name.span, "no action samples from it"),
+            ));
+        }
+    }
+    for (ci, c) in contracts.iter().enumerate() {
+        let used = actions.iter().any(|a| a.requirement.iter().any(|r| matches!(r.cond, Cond::Contract(k, _) if k == ci)))
+            || samplers.iter().any(|s| s.certified.iter().any(|f| f.contract == ci));
+        if !used {
+            diags.push(Diagnostic::warning(
+                codes::UNUSED_CONTRACT,
+                format!("contract `{}` is never called", c.name),
+                Label::new(c.span, "no requirement calls it"),
+            ));
+        }
+    }
+    variable_lints(&variables, &actions, &mut diags);
+
+    if diags.has_errors() {
+        return (None, diags);
+    }
+    (
+        Some(Domain {
+            name: d.name.name.clone(),
+            name_span: d.name.span,
+            types,
+            variables,
+            contracts,
+            samplers,
+            actions,
+        }),
+        diags,
+    )
+}
+
+/// A declared signature must fit the provider's: same arity, each declared type within the
+/// provider's expected type.
+fn signature_fits(
+    ck: &mut Checker,
+    params: &[(String, Ty, Span)],
+    expected: &[(&str, crate::builtins::ArgType)],
+    name: &ast::Ident,
+    provider: &ast::Ident,
+    kind: &str,
+    decl: Span,
+) -> bool {
+    let expected_text: Vec<String> = expected
+        .iter()
+        .map(|(n, t)| format!("?{n} - {}", ck.types.display(&Ty::from_builtins(t))))
+        .collect();
+    if params.len() != expected.len() {
+        ck.diags.push(
+            Diagnostic::error(
+                codes::WRONG_ARITY,
+                format!(
+                    "{kind} `{}` declares {} parameter(s), but provider `{}` takes {}",
+                    name.name,
+                    params.len(),
+                    provider.name,
+                    expected.len()
+                ),
+                Label::new(name.span, format!("{} parameter(s) declared", params.len())),
+            )
+            .with_secondary(Label::new(provider.span, "provider chosen here"))
+            .with_help(format!("`{}` takes ({})", provider.name, expected_text.join(" "))),
+        );
+        let _ = decl;
+        return false;
+    }
+    let mut ok = true;
+    for ((n, t, s), (en, et)) in params.iter().zip(expected) {
+        let ety = Ty::from_builtins(et);
+        if !ck.types.ty_within(t, &ety) {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!(
+                        "parameter `?{n}` is {}, but provider `{}` expects {} for `{en}`",
+                        ck.types.display(t),
+                        provider.name,
+                        ck.types.display(&ety)
+                    ),
+                    Label::new(*s, format!("declared {}", ck.types.display(t))),
+                )
+                .with_secondary(Label::new(provider.span, "provider chosen here")),
+            );
+            ok = false;
+        }
+    }
+    ok
+}
+
+fn check_world_bindings(types: &TypeTable, vars: &[Variable], d: &ast::Domain, diags: &mut Diagnostics) {
+    let agent = Ty::from_builtins(&[Builtin::Robot, Builtin::Movable]);
+    for role in [WorldRole::Pose, WorldRole::Support, WorldRole::Holding] {
+        let bound: Vec<&Variable> = vars.iter().filter(|v| v.world == Some(role)).collect();
+        let role_name = match role {
+            WorldRole::Pose => "pose",
+            WorldRole::Support => "support",
+            WorldRole::Holding => "holding",
+        };
+        if bound.len() > 1 {
+            diags.push(
+                Diagnostic::error(
+                    codes::WORLD_BINDING,
+                    format!("two state variables are bound to the world's `{role_name}`"),
+                    Label::new(bound[1].span, "bound again here"),
+                )
+                .with_secondary(Label::new(bound[0].span, "first bound here")),
+            );
+        }
+        let Some(v) = bound.first() else {
+            if role != WorldRole::Holding {
+                diags.push(
+                    Diagnostic::error(
+                        codes::WORLD_BINDING,
+                        format!("no state variable is bound to the world's `{role_name}`"),
+                        Label::new(d.name.span, "in this domain"),
+                    )
+                    .with_help(match role {
+                        WorldRole::Pose => "declare e.g. `(pose ?b - (either robot movable)) - pose :world pose`",
+                        _ => "declare e.g. `(on ?b - (either robot movable)) - body :world support`",
+                    }),
+                );
+            }
+            continue;
+        };
+        let (want_param, want_value, text) = match role {
+            WorldRole::Pose => (agent.clone(), Ty::of(Builtin::Pose), "`(NAME ?b - (either robot movable)) - pose`"),
+            WorldRole::Support => (agent.clone(), Ty::of(Builtin::Body), "`(NAME ?b - (either robot movable)) - body`"),
+            WorldRole::Holding => (
+                Ty::of(Builtin::Robot),
+                Ty::from_builtins(&[Builtin::Movable, Builtin::None]),
+                "`(NAME ?r - robot) - (either movable none)`",
+            ),
+        };
+        let ok = v.params.len() == 1 && types.ty_within(&v.params[0], &want_param) && types.ty_within(&v.value, &want_value);
+        if !ok {
+            diags.push(Diagnostic::error(
+                codes::WORLD_BINDING,
+                format!("state variable `{}` cannot be bound to the world's `{role_name}`", v.name),
+                Label::new(v.span, format!("expected the signature {text}")),
+            ));
+        }
+    }
+}
+
+fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> Option<Action> {
+    let what = format!("action `{}`", a.name.name);
+    let params = ck.params(&a.params, &what)?;
+    let scope_params = params.clone();
+    let scope = Scope { params: &scope_params, objects: &[], what: &what };
+    let mut ok = true;
+    // Samples.
+    let mut samples = vec![];
+    let mut bound: HashMap<usize, Span> = HashMap::new();
+    for b in &a.samples {
+        let Some(si) = samplers.iter().position(|s| s.name == b.call.name.name) else {
+            ck.diags.push(unknown(b.call.name.span, "sampler", &b.call.name.name, samplers.iter().map(|s| s.name.as_str()).collect()));
+            ok = false;
+            continue;
+        };
+        let s = &samplers[si];
+        let Some(args) = ck.args(&b.call, &s.inputs, "sampler", s.span, &scope) else {
+            ok = false;
+            continue;
+        };
+        if b.outputs.len() != s.outputs.len() {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::WRONG_ARITY,
+                    format!("sampler `{}` has {} output(s), but {} parameter(s) receive them", s.name, s.outputs.len(), b.outputs.len()),
+                    Label::new(b.span, "in this binding"),
+                )
+                .with_secondary(Label::new(s.span, format!("`{}` is declared here", s.name))),
+            );
+            ok = false;
+            continue;
+        }
+        let mut outputs = vec![];
+        for (o, (_, oty)) in b.outputs.iter().zip(&s.outputs) {
+            let Some(pi) = params.iter().position(|(n, _, _)| *n == o.name) else {
+                ck.diags.push(unknown(o.span, "parameter", &format!("?{}", o.name), params.iter().map(|(n, _, _)| n.as_str()).collect()));
+                ok = false;
+                continue;
+            };
+            if let Some(first) = bound.get(&pi) {
+                ck.diags.push(
+                    Diagnostic::error(codes::DUPLICATE, format!("parameter `?{}` is sampled twice", o.name), Label::new(o.span, "sampled again here"))
+                        .with_secondary(Label::new(*first, "first sampled here")),
+                );
+                ok = false;
+                continue;
+            }
+            if !ck.types.ty_within(oty, &params[pi].1) {
+                ck.diags.push(Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!("sampler `{}` yields {}, but `?{}` is {}", s.name, ck.types.display(oty), o.name, ck.types.display(&params[pi].1)),
+                    Label::new(o.span, "type differs"),
+                ));
+                ok = false;
+            }
+            bound.insert(pi, o.span);
+            outputs.push(pi);
+        }
+        samples.push(Sample { sampler: si, args, outputs, span: b.span });
+    }
+    let mut out_params = vec![];
+    for (i, (n, t, s)) in params.iter().enumerate() {
+        let continuous = ck.types.is_continuous(t);
+        if continuous && !bound.contains_key(&i) {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::UNSAMPLED_PARAMETER,
+                    format!("continuous parameter `?{n}` of action `{}` has no sampler", a.name.name),
+                    Label::new(*s, "never sampled"),
+                )
+                .with_help(format!("bind it in `:sample`, e.g. `:sample ((?{n} (SAMPLER args...)))`")),
+            );
+            ok = false;
+        }
+        if !continuous && bound.contains_key(&i) {
+            ck.diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!("discrete parameter `?{n}` cannot be sampled"),
+                Label::new(*s, format!("`?{n}` is {}", ck.types.display(t))),
+            ));
+            ok = false;
+        }
+        out_params.push(ActionParam { name: n.clone(), ty: t.clone(), continuous, span: *s });
+    }
+    // Requirement.
+    let mut requirement = vec![];
+    for c in &a.requirement {
+        match ck.condition(c, &scope) {
+            Some(c) => requirement.push(c),
+            None => ok = false,
+        }
+    }
+    // Effects.
+    let mut effects: Vec<Effect> = vec![];
+    for e in &a.effects {
+        let Some(vi) = ck.variables.iter().position(|v| v.name == e.target.name.name) else {
+            let mut d = unknown(e.target.name.span, "state variable", &e.target.name.name, ck.variables.iter().map(|v| v.name.as_str()).collect());
+            if builtins::function(&e.target.name.name).is_some() || ck.contracts.iter().any(|c| c.name == e.target.name.name) {
+                d = Diagnostic::error(codes::BAD_EFFECT, format!("`{}` is not a state variable and cannot be assigned", e.target.name.name), Label::new(e.target.name.span, "not assignable"));
+            }
+            ck.diags.push(d);
+            ok = false;
+            continue;
+        };
+        let var = &ck.variables[vi];
+        let expected: Vec<(String, Ty)> = var.params.iter().map(|t| (String::new(), t.clone())).collect();
+        let vspan = var.span;
+        let vty = var.value.clone();
+        let Some(args) = ck.args(&e.target, &expected, "state variable", vspan, &scope) else {
+            ok = false;
+            continue;
+        };
+        let Some((value, ty)) = ck.term(&e.value, &scope) else {
+            ok = false;
+            continue;
+        };
+        if !ck.types.ty_within(&ty, &vty) {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!("`{}` holds {}, but this value is {}", e.target.name.name, ck.types.display(&vty), ck.types.display(&ty)),
+                    Label::new(e.value.span(), format!("this is {}", ck.types.display(&ty))),
+                )
+                .with_secondary(Label::new(vspan, format!("`{}` is declared here", e.target.name.name))),
+            );
+            ok = false;
+            continue;
+        }
+        if let Some(prev) = effects.iter().find(|x| x.var == vi && x.args == args) {
+            ck.diags.push(
+                Diagnostic::error(codes::BAD_EFFECT, format!("`{}` is assigned twice by one action", e.target.name.name), Label::new(e.span, "assigned again here"))
+                    .with_secondary(Label::new(prev.span, "first assigned here")),
+            );
+            ok = false;
+            continue;
+        }
+        effects.push(Effect { var: vi, args, value, span: e.span });
+    }
+    let cost = match &a.cost {
+        Some(c) => match ck.term(c, &scope) {
+            Some((t, ty)) if ck.types.ty_within(&ty, &Ty::of(Builtin::Real)) => Some(t),
+            Some((_, ty)) => {
+                ck.diags.push(Diagnostic::error(codes::TYPE_MISMATCH, format!("an action cost is a real number, but this is {}", ck.types.display(&ty)), Label::new(c.span(), "not a number")));
+                ok = false;
+                None
+            }
+            None => {
+                ok = false;
+                None
+            }
+        },
+        None => None,
+    };
+    // Lint: parameters never constrained.
+    let mut used_req = vec![false; params.len()];
+    for c in &requirement {
+        for t in c.cond.terms() {
+            t.visit_params(&mut |i| used_req[i] = true);
+        }
+    }
+    for s in &samples {
+        for t in &s.args {
+            t.visit_params(&mut |i| used_req[i] = true);
+        }
+    }
+    for (i, p) in out_params.iter().enumerate() {
+        if !p.continuous && !used_req[i] {
+            ck.diags.push(
+                Diagnostic::warning(
+                    codes::UNCONSTRAINED_PARAMETER,
+                    format!("parameter `?{}` of action `{}` is never constrained", p.name, a.name.name),
+                    Label::new(p.span, "no requirement or sampler mentions it"),
+                )
+                .with_help("the action is grounded for every object of this type; constrain the parameter in `:requirement`"),
+            );
+        }
+    }
+    if !ok {
+        return None;
+    }
+    Some(Action {
+        name: a.name.name.clone(),
+        params: out_params,
+        samples,
+        requirement,
+        effects,
+        cost,
+        span: a.name.span,
+    })
+}
+
+fn variable_lints(vars: &[Variable], actions: &[Action], diags: &mut Diagnostics) {
+    for (vi, v) in vars.iter().enumerate() {
+        let written = actions.iter().any(|a| a.effects.iter().any(|e| e.var == vi));
+        let mut read = false;
+        for a in actions {
+            let mut f = |x: VarId, _: &[Term]| read |= x == vi;
+            for c in &a.requirement {
+                for t in c.cond.terms() {
+                    t.visit_vars(&mut f);
+                }
+            }
+            for e in &a.effects {
+                e.value.visit_vars(&mut f);
+                for t in &e.args {
+                    t.visit_vars(&mut f);
+                }
+            }
+            for s in &a.samples {
+                for t in &s.args {
+                    t.visit_vars(&mut f);
+                }
+            }
+        }
+        if !written {
+            diags.push(
+                Diagnostic::warning(codes::NEVER_WRITTEN, format!("state variable `{}` is never written", v.name), Label::new(v.span, "no effect assigns it"))
+                    .with_help("a variable that never changes is part of the problem, not of the state"),
+            );
+        }
+        // World-bound variables are read by the geometry of every contract.
+        if !read && v.world.is_none() {
+            diags.push(Diagnostic::warning(codes::NEVER_READ, format!("state variable `{}` is never read", v.name), Label::new(v.span, "no requirement or effect reads it")));
+        }
+    }
+}

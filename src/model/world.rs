@@ -1,0 +1,146 @@
+//! The world of a problem: the paper's 2.5D semiplanar model. Bodies are planar polygons (in
+//! their own frame) with an SE(2) pose, the height z of their top and the support they stand
+//! on; the robot is a disk with jump limits.
+
+use crate::geometry::{Polygon, Pose};
+use crate::syntax::Span;
+use serde::Serialize;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    Surface,
+    Static,
+    Movable,
+}
+
+#[derive(Clone, Debug)]
+pub struct Body {
+    pub name: String,
+    pub role: Role,
+    /// The declared type (a built-in or a user subtype).
+    pub ty: usize,
+    pub z: f64,
+    /// Index of the supporting body; `None` for surfaces.
+    pub on: Option<usize>,
+    pub pose: Pose,
+    /// In the body frame.
+    pub polygon: Polygon,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Robot {
+    pub name: String,
+    pub radius: f64,
+    pub max_jump_height: f64,
+    pub max_jump_distance: f64,
+    pub pose: Pose,
+    pub on: usize,
+    pub holding: Option<usize>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Region {
+    pub name: String,
+    pub on: Option<usize>,
+    /// In the world frame.
+    pub polygon: Polygon,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct World {
+    pub robot: Robot,
+    pub bodies: Vec<Body>,
+    pub regions: Vec<Region>,
+}
+
+/// What an object of the problem is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ObjectKind {
+    Robot,
+    Body(usize),
+    Region(usize),
+}
+
+impl World {
+    /// Objects in a fixed order: the robot, the bodies, the regions.
+    pub fn objects(&self) -> Vec<ObjectKind> {
+        let mut v = vec![ObjectKind::Robot];
+        v.extend((0..self.bodies.len()).map(ObjectKind::Body));
+        v.extend((0..self.regions.len()).map(ObjectKind::Region));
+        v
+    }
+    pub fn object_of_body(&self, b: usize) -> usize {
+        1 + b
+    }
+    pub fn object_kind(&self, o: usize) -> Option<ObjectKind> {
+        if o == 0 {
+            Some(ObjectKind::Robot)
+        } else if o <= self.bodies.len() {
+            Some(ObjectKind::Body(o - 1))
+        } else if o <= self.bodies.len() + self.regions.len() {
+            Some(ObjectKind::Region(o - 1 - self.bodies.len()))
+        } else {
+            None
+        }
+    }
+    pub fn object_name(&self, o: usize) -> &str {
+        match self.object_kind(o) {
+            Some(ObjectKind::Robot) => &self.robot.name,
+            Some(ObjectKind::Body(b)) => &self.bodies[b].name,
+            Some(ObjectKind::Region(r)) => &self.regions[r].name,
+            None => "?",
+        }
+    }
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == name)
+    }
+
+    /// The `c3c-world/1` JSON document (see `docs/formats.md`).
+    pub fn to_json(&self, problem: &str) -> serde_json::Value {
+        let bodies: Vec<serde_json::Value> = self
+            .bodies
+            .iter()
+            .map(|b| {
+                serde_json::json!({
+                    "name": b.name,
+                    "role": b.role,
+                    "z": b.z,
+                    "on": b.on.map(|s| self.bodies[s].name.clone()),
+                    "pose": [b.pose.x, b.pose.y, b.pose.theta],
+                    "polygon": b.polygon.points,
+                })
+            })
+            .collect();
+        let regions: Vec<serde_json::Value> = self
+            .regions
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "name": r.name,
+                    "on": r.on.map(|s| self.bodies[s].name.clone()),
+                    "polygon": r.polygon.points,
+                })
+            })
+            .collect();
+        let r = &self.robot;
+        serde_json::json!({
+            "format": "c3c-world/1",
+            "problem": problem,
+            "robot": {
+                "name": r.name,
+                "radius": r.radius,
+                "max_jump_height": r.max_jump_height,
+                "max_jump_distance": r.max_jump_distance,
+                "pose": [r.pose.x, r.pose.y, r.pose.theta],
+                "on": self.bodies[r.on].name,
+                "holding": r.holding.map(|h| self.bodies[h].name.clone()),
+            },
+            "bodies": bodies,
+            "regions": regions,
+        })
+    }
+}

@@ -1,0 +1,442 @@
+//! The deliberative layer's search (the paper's section 3.D): a lazy weighted A* over the
+//! implicit graph that the sampled action parameters define.
+//!
+//! * Successors are generated lazily on expansion, one per grounding of an action and choice
+//!   of samples; cheap requirements are checked then.
+//! * Expensive contracts (`motion`, `carry`) are checked only when the search first pops a
+//!   state through that edge (a candidate plan reaches it); a failed edge is dropped and the
+//!   search goes on.
+//! * When the graph is exhausted without a plan, every sampler key gets twice as many samples
+//!   and the search restarts (contract caches are kept): probabilistic completeness.
+//! * The heuristic is the relaxed h_add of [`crate::compile::relaxed`].
+
+use crate::builtins::{self, ContractKind, Cost};
+use crate::compile::relaxed::Relaxation;
+use crate::compile::{Instance, State, Value};
+use crate::contracts::{Mode, Providers};
+use crate::model::{Cond, Term};
+use crate::samplers::Samplers;
+use serde::Serialize;
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::{Duration, Instant};
+
+/// Weight of the distance the robot travels in the default action cost (1 per action).
+pub const DISTANCE_WEIGHT: f64 = 0.1;
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub mode: Mode,
+    pub seed: u64,
+    pub timeout: Option<Duration>,
+    pub max_samples: Option<u64>,
+    /// Samples per sampler key in the first round.
+    pub initial_samples: usize,
+    /// f = g + weight * h.
+    pub weight: f64,
+    /// Largest number of samples per key before the planner gives up.
+    pub max_samples_per_key: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            mode: Mode::Global,
+            seed: 0,
+            timeout: Some(Duration::from_secs(60)),
+            max_samples: None,
+            initial_samples: 8,
+            weight: 2.0,
+            max_samples_per_key: 1024,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Solved,
+    Unsolved,
+    Infeasible,
+}
+
+#[derive(Clone, Debug)]
+pub struct Step {
+    pub action: usize,
+    /// All parameters: objects and sampled values.
+    pub params: Vec<Value>,
+    pub cost: f64,
+    pub state: State,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Stats {
+    pub planning_time_s: f64,
+    pub node_expansions: u64,
+    pub time_per_expansion_s: f64,
+    pub samples: u64,
+    pub generated: u64,
+    pub lazy_rejections: u64,
+    pub rounds: u32,
+    pub samples_per_key: usize,
+    pub plan_cost: f64,
+    pub contracts: crate::contracts::ContractStats,
+    pub samplers: std::collections::BTreeMap<String, crate::samplers::SamplerCount>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub status: Status,
+    pub steps: Vec<Step>,
+    pub reason: Option<String>,
+    pub stats: Stats,
+}
+
+struct Node {
+    state: State,
+    parent: Option<usize>,
+    step: Option<(usize, Vec<Value>, f64)>,
+    g: f64,
+}
+
+struct Pending {
+    state: State,
+    parent: usize,
+    action: usize,
+    params: Vec<Value>,
+    cost: f64,
+    g: f64,
+}
+
+#[derive(PartialEq)]
+struct Entry {
+    f: f64,
+    h: f64,
+    seq: u64,
+    pending: usize,
+}
+impl Eq for Entry {}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Max-heap: reverse, lowest f first, then lowest h, then first generated.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(other.h.total_cmp(&self.h))
+            .then(other.seq.cmp(&self.seq))
+    }
+}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Per action: which requirement conditions are certified by its samplers, and which are
+/// expensive (checked lazily).
+struct ActionInfo {
+    certified: Vec<bool>,
+    expensive: Vec<bool>,
+    /// Whether a condition reads a continuous parameter.
+    continuous: Vec<bool>,
+}
+
+pub struct Planner<'i> {
+    pub inst: &'i Instance,
+    pub providers: Providers<'i>,
+    pub samplers: Samplers<'i>,
+    relax: Relaxation,
+    info: Vec<ActionInfo>,
+    h_cache: HashMap<(Vec<i64>, Vec<bool>), Option<f64>>,
+}
+
+impl<'i> Planner<'i> {
+    pub fn new(inst: &'i Instance, opts: &Options) -> Planner<'i> {
+        let info = inst
+            .domain
+            .actions
+            .iter()
+            .map(|a| {
+                let mut certified = vec![];
+                let mut expensive = vec![];
+                let mut continuous = vec![];
+                for c in &a.requirement {
+                    let mut cert = false;
+                    let mut exp = false;
+                    if let Cond::Contract(k, args) = &c.cond {
+                        exp = builtins::contract_sig(inst.domain.contracts[*k].provider).cost == Cost::Expensive;
+                        for s in &a.samples {
+                            for f in &inst.domain.samplers[s.sampler].certified {
+                                if f.contract != *k || f.args.len() != args.len() {
+                                    continue;
+                                }
+                                let matches = f.args.iter().zip(args).all(|(slot, t)| match slot {
+                                    builtins::Slot::In(i) => s.args.get(*i) == Some(t),
+                                    builtins::Slot::Out(j) => s.outputs.get(*j).map(|p| Term::Param(*p)).as_ref() == Some(t),
+                                });
+                                cert |= matches;
+                            }
+                        }
+                    }
+                    let mut cont = false;
+                    for t in c.cond.terms() {
+                        t.visit_params(&mut |i| cont |= a.params[i].continuous);
+                    }
+                    certified.push(cert);
+                    expensive.push(exp);
+                    continuous.push(cont);
+                }
+                ActionInfo { certified, expensive, continuous }
+            })
+            .collect();
+        Planner {
+            inst,
+            providers: Providers::new(&inst.problem.world, opts.mode),
+            samplers: Samplers::new(&inst.problem.world, opts.seed),
+            relax: Relaxation::new(inst),
+            info,
+            h_cache: HashMap::new(),
+        }
+    }
+
+    /// Whether condition `c` holds in state `s` under `env`.
+    pub fn holds(&self, c: &Cond, env: &[Value], s: &State, cfg: &crate::compile::Config) -> bool {
+        match c {
+            Cond::Eq(a, b) | Cond::Neq(a, b) => {
+                let eq = matches!(c, Cond::Eq(..));
+                match (self.inst.eval(a, env, s), self.inst.eval(b, env, s)) {
+                    (Some(x), Some(y)) => crate::compile::same(&x, &y) == eq,
+                    _ => false,
+                }
+            }
+            Cond::Contract(k, args) => {
+                let vals: Option<Vec<Value>> = args.iter().map(|t| self.inst.eval(t, env, s)).collect();
+                match vals {
+                    Some(v) => self.providers.check(self.inst.domain.contracts[*k].provider, &v, cfg),
+                    None => false,
+                }
+            }
+        }
+    }
+
+    pub fn goal_holds(&self, s: &State) -> Vec<bool> {
+        let cfg = self.inst.config(s);
+        self.inst.goal().iter().map(|g| self.holds(&g.cond, &[], s, &cfg)).collect()
+    }
+
+    fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
+        let key = (s.discrete_key(), goal.to_vec());
+        if let Some(h) = self.h_cache.get(&key) {
+            return *h;
+        }
+        let h = self.relax.h(s, goal);
+        self.h_cache.insert(key, h);
+        h
+    }
+
+    /// Successors of a state: (action, params, cost, next state). Cheap conditions are checked;
+    /// expensive ones are left for [`Planner::edge_ok`].
+    fn successors(&self, s: &State, n: usize) -> Vec<(usize, Vec<Value>, f64, State)> {
+        let inst = self.inst;
+        let cfg = inst.config(s);
+        let mut out = vec![];
+        for (gi, ga) in inst.actions.iter().enumerate() {
+            if !ga.pre.iter().all(|(g, v)| s.0.get(*g).is_some_and(|x| crate::compile::same(x, v))) {
+                continue;
+            }
+            let a = &inst.domain.actions[ga.action];
+            let info = &self.info[ga.action];
+            // Conditions without sampled parameters, cheap ones first.
+            let ok = ga.dynamic.iter().all(|ci| {
+                info.continuous[*ci] || info.expensive[*ci] || self.holds(&a.requirement[*ci].cond, &ga.binding, s, &cfg)
+            });
+            if !ok {
+                continue;
+            }
+            // Choices of samples.
+            let mut envs: Vec<Vec<Value>> = vec![ga.binding.clone()];
+            for smp in &a.samples {
+                let sampler = &inst.domain.samplers[smp.sampler];
+                let mut next = vec![];
+                for env in &envs {
+                    let inputs: Option<Vec<Value>> = smp.args.iter().map(|t| inst.eval(t, env, s)).collect();
+                    let Some(inputs) = inputs else { continue };
+                    let poses = self.samplers.sample(smp.sampler, &sampler.name, sampler.provider, &inputs, &cfg, n, &self.providers);
+                    for p in poses {
+                        let mut e = env.clone();
+                        if let Some(&out_param) = smp.outputs.first() {
+                            e[out_param] = Value::Pose(p);
+                        }
+                        next.push(e);
+                    }
+                }
+                envs = next;
+            }
+            for env in envs {
+                let ok = ga.dynamic.iter().all(|ci| {
+                    !info.continuous[*ci] || info.expensive[*ci] || info.certified[*ci] || self.holds(&a.requirement[*ci].cond, &env, s, &cfg)
+                });
+                if !ok {
+                    continue;
+                }
+                let Some(next) = self.apply(ga.action, &env, s) else { continue };
+                let cost = self.cost(ga.action, &env, s, &next);
+                out.push((gi, env, cost, next));
+            }
+        }
+        out
+    }
+
+    /// The state after applying action `a` with parameters `env` in `s` (effects are
+    /// simultaneous: every value is computed in `s`).
+    pub fn apply(&self, a: usize, env: &[Value], s: &State) -> Option<State> {
+        let inst = self.inst;
+        let mut next = s.clone();
+        for e in &inst.domain.actions[a].effects {
+            let objs: Option<Vec<usize>> = e.args.iter().map(|t| inst.eval(t, env, s).and_then(|v| v.as_obj())).collect();
+            let g = *inst.var_index.get(&(e.var, objs?))?;
+            next.0[g] = inst.eval(&e.value, env, s)?;
+        }
+        Some(next)
+    }
+
+    fn cost(&self, a: usize, env: &[Value], s: &State, next: &State) -> f64 {
+        let inst = self.inst;
+        if let Some(c) = &inst.domain.actions[a].cost {
+            return inst.eval(c, env, s).and_then(|v| v.as_real()).unwrap_or(1.0).max(0.0);
+        }
+        let (before, after) = (inst.config(s), inst.config(next));
+        1.0 + DISTANCE_WEIGHT * before.robot.distance_xy(&after.robot)
+    }
+
+    /// The expensive requirement conditions of an edge, checked on its source state.
+    pub fn edge_ok(&self, ground: usize, env: &[Value], s: &State) -> bool {
+        let ga = &self.inst.actions[ground];
+        let a = &self.inst.domain.actions[ga.action];
+        let info = &self.info[ga.action];
+        let cfg = self.inst.config(s);
+        ga.dynamic
+            .iter()
+            .filter(|ci| info.expensive[**ci])
+            .all(|ci| self.holds(&a.requirement[*ci].cond, env, s, &cfg))
+    }
+
+    pub fn solve(&mut self, opts: &Options) -> Outcome {
+        let start = Instant::now();
+        let mut stats = Stats::default();
+        let init = self.inst.init.clone();
+        let goal0 = self.goal_holds(&init);
+        if self.h(&init, &goal0).is_none() {
+            let why = self.relax.explain_unreachable(self.inst, &goal0);
+            let reason = why.into_iter().map(|(_, s)| s).collect::<Vec<_>>().join("\n");
+            return self.finish(Status::Infeasible, vec![], Some(reason), stats, start);
+        }
+        let mut n = opts.initial_samples.max(1);
+        loop {
+            stats.rounds += 1;
+            stats.samples_per_key = n;
+            match self.search(&init, n, opts, &mut stats, start) {
+                Ok(Some(steps)) => return self.finish(Status::Solved, steps, None, stats, start),
+                Ok(None) => {}
+                Err(reason) => return self.finish(Status::Unsolved, vec![], Some(reason), stats, start),
+            }
+            if n * 2 > opts.max_samples_per_key {
+                let reason = format!("no plan with up to {n} samples per sampler key (the limit is {})", opts.max_samples_per_key);
+                return self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
+            }
+            n *= 2;
+        }
+    }
+
+    fn finish(&self, status: Status, steps: Vec<Step>, reason: Option<String>, mut stats: Stats, start: Instant) -> Outcome {
+        stats.planning_time_s = start.elapsed().as_secs_f64();
+        stats.time_per_expansion_s = if stats.node_expansions > 0 { stats.planning_time_s / stats.node_expansions as f64 } else { 0.0 };
+        stats.samples = self.samplers.total_drawn();
+        stats.contracts = self.providers.stats.borrow().clone();
+        stats.samplers = self.samplers.stats.borrow().clone();
+        stats.plan_cost = steps.iter().map(|s| s.cost).sum();
+        Outcome { status, steps, reason, stats }
+    }
+
+    /// One round of lazy weighted A* with `n` samples per key. `Ok(None)`: graph exhausted.
+    fn search(&mut self, init: &State, n: usize, opts: &Options, stats: &mut Stats, start: Instant) -> Result<Option<Vec<Step>>, String> {
+        let mut nodes: Vec<Node> = vec![];
+        let mut closed: HashMap<State, usize> = HashMap::new();
+        let mut pending: Vec<Pending> = vec![];
+        let mut open = BinaryHeap::new();
+        let mut seq = 0u64;
+        nodes.push(Node { state: init.clone(), parent: None, step: None, g: 0.0 });
+        closed.insert(init.clone(), 0);
+        let mut frontier = vec![0usize];
+        loop {
+            // Expand newly closed nodes.
+            while let Some(id) = frontier.pop() {
+                if let Some(t) = opts.timeout {
+                    if start.elapsed() > t {
+                        return Err(format!("timeout after {:.1} s", t.as_secs_f64()));
+                    }
+                }
+                if let Some(m) = opts.max_samples {
+                    if self.samplers.total_drawn() > m {
+                        return Err(format!("sample budget of {m} spent"));
+                    }
+                }
+                let state = nodes[id].state.clone();
+                if self.goal_holds(&state).iter().all(|b| *b) {
+                    return Ok(Some(self.extract(&nodes, id)));
+                }
+                stats.node_expansions += 1;
+                let g = nodes[id].g;
+                for (action, params, cost, next) in self.successors(&state, n) {
+                    stats.generated += 1;
+                    if closed.contains_key(&next) {
+                        continue;
+                    }
+                    let g2 = g + cost;
+                    let goal = self.goal_holds(&next);
+                    let Some(h) = self.h(&next, &goal) else { continue };
+                    pending.push(Pending { state: next, parent: id, action, params, cost, g: g2 });
+                    open.push(Entry { f: g2 + opts.weight * h, h, seq, pending: pending.len() - 1 });
+                    seq += 1;
+                }
+            }
+            // Pop the best candidate and check its edge lazily.
+            loop {
+                let Some(e) = open.pop() else { return Ok(None) };
+                let p = &pending[e.pending];
+                if closed.contains_key(&p.state) {
+                    continue;
+                }
+                if !self.edge_ok(p.action, &p.params, &nodes[p.parent].state) {
+                    // Dropped; another edge may still reach this state.
+                    stats.lazy_rejections += 1;
+                    continue;
+                }
+                let p = &pending[e.pending];
+                let id = nodes.len();
+                nodes.push(Node { state: p.state.clone(), parent: Some(p.parent), step: Some((p.action, p.params.clone(), p.cost)), g: p.g });
+                closed.insert(p.state.clone(), id);
+                frontier.push(id);
+                break;
+            }
+        }
+    }
+
+    fn extract(&self, nodes: &[Node], mut id: usize) -> Vec<Step> {
+        let mut steps = vec![];
+        while let (Some(parent), Some((action, params, cost))) = (nodes[id].parent, &nodes[id].step) {
+            steps.push(Step { action: *action, params: params.clone(), cost: *cost, state: nodes[id].state.clone() });
+            id = parent;
+        }
+        steps.reverse();
+        steps
+    }
+
+    /// The contract kind of a condition, if it is a contract call.
+    pub fn contract_kind(&self, c: &Cond) -> Option<ContractKind> {
+        match c {
+            Cond::Contract(k, _) => Some(self.inst.domain.contracts[*k].provider),
+            _ => None,
+        }
+    }
+}

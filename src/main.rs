@@ -61,7 +61,7 @@ enum Command {
         #[arg(long)]
         max_samples: Option<u64>,
         /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
-        #[arg(long, default_value_t = 8)]
+        #[arg(long, default_value_t = 16)]
         initial_samples: usize,
         /// Heuristic weight w in f = g + w h.
         #[arg(long, default_value_t = 2.0)]

@@ -28,6 +28,11 @@ pub struct Relaxation {
     goal: Vec<GoalItem>,
     /// Atoms of the discrete variables, in order, for reading a state.
     var_atoms: Vec<Vec<(Value, usize)>>,
+    /// Per object: the atom "this object has moved", reached by any action writing its pose.
+    moved: Vec<Option<usize>>,
+    /// Per grounded action: contract conditions whose relaxed check depends on where the
+    /// robot and the movable bodies are (kind, arguments).
+    geometric: Vec<Vec<(crate::builtins::ContractKind, Vec<Term>)>>,
 }
 
 fn vkey(v: &Value) -> i64 {
@@ -60,8 +65,16 @@ impl Relaxation {
                 var_atoms[g].push((v, id));
             }
         }
+        let mut moved = vec![None; inst.problem.objects.len()];
+        for (o, m) in moved.iter_mut().enumerate() {
+            if inst.pose_var[o].is_some() {
+                *m = Some(atom_labels.len());
+                atom_labels.push(format!("`{}` moved", inst.problem.objects[o].0));
+            }
+        }
         let mut pre = vec![];
         let mut add = vec![];
+        let mut geometric = vec![];
         let mut writes: Vec<Vec<usize>> = vec![]; // grounded vars each action writes
         for ga in &inst.actions {
             let a = &inst.domain.actions[ga.action];
@@ -79,8 +92,25 @@ impl Relaxation {
                     None => adds.extend(var_atoms[g].iter().map(|(_, id)| *id)),
                 }
             }
+            for (o, m) in moved.iter().enumerate() {
+                if let (Some(m), Some(pv)) = (m, inst.pose_var[o]) {
+                    if w.contains(&pv) {
+                        adds.push(*m);
+                    }
+                }
+            }
             add.push(adds);
             writes.push(w);
+            let mut geo = vec![];
+            for ci in &ga.dynamic {
+                if let Cond::Contract(k, args) = &a.requirement[*ci].cond {
+                    let kind = inst.domain.contracts[*k].provider;
+                    if kind == crate::builtins::ContractKind::Jump {
+                        geo.push((kind, args.clone()));
+                    }
+                }
+            }
+            geometric.push(geo);
         }
         let mut goal = vec![];
         for c in inst.goal() {
@@ -103,11 +133,38 @@ impl Relaxation {
             });
             goal.push(item);
         }
-        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms }
+        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms, moved, geometric }
     }
 
     /// Cost of every atom from a state (h_add), `None` = unreachable; plus per-action cost.
-    fn costs(&self, s: &State) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+    /// Extra relaxed preconditions of each action in a state: "body b has moved" for the
+    /// movable bodies whose current placement makes one of its contracts impossible.
+    pub fn geometric_pre(&self, inst: &Instance, s: &State) -> Vec<Vec<usize>> {
+        let cfg = inst.config(s);
+        self.geometric
+            .iter()
+            .zip(&inst.actions)
+            .map(|(checks, ga)| {
+                let mut extra = vec![];
+                for (kind, terms) in checks {
+                    let args: Vec<Option<Value>> = terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
+                    if let Some(bodies) = crate::contracts::relaxed_blockers(*kind, &args, &inst.problem.world, &cfg) {
+                        extra.extend(bodies.iter().filter_map(|b| self.moved[*b]));
+                    }
+                }
+                extra
+            })
+            .collect()
+    }
+
+    fn costs(&self, s: &State, extra: &[Vec<usize>]) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+        let (cost, act, _) = self.costs_with_supporters(s, extra);
+        (cost, act)
+    }
+
+    /// h_add costs of atoms and actions, and the best supporter (cheapest achiever) of each atom.
+    fn costs_with_supporters(&self, s: &State, extra: &[Vec<usize>]) -> (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>) {
+        let mut supporter = vec![None; self.atom_labels.len()];
         let mut cost = vec![None; self.atom_labels.len()];
         for (g, list) in self.var_atoms.iter().enumerate() {
             if let Some(v) = s.0.get(g) {
@@ -124,7 +181,7 @@ impl Relaxation {
             for a in 0..self.pre.len() {
                 let mut c = 1.0;
                 let mut ok = true;
-                for p in &self.pre[a] {
+                for p in self.pre[a].iter().chain(extra.get(a).into_iter().flatten()) {
                     match cost[*p] {
                         Some(x) => c += x,
                         None => {
@@ -142,6 +199,7 @@ impl Relaxation {
                 for q in &self.add[a] {
                     if cost[*q].is_none_or(|x| c < x - 1e-12) {
                         cost[*q] = Some(c);
+                        supporter[*q] = Some(a);
                         changed = true;
                     }
                 }
@@ -150,31 +208,55 @@ impl Relaxation {
                 break;
             }
         }
-        (cost, act)
+        (cost, act, supporter)
     }
 
-    /// h_add of a state; `None` if the relaxation proves the goal unreachable from it.
-    /// `goal_holds[i]` says whether goal condition i already holds in the state.
-    pub fn h(&self, s: &State, goal_holds: &[bool]) -> Option<f64> {
-        let (cost, act) = self.costs(s);
-        let mut h = 0.0;
+    /// The FF heuristic of a state: the number of actions in a relaxed plan extracted from the
+    /// h_add best supporters (each action counted once); `None` if the relaxation proves the
+    /// goal unreachable from the state. `goal_holds[i]` says whether goal i already holds.
+    pub fn h(&self, s: &State, goal_holds: &[bool], extra: &[Vec<usize>]) -> Option<f64> {
+        let (cost, act, supporter) = self.costs_with_supporters(s, extra);
+        let mut in_plan = vec![false; self.pre.len()];
+        let mut queue: Vec<usize> = vec![];
+        let mut seen = vec![false; self.atom_labels.len()];
+        let mut plan_len = 0usize;
+        let mut take = |a: usize, queue: &mut Vec<usize>, in_plan: &mut Vec<bool>| {
+            if !in_plan[a] {
+                in_plan[a] = true;
+                plan_len += 1;
+                queue.extend(self.pre[a].iter().chain(extra.get(a).into_iter().flatten()).copied());
+            }
+        };
         for (i, g) in self.goal.iter().enumerate() {
             if goal_holds.get(i).copied().unwrap_or(false) {
                 continue;
             }
             match g {
-                GoalItem::Atom(a) => h += cost[*a]?,
-                GoalItem::Test { writers, .. } => {
-                    h += writers.iter().filter_map(|w| act[*w]).fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))?
+                GoalItem::Atom(a) => {
+                    cost[*a]?;
+                    queue.push(*a);
+                }
+                GoalItem::Test { writers } => {
+                    let best = writers.iter().filter_map(|w| act[*w].map(|c| (c, *w))).min_by(|x, y| x.0.total_cmp(&y.0))?;
+                    take(best.1, &mut queue, &mut in_plan);
+                }
+            }
+            while let Some(atom) = queue.pop() {
+                if seen[atom] || cost[atom] == Some(0.0) {
+                    continue;
+                }
+                seen[atom] = true;
+                if let Some(a) = supporter[atom] {
+                    take(a, &mut queue, &mut in_plan);
                 }
             }
         }
-        Some(h)
+        Some(plan_len as f64)
     }
 
     /// Explains each goal the relaxation cannot reach from the initial state.
     pub fn explain_unreachable(&self, inst: &Instance, goal_holds: &[bool]) -> Vec<(usize, String)> {
-        let (cost, act) = self.costs(&inst.init);
+        let (cost, act) = self.costs(&inst.init, &[]);
         let mut out = vec![];
         for (i, g) in self.goal.iter().enumerate() {
             if goal_holds.get(i).copied().unwrap_or(false) {
@@ -239,7 +321,7 @@ impl Relaxation {
 
     /// Whether the goal items of the relaxation are all reachable from the initial state.
     pub fn reachable_actions(&self, inst: &Instance) -> Vec<bool> {
-        let (_, act) = self.costs(&inst.init);
+        let (_, act) = self.costs(&inst.init, &[]);
         act.iter().map(Option::is_some).collect()
     }
 }

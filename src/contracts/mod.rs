@@ -119,7 +119,8 @@ impl<'w> Providers<'w> {
 
     /// Obstacles on `support` in `cfg`, leaving out the bodies in `except`.
     fn obstacles(&self, cfg: &Config, support: usize, except: &[usize]) -> (Vec<(usize, [i64; 3])>, Vec<Polygon>) {
-        let mut keys = vec![];
+        // The support itself moves too (a cart): its pose is part of the key.
+        let mut keys = vec![(support, pose_key(&cfg.poses[support]))];
         let mut polys = vec![];
         for b in 0..self.world.bodies.len() {
             if cfg.on[b] == Some(support) && !except.contains(&b) {
@@ -267,6 +268,41 @@ impl<'w> Providers<'w> {
     }
 }
 
+/// The objects (robot or movable bodies) that must move before a contract can hold, judged
+/// from where they are now (the geometric part of the relaxed heuristic): `Some(objects)` if
+/// the contract cannot hold with everything where it is, `None` if it may.
+///
+/// For `jump`: the robot's disk lies inside both the take-off and the landing body, so the
+/// centres are at least `gap + 2r` apart when the footprints are `gap > 0` apart, and at least
+/// `dist(take-off, landing body) + r` apart when the take-off is outside the landing body.
+pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &World, cfg: &Config) -> Option<Vec<usize>> {
+    if kind != ContractKind::Jump {
+        return None;
+    }
+    let body = |i: usize| -> Option<usize> {
+        match world.object_kind(args.get(i)?.as_ref()?.as_obj()?)? {
+            ObjectKind::Body(b) => Some(b),
+            _ => None,
+        }
+    };
+    let (from, to) = (body(1)?, body(2)?);
+    let d = args.get(6)?.as_ref()?.as_real()?;
+    let r = world.robot.radius;
+    let to_poly = footprint(world, cfg, to);
+    let mut movers = vec![];
+    let gap = geometry::polygon_distance(&footprint(world, cfg, from), &to_poly);
+    if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
+        movers.extend([from, to].into_iter().filter(|b| world.bodies[*b].role == Role::Movable).map(|b| world.object_of_body(b)));
+    }
+    if let Some(t) = args.get(3).and_then(|v| v.as_ref()).and_then(Value::as_pose) {
+        let dt = to_poly.distance_to_point(t.xy());
+        if dt > 0.0 && dt + r > d + 1e-9 {
+            movers.push(0);
+        }
+    }
+    (!movers.is_empty()).then_some(movers)
+}
+
 /// Proves from static facts alone (heights, footprints of bodies that never move) that a
 /// contract can never hold for these arguments (`None` = unknown). Returns the reason.
 pub fn relaxed_impossible(kind: ContractKind, args: &[Option<Value>], world: &World) -> Option<String> {
@@ -292,9 +328,16 @@ pub fn relaxed_impossible(kind: ContractKind, args: &[Option<Value>], world: &Wo
             }
             if let Some(d) = real(6) {
                 if fb.role != Role::Movable && tb.role != Role::Movable {
+                    // Both disks of the robot (take-off and landing) lie inside the footprints.
                     let gap = geometry::polygon_distance(&fb.polygon.transformed(&fb.pose), &tb.polygon.transformed(&tb.pose));
-                    if gap > d + 1e-9 {
-                        return Some(format!("`{}` and `{}` are {gap:.3} apart, farther than max-distance {d:.3}", fb.name, tb.name));
+                    let r = world.robot.radius;
+                    if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
+                        return Some(format!(
+                            "`{}` and `{}` are {gap:.3} apart: with the robot's radius {r} the jump spans at least {:.3}, more than max-distance {d:.3}",
+                            fb.name,
+                            tb.name,
+                            gap + 2.0 * r
+                        ));
                     }
                 }
             }

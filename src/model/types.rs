@@ -18,7 +18,7 @@ pub enum Builtin {
 
 pub const BUILTINS: &[(Builtin, &str, Option<Builtin>)] = &[
     (Builtin::Body, "body", None),
-    (Builtin::Robot, "robot", Some(Builtin::Body)),
+    (Builtin::Robot, "robot", None),
     (Builtin::Surface, "surface", Some(Builtin::Body)),
     (Builtin::Static, "static", Some(Builtin::Body)),
     (Builtin::Movable, "movable", Some(Builtin::Body)),

@@ -45,7 +45,7 @@ impl Default for Options {
             seed: 0,
             timeout: Some(Duration::from_secs(60)),
             max_samples: None,
-            initial_samples: 8,
+            initial_samples: 16,
             weight: 2.0,
             max_samples_per_key: 1024,
         }
@@ -147,7 +147,7 @@ pub struct Planner<'i> {
     pub samplers: Samplers<'i>,
     relax: Relaxation,
     info: Vec<ActionInfo>,
-    h_cache: HashMap<(Vec<i64>, Vec<bool>), Option<f64>>,
+    h_cache: HashMap<(Vec<i64>, Vec<bool>, Vec<Vec<usize>>), Option<f64>>,
 }
 
 impl<'i> Planner<'i> {
@@ -225,11 +225,12 @@ impl<'i> Planner<'i> {
     }
 
     fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
-        let key = (s.discrete_key(), goal.to_vec());
+        let extra = self.relax.geometric_pre(self.inst, s);
+        let key = (s.discrete_key(), goal.to_vec(), extra);
         if let Some(h) = self.h_cache.get(&key) {
             return *h;
         }
-        let h = self.relax.h(s, goal);
+        let h = self.relax.h(s, goal, &key.2);
         self.h_cache.insert(key, h);
         h
     }
@@ -387,6 +388,12 @@ impl<'i> Planner<'i> {
                 }
                 stats.node_expansions += 1;
                 let g = nodes[id].g;
+                if std::env::var("C3C_TRACE").is_ok() {
+                    let goal = self.goal_holds(&state);
+                    let h = self.h(&state, &goal);
+                    let label = nodes[id].step.as_ref().map(|(a, _, _)| self.inst.actions[*a].label.clone()).unwrap_or_default();
+                    eprintln!("expand #{} g={g:.2} h={h:?} via {label}", stats.node_expansions);
+                }
                 for (action, params, cost, next) in self.successors(&state, n) {
                     stats.generated += 1;
                     if closed.contains_key(&next) {

@@ -33,6 +33,8 @@ pub struct Relaxation {
     /// Per grounded action: contract conditions whose relaxed check depends on where the
     /// robot and the movable bodies are (kind, arguments).
     geometric: Vec<Vec<(crate::builtins::ContractKind, Vec<Term>)>>,
+    /// Distances between footprints, per pair of bodies and their poses.
+    gaps: std::cell::RefCell<HashMap<(usize, usize, [i64; 3], [i64; 3]), f64>>,
 }
 
 fn vkey(v: &Value) -> i64 {
@@ -133,7 +135,7 @@ impl Relaxation {
             });
             goal.push(item);
         }
-        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms, moved, geometric }
+        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms, moved, geometric, gaps: Default::default() }
     }
 
     /// Cost of every atom from a state (h_add), `None` = unreachable; plus per-action cost.
@@ -141,6 +143,17 @@ impl Relaxation {
     /// movable bodies whose current placement makes one of its contracts impossible.
     pub fn geometric_pre(&self, inst: &Instance, s: &State) -> Vec<Vec<usize>> {
         let cfg = inst.config(s);
+        let w = &inst.problem.world;
+        let key = |p: &crate::geometry::Pose| [(p.x * 1e9) as i64, (p.y * 1e9) as i64, (p.theta * 1e9) as i64];
+        let gap = |a: usize, b: usize| -> f64 {
+            let k = (a, b, key(&cfg.poses[a]), key(&cfg.poses[b]));
+            if let Some(g) = self.gaps.borrow().get(&k) {
+                return *g;
+            }
+            let g = crate::geometry::polygon_distance(&crate::contracts::footprint(w, &cfg, a), &crate::contracts::footprint(w, &cfg, b));
+            self.gaps.borrow_mut().insert(k, g);
+            g
+        };
         self.geometric
             .iter()
             .zip(&inst.actions)
@@ -148,7 +161,7 @@ impl Relaxation {
                 let mut extra = vec![];
                 for (kind, terms) in checks {
                     let args: Vec<Option<Value>> = terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
-                    if let Some(bodies) = crate::contracts::relaxed_blockers(*kind, &args, &inst.problem.world, &cfg) {
+                    if let Some(bodies) = crate::contracts::relaxed_blockers(*kind, &args, w, &cfg, &gap) {
                         extra.extend(bodies.iter().filter_map(|b| self.moved[*b]));
                     }
                 }

@@ -275,7 +275,8 @@ impl<'w> Providers<'w> {
 /// For `jump`: the robot's disk lies inside both the take-off and the landing body, so the
 /// centres are at least `gap + 2r` apart when the footprints are `gap > 0` apart, and at least
 /// `dist(take-off, landing body) + r` apart when the take-off is outside the landing body.
-pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &World, cfg: &Config) -> Option<Vec<usize>> {
+/// `gap(a, b)` gives the distance between the footprints of bodies a and b in `cfg`.
+pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &World, cfg: &Config, gap: &dyn Fn(usize, usize) -> f64) -> Option<Vec<usize>> {
     if kind != ContractKind::Jump {
         return None;
     }
@@ -288,14 +289,17 @@ pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &Worl
     let (from, to) = (body(1)?, body(2)?);
     let d = args.get(6)?.as_ref()?.as_real()?;
     let r = world.robot.radius;
-    let to_poly = footprint(world, cfg, to);
     let mut movers = vec![];
-    let gap = geometry::polygon_distance(&footprint(world, cfg, from), &to_poly);
+    let gap = gap(from, to);
     if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
         movers.extend([from, to].into_iter().filter(|b| world.bodies[*b].role == Role::Movable).map(|b| world.object_of_body(b)));
     }
     if let Some(t) = args.get(3).and_then(|v| v.as_ref()).and_then(Value::as_pose) {
-        let dt = to_poly.distance_to_point(t.xy());
+        // Cheap bound first: the distance to the footprint's circumscribed disk.
+        let to_pose = cfg.poses[to];
+        let local = to_pose.inverse().apply(t.xy());
+        let bound = (local[0].powi(2) + local[1].powi(2)).sqrt() - world.bodies[to].polygon.circumradius_about([0.0, 0.0]);
+        let dt = if bound + r > d + 1e-9 { bound } else { world.bodies[to].polygon.distance_to_point(local) };
         if dt > 0.0 && dt + r > d + 1e-9 {
             movers.push(0);
         }

@@ -388,12 +388,6 @@ impl<'i> Planner<'i> {
                 }
                 stats.node_expansions += 1;
                 let g = nodes[id].g;
-                if std::env::var("C3C_TRACE").is_ok() {
-                    let goal = self.goal_holds(&state);
-                    let h = self.h(&state, &goal);
-                    let label = nodes[id].step.as_ref().map(|(a, _, _)| self.inst.actions[*a].label.clone()).unwrap_or_default();
-                    eprintln!("expand #{} g={g:.2} h={h:?} via {label}", stats.node_expansions);
-                }
                 for (action, params, cost, next) in self.successors(&state, n) {
                     stats.generated += 1;
                     if closed.contains_key(&next) {

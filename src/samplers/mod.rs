@@ -287,7 +287,7 @@ impl<'w> Samplers<'w> {
                 };
                 let near_poly = footprint(w, cfg, near);
                 let (p, _) = boundary_point(rng, &near_poly);
-                let u = rng.random::<f64>().sqrt() * reach;
+                let u = rng.random::<f64>() * reach;
                 let a = angle(rng);
                 let c = [p[0] + u * a.cos(), p[1] + u * a.sin()];
                 let on_poly = footprint(w, cfg, on);

@@ -5,6 +5,7 @@
 //! [`validate`] (replay before printing). [`geometry`], [`contracts`] and [`samplers`] are
 //! their own layers; [`driver`] ties the phases together for the command line.
 
+pub mod bench;
 pub mod builtins;
 pub mod compile;
 pub mod contracts;

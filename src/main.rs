@@ -83,6 +83,31 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// Plan problems over many seeds in both contract modes, in parallel, and report medians.
+    #[command(after_help = EXIT_HELP)]
+    Bench {
+        domain: PathBuf,
+        #[arg(required = true)]
+        problems: Vec<PathBuf>,
+        /// Seeds 0..N.
+        #[arg(long, default_value_t = 20)]
+        seeds: u64,
+        /// Contract modes to run (both by default).
+        #[arg(long, value_enum)]
+        contracts: Option<Mode>,
+        /// Time limit per run, in seconds.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Parallel runs (all cores by default).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Write one CSV row per run to this file.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write the summary as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
     World {
@@ -180,6 +205,48 @@ fn run(cli: Cli) -> ExitCode {
             } else {
                 ExitCode::from(1)
             }
+        }
+        Command::Bench { domain, problems, seeds, contracts, timeout, jobs, csv, json } => {
+            if !(timeout.is_finite() && timeout > 0.0) {
+                eprintln!("error: --timeout must be positive");
+                return ExitCode::from(2);
+            }
+            if let Some(j) = jobs {
+                let _ = rayon::ThreadPoolBuilder::new().num_threads(j.max(1)).build_global();
+            }
+            let modes: Vec<Mode> = match contracts {
+                Some(m) => vec![m],
+                None => vec![Mode::Global, Mode::Local],
+            };
+            let base = Options { timeout: Some(Duration::from_secs_f64(timeout)), ..Options::default() };
+            let mut runs = vec![];
+            for p in &problems {
+                let loaded = driver::load(&domain, Some(p));
+                let (Some(d), Some(pr)) = (loaded.domain.clone(), loaded.problem.clone()) else {
+                    report(&loaded);
+                    return ExitCode::from(2);
+                };
+                let inst = Instance::compile(d, pr);
+                runs.extend(c3c::bench::run_all(&inst, &modes, 0..seeds, &base));
+            }
+            let sums = c3c::bench::summarize(&runs);
+            print!("{}", c3c::bench::summary_table(&sums));
+            if let Some(path) = csv {
+                if let Err(c) = write_output(&Some(path), &c3c::bench::csv(&runs)) {
+                    return c;
+                }
+            }
+            if let Some(path) = json {
+                let doc = serde_json::json!({"format": "c3c-bench/1", "seeds": seeds, "timeout_s": timeout, "summary": sums});
+                if let Err(c) = write_output(&Some(path), &format!("{doc:#}\n")) {
+                    return c;
+                }
+            }
+            if runs.iter().any(|r| !r.valid) {
+                eprintln!("error: a plan failed re-validation");
+                return ExitCode::from(3);
+            }
+            ExitCode::SUCCESS
         }
         Command::World { problem, domain, format: _, output } => {
             let domain = domain.or_else(|| guess_domain(&problem));

@@ -26,11 +26,23 @@ pub struct Run {
 }
 
 /// Runs every (mode, seed) pair on a compiled instance.
-pub fn run_all(inst: &Instance, modes: &[Mode], seeds: std::ops::Range<u64>, base: &Options) -> Vec<Run> {
-    let jobs: Vec<(Mode, u64)> = modes.iter().flat_map(|m| seeds.clone().map(move |s| (*m, s))).collect();
+pub fn run_all(
+    inst: &Instance,
+    modes: &[Mode],
+    seeds: std::ops::Range<u64>,
+    base: &Options,
+) -> Vec<Run> {
+    let jobs: Vec<(Mode, u64)> = modes
+        .iter()
+        .flat_map(|m| seeds.clone().map(move |s| (*m, s)))
+        .collect();
     jobs.par_iter()
         .map(|(mode, seed)| {
-            let opts = Options { mode: *mode, seed: *seed, ..base.clone() };
+            let opts = Options {
+                mode: *mode,
+                seed: *seed,
+                ..base.clone()
+            };
             let (o, errors) = crate::driver::plan(inst, &opts);
             Run {
                 problem: inst.problem.name.clone(),
@@ -85,7 +97,10 @@ pub fn summarize(runs: &[Run]) -> Vec<Summary> {
     }
     keys.into_iter()
         .map(|(problem, mode)| {
-            let all: Vec<&Run> = runs.iter().filter(|r| r.problem == problem && r.mode == mode).collect();
+            let all: Vec<&Run> = runs
+                .iter()
+                .filter(|r| r.problem == problem && r.mode == mode)
+                .collect();
             let solved: Vec<&&Run> = all.iter().filter(|r| r.status == Status::Solved).collect();
             let col = |f: &dyn Fn(&Run) -> f64| solved.iter().map(|r| f(r)).collect::<Vec<f64>>();
             let times = col(&|r| r.planning_time_s);
@@ -111,7 +126,15 @@ pub fn summary_table(sums: &[Summary]) -> String {
     let _ = writeln!(
         out,
         "{:<16} {:<7} {:>7} {:>12} {:>12} {:>12} {:>10} {:>12} {:>9}",
-        "problem", "mode", "solved", "median ms", "p5 ms", "p95 ms", "expansions", "ms/expansion", "samples"
+        "problem",
+        "mode",
+        "solved",
+        "median ms",
+        "p5 ms",
+        "p95 ms",
+        "expansions",
+        "ms/expansion",
+        "samples"
     );
     for s in sums {
         let _ = writeln!(

@@ -235,17 +235,83 @@ pub struct FunctionSig {
 }
 
 pub const FUNCTIONS: &[FunctionSig] = &[
-    FunctionSig { name: "compose", func: Function::Compose, params: &[POSE, POSE], result: Builtin::Pose, doc: "a ∘ b: the pose b expressed in the frame a" },
-    FunctionSig { name: "relative", func: Function::Relative, params: &[POSE, POSE], result: Builtin::Pose, doc: "a⁻¹ ∘ b: the pose b seen from a" },
-    FunctionSig { name: "inverse", func: Function::Inverse, params: &[POSE], result: Builtin::Pose, doc: "a⁻¹" },
-    FunctionSig { name: "max-jump-height", func: Function::MaxJumpHeight, params: &[ROBOT], result: Builtin::Real, doc: "the robot's jump height limit" },
-    FunctionSig { name: "max-jump-distance", func: Function::MaxJumpDistance, params: &[ROBOT], result: Builtin::Real, doc: "the robot's jump distance limit" },
-    FunctionSig { name: "radius", func: Function::Radius, params: &[ROBOT], result: Builtin::Real, doc: "the robot's radius" },
-    FunctionSig { name: "z", func: Function::Z, params: &[BODY], result: Builtin::Real, doc: "the height of a body's top" },
-    FunctionSig { name: "+", func: Function::Add, params: &[REAL, REAL], result: Builtin::Real, doc: "sum" },
-    FunctionSig { name: "-", func: Function::Sub, params: &[REAL, REAL], result: Builtin::Real, doc: "difference" },
-    FunctionSig { name: "*", func: Function::Mul, params: &[REAL, REAL], result: Builtin::Real, doc: "product" },
-    FunctionSig { name: "/", func: Function::Div, params: &[REAL, REAL], result: Builtin::Real, doc: "quotient" },
+    FunctionSig {
+        name: "compose",
+        func: Function::Compose,
+        params: &[POSE, POSE],
+        result: Builtin::Pose,
+        doc: "a ∘ b: the pose b expressed in the frame a",
+    },
+    FunctionSig {
+        name: "relative",
+        func: Function::Relative,
+        params: &[POSE, POSE],
+        result: Builtin::Pose,
+        doc: "a⁻¹ ∘ b: the pose b seen from a",
+    },
+    FunctionSig {
+        name: "inverse",
+        func: Function::Inverse,
+        params: &[POSE],
+        result: Builtin::Pose,
+        doc: "a⁻¹",
+    },
+    FunctionSig {
+        name: "max-jump-height",
+        func: Function::MaxJumpHeight,
+        params: &[ROBOT],
+        result: Builtin::Real,
+        doc: "the robot's jump height limit",
+    },
+    FunctionSig {
+        name: "max-jump-distance",
+        func: Function::MaxJumpDistance,
+        params: &[ROBOT],
+        result: Builtin::Real,
+        doc: "the robot's jump distance limit",
+    },
+    FunctionSig {
+        name: "radius",
+        func: Function::Radius,
+        params: &[ROBOT],
+        result: Builtin::Real,
+        doc: "the robot's radius",
+    },
+    FunctionSig {
+        name: "z",
+        func: Function::Z,
+        params: &[BODY],
+        result: Builtin::Real,
+        doc: "the height of a body's top",
+    },
+    FunctionSig {
+        name: "+",
+        func: Function::Add,
+        params: &[REAL, REAL],
+        result: Builtin::Real,
+        doc: "sum",
+    },
+    FunctionSig {
+        name: "-",
+        func: Function::Sub,
+        params: &[REAL, REAL],
+        result: Builtin::Real,
+        doc: "difference",
+    },
+    FunctionSig {
+        name: "*",
+        func: Function::Mul,
+        params: &[REAL, REAL],
+        result: Builtin::Real,
+        doc: "product",
+    },
+    FunctionSig {
+        name: "/",
+        func: Function::Div,
+        params: &[REAL, REAL],
+        result: Builtin::Real,
+        doc: "quotient",
+    },
 ];
 
 pub fn contract(name: &str) -> Option<&'static ContractSig> {
@@ -258,5 +324,8 @@ pub fn function(name: &str) -> Option<&'static FunctionSig> {
     FUNCTIONS.iter().find(|c| c.name == name)
 }
 pub fn contract_sig(kind: ContractKind) -> &'static ContractSig {
-    CONTRACTS.iter().find(|c| c.kind == kind).unwrap_or(&CONTRACTS[0])
+    CONTRACTS
+        .iter()
+        .find(|c| c.kind == kind)
+        .unwrap_or(&CONTRACTS[0])
 }

@@ -137,13 +137,30 @@ fn write_output(path: &Option<PathBuf>, text: &str) -> Result<(), ExitCode> {
 
 fn report(loaded: &driver::Loaded) {
     let color = std::io::stderr().is_terminal();
-    eprint!("{}", render_human(&loaded.diagnostics, &loaded.sources, color));
+    eprint!(
+        "{}",
+        render_human(&loaded.diagnostics, &loaded.sources, color)
+    );
 }
 
 fn run(cli: Cli) -> ExitCode {
     match cli.command {
-        Command::Plan { domain, problem, contracts, seed, timeout, max_samples, initial_samples, weight, format, output } => {
-            if !(timeout.is_finite() && timeout > 0.0) || !(weight.is_finite() && weight >= 0.0) || initial_samples == 0 {
+        Command::Plan {
+            domain,
+            problem,
+            contracts,
+            seed,
+            timeout,
+            max_samples,
+            initial_samples,
+            weight,
+            format,
+            output,
+        } => {
+            if !(timeout.is_finite() && timeout > 0.0)
+                || !(weight.is_finite() && weight >= 0.0)
+                || initial_samples == 0
+            {
                 eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
                 return ExitCode::from(2);
             }
@@ -157,9 +174,22 @@ fn run(cli: Cli) -> ExitCode {
                 return ExitCode::from(2);
             };
             let inst = Instance::compile(d, p);
-            let opts = Options { mode: contracts, seed, timeout: Some(Duration::from_secs_f64(timeout)), max_samples, initial_samples, weight, ..Options::default() };
+            let opts = Options {
+                mode: contracts,
+                seed,
+                timeout: Some(Duration::from_secs_f64(timeout)),
+                max_samples,
+                initial_samples,
+                weight,
+                ..Options::default()
+            };
             let (outcome, validation) = driver::plan(&inst, &opts);
-            let run = driver::PlanRun { inst: &inst, opts: &opts, outcome: &outcome, validation: &validation };
+            let run = driver::PlanRun {
+                inst: &inst,
+                opts: &opts,
+                outcome: &outcome,
+                validation: &validation,
+            };
             let text = match format {
                 PlanFormat::Text => driver::plan_text(&run),
                 PlanFormat::Json => format!("{:#}\n", driver::plan_json(&run)),
@@ -171,12 +201,24 @@ fn run(cli: Cli) -> ExitCode {
                 ExitCode::SUCCESS
             } else {
                 if output.is_some() || format == PlanFormat::Json {
-                    eprintln!("{}: {}", match outcome.status { Status::Infeasible => "infeasible", _ => "unsolved" }, outcome.reason.clone().unwrap_or_default());
+                    eprintln!(
+                        "{}: {}",
+                        match outcome.status {
+                            Status::Infeasible => "infeasible",
+                            _ => "unsolved",
+                        },
+                        outcome.reason.clone().unwrap_or_default()
+                    );
                 }
                 ExitCode::from(1)
             }
         }
-        Command::Lint { domain, problem, format, list } => {
+        Command::Lint {
+            domain,
+            problem,
+            format,
+            list,
+        } => {
             if list {
                 for c in c3c::diagnostics::codes::ALL {
                     println!("{}  {:<28} {}", c.code, c.name, c.summary);
@@ -193,12 +235,17 @@ fn run(cli: Cli) -> ExitCode {
             match format {
                 LintFormat::Human => {
                     let color = std::io::stdout().is_terminal();
-                    print!("{}", render_human(&loaded.diagnostics, &loaded.sources, color));
+                    print!(
+                        "{}",
+                        render_human(&loaded.diagnostics, &loaded.sources, color)
+                    );
                     if loaded.diagnostics.is_empty() {
                         println!("no findings");
                     }
                 }
-                LintFormat::Json => println!("{:#}", render_json(&loaded.diagnostics, &loaded.sources)),
+                LintFormat::Json => {
+                    println!("{:#}", render_json(&loaded.diagnostics, &loaded.sources))
+                }
             }
             if loaded.diagnostics.is_empty() {
                 ExitCode::SUCCESS
@@ -206,19 +253,33 @@ fn run(cli: Cli) -> ExitCode {
                 ExitCode::from(1)
             }
         }
-        Command::Bench { domain, problems, seeds, contracts, timeout, jobs, csv, json } => {
+        Command::Bench {
+            domain,
+            problems,
+            seeds,
+            contracts,
+            timeout,
+            jobs,
+            csv,
+            json,
+        } => {
             if !(timeout.is_finite() && timeout > 0.0) {
                 eprintln!("error: --timeout must be positive");
                 return ExitCode::from(2);
             }
             if let Some(j) = jobs {
-                let _ = rayon::ThreadPoolBuilder::new().num_threads(j.max(1)).build_global();
+                let _ = rayon::ThreadPoolBuilder::new()
+                    .num_threads(j.max(1))
+                    .build_global();
             }
             let modes: Vec<Mode> = match contracts {
                 Some(m) => vec![m],
                 None => vec![Mode::Global, Mode::Local],
             };
-            let base = Options { timeout: Some(Duration::from_secs_f64(timeout)), ..Options::default() };
+            let base = Options {
+                timeout: Some(Duration::from_secs_f64(timeout)),
+                ..Options::default()
+            };
             let mut runs = vec![];
             for p in &problems {
                 let loaded = driver::load(&domain, Some(p));
@@ -248,10 +309,18 @@ fn run(cli: Cli) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::World { problem, domain, format: _, output } => {
+        Command::World {
+            problem,
+            domain,
+            format: _,
+            output,
+        } => {
             let domain = domain.or_else(|| guess_domain(&problem));
             let Some(domain) = domain else {
-                eprintln!("error: cannot tell which domain `{}` is for; pass --domain FILE", problem.display());
+                eprintln!(
+                    "error: cannot tell which domain `{}` is for; pass --domain FILE",
+                    problem.display()
+                );
                 return ExitCode::from(2);
             };
             let loaded = driver::load(&domain, Some(&problem));
@@ -276,26 +345,43 @@ fn run(cli: Cli) -> ExitCode {
 fn guess_domain(problem: &std::path::Path) -> Option<PathBuf> {
     let text = std::fs::read_to_string(problem).ok()?;
     let at = text.find("(:domain")?;
-    let name: String = text[at + 8..].trim_start().chars().take_while(|c| !c.is_whitespace() && *c != ')').collect();
+    let name: String = text[at + 8..]
+        .trim_start()
+        .chars()
+        .take_while(|c| !c.is_whitespace() && *c != ')')
+        .collect();
     let dir = problem.parent()?;
-    let candidates = [dir.join("..").join("domains").join(format!("{name}.c3")), dir.join(format!("{name}.c3")), PathBuf::from("domains").join(format!("{name}.c3"))];
+    let candidates = [
+        dir.join("..").join("domains").join(format!("{name}.c3")),
+        dir.join(format!("{name}.c3")),
+        PathBuf::from("domains").join(format!("{name}.c3")),
+    ];
     candidates.into_iter().find(|c| c.is_file())
 }
 
 fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("error: internal error: this is a bug in c3c {}, please report it", env!("CARGO_PKG_VERSION"));
+        eprintln!(
+            "error: internal error: this is a bug in c3c {}, please report it",
+            env!("CARGO_PKG_VERSION")
+        );
         eprintln!("  {info}");
     }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     // Deep recursion is bounded by the reader; a bigger stack is a second line of defence.
-    let worker = std::thread::Builder::new().stack_size(64 * 1024 * 1024).spawn(move || run(cli));
+    let worker = std::thread::Builder::new()
+        .stack_size(64 * 1024 * 1024)
+        .spawn(move || run(cli));
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
         _ => ExitCode::from(3),

@@ -10,11 +10,18 @@ use crate::planning::{Options, Planner, Step};
 
 /// Problems found by replaying `steps` from the initial state; empty if the plan is valid.
 pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String> {
-    let opts = Options { mode, ..Options::default() };
+    let opts = Options {
+        mode,
+        ..Options::default()
+    };
     let planner = Planner::new(inst, &opts);
     let mut errors = vec![];
     let mut s: State = inst.init.clone();
-    errors.extend(world_problems(inst, &s).into_iter().map(|e| format!("initial state: {e}")));
+    errors.extend(
+        world_problems(inst, &s)
+            .into_iter()
+            .map(|e| format!("initial state: {e}")),
+    );
     for (i, step) in steps.iter().enumerate() {
         let Some(ga) = inst.actions.get(step.action) else {
             errors.push(format!("step {}: unknown action", i + 1));
@@ -25,13 +32,18 @@ pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String>
         let cfg = inst.config(&s);
         for c in &a.requirement {
             if !planner.holds(&c.cond, &step.params, &s, &cfg) {
-                errors.push(format!("{label}: requirement `{}` does not hold", inst.cond_text(&c.cond, &step.params)));
+                errors.push(format!(
+                    "{label}: requirement `{}` does not hold",
+                    inst.cond_text(&c.cond, &step.params)
+                ));
             }
         }
         match planner.apply(ga.action, &step.params, &s) {
             Some(next) if next == step.state => s = next,
             Some(_) => {
-                errors.push(format!("{label}: the recorded state differs from the effects"));
+                errors.push(format!(
+                    "{label}: the recorded state differs from the effects"
+                ));
                 s = step.state.clone();
             }
             None => {
@@ -39,12 +51,19 @@ pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String>
                 break;
             }
         }
-        errors.extend(world_problems(inst, &s).into_iter().map(|e| format!("{label}: {e}")));
+        errors.extend(
+            world_problems(inst, &s)
+                .into_iter()
+                .map(|e| format!("{label}: {e}")),
+        );
     }
     let holds = planner.goal_holds(&s);
     for (g, ok) in inst.goal().iter().zip(holds) {
         if !ok {
-            errors.push(format!("the goal `{}` does not hold at the end", inst.cond_text(&g.cond, &[])));
+            errors.push(format!(
+                "the goal `{}` does not hold at the end",
+                inst.cond_text(&g.cond, &[])
+            ));
         }
     }
     errors
@@ -59,10 +78,15 @@ pub fn world_problems(inst: &Instance, s: &State) -> Vec<String> {
     let r = w.robot.radius;
     let support = footprint(w, &cfg, cfg.robot_on);
     if !geometry::disk_inside_polygon(cfg.robot.xy(), r, &support) {
-        out.push(format!("the robot is not inside its support `{}`", w.bodies[cfg.robot_on].name));
+        out.push(format!(
+            "the robot is not inside its support `{}`",
+            w.bodies[cfg.robot_on].name
+        ));
     }
     for (b, body) in w.bodies.iter().enumerate() {
-        if cfg.on[b] == Some(cfg.robot_on) && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &footprint(w, &cfg, b)) {
+        if cfg.on[b] == Some(cfg.robot_on)
+            && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &footprint(w, &cfg, b))
+        {
             out.push(format!("the robot overlaps `{}`", body.name));
         }
     }
@@ -73,10 +97,17 @@ pub fn world_problems(inst: &Instance, s: &State) -> Vec<String> {
         let Some(sup) = cfg.on[b] else { continue };
         let fp = footprint(w, &cfg, b);
         if !geometry::polygon_inside_polygon(&fp, &footprint(w, &cfg, sup)) {
-            out.push(format!("`{}` is not inside its support `{}`", body.name, w.bodies[sup].name));
+            out.push(format!(
+                "`{}` is not inside its support `{}`",
+                body.name, w.bodies[sup].name
+            ));
         }
         for (o, other) in w.bodies.iter().enumerate() {
-            if o != b && cfg.on[o] == Some(sup) && geometry::polygons_overlap(&fp, &footprint(w, &cfg, o)) && (other.role == Role::Static || o > b) {
+            if o != b
+                && cfg.on[o] == Some(sup)
+                && geometry::polygons_overlap(&fp, &footprint(w, &cfg, o))
+                && (other.role == Role::Static || o > b)
+            {
                 out.push(format!("`{}` overlaps `{}`", body.name, other.name));
             }
         }

@@ -96,13 +96,28 @@ impl Instance {
         let mut vars = vec![];
         let mut var_index = HashMap::new();
         for (vi, v) in domain.variables.iter().enumerate() {
-            let choices: Vec<Vec<Value>> = v.params.iter().map(|t| objects_of(t).into_iter().map(Value::Obj).collect()).collect();
+            let choices: Vec<Vec<Value>> = v
+                .params
+                .iter()
+                .map(|t| objects_of(t).into_iter().map(Value::Obj).collect())
+                .collect();
             for combo in product(&choices) {
                 let args: Vec<ObjectId> = combo.iter().filter_map(Value::as_obj).collect();
-                let names: Vec<&str> = args.iter().map(|o| problem.objects[*o].0.as_str()).collect();
-                let label = if names.is_empty() { format!("({})", v.name) } else { format!("({} {})", v.name, names.join(" ")) };
+                let names: Vec<&str> = args
+                    .iter()
+                    .map(|o| problem.objects[*o].0.as_str())
+                    .collect();
+                let label = if names.is_empty() {
+                    format!("({})", v.name)
+                } else {
+                    format!("({} {})", v.name, names.join(" "))
+                };
                 var_index.insert((vi, args.clone()), vars.len());
-                vars.push(GroundVar { var: vi, args, label });
+                vars.push(GroundVar {
+                    var: vi,
+                    args,
+                    label,
+                });
             }
         }
         let nobj = problem.objects.len();
@@ -172,7 +187,16 @@ impl Instance {
         let types = &self.domain.types;
         let mut actions = vec![];
         let mut pruned = vec![];
-        for (ai, a) in self.domain.actions.iter().enumerate() {
+        // Grounded in the order of action names, so that declaration order does not change the
+        // order successors are generated in (and so the plan).
+        let mut order: Vec<usize> = (0..self.domain.actions.len()).collect();
+        order.sort_by(|a, b| {
+            self.domain.actions[*a]
+                .name
+                .cmp(&self.domain.actions[*b].name)
+        });
+        for ai in order {
+            let a = &self.domain.actions[ai];
             let choices: Vec<Vec<Value>> = a
                 .params
                 .iter()
@@ -190,8 +214,18 @@ impl Instance {
             for binding in product(&choices) {
                 let label = self.action_label(a, &binding);
                 match self.ground_one(a, &binding) {
-                    Ok((pre, dynamic)) => actions.push(GroundAction { action: ai, binding, label, pre, dynamic }),
-                    Err(reason) => pruned.push(Pruned { action: ai, label, reason }),
+                    Ok((pre, dynamic)) => actions.push(GroundAction {
+                        action: ai,
+                        binding,
+                        label,
+                        pre,
+                        dynamic,
+                    }),
+                    Err(reason) => pruned.push(Pruned {
+                        action: ai,
+                        label,
+                        reason,
+                    }),
                 }
             }
         }
@@ -215,7 +249,11 @@ impl Instance {
 
     /// Splits the requirement of one grounding into relaxed preconditions and conditions left
     /// for the search, or explains why the grounding can never apply.
-    fn ground_one(&self, a: &Action, binding: &[Value]) -> Result<(Vec<(usize, Value)>, Vec<usize>), String> {
+    fn ground_one(
+        &self,
+        a: &Action,
+        binding: &[Value],
+    ) -> Result<(Vec<(usize, Value)>, Vec<usize>), String> {
         let mut pre = vec![];
         let mut dynamic = vec![];
         for (ci, c) in a.requirement.iter().enumerate() {
@@ -231,17 +269,26 @@ impl Instance {
                         continue;
                     }
                     if eq {
-                        if let Some(atom) = self.atom_of(x, y, binding).or_else(|| self.atom_of(y, x, binding)) {
+                        if let Some(atom) = self
+                            .atom_of(x, y, binding)
+                            .or_else(|| self.atom_of(y, x, binding))
+                        {
                             pre.push(atom);
                         }
                     }
                     dynamic.push(ci);
                 }
                 Cond::Contract(k, args) => {
-                    let vals: Vec<Option<Value>> = args.iter().map(|t| self.static_value(t, binding)).collect();
+                    let vals: Vec<Option<Value>> =
+                        args.iter().map(|t| self.static_value(t, binding)).collect();
                     let kind = self.domain.contracts[*k].provider;
-                    if let Some(reason) = contracts::relaxed_impossible(kind, &vals, &self.problem.world) {
-                        return Err(format!("`{}` can never hold: {reason}", self.domain.contracts[*k].name));
+                    if let Some(reason) =
+                        contracts::relaxed_impossible(kind, &vals, &self.problem.world)
+                    {
+                        return Err(format!(
+                            "`{}` can never hold: {reason}",
+                            self.domain.contracts[*k].name
+                        ));
                     }
                     dynamic.push(ci);
                 }
@@ -252,7 +299,10 @@ impl Instance {
 
     fn atom_of(&self, var: &Term, value: &Term, binding: &[Value]) -> Option<(usize, Value)> {
         let Term::Var(v, args) = var else { return None };
-        let objs: Option<Vec<ObjectId>> = args.iter().map(|t| self.static_value(t, binding).and_then(|x| x.as_obj())).collect();
+        let objs: Option<Vec<ObjectId>> = args
+            .iter()
+            .map(|t| self.static_value(t, binding).and_then(|x| x.as_obj()))
+            .collect();
         let g = *self.var_index.get(&(*v, objs?))?;
         let val = self.static_value(value, binding)?;
         val.is_discrete().then_some((g, val))
@@ -284,7 +334,10 @@ impl Instance {
             Term::Number(n) => Some(Value::Real(*n)),
             Term::Pose(p) => Some(Value::Pose(*p)),
             Term::Var(v, args) => {
-                let objs: Option<Vec<ObjectId>> = args.iter().map(|a| self.eval(a, env, s).and_then(|x| x.as_obj())).collect();
+                let objs: Option<Vec<ObjectId>> = args
+                    .iter()
+                    .map(|a| self.eval(a, env, s).and_then(|x| x.as_obj()))
+                    .collect();
                 let g = *self.var_index.get(&(*v, objs?))?;
                 s.0.get(g).copied()
             }
@@ -330,8 +383,12 @@ impl Instance {
             }
         };
         let get = |g: Option<usize>| g.and_then(|g| s.0.get(g).copied());
-        let robot = get(self.pose_var[0]).and_then(|v| v.as_pose()).unwrap_or(w.robot.pose);
-        let robot_on = get(self.support_var[0]).and_then(body_of).unwrap_or(w.robot.on);
+        let robot = get(self.pose_var[0])
+            .and_then(|v| v.as_pose())
+            .unwrap_or(w.robot.pose);
+        let robot_on = get(self.support_var[0])
+            .and_then(body_of)
+            .unwrap_or(w.robot.on);
         let holding = match self.holding_var {
             Some(g) => s.0.get(g).copied().and_then(body_of),
             None => w.robot.holding,
@@ -341,17 +398,41 @@ impl Instance {
         for (b, body) in w.bodies.iter().enumerate() {
             let o = w.object_of_body(b);
             let movable = body.role == Role::Movable;
-            poses.push(if movable { get(self.pose_var[o]).and_then(|v| v.as_pose()).unwrap_or(body.pose) } else { body.pose });
-            on.push(if movable { get(self.support_var[o]).and_then(body_of).or(body.on) } else { body.on });
+            poses.push(if movable {
+                get(self.pose_var[o])
+                    .and_then(|v| v.as_pose())
+                    .unwrap_or(body.pose)
+            } else {
+                body.pose
+            });
+            on.push(if movable {
+                get(self.support_var[o]).and_then(body_of).or(body.on)
+            } else {
+                body.on
+            });
         }
-        Config { robot, robot_on, holding, poses, on }
+        Config {
+            robot,
+            robot_on,
+            holding,
+            poses,
+            on,
+        }
     }
 
     /// A readable rendering of a condition under a binding, for messages.
     pub fn cond_text(&self, c: &Cond, binding: &[Value]) -> String {
         match c {
-            Cond::Eq(a, b) => format!("(= {} {})", self.term_text(a, binding), self.term_text(b, binding)),
-            Cond::Neq(a, b) => format!("(not (= {} {}))", self.term_text(a, binding), self.term_text(b, binding)),
+            Cond::Eq(a, b) => format!(
+                "(= {} {})",
+                self.term_text(a, binding),
+                self.term_text(b, binding)
+            ),
+            Cond::Neq(a, b) => format!(
+                "(not (= {} {}))",
+                self.term_text(a, binding),
+                self.term_text(b, binding)
+            ),
             Cond::Contract(k, args) => {
                 let a: Vec<String> = args.iter().map(|t| self.term_text(t, binding)).collect();
                 format!("({} {})", self.domain.contracts[*k].name, a.join(" "))
@@ -375,7 +456,11 @@ impl Instance {
             }
             Term::Func(f, args) => {
                 let a: Vec<String> = args.iter().map(|x| self.term_text(x, binding)).collect();
-                let name = crate::builtins::FUNCTIONS.iter().find(|s| s.func == *f).map(|s| s.name).unwrap_or("?");
+                let name = crate::builtins::FUNCTIONS
+                    .iter()
+                    .find(|s| s.func == *f)
+                    .map(|s| s.name)
+                    .unwrap_or("?");
                 format!("({name} {})", a.join(" "))
             }
         }

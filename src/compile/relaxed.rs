@@ -57,7 +57,12 @@ impl Relaxation {
                 .filter(|o| types.ty_within(&inst.problem.objects[*o].1, &var.value))
                 .map(Value::Obj)
                 .collect();
-            if var.value.0.iter().any(|t| types.root(*t) == crate::model::types::Builtin::None) {
+            if var
+                .value
+                .0
+                .iter()
+                .any(|t| types.root(*t) == crate::model::types::Builtin::None)
+            {
                 values.push(Value::None);
             }
             for v in values {
@@ -80,12 +85,23 @@ impl Relaxation {
         let mut writes: Vec<Vec<usize>> = vec![]; // grounded vars each action writes
         for ga in &inst.actions {
             let a = &inst.domain.actions[ga.action];
-            pre.push(ga.pre.iter().filter_map(|(g, v)| atoms.get(&(*g, vkey(v))).copied()).collect());
+            pre.push(
+                ga.pre
+                    .iter()
+                    .filter_map(|(g, v)| atoms.get(&(*g, vkey(v))).copied())
+                    .collect(),
+            );
             let mut adds = vec![];
             let mut w = vec![];
             for e in &a.effects {
-                let objs: Option<Vec<usize>> = e.args.iter().map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj())).collect();
-                let Some(g) = objs.and_then(|o| inst.var_index.get(&(e.var, o)).copied()) else { continue };
+                let objs: Option<Vec<usize>> = e
+                    .args
+                    .iter()
+                    .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
+                    .collect();
+                let Some(g) = objs.and_then(|o| inst.var_index.get(&(e.var, o)).copied()) else {
+                    continue;
+                };
                 w.push(g);
                 match inst.static_value(&e.value, &ga.binding) {
                     Some(v) if v.is_discrete() => adds.extend(atoms.get(&(g, vkey(&v))).copied()),
@@ -117,25 +133,42 @@ impl Relaxation {
         let mut goal = vec![];
         for c in inst.goal() {
             let item = match &c.cond {
-                Cond::Eq(x, y) => atom_for(inst, x, y, &atoms).or_else(|| atom_for(inst, y, x, &atoms)).map(GoalItem::Atom),
+                Cond::Eq(x, y) => atom_for(inst, x, y, &atoms)
+                    .or_else(|| atom_for(inst, y, x, &atoms))
+                    .map(GoalItem::Atom),
                 _ => None,
             };
             let item = item.unwrap_or_else(|| {
                 let mut reads = vec![];
                 for t in c.cond.terms() {
                     t.visit_vars(&mut |v, args| {
-                        let objs: Option<Vec<usize>> = args.iter().map(|a| inst.static_value(a, &[]).and_then(|x| x.as_obj())).collect();
+                        let objs: Option<Vec<usize>> = args
+                            .iter()
+                            .map(|a| inst.static_value(a, &[]).and_then(|x| x.as_obj()))
+                            .collect();
                         if let Some(g) = objs.and_then(|o| inst.var_index.get(&(v, o)).copied()) {
                             reads.push(g);
                         }
                     });
                 }
-                let writers = (0..inst.actions.len()).filter(|a| writes[*a].iter().any(|g| reads.contains(g))).collect();
+                let writers = (0..inst.actions.len())
+                    .filter(|a| writes[*a].iter().any(|g| reads.contains(g)))
+                    .collect();
                 GoalItem::Test { writers }
             });
             goal.push(item);
         }
-        Relaxation { atoms, atom_labels, pre, add, goal, var_atoms, moved, geometric, gaps: Default::default() }
+        Relaxation {
+            atoms,
+            atom_labels,
+            pre,
+            add,
+            goal,
+            var_atoms,
+            moved,
+            geometric,
+            gaps: Default::default(),
+        }
     }
 
     /// Cost of every atom from a state (h_add), `None` = unreachable; plus per-action cost.
@@ -144,13 +177,22 @@ impl Relaxation {
     pub fn geometric_pre(&self, inst: &Instance, s: &State) -> Vec<Vec<usize>> {
         let cfg = inst.config(s);
         let w = &inst.problem.world;
-        let key = |p: &crate::geometry::Pose| [(p.x * 1e9) as i64, (p.y * 1e9) as i64, (p.theta * 1e9) as i64];
+        let key = |p: &crate::geometry::Pose| {
+            [
+                (p.x * 1e9) as i64,
+                (p.y * 1e9) as i64,
+                (p.theta * 1e9) as i64,
+            ]
+        };
         let gap = |a: usize, b: usize| -> f64 {
             let k = (a, b, key(&cfg.poses[a]), key(&cfg.poses[b]));
             if let Some(g) = self.gaps.borrow().get(&k) {
                 return *g;
             }
-            let g = crate::geometry::polygon_distance(&crate::contracts::footprint(w, &cfg, a), &crate::contracts::footprint(w, &cfg, b));
+            let g = crate::geometry::polygon_distance(
+                &crate::contracts::footprint(w, &cfg, a),
+                &crate::contracts::footprint(w, &cfg, b),
+            );
             self.gaps.borrow_mut().insert(k, g);
             g
         };
@@ -160,8 +202,11 @@ impl Relaxation {
             .map(|(checks, ga)| {
                 let mut extra = vec![];
                 for (kind, terms) in checks {
-                    let args: Vec<Option<Value>> = terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
-                    if let Some(bodies) = crate::contracts::relaxed_blockers(*kind, &args, w, &cfg, &gap) {
+                    let args: Vec<Option<Value>> =
+                        terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
+                    if let Some(bodies) =
+                        crate::contracts::relaxed_blockers(*kind, &args, w, &cfg, &gap)
+                    {
                         extra.extend(bodies.iter().filter_map(|b| self.moved[*b]));
                     }
                 }
@@ -176,7 +221,11 @@ impl Relaxation {
     }
 
     /// h_add costs of atoms and actions, and the best supporter (cheapest achiever) of each atom.
-    fn costs_with_supporters(&self, s: &State, extra: &[Vec<usize>]) -> (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>) {
+    fn costs_with_supporters(
+        &self,
+        s: &State,
+        extra: &[Vec<usize>],
+    ) -> (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>) {
         let mut supporter = vec![None; self.atom_labels.len()];
         let mut cost = vec![None; self.atom_labels.len()];
         for (g, list) in self.var_atoms.iter().enumerate() {
@@ -237,7 +286,12 @@ impl Relaxation {
             if !in_plan[a] {
                 in_plan[a] = true;
                 plan_len += 1;
-                queue.extend(self.pre[a].iter().chain(extra.get(a).into_iter().flatten()).copied());
+                queue.extend(
+                    self.pre[a]
+                        .iter()
+                        .chain(extra.get(a).into_iter().flatten())
+                        .copied(),
+                );
             }
         };
         for (i, g) in self.goal.iter().enumerate() {
@@ -250,7 +304,10 @@ impl Relaxation {
                     queue.push(*a);
                 }
                 GoalItem::Test { writers } => {
-                    let best = writers.iter().filter_map(|w| act[*w].map(|c| (c, *w))).min_by(|x, y| x.0.total_cmp(&y.0))?;
+                    let best = writers
+                        .iter()
+                        .filter_map(|w| act[*w].map(|c| (c, *w)))
+                        .min_by(|x, y| x.0.total_cmp(&y.0))?;
                     take(best.1, &mut queue, &mut in_plan);
                 }
             }
@@ -268,7 +325,11 @@ impl Relaxation {
     }
 
     /// Explains each goal the relaxation cannot reach from the initial state.
-    pub fn explain_unreachable(&self, inst: &Instance, goal_holds: &[bool]) -> Vec<(usize, String)> {
+    pub fn explain_unreachable(
+        &self,
+        inst: &Instance,
+        goal_holds: &[bool],
+    ) -> Vec<(usize, String)> {
         let (cost, act) = self.costs(&inst.init, &[]);
         let mut out = vec![];
         for (i, g) in self.goal.iter().enumerate() {
@@ -279,10 +340,20 @@ impl Relaxation {
             match g {
                 GoalItem::Atom(a) if cost[*a].is_none() => {
                     let mut why = vec![];
-                    let achievers: Vec<usize> = (0..self.add.len()).filter(|x| self.add[*x].contains(a)).collect();
+                    let achievers: Vec<usize> = (0..self.add.len())
+                        .filter(|x| self.add[*x].contains(a))
+                        .collect();
                     for x in &achievers {
-                        let missing: Vec<&str> = self.pre[*x].iter().filter(|p| cost[**p].is_none()).map(|p| self.atom_labels[*p].as_str()).collect();
-                        why.push(format!("{} needs {}, which is unreachable", inst.actions[*x].label, missing.join(" and ")));
+                        let missing: Vec<&str> = self.pre[*x]
+                            .iter()
+                            .filter(|p| cost[**p].is_none())
+                            .map(|p| self.atom_labels[*p].as_str())
+                            .collect();
+                        why.push(format!(
+                            "{} needs {}, which is unreachable",
+                            inst.actions[*x].label,
+                            missing.join(" and ")
+                        ));
                     }
                     let (var, value) = self.atom_parts(*a);
                     let pruned = self.pruned_achievers(inst, var, value);
@@ -290,14 +361,23 @@ impl Relaxation {
                     if why.is_empty() {
                         why.push("no action assigns this value".into());
                     }
-                    out.push((i, format!("goal `{text}` is unreachable: {}", why.join("; "))));
+                    out.push((
+                        i,
+                        format!("goal `{text}` is unreachable: {}", why.join("; ")),
+                    ));
                 }
                 GoalItem::Test { writers, .. } if writers.iter().all(|w| act[*w].is_none()) => {
                     let reason = if writers.is_empty() {
                         "no action changes what it reads".to_string()
                     } else {
-                        let names: Vec<&str> = writers.iter().map(|w| inst.actions[*w].label.as_str()).collect();
-                        format!("the actions that could make it true ({}) can never apply", names.join(", "))
+                        let names: Vec<&str> = writers
+                            .iter()
+                            .map(|w| inst.actions[*w].label.as_str())
+                            .collect();
+                        format!(
+                            "the actions that could make it true ({}) can never apply",
+                            names.join(", ")
+                        )
                     };
                     out.push((i, format!("goal `{text}` is unreachable: {reason}")));
                 }
@@ -308,7 +388,11 @@ impl Relaxation {
     }
 
     fn atom_parts(&self, a: usize) -> (usize, i64) {
-        self.atoms.iter().find(|(_, id)| **id == a).map(|(k, _)| *k).unwrap_or((0, 0))
+        self.atoms
+            .iter()
+            .find(|(_, id)| **id == a)
+            .map(|(k, _)| *k)
+            .unwrap_or((0, 0))
     }
 
     /// Pruned groundings whose effects would have achieved (var = value), with their reasons.
@@ -347,9 +431,17 @@ fn label_mentions_value(label: &str, inst: &Instance, value: i64) -> bool {
     label.split(['(', ')', ',', ' ']).any(|w| w == name)
 }
 
-fn atom_for(inst: &Instance, var: &Term, value: &Term, atoms: &HashMap<(usize, i64), usize>) -> Option<usize> {
+fn atom_for(
+    inst: &Instance,
+    var: &Term,
+    value: &Term,
+    atoms: &HashMap<(usize, i64), usize>,
+) -> Option<usize> {
     let Term::Var(v, args) = var else { return None };
-    let objs: Option<Vec<usize>> = args.iter().map(|t| inst.static_value(t, &[]).and_then(|x| x.as_obj())).collect();
+    let objs: Option<Vec<usize>> = args
+        .iter()
+        .map(|t| inst.static_value(t, &[]).and_then(|x| x.as_obj()))
+        .collect();
     let g = *inst.var_index.get(&(*v, objs?))?;
     let val = inst.static_value(value, &[])?;
     atoms.get(&(g, vkey(&val))).copied()

@@ -50,7 +50,12 @@ impl Value {
             Value::Unset => (0, 0, 0, 0),
             Value::None => (1, 0, 0, 0),
             Value::Obj(o) => (2, *o as i64, 0, 0),
-            Value::Pose(p) => (3, q(p.x), q(p.y), q(crate::geometry::normalize_angle(p.theta))),
+            Value::Pose(p) => (
+                3,
+                q(p.x),
+                q(p.y),
+                q(crate::geometry::normalize_angle(p.theta)),
+            ),
             Value::Real(r) => (4, q(*r), 0, 0),
         }
     }
@@ -62,7 +67,8 @@ pub struct State(pub Vec<Value>);
 
 impl PartialEq for State {
     fn eq(&self, other: &Self) -> bool {
-        self.0.len() == other.0.len() && self.0.iter().zip(&other.0).all(|(a, b)| a.key() == b.key())
+        self.0.len() == other.0.len()
+            && self.0.iter().zip(&other.0).all(|(a, b)| a.key() == b.key())
     }
 }
 impl Eq for State {}

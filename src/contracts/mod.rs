@@ -92,7 +92,13 @@ pub fn pair_disk(world: &World, robot: &Pose, object: &Polygon) -> (Point, f64) 
     } else {
         let big = (d + r + r_o) / 2.0;
         let t = (big - r) / d.max(1e-12);
-        ([c_r[0] + t * (c_o[0] - c_r[0]), c_r[1] + t * (c_o[1] - c_r[1])], big)
+        (
+            [
+                c_r[0] + t * (c_o[0] - c_r[0]),
+                c_r[1] + t * (c_o[1] - c_r[1]),
+            ],
+            big,
+        )
     };
     // Expressed in the robot frame, so that it moves rigidly with the robot.
     let local = robot.inverse().apply(center);
@@ -118,7 +124,12 @@ impl<'w> Providers<'w> {
     }
 
     /// Obstacles on `support` in `cfg`, leaving out the bodies in `except`.
-    fn obstacles(&self, cfg: &Config, support: usize, except: &[usize]) -> (Vec<(usize, [i64; 3])>, Vec<Polygon>) {
+    fn obstacles(
+        &self,
+        cfg: &Config,
+        support: usize,
+        except: &[usize],
+    ) -> (Vec<(usize, [i64; 3])>, Vec<Polygon>) {
         // The support itself moves too (a cart): its pose is part of the key.
         let mut keys = vec![(support, pose_key(&cfg.poses[support]))];
         let mut polys = vec![];
@@ -132,14 +143,24 @@ impl<'w> Providers<'w> {
     }
 
     /// The freespace of a disk of `radius` on `support`, cached per obstacle configuration.
-    pub fn freespace(&self, cfg: &Config, support: usize, radius: f64, except: &[usize]) -> Rc<Freespace> {
+    pub fn freespace(
+        &self,
+        cfg: &Config,
+        support: usize,
+        radius: f64,
+        except: &[usize],
+    ) -> Rc<Freespace> {
         let (keys, polys) = self.obstacles(cfg, support, except);
         let key = (support, radius.to_bits(), keys);
         if let Some(f) = self.freespace.borrow().get(&key) {
             self.stats.borrow_mut().freespace_cache_hits += 1;
             return f.clone();
         }
-        let f = Rc::new(Freespace::compute(&footprint(self.world, cfg, support), radius, &polys));
+        let f = Rc::new(Freespace::compute(
+            &footprint(self.world, cfg, support),
+            radius,
+            &polys,
+        ));
         self.stats.borrow_mut().freespace_computations += 1;
         self.freespace.borrow_mut().insert(key, f.clone());
         f
@@ -151,7 +172,10 @@ impl<'w> Providers<'w> {
         if let Some(f) = self.sweeps.borrow().get(&key) {
             return f.clone();
         }
-        let f = Rc::new(SweepWorld::new(&footprint(self.world, cfg, support), &polys));
+        let f = Rc::new(SweepWorld::new(
+            &footprint(self.world, cfg, support),
+            &polys,
+        ));
         self.stats.borrow_mut().sweep_worlds += 1;
         self.sweeps.borrow_mut().insert(key, f.clone());
         f
@@ -178,8 +202,15 @@ impl<'w> Providers<'w> {
                 let (from, to) = (pose(2)?, pose(3)?);
                 let r = w.robot.radius;
                 match self.mode {
-                    Mode::Global => self.freespace(cfg, s, r, &[]).same_component(from.xy(), to.xy(), COMPONENT_TOL),
-                    Mode::Local => self.sweep_world(cfg, s, &[]).capsule_free(from.xy(), to.xy(), r),
+                    Mode::Global => self.freespace(cfg, s, r, &[]).same_component(
+                        from.xy(),
+                        to.xy(),
+                        COMPONENT_TOL,
+                    ),
+                    Mode::Local => {
+                        self.sweep_world(cfg, s, &[])
+                            .capsule_free(from.xy(), to.xy(), r)
+                    }
                 }
             }
             ContractKind::Carry => {
@@ -191,7 +222,10 @@ impl<'w> Providers<'w> {
                 let rto = mto.compose(&mfrom.relative(&rfrom));
                 let (a, b) = (rfrom.apply(local), rto.apply(local));
                 match self.mode {
-                    Mode::Global => self.freespace(cfg, s, radius, &[m]).same_component(a, b, COMPONENT_TOL),
+                    Mode::Global => {
+                        self.freespace(cfg, s, radius, &[m])
+                            .same_component(a, b, COMPONENT_TOL)
+                    }
                     Mode::Local => self.sweep_world(cfg, s, &[m]).capsule_free(a, b, radius),
                 }
             }
@@ -199,7 +233,9 @@ impl<'w> Providers<'w> {
                 let (from, to) = (self.body(args.get(1)?)?, self.body(args.get(2)?)?);
                 let (t, l) = (pose(3)?, pose(4)?);
                 let (h, d) = (real(5)?, real(6)?);
-                from != to && (w.bodies[to].z - w.bodies[from].z).abs() <= h + 1e-9 && t.distance_xy(&l) <= d + 1e-9
+                from != to
+                    && (w.bodies[to].z - w.bodies[from].z).abs() <= h + 1e-9
+                    && t.distance_xy(&l) <= d + 1e-9
             }
             ContractKind::Clear | ContractKind::Within => {
                 let agent = args.first()?.as_obj()?;
@@ -221,7 +257,10 @@ impl<'w> Providers<'w> {
                     return Some(false);
                 }
                 for o in 0..w.bodies.len() {
-                    if cfg.on[o] != Some(s) || Some(o) == me || (only_static && w.bodies[o].role == Role::Movable) {
+                    if cfg.on[o] != Some(s)
+                        || Some(o) == me
+                        || (only_static && w.bodies[o].role == Role::Movable)
+                    {
                         continue;
                     }
                     // The robot's own load travels with it.
@@ -238,7 +277,10 @@ impl<'w> Providers<'w> {
                     }
                 }
                 if let (Some(poly), false) = (&shape, only_static) {
-                    if cfg.robot_on == s && cfg.holding != me && !geometry::disk_clear_of_polygon(cfg.robot.xy(), w.robot.radius, poly) {
+                    if cfg.robot_on == s
+                        && cfg.holding != me
+                        && !geometry::disk_clear_of_polygon(cfg.robot.xy(), w.robot.radius, poly)
+                    {
                         return Some(false);
                     }
                 }
@@ -258,8 +300,13 @@ impl<'w> Providers<'w> {
                 };
                 let region = &w.regions[ri].polygon;
                 match self.body(&args[0]) {
-                    Some(b) => geometry::polygon_inside_polygon(&w.bodies[b].polygon.transformed(&p), region),
-                    None if agent == 0 => geometry::disk_inside_polygon(p.xy(), w.robot.radius, region),
+                    Some(b) => geometry::polygon_inside_polygon(
+                        &w.bodies[b].polygon.transformed(&p),
+                        region,
+                    ),
+                    None if agent == 0 => {
+                        geometry::disk_inside_polygon(p.xy(), w.robot.radius, region)
+                    }
                     None => return None,
                 }
             }
@@ -276,7 +323,13 @@ impl<'w> Providers<'w> {
 /// centres are at least `gap + 2r` apart when the footprints are `gap > 0` apart, and at least
 /// `dist(take-off, landing body) + r` apart when the take-off is outside the landing body.
 /// `gap(a, b)` gives the distance between the footprints of bodies a and b in `cfg`.
-pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &World, cfg: &Config, gap: &dyn Fn(usize, usize) -> f64) -> Option<Vec<usize>> {
+pub fn relaxed_blockers(
+    kind: ContractKind,
+    args: &[Option<Value>],
+    world: &World,
+    cfg: &Config,
+    gap: &dyn Fn(usize, usize) -> f64,
+) -> Option<Vec<usize>> {
     if kind != ContractKind::Jump {
         return None;
     }
@@ -292,14 +345,28 @@ pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &Worl
     let mut movers = vec![];
     let gap = gap(from, to);
     if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
-        movers.extend([from, to].into_iter().filter(|b| world.bodies[*b].role == Role::Movable).map(|b| world.object_of_body(b)));
+        movers.extend(
+            [from, to]
+                .into_iter()
+                .filter(|b| world.bodies[*b].role == Role::Movable)
+                .map(|b| world.object_of_body(b)),
+        );
     }
-    if let Some(t) = args.get(3).and_then(|v| v.as_ref()).and_then(Value::as_pose) {
+    if let Some(t) = args
+        .get(3)
+        .and_then(|v| v.as_ref())
+        .and_then(Value::as_pose)
+    {
         // Cheap bound first: the distance to the footprint's circumscribed disk.
         let to_pose = cfg.poses[to];
         let local = to_pose.inverse().apply(t.xy());
-        let bound = (local[0].powi(2) + local[1].powi(2)).sqrt() - world.bodies[to].polygon.circumradius_about([0.0, 0.0]);
-        let dt = if bound + r > d + 1e-9 { bound } else { world.bodies[to].polygon.distance_to_point(local) };
+        let bound = (local[0].powi(2) + local[1].powi(2)).sqrt()
+            - world.bodies[to].polygon.circumradius_about([0.0, 0.0]);
+        let dt = if bound + r > d + 1e-9 {
+            bound
+        } else {
+            world.bodies[to].polygon.distance_to_point(local)
+        };
         if dt > 0.0 && dt + r > d + 1e-9 {
             movers.push(0);
         }
@@ -309,7 +376,11 @@ pub fn relaxed_blockers(kind: ContractKind, args: &[Option<Value>], world: &Worl
 
 /// Proves from static facts alone (heights, footprints of bodies that never move) that a
 /// contract can never hold for these arguments (`None` = unknown). Returns the reason.
-pub fn relaxed_impossible(kind: ContractKind, args: &[Option<Value>], world: &World) -> Option<String> {
+pub fn relaxed_impossible(
+    kind: ContractKind,
+    args: &[Option<Value>],
+    world: &World,
+) -> Option<String> {
     let body = |i: usize| -> Option<usize> {
         match world.object_kind(args.get(i)?.as_ref()?.as_obj()?)? {
             ObjectKind::Body(b) => Some(b),
@@ -333,7 +404,10 @@ pub fn relaxed_impossible(kind: ContractKind, args: &[Option<Value>], world: &Wo
             if let Some(d) = real(6) {
                 if fb.role != Role::Movable && tb.role != Role::Movable {
                     // Both disks of the robot (take-off and landing) lie inside the footprints.
-                    let gap = geometry::polygon_distance(&fb.polygon.transformed(&fb.pose), &tb.polygon.transformed(&tb.pose));
+                    let gap = geometry::polygon_distance(
+                        &fb.polygon.transformed(&fb.pose),
+                        &tb.polygon.transformed(&tb.pose),
+                    );
                     let r = world.robot.radius;
                     if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
                         return Some(format!(
@@ -363,7 +437,10 @@ pub fn relaxed_impossible(kind: ContractKind, args: &[Option<Value>], world: &Wo
 fn supports_robot(world: &World, s: usize) -> Option<String> {
     let b = &world.bodies[s];
     let f = Freespace::compute(&b.polygon, world.robot.radius, &[]);
-    f.components()
-        .is_empty()
-        .then(|| format!("the robot (radius {}) does not fit on `{}`", world.robot.radius, b.name))
+    f.components().is_empty().then(|| {
+        format!(
+            "the robot (radius {}) does not fit on `{}`",
+            world.robot.radius, b.name
+        )
+    })
 }

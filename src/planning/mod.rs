@@ -164,7 +164,8 @@ impl<'i> Planner<'i> {
                     let mut cert = false;
                     let mut exp = false;
                     if let Cond::Contract(k, args) = &c.cond {
-                        exp = builtins::contract_sig(inst.domain.contracts[*k].provider).cost == Cost::Expensive;
+                        exp = builtins::contract_sig(inst.domain.contracts[*k].provider).cost
+                            == Cost::Expensive;
                         for s in &a.samples {
                             for f in &inst.domain.samplers[s.sampler].certified {
                                 if f.contract != *k || f.args.len() != args.len() {
@@ -172,7 +173,10 @@ impl<'i> Planner<'i> {
                                 }
                                 let matches = f.args.iter().zip(args).all(|(slot, t)| match slot {
                                     builtins::Slot::In(i) => s.args.get(*i) == Some(t),
-                                    builtins::Slot::Out(j) => s.outputs.get(*j).map(|p| Term::Param(*p)).as_ref() == Some(t),
+                                    builtins::Slot::Out(j) => {
+                                        s.outputs.get(*j).map(|p| Term::Param(*p)).as_ref()
+                                            == Some(t)
+                                    }
                                 });
                                 cert |= matches;
                             }
@@ -186,7 +190,11 @@ impl<'i> Planner<'i> {
                     expensive.push(exp);
                     continuous.push(cont);
                 }
-                ActionInfo { certified, expensive, continuous }
+                ActionInfo {
+                    certified,
+                    expensive,
+                    continuous,
+                }
             })
             .collect();
         Planner {
@@ -210,9 +218,13 @@ impl<'i> Planner<'i> {
                 }
             }
             Cond::Contract(k, args) => {
-                let vals: Option<Vec<Value>> = args.iter().map(|t| self.inst.eval(t, env, s)).collect();
+                let vals: Option<Vec<Value>> =
+                    args.iter().map(|t| self.inst.eval(t, env, s)).collect();
                 match vals {
-                    Some(v) => self.providers.check(self.inst.domain.contracts[*k].provider, &v, cfg),
+                    Some(v) => {
+                        self.providers
+                            .check(self.inst.domain.contracts[*k].provider, &v, cfg)
+                    }
                     None => false,
                 }
             }
@@ -221,7 +233,11 @@ impl<'i> Planner<'i> {
 
     pub fn goal_holds(&self, s: &State) -> Vec<bool> {
         let cfg = self.inst.config(s);
-        self.inst.goal().iter().map(|g| self.holds(&g.cond, &[], s, &cfg)).collect()
+        self.inst
+            .goal()
+            .iter()
+            .map(|g| self.holds(&g.cond, &[], s, &cfg))
+            .collect()
     }
 
     fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
@@ -242,14 +258,20 @@ impl<'i> Planner<'i> {
         let cfg = inst.config(s);
         let mut out = vec![];
         for (gi, ga) in inst.actions.iter().enumerate() {
-            if !ga.pre.iter().all(|(g, v)| s.0.get(*g).is_some_and(|x| crate::compile::same(x, v))) {
+            if !ga
+                .pre
+                .iter()
+                .all(|(g, v)| s.0.get(*g).is_some_and(|x| crate::compile::same(x, v)))
+            {
                 continue;
             }
             let a = &inst.domain.actions[ga.action];
             let info = &self.info[ga.action];
             // Conditions without sampled parameters, cheap ones first.
             let ok = ga.dynamic.iter().all(|ci| {
-                info.continuous[*ci] || info.expensive[*ci] || self.holds(&a.requirement[*ci].cond, &ga.binding, s, &cfg)
+                info.continuous[*ci]
+                    || info.expensive[*ci]
+                    || self.holds(&a.requirement[*ci].cond, &ga.binding, s, &cfg)
             });
             if !ok {
                 continue;
@@ -260,9 +282,18 @@ impl<'i> Planner<'i> {
                 let sampler = &inst.domain.samplers[smp.sampler];
                 let mut next = vec![];
                 for env in &envs {
-                    let inputs: Option<Vec<Value>> = smp.args.iter().map(|t| inst.eval(t, env, s)).collect();
+                    let inputs: Option<Vec<Value>> =
+                        smp.args.iter().map(|t| inst.eval(t, env, s)).collect();
                     let Some(inputs) = inputs else { continue };
-                    let poses = self.samplers.sample(smp.sampler, &sampler.name, sampler.provider, &inputs, &cfg, n, &self.providers);
+                    let poses = self.samplers.sample(
+                        smp.sampler,
+                        &sampler.name,
+                        sampler.provider,
+                        &inputs,
+                        &cfg,
+                        n,
+                        &self.providers,
+                    );
                     for p in poses {
                         let mut e = env.clone();
                         if let Some(&out_param) = smp.outputs.first() {
@@ -275,12 +306,17 @@ impl<'i> Planner<'i> {
             }
             for env in envs {
                 let ok = ga.dynamic.iter().all(|ci| {
-                    !info.continuous[*ci] || info.expensive[*ci] || info.certified[*ci] || self.holds(&a.requirement[*ci].cond, &env, s, &cfg)
+                    !info.continuous[*ci]
+                        || info.expensive[*ci]
+                        || info.certified[*ci]
+                        || self.holds(&a.requirement[*ci].cond, &env, s, &cfg)
                 });
                 if !ok {
                     continue;
                 }
-                let Some(next) = self.apply(ga.action, &env, s) else { continue };
+                let Some(next) = self.apply(ga.action, &env, s) else {
+                    continue;
+                };
                 let cost = self.cost(ga.action, &env, s, &next);
                 out.push((gi, env, cost, next));
             }
@@ -294,7 +330,11 @@ impl<'i> Planner<'i> {
         let inst = self.inst;
         let mut next = s.clone();
         for e in &inst.domain.actions[a].effects {
-            let objs: Option<Vec<usize>> = e.args.iter().map(|t| inst.eval(t, env, s).and_then(|v| v.as_obj())).collect();
+            let objs: Option<Vec<usize>> = e
+                .args
+                .iter()
+                .map(|t| inst.eval(t, env, s).and_then(|v| v.as_obj()))
+                .collect();
             let g = *inst.var_index.get(&(e.var, objs?))?;
             next.0[g] = inst.eval(&e.value, env, s)?;
         }
@@ -304,7 +344,11 @@ impl<'i> Planner<'i> {
     fn cost(&self, a: usize, env: &[Value], s: &State, next: &State) -> f64 {
         let inst = self.inst;
         if let Some(c) = &inst.domain.actions[a].cost {
-            return inst.eval(c, env, s).and_then(|v| v.as_real()).unwrap_or(1.0).max(0.0);
+            return inst
+                .eval(c, env, s)
+                .and_then(|v| v.as_real())
+                .unwrap_or(1.0)
+                .max(0.0);
         }
         let (before, after) = (inst.config(s), inst.config(next));
         1.0 + DISTANCE_WEIGHT * before.robot.distance_xy(&after.robot)
@@ -329,7 +373,11 @@ impl<'i> Planner<'i> {
         let goal0 = self.goal_holds(&init);
         if self.h(&init, &goal0).is_none() {
             let why = self.relax.explain_unreachable(self.inst, &goal0);
-            let reason = why.into_iter().map(|(_, s)| s).collect::<Vec<_>>().join("\n");
+            let reason = why
+                .into_iter()
+                .map(|(_, s)| s)
+                .collect::<Vec<_>>()
+                .join("\n");
             return self.finish(Status::Infeasible, vec![], Some(reason), stats, start);
         }
         let mut n = opts.initial_samples.max(1);
@@ -339,34 +387,67 @@ impl<'i> Planner<'i> {
             match self.search(&init, n, opts, &mut stats, start) {
                 Ok(Some(steps)) => return self.finish(Status::Solved, steps, None, stats, start),
                 Ok(None) => {}
-                Err(reason) => return self.finish(Status::Unsolved, vec![], Some(reason), stats, start),
+                Err(reason) => {
+                    return self.finish(Status::Unsolved, vec![], Some(reason), stats, start)
+                }
             }
             if n * 2 > opts.max_samples_per_key {
-                let reason = format!("no plan with up to {n} samples per sampler key (the limit is {})", opts.max_samples_per_key);
+                let reason = format!(
+                    "no plan with up to {n} samples per sampler key (the limit is {})",
+                    opts.max_samples_per_key
+                );
                 return self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
             }
             n *= 2;
         }
     }
 
-    fn finish(&self, status: Status, steps: Vec<Step>, reason: Option<String>, mut stats: Stats, start: Instant) -> Outcome {
+    fn finish(
+        &self,
+        status: Status,
+        steps: Vec<Step>,
+        reason: Option<String>,
+        mut stats: Stats,
+        start: Instant,
+    ) -> Outcome {
         stats.planning_time_s = start.elapsed().as_secs_f64();
-        stats.time_per_expansion_s = if stats.node_expansions > 0 { stats.planning_time_s / stats.node_expansions as f64 } else { 0.0 };
+        stats.time_per_expansion_s = if stats.node_expansions > 0 {
+            stats.planning_time_s / stats.node_expansions as f64
+        } else {
+            0.0
+        };
         stats.samples = self.samplers.total_drawn();
         stats.contracts = self.providers.stats.borrow().clone();
         stats.samplers = self.samplers.stats.borrow().clone();
         stats.plan_cost = steps.iter().map(|s| s.cost).sum();
-        Outcome { status, steps, reason, stats }
+        Outcome {
+            status,
+            steps,
+            reason,
+            stats,
+        }
     }
 
     /// One round of lazy weighted A* with `n` samples per key. `Ok(None)`: graph exhausted.
-    fn search(&mut self, init: &State, n: usize, opts: &Options, stats: &mut Stats, start: Instant) -> Result<Option<Vec<Step>>, String> {
+    fn search(
+        &mut self,
+        init: &State,
+        n: usize,
+        opts: &Options,
+        stats: &mut Stats,
+        start: Instant,
+    ) -> Result<Option<Vec<Step>>, String> {
         let mut nodes: Vec<Node> = vec![];
         let mut closed: HashMap<State, usize> = HashMap::new();
         let mut pending: Vec<Pending> = vec![];
         let mut open = BinaryHeap::new();
         let mut seq = 0u64;
-        nodes.push(Node { state: init.clone(), parent: None, step: None, g: 0.0 });
+        nodes.push(Node {
+            state: init.clone(),
+            parent: None,
+            step: None,
+            g: 0.0,
+        });
         closed.insert(init.clone(), 0);
         let mut frontier = vec![0usize];
         loop {
@@ -395,9 +476,23 @@ impl<'i> Planner<'i> {
                     }
                     let g2 = g + cost;
                     let goal = self.goal_holds(&next);
-                    let Some(h) = self.h(&next, &goal) else { continue };
-                    pending.push(Pending { state: next, parent: id, action, params, cost, g: g2 });
-                    open.push(Entry { f: g2 + opts.weight * h, h, seq, pending: pending.len() - 1 });
+                    let Some(h) = self.h(&next, &goal) else {
+                        continue;
+                    };
+                    pending.push(Pending {
+                        state: next,
+                        parent: id,
+                        action,
+                        params,
+                        cost,
+                        g: g2,
+                    });
+                    open.push(Entry {
+                        f: g2 + opts.weight * h,
+                        h,
+                        seq,
+                        pending: pending.len() - 1,
+                    });
                     seq += 1;
                 }
             }
@@ -415,7 +510,12 @@ impl<'i> Planner<'i> {
                 }
                 let p = &pending[e.pending];
                 let id = nodes.len();
-                nodes.push(Node { state: p.state.clone(), parent: Some(p.parent), step: Some((p.action, p.params.clone(), p.cost)), g: p.g });
+                nodes.push(Node {
+                    state: p.state.clone(),
+                    parent: Some(p.parent),
+                    step: Some((p.action, p.params.clone(), p.cost)),
+                    g: p.g,
+                });
                 closed.insert(p.state.clone(), id);
                 frontier.push(id);
                 break;
@@ -425,8 +525,14 @@ impl<'i> Planner<'i> {
 
     fn extract(&self, nodes: &[Node], mut id: usize) -> Vec<Step> {
         let mut steps = vec![];
-        while let (Some(parent), Some((action, params, cost))) = (nodes[id].parent, &nodes[id].step) {
-            steps.push(Step { action: *action, params: params.clone(), cost: *cost, state: nodes[id].state.clone() });
+        while let (Some(parent), Some((action, params, cost))) = (nodes[id].parent, &nodes[id].step)
+        {
+            steps.push(Step {
+                action: *action,
+                params: params.clone(),
+                cost: *cost,
+                state: nodes[id].state.clone(),
+            });
             id = parent;
         }
         steps.reverse();

@@ -14,8 +14,8 @@ use crate::compile::{Config, Value};
 use crate::contracts::{footprint, Providers};
 use crate::geometry::{Point, Polygon, Pose};
 use crate::model::world::{ObjectKind, World};
-use rand::{RngExt, SeedableRng};
 use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
@@ -41,7 +41,8 @@ pub struct SamplerCount {
 
 #[derive(Hash, PartialEq, Eq, Clone, Debug)]
 struct Key {
-    sampler: usize,
+    /// The sampler's name, not its index, so that declaration order does not change samples.
+    sampler: String,
     /// Which stream of a mixed sampler (placement = uniform + near edges).
     variant: u8,
     inputs: Vec<i64>,
@@ -96,7 +97,11 @@ fn boundary_point(rng: &mut ChaCha8Rng, poly: &Polygon) -> (Point, Point) {
     for i in 0..n {
         if t <= lens[i] || i == n - 1 {
             let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
-            let f = if lens[i] > 0.0 { (t / lens[i]).clamp(0.0, 1.0) } else { 0.0 };
+            let f = if lens[i] > 0.0 {
+                (t / lens[i]).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let l = lens[i].max(1e-12);
             // Counter-clockwise ring: the outward normal is the edge direction turned clockwise.
             let normal = [(b[1] - a[1]) / l, -(b[0] - a[0]) / l];
@@ -110,7 +115,10 @@ fn boundary_point(rng: &mut ChaCha8Rng, poly: &Polygon) -> (Point, Point) {
 fn uniform_in(rng: &mut ChaCha8Rng, poly: &Polygon) -> Option<Point> {
     let (lo, hi) = poly.bounding_box();
     for _ in 0..50 {
-        let p = [lo[0] + rng.random::<f64>() * (hi[0] - lo[0]), lo[1] + rng.random::<f64>() * (hi[1] - lo[1])];
+        let p = [
+            lo[0] + rng.random::<f64>() * (hi[0] - lo[0]),
+            lo[1] + rng.random::<f64>() * (hi[1] - lo[1]),
+        ];
         if poly.contains_point(p) {
             return Some(p);
         }
@@ -144,12 +152,29 @@ impl<'w> Samplers<'w> {
     /// `placement` mixes `n` uniform samples with `n` samples next to edges (of the support and
     /// of the bodies on it), where take-offs, contacts and tight placements are.
     #[allow(clippy::too_many_arguments)]
-    pub fn sample(&self, id: usize, name: &str, kind: SamplerKind, inputs: &[Value], cfg: &Config, n: usize, providers: &Providers) -> Vec<Pose> {
-        let (mut candidates, mut drawn) = self.stream(id, 0, kind, inputs, cfg, n);
+    pub fn sample(
+        &self,
+        id: usize,
+        name: &str,
+        kind: SamplerKind,
+        inputs: &[Value],
+        cfg: &Config,
+        n: usize,
+        providers: &Providers,
+    ) -> Vec<Pose> {
+        let (mut candidates, mut drawn) = self.stream(id, name, 0, kind, inputs, cfg, n);
         if kind == SamplerKind::Placement {
             let gap = Value::Real(2.0 * self.world.robot.radius);
             let adj_inputs = [inputs[0], inputs[1], gap];
-            let (more, d) = self.stream(id, 1, SamplerKind::AdjacentPlacement, &adj_inputs, cfg, n);
+            let (more, d) = self.stream(
+                id,
+                name,
+                1,
+                SamplerKind::AdjacentPlacement,
+                &adj_inputs,
+                cfg,
+                n,
+            );
             candidates.extend(more);
             drawn += d;
         }
@@ -180,7 +205,17 @@ impl<'w> Samplers<'w> {
     }
 
     /// The first `n` candidates of one stream, in the world frame, and how many were drawn now.
-    fn stream(&self, id: usize, variant: u8, kind: SamplerKind, inputs: &[Value], cfg: &Config, n: usize) -> (Vec<Pose>, u64) {
+    #[allow(clippy::too_many_arguments)]
+    fn stream(
+        &self,
+        id: usize,
+        name: &str,
+        variant: u8,
+        kind: SamplerKind,
+        inputs: &[Value],
+        cfg: &Config,
+        n: usize,
+    ) -> (Vec<Pose>, u64) {
         let w = self.world;
         // Frame in which candidates are stored, and the context they depend on.
         let (frame, context): (Pose, Vec<i64>) = match kind {
@@ -217,13 +252,24 @@ impl<'w> Samplers<'w> {
                 (Pose::identity(), ctx)
             }
         };
-        let key = Key { sampler: id, variant, inputs: inputs.iter().map(value_key).collect(), context };
+        let _ = id;
+        let key = Key {
+            sampler: name.to_string(),
+            variant,
+            inputs: inputs.iter().map(value_key).collect(),
+            context,
+        };
         let mut streams = self.streams.borrow_mut();
         let stream = streams.entry(key.clone()).or_insert_with(|| {
             let mut h = std::collections::hash_map::DefaultHasher::new();
             self.seed.hash(&mut h);
             key.hash(&mut h);
-            Stream { rng: ChaCha8Rng::seed_from_u64(h.finish()), candidates: vec![], attempts: 0, cursor: 0 }
+            Stream {
+                rng: ChaCha8Rng::seed_from_u64(h.finish()),
+                candidates: vec![],
+                attempts: 0,
+                cursor: 0,
+            }
         });
         let mut drawn = 0u64;
         while stream.candidates.len() < n && stream.attempts < n * ATTEMPTS_PER_SAMPLE {
@@ -233,11 +279,25 @@ impl<'w> Samplers<'w> {
                 stream.candidates.push(c);
             }
         }
-        (stream.candidates.iter().take(n).map(|c| frame.compose(c)).collect(), drawn)
+        (
+            stream
+                .candidates
+                .iter()
+                .take(n)
+                .map(|c| frame.compose(c))
+                .collect(),
+            drawn,
+        )
     }
 
     /// One candidate in the stream's frame, or `None` if this attempt missed.
-    fn candidate(&self, kind: SamplerKind, inputs: &[Value], cfg: &Config, st: &mut Stream) -> Option<Pose> {
+    fn candidate(
+        &self,
+        kind: SamplerKind,
+        inputs: &[Value],
+        cfg: &Config,
+        st: &mut Stream,
+    ) -> Option<Pose> {
         let w = self.world;
         let rng = &mut st.rng;
         match kind {
@@ -247,7 +307,9 @@ impl<'w> Samplers<'w> {
                 Some(Pose::new(p[0], p[1], angle(rng)))
             }
             SamplerKind::RegionPlacement => {
-                let ObjectKind::Region(r) = w.object_kind(inputs.get(1)?.as_obj()?)? else { return None };
+                let ObjectKind::Region(r) = w.object_kind(inputs.get(1)?.as_obj()?)? else {
+                    return None;
+                };
                 let p = uniform_in(rng, &w.regions[r].polygon)?;
                 Some(Pose::new(p[0], p[1], angle(rng)))
             }
@@ -257,10 +319,16 @@ impl<'w> Samplers<'w> {
                 let n = poly.points.len();
                 // First one contact at the middle of every edge, then random points on edges.
                 let i = st.cursor % n;
-                let f = if st.cursor < n { 0.5 } else { 0.2 + 0.6 * rng.random::<f64>() };
+                let f = if st.cursor < n {
+                    0.5
+                } else {
+                    0.2 + 0.6 * rng.random::<f64>()
+                };
                 st.cursor += 1;
                 let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
-                let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt().max(1e-12);
+                let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2))
+                    .sqrt()
+                    .max(1e-12);
                 let normal = [(b[1] - a[1]) / l, -(b[0] - a[0]) / l];
                 let e = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
                 let d = w.robot.radius + GRIP_STANDOFF;
@@ -275,7 +343,11 @@ impl<'w> Samplers<'w> {
                 // Jumps happen across the edge between the two bodies: next to the boundary of
                 // the one that stands on the other, or of the one jumped from (landing) or to
                 // (take-off) when they stand apart.
-                let on = if kind == SamplerKind::Landing { to } else { from };
+                let on = if kind == SamplerKind::Landing {
+                    to
+                } else {
+                    from
+                };
                 let near = if cfg.on[to] == Some(from) {
                     to
                 } else if cfg.on[from] == Some(to) {
@@ -291,13 +363,17 @@ impl<'w> Samplers<'w> {
                 let a = angle(rng);
                 let c = [p[0] + u * a.cos(), p[1] + u * a.sin()];
                 let on_poly = footprint(w, cfg, on);
-                on_poly.contains_point(c).then(|| Pose::new(c[0], c[1], angle(rng)))
+                on_poly
+                    .contains_point(c)
+                    .then(|| Pose::new(c[0], c[1], angle(rng)))
             }
             SamplerKind::AdjacentPlacement => {
                 let me = self.body(inputs.first()?);
                 let s = self.body(inputs.get(1)?)?;
                 let gap = inputs.get(2)?.as_real()?.max(0.0);
-                let others: Vec<usize> = (0..w.bodies.len()).filter(|b| cfg.on[*b] == Some(s) && Some(*b) != me).collect();
+                let others: Vec<usize> = (0..w.bodies.len())
+                    .filter(|b| cfg.on[*b] == Some(s) && Some(*b) != me)
+                    .collect();
                 // Next to another body on the support (outside it), or to the support's own
                 // edge (inside it).
                 let pick = rng.random_range(0..=others.len());
@@ -313,7 +389,11 @@ impl<'w> Samplers<'w> {
                 let extent = match me {
                     Some(b) => {
                         let shape = w.bodies[b].polygon.transformed(&Pose::new(0.0, 0.0, theta));
-                        shape.points.iter().map(|v| -(v[0] * dir[0] + v[1] * dir[1])).fold(f64::MIN, f64::max)
+                        shape
+                            .points
+                            .iter()
+                            .map(|v| -(v[0] * dir[0] + v[1] * dir[1]))
+                            .fold(f64::MIN, f64::max)
                     }
                     None => w.robot.radius,
                 };

@@ -249,11 +249,7 @@ impl Instance {
 
     /// Splits the requirement of one grounding into relaxed preconditions and conditions left
     /// for the search, or explains why the grounding can never apply.
-    fn ground_one(
-        &self,
-        a: &Action,
-        binding: &[Value],
-    ) -> Result<(Vec<(usize, Value)>, Vec<usize>), String> {
+    fn ground_one(&self, a: &Action, binding: &[Value]) -> Result<SplitRequirement, String> {
         let mut pre = vec![];
         let mut dynamic = vec![];
         for (ci, c) in a.requirement.iter().enumerate() {
@@ -481,6 +477,9 @@ impl Instance {
         &self.problem.goal
     }
 }
+
+/// Relaxed preconditions (variable, value) and the indices of the conditions left for search.
+type SplitRequirement = (Vec<(usize, Value)>, Vec<usize>);
 
 /// Equality of values as the state compares them.
 pub fn same(a: &Value, b: &Value) -> bool {

@@ -19,6 +19,13 @@ enum GoalItem {
     Test { writers: Vec<usize> },
 }
 
+/// Two bodies and their poses (on a 1e-9 grid).
+type GapKey = (usize, usize, [i64; 3], [i64; 3]);
+/// A contract call whose relaxed check depends on the current placement of bodies.
+type GeometricCheck = (crate::builtins::ContractKind, Vec<Term>);
+/// h_add cost of every atom and action (`None`: unreachable), and each atom's best supporter.
+type Costs = (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>);
+
 pub struct Relaxation {
     atoms: HashMap<(usize, i64), usize>,
     atom_labels: Vec<String>,
@@ -32,9 +39,9 @@ pub struct Relaxation {
     moved: Vec<Option<usize>>,
     /// Per grounded action: contract conditions whose relaxed check depends on where the
     /// robot and the movable bodies are (kind, arguments).
-    geometric: Vec<Vec<(crate::builtins::ContractKind, Vec<Term>)>>,
+    geometric: Vec<Vec<GeometricCheck>>,
     /// Distances between footprints, per pair of bodies and their poses.
-    gaps: std::cell::RefCell<HashMap<(usize, usize, [i64; 3], [i64; 3]), f64>>,
+    gaps: std::cell::RefCell<HashMap<GapKey, f64>>,
 }
 
 fn vkey(v: &Value) -> i64 {
@@ -221,11 +228,7 @@ impl Relaxation {
     }
 
     /// h_add costs of atoms and actions, and the best supporter (cheapest achiever) of each atom.
-    fn costs_with_supporters(
-        &self,
-        s: &State,
-        extra: &[Vec<usize>],
-    ) -> (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>) {
+    fn costs_with_supporters(&self, s: &State, extra: &[Vec<usize>]) -> Costs {
         let mut supporter = vec![None; self.atom_labels.len()];
         let mut cost = vec![None; self.atom_labels.len()];
         for (g, list) in self.var_atoms.iter().enumerate() {
@@ -240,7 +243,7 @@ impl Relaxation {
         let mut act = vec![None; self.pre.len()];
         loop {
             let mut changed = false;
-            for a in 0..self.pre.len() {
+            for (a, act_cost) in act.iter_mut().enumerate() {
                 let mut c = 1.0;
                 let mut ok = true;
                 for p in self.pre[a].iter().chain(extra.get(a).into_iter().flatten()) {
@@ -255,8 +258,8 @@ impl Relaxation {
                 if !ok {
                     continue;
                 }
-                if act[a].is_none_or(|x| c < x) {
-                    act[a] = Some(c);
+                if act_cost.is_none_or(|x| c < x) {
+                    *act_cost = Some(c);
                 }
                 for q in &self.add[a] {
                     if cost[*q].is_none_or(|x| c < x - 1e-12) {

@@ -147,8 +147,12 @@ pub struct Planner<'i> {
     pub samplers: Samplers<'i>,
     relax: Relaxation,
     info: Vec<ActionInfo>,
-    h_cache: HashMap<(Vec<i64>, Vec<bool>, Vec<Vec<usize>>), Option<f64>>,
+    h_cache: HashMap<HeuristicKey, Option<f64>>,
 }
+
+/// What the heuristic of a state depends on: its discrete part, which goals hold, and the
+/// geometric relaxed preconditions.
+type HeuristicKey = (Vec<i64>, Vec<bool>, Vec<Vec<usize>>);
 
 impl<'i> Planner<'i> {
     pub fn new(inst: &'i Instance, opts: &Options) -> Planner<'i> {

@@ -94,20 +94,20 @@ fn boundary_point(rng: &mut ChaCha8Rng, poly: &Polygon) -> (Point, Point) {
         .collect();
     let total: f64 = lens.iter().sum();
     let mut t = rng.random::<f64>() * total;
-    for i in 0..n {
-        if t <= lens[i] || i == n - 1 {
+    for (i, len) in lens.iter().enumerate() {
+        if t <= *len || i == n - 1 {
             let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
-            let f = if lens[i] > 0.0 {
-                (t / lens[i]).clamp(0.0, 1.0)
+            let f = if *len > 0.0 {
+                (t / len).clamp(0.0, 1.0)
             } else {
                 0.0
             };
-            let l = lens[i].max(1e-12);
+            let l = len.max(1e-12);
             // Counter-clockwise ring: the outward normal is the edge direction turned clockwise.
             let normal = [(b[1] - a[1]) / l, -(b[0] - a[0]) / l];
             return ([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])], normal);
         }
-        t -= lens[i];
+        t -= len;
     }
     (poly.points[0], [1.0, 0.0])
 }
@@ -350,9 +350,7 @@ impl<'w> Samplers<'w> {
                 };
                 let near = if cfg.on[to] == Some(from) {
                     to
-                } else if cfg.on[from] == Some(to) {
-                    from
-                } else if kind == SamplerKind::Landing {
+                } else if cfg.on[from] == Some(to) || kind == SamplerKind::Landing {
                     from
                 } else {
                     to

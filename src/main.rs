@@ -144,6 +144,10 @@ fn report(loaded: &driver::Loaded) {
 }
 
 fn run(cli: Cli) -> ExitCode {
+    // A deliberate crash, so that tests can check how a bug is reported.
+    if std::env::var_os("C3C_INTERNAL_PANIC").is_some() {
+        panic!("C3C_INTERNAL_PANIC is set: deliberate crash to test the crash report");
+    }
     match cli.command {
         Command::Plan {
             domain,

@@ -150,7 +150,8 @@ impl<'w> Samplers<'w> {
     /// Up to `n` samples of sampler `id` (a domain sampler, bound to `kind`) for these inputs,
     /// in the world frame of configuration `cfg`, each satisfying what the sampler certifies.
     /// `placement` mixes `n` uniform samples with `n` samples next to edges (of the support and
-    /// of the bodies on it), where take-offs, contacts and tight placements are.
+    /// of the bodies on it), where take-offs, contacts and tight placements are, and `n` samples
+    /// inside each region of the problem that lies on the support (goal-directed).
     #[allow(clippy::too_many_arguments)]
     pub fn sample(
         &self,
@@ -177,6 +178,25 @@ impl<'w> Samplers<'w> {
             );
             candidates.extend(more);
             drawn += d;
+            // Goal-directed: samples inside the regions that lie on this support.
+            if let Some(s) = inputs.get(1).and_then(|v| self.body(v)) {
+                for (ri, region) in self.world.regions.iter().enumerate() {
+                    if region.on == Some(s) {
+                        let obj = Value::Obj(1 + self.world.bodies.len() + ri);
+                        let (more, d) = self.stream(
+                            id,
+                            name,
+                            2,
+                            SamplerKind::RegionPlacement,
+                            &[inputs[0], obj],
+                            cfg,
+                            n,
+                        );
+                        candidates.extend(more);
+                        drawn += d;
+                    }
+                }
+            }
         }
         let certify = match kind {
             SamplerKind::Contact => ContractKind::Touching,

@@ -36,6 +36,9 @@
   (:contract grip           ; the robot at ?p is in contact with ?m
     :parameters (?r - robot ?m - movable ?p - pose)
     :provider touching)
+  (:contract in-region      ; for goals: the robot or a body at ?p lies inside region ?g
+    :parameters (?b - (either robot movable) ?p - pose ?g - region)
+    :provider in-region)
 
   ;; Samplers: where continuous parameters come from, and what each sample guarantees.
   (:sampler robot-spot

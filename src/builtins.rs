@@ -46,6 +46,8 @@ pub struct ContractSig {
     pub cost: Cost,
     /// Whether `--contracts global|local` changes how it is decided.
     pub mode_dependent: bool,
+    /// Meant for goals: a contract bound to it is not reported as unused by a domain.
+    pub goal_test: bool,
     pub doc: &'static str,
 }
 
@@ -56,6 +58,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("robot", ROBOT), ("support", BODY), ("from", POSE), ("to", POSE)],
         cost: Cost::Expensive,
         mode_dependent: true,
+        goal_test: false,
         doc: "the robot can walk on `support` from `from` to `to`, the other bodies on `support` being obstacles (global: same freespace component; local: straight-line sweep is clear)",
     },
     ContractSig {
@@ -71,6 +74,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         ],
         cost: Cost::Expensive,
         mode_dependent: true,
+        goal_test: false,
         doc: "the robot can push `object`, held rigidly, from `object-from` to `object-to` on `support`, using the circumscribed disk of the robot-object pair (global: same component of the pair's freespace; local: straight sweep of the pair's disk is clear)",
     },
     ContractSig {
@@ -87,6 +91,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         ],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: false,
         doc: "|z(to) - z(from)| <= max-height and the horizontal distance from take-off to landing <= max-distance",
     },
     ContractSig {
@@ -95,6 +100,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("body", AGENT), ("support", BODY), ("pose", POSE)],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: false,
         doc: "`body` at `pose` lies inside `support` and clear of every other body on `support`",
     },
     ContractSig {
@@ -103,6 +109,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("body", AGENT), ("support", BODY), ("pose", POSE)],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: false,
         doc: "`body` at `pose` lies inside `support` and clear of the static bodies on it",
     },
     ContractSig {
@@ -111,6 +118,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("robot", ROBOT), ("object", MOVABLE), ("pose", POSE)],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: false,
         doc: "the robot at `pose` is within grip distance of `object` (its grasp contact)",
     },
     ContractSig {
@@ -119,6 +127,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("body", AGENT), ("pose", POSE), ("region", REGION)],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: true,
         doc: "`body` at `pose` lies inside `region`",
     },
     ContractSig {
@@ -127,6 +136,7 @@ pub const CONTRACTS: &[ContractSig] = &[
         params: &[("a", POSE), ("b", POSE), ("distance", REAL)],
         cost: Cost::Cheap,
         mode_dependent: false,
+        goal_test: true,
         doc: "the positions of `a` and `b` are at most `distance` apart",
     },
 ];

@@ -15,5 +15,9 @@ pub mod geometry;
 pub mod model;
 pub mod planning;
 pub mod samplers;
+pub mod scenarios;
 pub mod syntax;
 pub mod validate;
+
+/// The shipped Minitaur domain, for generators and tests that need it without a file.
+pub const MINITAUR_DOMAIN: &str = include_str!("../domains/minitaur.c3");

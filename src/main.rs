@@ -43,6 +43,37 @@ enum WorldFormat {
 }
 
 #[derive(Subcommand)]
+enum Scenario {
+    /// Move a block to the lower right corner among N random known obstacles (redrawn until the global planner solves it).
+    Known {
+        #[arg(long, default_value_t = 10)]
+        obstacles: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Walls with 1, 3 or 5 doorways and 0..7 movable objects blocking them.
+    Doorways {
+        #[arg(long, default_value_t = 5)]
+        doorways: usize,
+        #[arg(long, default_value_t = 0)]
+        objects: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// The unknown-environment scenario's known part: a cheap hallway and a costlier route through a movable object.
+    Unknown {
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
     /// Compile a domain and a problem, plan, re-validate and print the plan.
     #[command(after_help = EXIT_HELP)]
@@ -107,6 +138,12 @@ enum Command {
         /// Write the summary as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+    },
+    /// Generate a scenario of the paper's experiments as a .c3 problem file.
+    #[command(after_help = EXIT_HELP)]
+    Gen {
+        #[command(subcommand)]
+        scenario: Scenario,
     },
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
@@ -312,6 +349,40 @@ fn run(cli: Cli) -> ExitCode {
                 return ExitCode::from(3);
             }
             ExitCode::SUCCESS
+        }
+        Command::Gen { scenario } => {
+            let (text, output) = match scenario {
+                Scenario::Known {
+                    obstacles,
+                    seed,
+                    output,
+                } => match c3c::scenarios::known_feasible(obstacles, seed, 20) {
+                    Ok((text, _)) => (text, output),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(1);
+                    }
+                },
+                Scenario::Doorways {
+                    doorways,
+                    objects,
+                    seed,
+                    output,
+                } => match c3c::scenarios::doorways(doorways, objects, seed) {
+                    Ok(text) => (text, output),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+                Scenario::Unknown { seed: _, output } => {
+                    (c3c::scenarios::unknown_environment(), output)
+                }
+            };
+            match write_output(&output, &text) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(c) => c,
+            }
         }
         Command::World {
             problem,

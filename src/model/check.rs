@@ -6,7 +6,7 @@ use super::*;
 use crate::builtins::{self, Slot};
 use crate::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
 use crate::syntax::ast;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Names visible to a term: action parameters and (in problems) objects.
 pub struct Scope<'a> {
@@ -20,6 +20,24 @@ pub struct Checker<'d> {
     pub variables: &'d [Variable],
     pub contracts: &'d [Contract],
     pub diags: &'d mut Diagnostics,
+    /// Names declared but rejected (their declaration had an error, already reported): uses
+    /// of them fail quietly instead of cascading into "unknown name" errors.
+    pub rejected: HashSet<String>,
+    var_index: HashMap<&'d str, usize>,
+    contract_index: HashMap<&'d str, usize>,
+}
+
+/// `?name` is not a parameter; the suggestion compares names without their `?`.
+fn unknown_parameter<'a>(id: &ast::Ident, names: impl Iterator<Item = &'a str>) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        codes::UNKNOWN_NAME,
+        format!("unknown parameter `?{}`", id.name),
+        Label::new(id.span, "no parameter of this name"),
+    );
+    if let Some(s) = did_you_mean(&id.name, names) {
+        d = d.with_help(format!("did you mean `?{s}`?"));
+    }
+    d
 }
 
 fn unknown(span: Span, kind: &str, name: &str, candidates: Vec<&str>) -> Diagnostic {
@@ -34,7 +52,40 @@ fn unknown(span: Span, kind: &str, name: &str, candidates: Vec<&str>) -> Diagnos
     d
 }
 
-impl Checker<'_> {
+impl<'d> Checker<'d> {
+    pub fn new(
+        types: &'d TypeTable,
+        variables: &'d [Variable],
+        contracts: &'d [Contract],
+        diags: &'d mut Diagnostics,
+    ) -> Checker<'d> {
+        let mut var_index = HashMap::new();
+        for (i, v) in variables.iter().enumerate() {
+            var_index.entry(v.name.as_str()).or_insert(i);
+        }
+        let mut contract_index = HashMap::new();
+        for (i, c) in contracts.iter().enumerate() {
+            contract_index.entry(c.name.as_str()).or_insert(i);
+        }
+        Checker {
+            types,
+            variables,
+            contracts,
+            diags,
+            rejected: HashSet::new(),
+            var_index,
+            contract_index,
+        }
+    }
+
+    fn variable(&self, name: &str) -> Option<usize> {
+        self.var_index.get(name).copied()
+    }
+
+    fn contract(&self, name: &str) -> Option<usize> {
+        self.contract_index.get(name).copied()
+    }
+
     pub fn resolve_type(&mut self, t: &ast::TypeExpr) -> Option<Ty> {
         let mut out = vec![];
         for n in &t.names {
@@ -86,12 +137,7 @@ impl Checker<'_> {
             ast::Expr::Param(id) => match scope.params.iter().position(|(n, _, _)| *n == id.name) {
                 Some(i) => Some((Term::Param(i), scope.params[i].1.clone())),
                 None => {
-                    self.diags.push(unknown(
-                        id.span,
-                        "parameter",
-                        &format!("?{}", id.name),
-                        scope.params.iter().map(|(n, _, _)| n.as_str()).collect(),
-                    ));
+                    self.diags.push(unknown_parameter(id, scope.params.iter().map(|(n, _, _)| n.as_str())));
                     None
                 }
             },
@@ -106,7 +152,10 @@ impl Checker<'_> {
                         scope.objects.iter().map(|(n, _, _)| n.as_str()).collect(),
                     );
                     if d.help.is_none() && scope.params.iter().any(|(n, _, _)| *n == id.name) {
-                        d = d.with_help(format!("parameters start with `?`: did you mean `?{}`?", id.name));
+                        d = d.with_help(format!(
+                            "parameters start with `?`: did you mean `?{}`?",
+                            id.name
+                        ));
                     } else if d.help.is_none() && scope.objects.is_empty() {
                         d = d.with_help("a domain knows no objects: use a `?parameter` or `none`");
                     }
@@ -115,7 +164,10 @@ impl Checker<'_> {
                 }
             },
             ast::Expr::Number(n, _) => Some((Term::Number(*n), Ty::of(Builtin::Real))),
-            ast::Expr::Pose(p, _) => Some((Term::Pose(Pose::new(p[0], p[1], p[2])), Ty::of(Builtin::Pose))),
+            ast::Expr::Pose(p, _) => Some((
+                Term::Pose(Pose::new(p[0], p[1], p[2])),
+                Ty::of(Builtin::Pose),
+            )),
             ast::Expr::Call(c) => self.call_term(c, scope),
         }
     }
@@ -123,12 +175,20 @@ impl Checker<'_> {
     fn call_term(&mut self, c: &ast::Call, scope: &Scope) -> Option<(Term, Ty)> {
         if let Some(vi) = self.variables.iter().position(|v| v.name == c.name.name) {
             let v = &self.variables[vi];
-            let expected: Vec<(String, Ty)> = v.params.iter().map(|t| (String::new(), t.clone())).collect();
+            let expected: Vec<(String, Ty)> = v
+                .params
+                .iter()
+                .map(|t| (String::new(), t.clone()))
+                .collect();
             let args = self.args(c, &expected, "state variable", v.span, scope)?;
             return Some((Term::Var(vi, args), v.value.clone()));
         }
         if let Some(f) = builtins::function(&c.name.name) {
-            let expected: Vec<(String, Ty)> = f.params.iter().map(|t| (String::new(), Ty::from_builtins(t))).collect();
+            let expected: Vec<(String, Ty)> = f
+                .params
+                .iter()
+                .map(|t| (String::new(), Ty::from_builtins(t)))
+                .collect();
             let args = self.args_builtin(c, &expected, "function", scope)?;
             return Some((Term::Func(f.func, args), Ty::of(f.result)));
         }
@@ -142,15 +202,31 @@ impl Checker<'_> {
         }
         let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
         cands.extend(builtins::FUNCTIONS.iter().map(|f| f.name));
-        self.diags.push(unknown(c.name.span, "state variable or function", &c.name.name, cands));
+        self.diags.push(unknown(
+            c.name.span,
+            "state variable or function",
+            &c.name.name,
+            cands,
+        ));
         None
     }
 
-    fn args_builtin(&mut self, c: &ast::Call, expected: &[(String, Ty)], kind: &str, scope: &Scope) -> Option<Vec<Term>> {
+    fn args_builtin(
+        &mut self,
+        c: &ast::Call,
+        expected: &[(String, Ty)],
+        kind: &str,
+        scope: &Scope,
+    ) -> Option<Vec<Term>> {
         if c.args.len() != expected.len() {
             self.diags.push(Diagnostic::error(
                 codes::WRONG_ARITY,
-                format!("{kind} `{}` takes {} argument(s), but {} were given", c.name.name, expected.len(), c.args.len()),
+                format!(
+                    "{kind} `{}` takes {} argument(s), but {} were given",
+                    c.name.name,
+                    expected.len(),
+                    c.args.len()
+                ),
                 Label::new(c.span, format!("{} argument(s) here", c.args.len())),
             ));
             return None;
@@ -159,15 +235,30 @@ impl Checker<'_> {
     }
 
     /// Checks arity and argument types of a call against a declaration.
-    pub fn args(&mut self, c: &ast::Call, expected: &[(String, Ty)], kind: &str, decl: Span, scope: &Scope) -> Option<Vec<Term>> {
+    pub fn args(
+        &mut self,
+        c: &ast::Call,
+        expected: &[(String, Ty)],
+        kind: &str,
+        decl: Span,
+        scope: &Scope,
+    ) -> Option<Vec<Term>> {
         if c.args.len() != expected.len() {
             self.diags.push(
                 Diagnostic::error(
                     codes::WRONG_ARITY,
-                    format!("{kind} `{}` takes {} argument(s), but {} were given", c.name.name, expected.len(), c.args.len()),
+                    format!(
+                        "{kind} `{}` takes {} argument(s), but {} were given",
+                        c.name.name,
+                        expected.len(),
+                        c.args.len()
+                    ),
                     Label::new(c.span, format!("{} argument(s) here", c.args.len())),
                 )
-                .with_secondary(Label::new(decl, format!("`{}` is declared here", c.name.name))),
+                .with_secondary(Label::new(
+                    decl,
+                    format!("`{}` is declared here", c.name.name),
+                )),
             );
             return None;
         }
@@ -175,14 +266,22 @@ impl Checker<'_> {
         if r.is_none() {
             if let Some(last) = self.diags.items.last_mut() {
                 if last.code == codes::TYPE_MISMATCH && last.secondary.is_empty() {
-                    last.secondary.push(Label::new(decl, format!("`{}` is declared here", c.name.name)));
+                    last.secondary.push(Label::new(
+                        decl,
+                        format!("`{}` is declared here", c.name.name),
+                    ));
                 }
             }
         }
         r
     }
 
-    fn typed_args(&mut self, c: &ast::Call, expected: &[(String, Ty)], scope: &Scope) -> Option<Vec<Term>> {
+    fn typed_args(
+        &mut self,
+        c: &ast::Call,
+        expected: &[(String, Ty)],
+        scope: &Scope,
+    ) -> Option<Vec<Term>> {
         let mut out = vec![];
         let mut ok = true;
         for (i, (a, (pname, ety))) in c.args.iter().zip(expected).enumerate() {
@@ -231,7 +330,10 @@ impl Checker<'_> {
                             ),
                             Label::new(b.span(), format!("this is {}", self.types.display(&tyb))),
                         )
-                        .with_secondary(Label::new(a.span(), format!("this is {}", self.types.display(&tya)))),
+                        .with_secondary(Label::new(
+                            a.span(),
+                            format!("this is {}", self.types.display(&tya)),
+                        )),
                     );
                     return None;
                 }
@@ -248,7 +350,10 @@ impl Checker<'_> {
                         self.diags.push(
                             Diagnostic::error(
                                 codes::TYPE_MISMATCH,
-                                format!("state variable `{}` is a value, not a condition", call.name.name),
+                                format!(
+                                    "state variable `{}` is a value, not a condition",
+                                    call.name.name
+                                ),
                                 Label::new(call.span, "used as a condition here"),
                             )
                             .with_help(format!("compare it: `(= ({} ...) VALUE)`", call.name.name)),
@@ -293,7 +398,10 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
     );
     d = match did_you_mean(&id.name, names.iter().copied()) {
         Some(s) => d.with_help(format!("did you mean `{s}`?")),
-        None => d.with_help(format!("the built-in {kind} providers are: {}", names.join(", "))),
+        None => d.with_help(format!(
+            "the built-in {kind} providers are: {}",
+            names.join(", ")
+        )),
     };
     d
 }
@@ -310,7 +418,10 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 Some(first) => diags.push(duplicate("type", &td.name.name, td.name.span, first)),
                 None => diags.push(Diagnostic::error(
                     codes::DUPLICATE,
-                    format!("type `{}` is built in and cannot be redeclared", td.name.name),
+                    format!(
+                        "type `{}` is built in and cannot be redeclared",
+                        td.name.name
+                    ),
                     Label::new(td.name.span, "redeclared here"),
                 )),
             }
@@ -320,7 +431,11 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         types.parent.push(None);
         types.spans.push(Some(td.name.span));
     }
-    pending.retain(|td| types.lookup(&td.name.name).is_some_and(|i| types.spans[i] == Some(td.name.span)));
+    pending.retain(|td| {
+        types
+            .lookup(&td.name.name)
+            .is_some_and(|i| types.spans[i] == Some(td.name.span))
+    });
     for td in pending {
         let id = types.lookup(&td.name.name).unwrap_or(0);
         if td.parent.names.len() != 1 {
@@ -338,32 +453,60 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 format!("type `{}` cannot be its own ancestor", td.name.name),
                 Label::new(pn.span, "this makes a cycle"),
             )),
-            Some(p) if !types.is_object_type(p) || p == builtin_id(Builtin::Robot) => diags.push(Diagnostic::error(
-                codes::TYPE_MISMATCH,
-                format!("`{}` cannot have subtypes", pn.name),
-                Label::new(pn.span, "only body, surface, static, movable and region take subtypes"),
-            )),
+            Some(p) if !types.is_object_type(p) || p == builtin_id(Builtin::Robot) => {
+                diags.push(Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!("`{}` cannot have subtypes", pn.name),
+                    Label::new(
+                        pn.span,
+                        "only body, surface, static, movable and region take subtypes",
+                    ),
+                ))
+            }
             Some(p) => types.parent[id] = Some(p),
-            None => diags.push(unknown(pn.span, "type", &pn.name, types.names.iter().map(String::as_str).collect())),
+            None => diags.push(unknown(
+                pn.span,
+                "type",
+                &pn.name,
+                types.names.iter().map(String::as_str).collect(),
+            )),
         }
     }
 
     let mut variables: Vec<Variable> = vec![];
     {
-        let mut ck = Checker { types: &types, variables: &[], contracts: &[], diags: &mut diags };
+        let mut ck = Checker {
+            types: &types,
+            variables: &[],
+            contracts: &[],
+            diags: &mut diags,
+        };
         for v in &d.variables {
             if let Some(first) = variables.iter().find(|x| x.name == v.name.name) {
                 let first = first.span;
-                ck.diags.push(duplicate("state variable", &v.name.name, v.name.span, first));
+                ck.diags.push(duplicate(
+                    "state variable",
+                    &v.name.name,
+                    v.name.span,
+                    first,
+                ));
                 continue;
             }
-            let Some(params) = ck.params(&v.params, &format!("state variable `{}`", v.name.name)) else { continue };
-            let Some(value) = ck.resolve_type(&v.value) else { continue };
+            let Some(params) = ck.params(&v.params, &format!("state variable `{}`", v.name.name))
+            else {
+                continue;
+            };
+            let Some(value) = ck.resolve_type(&v.value) else {
+                continue;
+            };
             for (n, t, s) in &params {
                 if !ck.types.is_object_type(t.0[0]) {
                     ck.diags.push(Diagnostic::error(
                         codes::TYPE_MISMATCH,
-                        format!("state variables are indexed by objects, but `?{n}` is {}", ck.types.display(t)),
+                        format!(
+                            "state variables are indexed by objects, but `?{n}` is {}",
+                            ck.types.display(t)
+                        ),
                         Label::new(*s, "not an object type"),
                     ));
                 }
@@ -372,7 +515,12 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 Some(w) => match WorldRole::parse(&w.name) {
                     Some(r) => Some(r),
                     None => {
-                        ck.diags.push(unknown(w.span, "world binding", &w.name, WorldRole::NAMES.to_vec()));
+                        ck.diags.push(unknown(
+                            w.span,
+                            "world binding",
+                            &w.name,
+                            WorldRole::NAMES.to_vec(),
+                        ));
                         None
                     }
                 },
@@ -392,19 +540,39 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Contracts.
     let mut contracts: Vec<Contract> = vec![];
     {
-        let mut ck = Checker { types: &types, variables: &variables, contracts: &[], diags: &mut diags };
+        let mut ck = Checker {
+            types: &types,
+            variables: &variables,
+            contracts: &[],
+            diags: &mut diags,
+        };
         for c in &d.contracts {
             if let Some(first) = contracts.iter().find(|x| x.name == c.name.name) {
                 let first = first.span;
-                ck.diags.push(duplicate("contract", &c.name.name, c.name.span, first));
+                ck.diags
+                    .push(duplicate("contract", &c.name.name, c.name.span, first));
                 continue;
             }
             let Some(sig) = builtins::contract(&c.provider.name) else {
-                ck.diags.push(unknown_provider(&c.provider, "contract", builtins::CONTRACTS.iter().map(|s| s.name).collect()));
+                ck.diags.push(unknown_provider(
+                    &c.provider,
+                    "contract",
+                    builtins::CONTRACTS.iter().map(|s| s.name).collect(),
+                ));
                 continue;
             };
-            let Some(params) = ck.params(&c.params, &format!("contract `{}`", c.name.name)) else { continue };
-            if !signature_fits(&mut ck, &params, sig.params, &c.name, &c.provider, "contract", c.span) {
+            let Some(params) = ck.params(&c.params, &format!("contract `{}`", c.name.name)) else {
+                continue;
+            };
+            if !signature_fits(
+                &mut ck,
+                &params,
+                sig.params,
+                &c.name,
+                &c.provider,
+                "contract",
+                c.span,
+            ) {
                 continue;
             }
             contracts.push(Contract {
@@ -419,39 +587,82 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Samplers.
     let mut samplers: Vec<Sampler> = vec![];
     {
-        let mut ck = Checker { types: &types, variables: &variables, contracts: &contracts, diags: &mut diags };
+        let mut ck = Checker {
+            types: &types,
+            variables: &variables,
+            contracts: &contracts,
+            diags: &mut diags,
+        };
         for s in &d.samplers {
             if let Some(first) = samplers.iter().find(|x| x.name == s.name.name) {
                 let first = first.span;
-                ck.diags.push(duplicate("sampler", &s.name.name, s.name.span, first));
+                ck.diags
+                    .push(duplicate("sampler", &s.name.name, s.name.span, first));
                 continue;
             }
             let Some(sig) = builtins::sampler(&s.provider.name) else {
-                ck.diags.push(unknown_provider(&s.provider, "sampler", builtins::SAMPLERS.iter().map(|s| s.name).collect()));
+                ck.diags.push(unknown_provider(
+                    &s.provider,
+                    "sampler",
+                    builtins::SAMPLERS.iter().map(|s| s.name).collect(),
+                ));
                 continue;
             };
             let what = format!("sampler `{}`", s.name.name);
-            let Some(inputs) = ck.params(&s.inputs, &what) else { continue };
-            let Some(outputs) = ck.params(&s.outputs, &what) else { continue };
-            if let Some((n, _, sp)) = inputs.iter().find(|(n, _, _)| outputs.iter().any(|(m, _, _)| m == n)) {
+            let Some(inputs) = ck.params(&s.inputs, &what) else {
+                continue;
+            };
+            let Some(outputs) = ck.params(&s.outputs, &what) else {
+                continue;
+            };
+            if let Some((n, _, sp)) = inputs
+                .iter()
+                .find(|(n, _, _)| outputs.iter().any(|(m, _, _)| m == n))
+            {
                 ck.diags.push(Diagnostic::error(
                     codes::DUPLICATE,
-                    format!("`?{n}` is both an input and an output of sampler `{}`", s.name.name),
+                    format!(
+                        "`?{n}` is both an input and an output of sampler `{}`",
+                        s.name.name
+                    ),
                     Label::new(*sp, "declared as input here"),
                 ));
                 continue;
             }
-            if !signature_fits(&mut ck, &inputs, sig.inputs, &s.name, &s.provider, "sampler (inputs)", s.span)
-                || !signature_fits(&mut ck, &outputs, sig.outputs, &s.name, &s.provider, "sampler (outputs)", s.span)
-            {
+            if !signature_fits(
+                &mut ck,
+                &inputs,
+                sig.inputs,
+                &s.name,
+                &s.provider,
+                "sampler (inputs)",
+                s.span,
+            ) || !signature_fits(
+                &mut ck,
+                &outputs,
+                sig.outputs,
+                &s.name,
+                &s.provider,
+                "sampler (outputs)",
+                s.span,
+            ) {
                 continue;
             }
             // Certified facts: each must be guaranteed by the provider.
             let mut certified = vec![];
-            let all: Vec<(String, Ty, Span)> = inputs.iter().chain(outputs.iter()).cloned().collect();
+            let all: Vec<(String, Ty, Span)> =
+                inputs.iter().chain(outputs.iter()).cloned().collect();
             for fact in &s.certified {
-                let scope = Scope { params: &all, objects: &[], what: "sampler" };
-                let Some(CondAt { cond: Cond::Contract(ci, args), .. }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope) else {
+                let scope = Scope {
+                    params: &all,
+                    objects: &[],
+                    what: "sampler",
+                };
+                let Some(CondAt {
+                    cond: Cond::Contract(ci, args),
+                    ..
+                }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope)
+                else {
                     continue;
                 };
                 let mut slots = vec![];
@@ -464,7 +675,11 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     }
                 }
                 let kind = contracts[ci].provider;
-                let guaranteed = ok && sig.certifies.iter().any(|(k, sl)| *k == kind && *sl == slots.as_slice());
+                let guaranteed = ok
+                    && sig
+                        .certifies
+                        .iter()
+                        .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
                 if !guaranteed {
                     let offers: Vec<String> = sig
                         .certifies
@@ -473,8 +688,14 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                             let args: Vec<String> = sl
                                 .iter()
                                 .map(|x| match x {
-                                    Slot::In(i) => inputs.get(*i).map(|p| format!("?{}", p.0)).unwrap_or_default(),
-                                    Slot::Out(i) => outputs.get(*i).map(|p| format!("?{}", p.0)).unwrap_or_default(),
+                                    Slot::In(i) => inputs
+                                        .get(*i)
+                                        .map(|p| format!("?{}", p.0))
+                                        .unwrap_or_default(),
+                                    Slot::Out(i) => outputs
+                                        .get(*i)
+                                        .map(|p| format!("?{}", p.0))
+                                        .unwrap_or_default(),
                                 })
                                 .collect();
                             format!("({} {})", builtins::contract_sig(*k).name, args.join(" "))
@@ -483,7 +704,10 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     ck.diags.push(
                         Diagnostic::error(
                             codes::BAD_CERTIFICATE,
-                            format!("sampler provider `{}` does not guarantee this fact", sig.name),
+                            format!(
+                                "sampler provider `{}` does not guarantee this fact",
+                                sig.name
+                            ),
                             Label::new(fact.span, "not certified by the provider"),
                         )
                         .with_note(format!(
@@ -499,7 +723,10 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     );
                     continue;
                 }
-                certified.push(Certified { contract: ci, args: slots });
+                certified.push(Certified {
+                    contract: ci,
+                    args: slots,
+                });
             }
             for (oi, (n, _, sp)) in outputs.iter().enumerate() {
                 if !certified.iter().any(|c| c.args.contains(&Slot::Out(oi))) {
@@ -527,11 +754,17 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Actions.
     let mut actions: Vec<Action> = vec![];
     {
-        let mut ck = Checker { types: &types, variables: &variables, contracts: &contracts, diags: &mut diags };
+        let mut ck = Checker {
+            types: &types,
+            variables: &variables,
+            contracts: &contracts,
+            diags: &mut diags,
+        };
         for a in &d.actions {
             if let Some(first) = actions.iter().find(|x| x.name == a.name.name) {
                 let first = first.span;
-                ck.diags.push(duplicate("action", &a.name.name, a.name.span, first));
+                ck.diags
+                    .push(duplicate("action", &a.name.name, a.name.span, first));
                 continue;
             }
             if let Some(act) = check_action(&mut ck, a, &samplers) {
@@ -540,7 +773,11 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         }
     }
     for s in &d.samplers {
-        if !d.actions.iter().any(|a| a.samples.iter().any(|b| b.call.name.name == s.name.name)) {
+        if !d
+            .actions
+            .iter()
+            .any(|a| a.samples.iter().any(|b| b.call.name.name == s.name.name))
+        {
             diags.push(Diagnostic::warning(
                 codes::UNUSED_SAMPLER,
                 format!("sampler `{}` is never used", s.name.name),
@@ -549,9 +786,15 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         }
     }
     for (ci, c) in contracts.iter().enumerate() {
-        let used = actions.iter().any(|a| a.requirement.iter().any(|r| matches!(r.cond, Cond::Contract(k, _) if k == ci)))
-            || samplers.iter().any(|s| s.certified.iter().any(|f| f.contract == ci));
-        if !used {
+        let used = actions.iter().any(|a| {
+            a.requirement
+                .iter()
+                .any(|r| matches!(r.cond, Cond::Contract(k, _) if k == ci))
+        }) || samplers
+            .iter()
+            .any(|s| s.certified.iter().any(|f| f.contract == ci));
+        // Goal tests (e.g. `in-region`) are used by problems, which a domain cannot see.
+        if !used && !crate::builtins::contract_sig(c.provider).goal_test {
             diags.push(Diagnostic::warning(
                 codes::UNUSED_CONTRACT,
                 format!("contract `{}` is never called", c.name),
@@ -607,7 +850,11 @@ fn signature_fits(
                 Label::new(name.span, format!("{} parameter(s) declared", params.len())),
             )
             .with_secondary(Label::new(provider.span, "provider chosen here"))
-            .with_help(format!("`{}` takes ({})", provider.name, expected_text.join(" "))),
+            .with_help(format!(
+                "`{}` takes ({})",
+                provider.name,
+                expected_text.join(" ")
+            )),
         );
         let _ = decl;
         return false;
@@ -635,7 +882,12 @@ fn signature_fits(
     ok
 }
 
-fn check_world_bindings(types: &TypeTable, vars: &[Variable], d: &ast::Domain, diags: &mut Diagnostics) {
+fn check_world_bindings(
+    types: &TypeTable,
+    vars: &[Variable],
+    d: &ast::Domain,
+    diags: &mut Diagnostics,
+) {
     let agent = Ty::from_builtins(&[Builtin::Robot, Builtin::Movable]);
     for role in [WorldRole::Pose, WorldRole::Support, WorldRole::Holding] {
         let bound: Vec<&Variable> = vars.iter().filter(|v| v.world == Some(role)).collect();
@@ -663,27 +915,44 @@ fn check_world_bindings(types: &TypeTable, vars: &[Variable], d: &ast::Domain, d
                         Label::new(d.name.span, "in this domain"),
                     )
                     .with_help(match role {
-                        WorldRole::Pose => "declare e.g. `(pose ?b - (either robot movable)) - pose :world pose`",
-                        _ => "declare e.g. `(on ?b - (either robot movable)) - body :world support`",
+                        WorldRole::Pose => {
+                            "declare e.g. `(pose ?b - (either robot movable)) - pose :world pose`"
+                        }
+                        _ => {
+                            "declare e.g. `(on ?b - (either robot movable)) - body :world support`"
+                        }
                     }),
                 );
             }
             continue;
         };
         let (want_param, want_value, text) = match role {
-            WorldRole::Pose => (agent.clone(), Ty::of(Builtin::Pose), "`(NAME ?b - (either robot movable)) - pose`"),
-            WorldRole::Support => (agent.clone(), Ty::of(Builtin::Body), "`(NAME ?b - (either robot movable)) - body`"),
+            WorldRole::Pose => (
+                agent.clone(),
+                Ty::of(Builtin::Pose),
+                "`(NAME ?b - (either robot movable)) - pose`",
+            ),
+            WorldRole::Support => (
+                agent.clone(),
+                Ty::of(Builtin::Body),
+                "`(NAME ?b - (either robot movable)) - body`",
+            ),
             WorldRole::Holding => (
                 Ty::of(Builtin::Robot),
                 Ty::from_builtins(&[Builtin::Movable, Builtin::None]),
                 "`(NAME ?r - robot) - (either movable none)`",
             ),
         };
-        let ok = v.params.len() == 1 && types.ty_within(&v.params[0], &want_param) && types.ty_within(&v.value, &want_value);
+        let ok = v.params.len() == 1
+            && types.ty_within(&v.params[0], &want_param)
+            && types.ty_within(&v.value, &want_value);
         if !ok {
             diags.push(Diagnostic::error(
                 codes::WORLD_BINDING,
-                format!("state variable `{}` cannot be bound to the world's `{role_name}`", v.name),
+                format!(
+                    "state variable `{}` cannot be bound to the world's `{role_name}`",
+                    v.name
+                ),
                 Label::new(v.span, format!("expected the signature {text}")),
             ));
         }
@@ -694,14 +963,23 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     let what = format!("action `{}`", a.name.name);
     let params = ck.params(&a.params, &what)?;
     let scope_params = params.clone();
-    let scope = Scope { params: &scope_params, objects: &[], what: &what };
+    let scope = Scope {
+        params: &scope_params,
+        objects: &[],
+        what: &what,
+    };
     let mut ok = true;
     // Samples.
     let mut samples = vec![];
     let mut bound: HashMap<usize, Span> = HashMap::new();
     for b in &a.samples {
         let Some(si) = samplers.iter().position(|s| s.name == b.call.name.name) else {
-            ck.diags.push(unknown(b.call.name.span, "sampler", &b.call.name.name, samplers.iter().map(|s| s.name.as_str()).collect()));
+            ck.diags.push(unknown(
+                b.call.name.span,
+                "sampler",
+                &b.call.name.name,
+                samplers.iter().map(|s| s.name.as_str()).collect(),
+            ));
             ok = false;
             continue;
         };
@@ -714,7 +992,12 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             ck.diags.push(
                 Diagnostic::error(
                     codes::WRONG_ARITY,
-                    format!("sampler `{}` has {} output(s), but {} parameter(s) receive them", s.name, s.outputs.len(), b.outputs.len()),
+                    format!(
+                        "sampler `{}` has {} output(s), but {} parameter(s) receive them",
+                        s.name,
+                        s.outputs.len(),
+                        b.outputs.len()
+                    ),
                     Label::new(b.span, "in this binding"),
                 )
                 .with_secondary(Label::new(s.span, format!("`{}` is declared here", s.name))),
@@ -725,14 +1008,23 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
         let mut outputs = vec![];
         for (o, (_, oty)) in b.outputs.iter().zip(&s.outputs) {
             let Some(pi) = params.iter().position(|(n, _, _)| *n == o.name) else {
-                ck.diags.push(unknown(o.span, "parameter", &format!("?{}", o.name), params.iter().map(|(n, _, _)| n.as_str()).collect()));
+                ck.diags.push(unknown(
+                    o.span,
+                    "parameter",
+                    &format!("?{}", o.name),
+                    params.iter().map(|(n, _, _)| n.as_str()).collect(),
+                ));
                 ok = false;
                 continue;
             };
             if let Some(first) = bound.get(&pi) {
                 ck.diags.push(
-                    Diagnostic::error(codes::DUPLICATE, format!("parameter `?{}` is sampled twice", o.name), Label::new(o.span, "sampled again here"))
-                        .with_secondary(Label::new(*first, "first sampled here")),
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("parameter `?{}` is sampled twice", o.name),
+                        Label::new(o.span, "sampled again here"),
+                    )
+                    .with_secondary(Label::new(*first, "first sampled here")),
                 );
                 ok = false;
                 continue;
@@ -740,7 +1032,13 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             if !ck.types.ty_within(oty, &params[pi].1) {
                 ck.diags.push(Diagnostic::error(
                     codes::TYPE_MISMATCH,
-                    format!("sampler `{}` yields {}, but `?{}` is {}", s.name, ck.types.display(oty), o.name, ck.types.display(&params[pi].1)),
+                    format!(
+                        "sampler `{}` yields {}, but `?{}` is {}",
+                        s.name,
+                        ck.types.display(oty),
+                        o.name,
+                        ck.types.display(&params[pi].1)
+                    ),
                     Label::new(o.span, "type differs"),
                 ));
                 ok = false;
@@ -748,7 +1046,12 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             bound.insert(pi, o.span);
             outputs.push(pi);
         }
-        samples.push(Sample { sampler: si, args, outputs, span: b.span });
+        samples.push(Sample {
+            sampler: si,
+            args,
+            outputs,
+            span: b.span,
+        });
     }
     let mut out_params = vec![];
     for (i, (n, t, s)) in params.iter().enumerate() {
@@ -757,10 +1060,15 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             ck.diags.push(
                 Diagnostic::error(
                     codes::UNSAMPLED_PARAMETER,
-                    format!("continuous parameter `?{n}` of action `{}` has no sampler", a.name.name),
+                    format!(
+                        "continuous parameter `?{n}` of action `{}` has no sampler",
+                        a.name.name
+                    ),
                     Label::new(*s, "never sampled"),
                 )
-                .with_help(format!("bind it in `:sample`, e.g. `:sample ((?{n} (SAMPLER args...)))`")),
+                .with_help(format!(
+                    "bind it in `:sample`, e.g. `:sample ((?{n} (SAMPLER args...)))`"
+                )),
             );
             ok = false;
         }
@@ -772,7 +1080,12 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             ));
             ok = false;
         }
-        out_params.push(ActionParam { name: n.clone(), ty: t.clone(), continuous, span: *s });
+        out_params.push(ActionParam {
+            name: n.clone(),
+            ty: t.clone(),
+            continuous,
+            span: *s,
+        });
     }
     // Requirement.
     let mut requirement = vec![];
@@ -785,17 +1098,39 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     // Effects.
     let mut effects: Vec<Effect> = vec![];
     for e in &a.effects {
-        let Some(vi) = ck.variables.iter().position(|v| v.name == e.target.name.name) else {
-            let mut d = unknown(e.target.name.span, "state variable", &e.target.name.name, ck.variables.iter().map(|v| v.name.as_str()).collect());
-            if builtins::function(&e.target.name.name).is_some() || ck.contracts.iter().any(|c| c.name == e.target.name.name) {
-                d = Diagnostic::error(codes::BAD_EFFECT, format!("`{}` is not a state variable and cannot be assigned", e.target.name.name), Label::new(e.target.name.span, "not assignable"));
+        let Some(vi) = ck
+            .variables
+            .iter()
+            .position(|v| v.name == e.target.name.name)
+        else {
+            let mut d = unknown(
+                e.target.name.span,
+                "state variable",
+                &e.target.name.name,
+                ck.variables.iter().map(|v| v.name.as_str()).collect(),
+            );
+            if builtins::function(&e.target.name.name).is_some()
+                || ck.contracts.iter().any(|c| c.name == e.target.name.name)
+            {
+                d = Diagnostic::error(
+                    codes::BAD_EFFECT,
+                    format!(
+                        "`{}` is not a state variable and cannot be assigned",
+                        e.target.name.name
+                    ),
+                    Label::new(e.target.name.span, "not assignable"),
+                );
             }
             ck.diags.push(d);
             ok = false;
             continue;
         };
         let var = &ck.variables[vi];
-        let expected: Vec<(String, Ty)> = var.params.iter().map(|t| (String::new(), t.clone())).collect();
+        let expected: Vec<(String, Ty)> = var
+            .params
+            .iter()
+            .map(|t| (String::new(), t.clone()))
+            .collect();
         let vspan = var.span;
         let vty = var.value.clone();
         let Some(args) = ck.args(&e.target, &expected, "state variable", vspan, &scope) else {
@@ -810,29 +1145,53 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             ck.diags.push(
                 Diagnostic::error(
                     codes::TYPE_MISMATCH,
-                    format!("`{}` holds {}, but this value is {}", e.target.name.name, ck.types.display(&vty), ck.types.display(&ty)),
+                    format!(
+                        "`{}` holds {}, but this value is {}",
+                        e.target.name.name,
+                        ck.types.display(&vty),
+                        ck.types.display(&ty)
+                    ),
                     Label::new(e.value.span(), format!("this is {}", ck.types.display(&ty))),
                 )
-                .with_secondary(Label::new(vspan, format!("`{}` is declared here", e.target.name.name))),
+                .with_secondary(Label::new(
+                    vspan,
+                    format!("`{}` is declared here", e.target.name.name),
+                )),
             );
             ok = false;
             continue;
         }
         if let Some(prev) = effects.iter().find(|x| x.var == vi && x.args == args) {
             ck.diags.push(
-                Diagnostic::error(codes::BAD_EFFECT, format!("`{}` is assigned twice by one action", e.target.name.name), Label::new(e.span, "assigned again here"))
-                    .with_secondary(Label::new(prev.span, "first assigned here")),
+                Diagnostic::error(
+                    codes::BAD_EFFECT,
+                    format!("`{}` is assigned twice by one action", e.target.name.name),
+                    Label::new(e.span, "assigned again here"),
+                )
+                .with_secondary(Label::new(prev.span, "first assigned here")),
             );
             ok = false;
             continue;
         }
-        effects.push(Effect { var: vi, args, value, span: e.span });
+        effects.push(Effect {
+            var: vi,
+            args,
+            value,
+            span: e.span,
+        });
     }
     let cost = match &a.cost {
         Some(c) => match ck.term(c, &scope) {
             Some((t, ty)) if ck.types.ty_within(&ty, &Ty::of(Builtin::Real)) => Some(t),
             Some((_, ty)) => {
-                ck.diags.push(Diagnostic::error(codes::TYPE_MISMATCH, format!("an action cost is a real number, but this is {}", ck.types.display(&ty)), Label::new(c.span(), "not a number")));
+                ck.diags.push(Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!(
+                        "an action cost is a real number, but this is {}",
+                        ck.types.display(&ty)
+                    ),
+                    Label::new(c.span(), "not a number"),
+                ));
                 ok = false;
                 None
             }
@@ -883,7 +1242,9 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
 
 fn variable_lints(vars: &[Variable], actions: &[Action], diags: &mut Diagnostics) {
     for (vi, v) in vars.iter().enumerate() {
-        let written = actions.iter().any(|a| a.effects.iter().any(|e| e.var == vi));
+        let written = actions
+            .iter()
+            .any(|a| a.effects.iter().any(|e| e.var == vi));
         let mut read = false;
         for a in actions {
             let mut f = |x: VarId, _: &[Term]| read |= x == vi;
@@ -906,13 +1267,23 @@ fn variable_lints(vars: &[Variable], actions: &[Action], diags: &mut Diagnostics
         }
         if !written {
             diags.push(
-                Diagnostic::warning(codes::NEVER_WRITTEN, format!("state variable `{}` is never written", v.name), Label::new(v.span, "no effect assigns it"))
-                    .with_help("a variable that never changes is part of the problem, not of the state"),
+                Diagnostic::warning(
+                    codes::NEVER_WRITTEN,
+                    format!("state variable `{}` is never written", v.name),
+                    Label::new(v.span, "no effect assigns it"),
+                )
+                .with_help(
+                    "a variable that never changes is part of the problem, not of the state",
+                ),
             );
         }
         // World-bound variables are read by the geometry of every contract.
         if !read && v.world.is_none() {
-            diags.push(Diagnostic::warning(codes::NEVER_READ, format!("state variable `{}` is never read", v.name), Label::new(v.span, "no requirement or effect reads it")));
+            diags.push(Diagnostic::warning(
+                codes::NEVER_READ,
+                format!("state variable `{}` is never read", v.name),
+                Label::new(v.span, "no requirement or effect reads it"),
+            ));
         }
     }
 }

@@ -33,32 +33,52 @@ pub const MAX_FILE_SIZE: u64 = 256 * 1024 * 1024;
 
 fn read_source(sources: &mut SourceMap, path: &Path) -> Result<usize, Diagnostic> {
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
+    let meta = std::fs::metadata(path)
+        .map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
     if meta.is_dir() {
-        return Err(Diagnostic::global(codes::IO, format!("`{name}` is a directory, not a .c3 file")));
+        return Err(Diagnostic::global(
+            codes::IO,
+            format!("`{name}` is a directory, not a .c3 file"),
+        ));
     }
     if meta.len() > MAX_FILE_SIZE {
-        return Err(Diagnostic::global(codes::IO, format!("`{name}` is {} bytes, more than the {MAX_FILE_SIZE} bytes c3c reads", meta.len())));
+        return Err(Diagnostic::global(
+            codes::IO,
+            format!(
+                "`{name}` is {} bytes, more than the {MAX_FILE_SIZE} bytes c3c reads",
+                meta.len()
+            ),
+        ));
     }
-    let bytes = std::fs::read(path).map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
     match String::from_utf8(bytes) {
         Ok(text) => Ok(sources.add(name, text)),
         Err(e) => {
+            // Keep a lossy copy of the text so that the diagnostic can show where the bad byte is
+            // (the prefix before it is valid UTF-8, so its offset is the same in the copy).
             let at = e.utf8_error().valid_up_to();
             let bytes = e.into_bytes();
-            let (line, col) = {
-                let valid = String::from_utf8_lossy(&bytes[..at]);
-                let line = valid.matches('\n').count() + 1;
-                let col = valid.rsplit('\n').next().map(|l| l.chars().count()).unwrap_or(0) + 1;
-                (line, col)
-            };
-            Err(Diagnostic::global(codes::IO, format!("`{name}` is not UTF-8 text: invalid byte 0x{:02x} at {name}:{line}:{col} (byte offset {at})", bytes.get(at).copied().unwrap_or(0)))
-                .with_help("a .c3 file is plain text; is this a binary file?"))
+            let byte = bytes.get(at).copied().unwrap_or(0);
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let id = sources.add(name.clone(), text);
+            let end = sources.files[id].text[at..].chars().next().map(|c| at + c.len_utf8()).unwrap_or(at);
+            Err(Diagnostic::error(
+                codes::IO,
+                format!("`{name}` is not UTF-8 text: invalid byte 0x{byte:02x} at byte offset {at}"),
+                Label::new(Span::new(id, at, end), "not UTF-8"),
+            )
+            .with_help("a .c3 file is plain text; is this a binary file?"))
         }
     }
 }
 
-fn read_as(sources: &mut SourceMap, path: &Path, want_domain: bool, diags: &mut Vec<Diagnostic>) -> Option<File> {
+fn read_as(
+    sources: &mut SourceMap,
+    path: &Path,
+    want_domain: bool,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<File> {
     let id = match read_source(sources, path) {
         Ok(id) => id,
         Err(d) => {
@@ -75,17 +95,26 @@ fn read_as(sources: &mut SourceMap, path: &Path, want_domain: bool, diags: &mut 
                     File::Domain(d) => (d.name.span, "a domain"),
                     File::Problem(p) => (p.name.span, "a problem"),
                 };
-                diags.push(Diagnostic::error(
-                    codes::MALFORMED,
-                    format!("expected {}, but `{}` defines {found}", if want_domain { "a domain" } else { "a problem" }, sources.files[id].name),
-                    Label::new(span, format!("{found} is defined here")),
-                ).with_help("c3c takes the domain first, then the problem: `c3c plan DOMAIN PROBLEM`"));
+                diags.push(
+                    Diagnostic::error(
+                        codes::MALFORMED,
+                        format!(
+                            "expected {}, but `{}` defines {found}",
+                            if want_domain { "a domain" } else { "a problem" },
+                            sources.files[id].name
+                        ),
+                        Label::new(span, format!("{found} is defined here")),
+                    )
+                    .with_help(
+                        "c3c takes the domain first, then the problem: `c3c plan DOMAIN PROBLEM`",
+                    ),
+                );
                 return None;
             }
             Some(f)
         }
         Err(d) => {
-            diags.extend(d.items);
+            diags.extend(d.into_vec());
             None
         }
     }
@@ -100,16 +129,21 @@ pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
     let mut domain = None;
     if let Some(File::Domain(d)) = &dom_ast {
         let (m, diags) = check_domain(d);
-        diagnostics.extend(diags.items);
+        diagnostics.extend(diags.into_vec());
         domain = m;
     }
     let mut problem = None;
     if let (Some(d), Some(File::Problem(p))) = (&domain, &prob_ast) {
         let (m, diags) = check_problem(p, d);
-        diagnostics.extend(diags.items);
+        diagnostics.extend(diags.into_vec());
         problem = m;
     }
-    Loaded { sources, diagnostics, domain, problem }
+    Loaded {
+        sources,
+        diagnostics,
+        domain,
+        problem,
+    }
 }
 
 /// Lints that need the compiled instance: goals the relaxation cannot reach and actions that
@@ -125,12 +159,20 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
     }
     let reachable = relax.reachable_actions(inst);
     for (ai, a) in inst.domain.actions.iter().enumerate() {
-        let groundings: Vec<usize> = (0..inst.actions.len()).filter(|g| inst.actions[*g].action == ai).collect();
+        let groundings: Vec<usize> = (0..inst.actions.len())
+            .filter(|g| inst.actions[*g].action == ai)
+            .collect();
         if groundings.iter().any(|g| reachable[*g]) {
             continue;
         }
         let reason = if groundings.is_empty() {
-            let pruned: Vec<String> = inst.pruned.iter().filter(|p| p.action == ai).take(3).map(|p| format!("{}: {}", p.label, p.reason)).collect();
+            let pruned: Vec<String> = inst
+                .pruned
+                .iter()
+                .filter(|p| p.action == ai)
+                .take(3)
+                .map(|p| format!("{}: {}", p.label, p.reason))
+                .collect();
             if pruned.is_empty() {
                 "no objects of the problem fit its parameters".to_string()
             } else {
@@ -139,7 +181,14 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
         } else {
             "its discrete requirements are never reachable from the initial state".to_string()
         };
-        out.push(Diagnostic::warning(codes::NEVER_APPLICABLE, format!("action `{}` can never apply in problem `{}`: {reason}", a.name, inst.problem.name), Label::new(a.span, "never applicable")));
+        out.push(Diagnostic::warning(
+            codes::NEVER_APPLICABLE,
+            format!(
+                "action `{}` can never apply in problem `{}`: {reason}",
+                a.name, inst.problem.name
+            ),
+            Label::new(a.span, "never applicable"),
+        ));
     }
     out
 }
@@ -218,7 +267,7 @@ pub fn plan_json(run: &PlanRun) -> Json {
         "problem": inst.problem.name,
         "contracts": run.opts.mode.name(),
         "seed": run.opts.seed,
-        "validated": run.validation.is_empty(),
+        "validated": run.outcome.status == Status::Solved && run.validation.is_empty(),
         "stats": stats,
         "initial": state_json(inst, &inst.init),
         "steps": steps,
@@ -255,7 +304,11 @@ pub fn plan_text(run: &PlanRun) -> String {
         let ga = &inst.actions[st.action];
         let a = &inst.domain.actions[ga.action];
         let args: Vec<String> = st.params.iter().map(|v| fmt_value(inst, v)).collect();
-        let _ = writeln!(out, "({} {})", a.name, args.join(" "));
+        if args.is_empty() {
+            let _ = writeln!(out, "({})", a.name);
+        } else {
+            let _ = writeln!(out, "({} {})", a.name, args.join(" "));
+        }
     }
     let s = &o.stats;
     if o.status == Status::Solved {
@@ -263,12 +316,50 @@ pub fn plan_text(run: &PlanRun) -> String {
     }
     let _ = writeln!(out, "; planning time: {:.3} ms", s.planning_time_s * 1e3);
     let _ = writeln!(out, "; node expansions: {} ({:.3} ms per expansion), {} successors generated, {} dropped by lazy contract checks", s.node_expansions, s.time_per_expansion_s * 1e3, s.generated, s.lazy_rejections);
-    let _ = writeln!(out, "; samples drawn: {} ({} round(s), {} per sampler key at the end)", s.samples, s.rounds, s.samples_per_key);
-    let checks: Vec<String> = s.contracts.per_provider.iter().map(|(k, c)| format!("{k} {} ({} ok)", c.calls, c.successes)).collect();
-    let _ = writeln!(out, "; contract checks: {}", if checks.is_empty() { "none".into() } else { checks.join(", ") });
-    let _ = writeln!(out, "; freespace computations: {} ({} cache hits)", s.contracts.freespace_computations, s.contracts.freespace_cache_hits);
-    let samplers: Vec<String> = s.samplers.iter().map(|(k, c)| format!("{k} {} calls ({} with samples, {} samples)", c.calls, c.successes, c.returned)).collect();
-    let _ = writeln!(out, "; samplers: {}", if samplers.is_empty() { "none".into() } else { samplers.join(", ") });
+    let _ = writeln!(
+        out,
+        "; samples drawn: {} ({} round(s), {} per sampler key at the end)",
+        s.samples, s.rounds, s.samples_per_key
+    );
+    let checks: Vec<String> = s
+        .contracts
+        .per_provider
+        .iter()
+        .map(|(k, c)| format!("{k} {} ({} ok)", c.calls, c.successes))
+        .collect();
+    let _ = writeln!(
+        out,
+        "; contract checks: {}",
+        if checks.is_empty() {
+            "none".into()
+        } else {
+            checks.join(", ")
+        }
+    );
+    let _ = writeln!(
+        out,
+        "; freespace computations: {} ({} cache hits)",
+        s.contracts.freespace_computations, s.contracts.freespace_cache_hits
+    );
+    let samplers: Vec<String> = s
+        .samplers
+        .iter()
+        .map(|(k, c)| {
+            format!(
+                "{k} {} calls ({} with samples, {} samples)",
+                c.calls, c.successes, c.returned
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "; samplers: {}",
+        if samplers.is_empty() {
+            "none".into()
+        } else {
+            samplers.join(", ")
+        }
+    );
     out
 }
 
@@ -281,8 +372,13 @@ pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
     if outcome.status == Status::Solved {
         errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);
         if !errors.is_empty() {
+            // Never print a plan that failed re-validation.
+            outcome.steps.clear();
             outcome.status = Status::Unsolved;
-            outcome.reason = Some(format!("the plan found failed re-validation (this is a bug in c3c): {}", errors.join("; ")));
+            outcome.reason = Some(format!(
+                "the plan found failed re-validation (this is a bug in c3c): {}",
+                errors.join("; ")
+            ));
         }
     }
     (outcome, errors)

@@ -216,6 +216,11 @@ impl<'w> Providers<'w> {
             ContractKind::Carry => {
                 let s = self.body(args.get(1)?)?;
                 let m = self.body(args.get(2)?)?;
+                // Bodies standing on the object would have to travel with it: not modelled,
+                // so such an object is not pushed.
+                if cfg.robot_on == m || cfg.on.contains(&Some(m)) {
+                    return Some(false);
+                }
                 let (rfrom, mfrom, mto) = (pose(3)?, pose(4)?, pose(5)?);
                 let object = w.bodies[m].polygon.transformed(&mfrom);
                 let (local, radius) = pair_disk(w, &rfrom, &object);

@@ -423,7 +423,7 @@ impl<'i> Planner<'i> {
         stats.samples = self.samplers.total_drawn();
         stats.contracts = self.providers.stats.borrow().clone();
         stats.samplers = self.samplers.stats.borrow().clone();
-        stats.plan_cost = steps.iter().map(|s| s.cost).sum();
+        stats.plan_cost = steps.iter().fold(0.0, |c, s| c + s.cost);
         Outcome {
             status,
             steps,

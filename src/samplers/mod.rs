@@ -66,6 +66,28 @@ pub struct Samplers<'w> {
     pub stats: RefCell<BTreeMap<String, SamplerCount>>,
 }
 
+/// FNV-1a: a fixed hash, so that `--seed` gives the same samples on every build (the
+/// standard library's hasher may change between Rust versions).
+struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fnv1a {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= u64::from(*b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
 fn q(x: f64) -> i64 {
     (x * 1e9).round() as i64
 }
@@ -281,7 +303,7 @@ impl<'w> Samplers<'w> {
         };
         let mut streams = self.streams.borrow_mut();
         let stream = streams.entry(key.clone()).or_insert_with(|| {
-            let mut h = std::collections::hash_map::DefaultHasher::new();
+            let mut h = Fnv1a::default();
             self.seed.hash(&mut h);
             key.hash(&mut h);
             Stream {

@@ -151,7 +151,7 @@ fn heuristic_counts_the_relaxed_plan_of_the_toy_problem() {
     // start, and the relaxation never deletes.
     let inst = compile(&shipped("domains/minitaur.c3"), &shipped("problems/toy.c3"));
     let relax = c3c::compile::relaxed::Relaxation::new(&inst);
-    let extra = relax.geometric_pre(&inst, &inst.init);
+    let extra = relax.geometric_pre(&inst, &inst.init, None);
     let h = relax.h(&inst.init, &[false], &extra);
     assert_eq!(h, Some(4.0));
 }

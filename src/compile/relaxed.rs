@@ -40,6 +40,8 @@ pub struct Relaxation {
     /// Per grounded action: contract conditions whose relaxed check depends on where the
     /// robot and the movable bodies are (kind, arguments).
     geometric: Vec<Vec<GeometricCheck>>,
+    /// Goals `(in-region robot (pose robot) R)`: (goal index, region index).
+    region_goals: Vec<(usize, usize)>,
     /// Distances between footprints, per pair of bodies and their poses.
     gaps: std::cell::RefCell<HashMap<GapKey, f64>>,
 }
@@ -165,6 +167,28 @@ impl Relaxation {
             });
             goal.push(item);
         }
+        let mut region_goals = vec![];
+        for (gi, c) in inst.goal().iter().enumerate() {
+            if let Cond::Contract(k, args) = &c.cond {
+                if inst.domain.contracts[*k].provider != crate::builtins::ContractKind::InRegion
+                    || args.len() != 3
+                {
+                    continue;
+                }
+                let robot = inst.static_value(&args[0], &[]) == Some(Value::Obj(0));
+                let reads_robot_pose = matches!(&args[1], Term::Var(v, a) if inst.domain.variables[*v].world == Some(crate::model::WorldRole::Pose) && a.first().and_then(|t| inst.static_value(t, &[])) == Some(Value::Obj(0)));
+                let region = inst
+                    .static_value(&args[2], &[])
+                    .and_then(|v| v.as_obj())
+                    .and_then(|o| match inst.problem.world.object_kind(o) {
+                        Some(crate::model::world::ObjectKind::Region(r)) => Some(r),
+                        _ => None,
+                    });
+                if let (true, true, Some(r)) = (robot, reads_robot_pose, region) {
+                    region_goals.push((gi, r));
+                }
+            }
+        }
         Relaxation {
             atoms,
             atom_labels,
@@ -174,6 +198,7 @@ impl Relaxation {
             var_atoms,
             moved,
             geometric,
+            region_goals,
             gaps: Default::default(),
         }
     }
@@ -181,7 +206,15 @@ impl Relaxation {
     /// Cost of every atom from a state (h_add), `None` = unreachable; plus per-action cost.
     /// Extra relaxed preconditions of each action in a state: "body b has moved" for the
     /// movable bodies whose current placement makes one of its contracts impossible.
-    pub fn geometric_pre(&self, inst: &Instance, s: &State) -> Vec<Vec<usize>> {
+    ///
+    /// Entries past the actions belong to the goals: goal i at `actions.len() + i` (with
+    /// `providers`, for goals `(in-region robot ...)`: the movable bodies in the way).
+    pub fn geometric_pre(
+        &self,
+        inst: &Instance,
+        s: &State,
+        providers: Option<&crate::contracts::Providers>,
+    ) -> Vec<Vec<usize>> {
         let cfg = inst.config(s);
         let w = &inst.problem.world;
         let key = |p: &crate::geometry::Pose| {
@@ -203,7 +236,20 @@ impl Relaxation {
             self.gaps.borrow_mut().insert(k, g);
             g
         };
-        self.geometric
+        let mut goal_extra = vec![vec![]; self.goal.len()];
+        if let Some(p) = providers {
+            for (gi, r) in &self.region_goals {
+                let region = &w.regions[*r];
+                if let Some(bodies) = p.region_blockers(&cfg, &region.polygon, region.on) {
+                    goal_extra[*gi] = bodies
+                        .iter()
+                        .filter_map(|b| self.moved[w.object_of_body(*b)])
+                        .collect();
+                }
+            }
+        }
+        let per_action: Vec<Vec<usize>> = self
+            .geometric
             .iter()
             .zip(&inst.actions)
             .map(|(checks, ga)| {
@@ -219,7 +265,8 @@ impl Relaxation {
                 }
                 extra
             })
-            .collect()
+            .collect();
+        per_action.into_iter().chain(goal_extra).collect()
     }
 
     fn costs(&self, s: &State, extra: &[Vec<usize>]) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
@@ -300,6 +347,10 @@ impl Relaxation {
         for (i, g) in self.goal.iter().enumerate() {
             if goal_holds.get(i).copied().unwrap_or(false) {
                 continue;
+            }
+            for e in extra.get(self.pre.len() + i).into_iter().flatten() {
+                cost[*e]?;
+                queue.push(*e);
             }
             match g {
                 GoalItem::Atom(a) => {

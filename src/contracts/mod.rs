@@ -12,6 +12,7 @@ use crate::builtins::ContractKind;
 use crate::compile::{Config, Value};
 use crate::geometry::{self, Freespace, Point, Polygon, Pose, SweepWorld};
 use crate::model::world::{ObjectKind, Role, World};
+use geo::{Distance, Euclidean, Intersects};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -69,6 +70,7 @@ pub struct Providers<'w> {
     pub mode: Mode,
     freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
     sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
+    blocker_cache: RefCell<HashMap<Vec<i64>, Option<Vec<usize>>>>,
     pub stats: RefCell<ContractStats>,
 }
 
@@ -112,6 +114,7 @@ impl<'w> Providers<'w> {
             mode,
             freespace: RefCell::new(HashMap::new()),
             sweeps: RefCell::new(HashMap::new()),
+            blocker_cache: RefCell::new(HashMap::new()),
             stats: RefCell::new(ContractStats::default()),
         }
     }
@@ -179,6 +182,131 @@ impl<'w> Providers<'w> {
         self.stats.borrow_mut().sweep_worlds += 1;
         self.sweeps.borrow_mut().insert(key, f.clone());
         f
+    }
+
+    /// The movable bodies that must move before the robot can walk from where it is into
+    /// `region` on its support (the geometric relaxation of a goal `(in-region robot ...)`):
+    /// a 0-1 shortest path from the robot's freespace component to a component meeting the
+    /// region, where crossing a movable body costs 1. `None` if the region is not on the robot's
+    /// support (nothing to say); `Some(vec![])` if it is already reachable.
+    pub fn region_blockers(
+        &self,
+        cfg: &Config,
+        region: &Polygon,
+        region_on: Option<usize>,
+    ) -> Option<Vec<usize>> {
+        let w = self.world;
+        let s = cfg.robot_on;
+        if region_on.is_some_and(|o| o != s) {
+            return None;
+        }
+        let r = w.robot.radius;
+        let held: Vec<usize> = cfg.holding.into_iter().collect();
+        let free = self.freespace(cfg, s, r, &held);
+        let comps = free.components();
+        let start = free
+            .component_of(cfg.robot.xy(), COMPONENT_TOL)
+            .or_else(|| {
+                (0..comps.len()).min_by(|a, b| {
+                    free.distance_to_component(*a, cfg.robot.xy())
+                        .total_cmp(&free.distance_to_component(*b, cfg.robot.xy()))
+                })
+            })?;
+        let key: Vec<i64> = std::iter::once(start as i64)
+            .chain(held.iter().map(|h| *h as i64 + 1_000_000))
+            .chain(
+                (0..w.bodies.len())
+                    .filter(|b| cfg.on[*b] == Some(s))
+                    .flat_map(|b| {
+                        let k = pose_key(&cfg.poses[b]);
+                        [b as i64, k[0], k[1], k[2]]
+                    }),
+            )
+            .chain(
+                region
+                    .points
+                    .iter()
+                    .flat_map(|p| [(p[0] * 1e6) as i64, (p[1] * 1e6) as i64]),
+            )
+            .collect();
+        if let Some(v) = self.blocker_cache.borrow().get(&key) {
+            return v.clone();
+        }
+        let movables: Vec<usize> = (0..w.bodies.len())
+            .filter(|b| {
+                cfg.on[*b] == Some(s) && w.bodies[*b].role == Role::Movable && !held.contains(b)
+            })
+            .collect();
+        let region_geo = region.to_geo();
+        let fps: Vec<geo::Polygon<f64>> = movables
+            .iter()
+            .map(|m| footprint(w, cfg, *m).to_geo())
+            .collect();
+        let touch = r + 0.05;
+        // Nodes: components 0..c, then movables c..c+m.
+        let c = comps.len();
+        let n = c + movables.len();
+        let mut adj: Vec<Vec<(usize, u32)>> = vec![vec![]; n];
+        for (i, comp) in comps.iter().enumerate() {
+            for (j, fp) in fps.iter().enumerate() {
+                if Euclidean.distance(comp, fp) <= touch {
+                    adj[i].push((c + j, 1));
+                    adj[c + j].push((i, 0));
+                }
+            }
+        }
+        for j in 0..fps.len() {
+            for k in (j + 1)..fps.len() {
+                if Euclidean.distance(&fps[j], &fps[k]) <= 2.0 * touch {
+                    adj[c + j].push((c + k, 1));
+                    adj[c + k].push((c + j, 1));
+                }
+            }
+        }
+        let target: Vec<bool> = comps
+            .iter()
+            .map(|comp| comp.intersects(&region_geo))
+            .collect();
+        // 0-1 BFS.
+        let mut dist = vec![u32::MAX; n];
+        let mut prev = vec![usize::MAX; n];
+        let mut dq = std::collections::VecDeque::new();
+        dist[start] = 0;
+        dq.push_back(start);
+        while let Some(u) = dq.pop_front() {
+            for &(v, wgt) in &adj[u] {
+                let d = dist[u] + wgt;
+                if d < dist[v] {
+                    dist[v] = d;
+                    prev[v] = u;
+                    if wgt == 0 {
+                        dq.push_front(v);
+                    } else {
+                        dq.push_back(v);
+                    }
+                }
+            }
+        }
+        let best = (0..c).filter(|i| target[*i]).min_by_key(|i| dist[*i]);
+        let result = match best {
+            Some(t) if dist[t] != u32::MAX => {
+                let mut out = vec![];
+                let mut cur = t;
+                while cur != start && cur != usize::MAX {
+                    if cur >= c {
+                        out.push(movables[cur - c]);
+                    }
+                    cur = prev[cur];
+                }
+                out.reverse();
+                Some(out)
+            }
+            // Unreachable even moving every movable body on this support: say nothing (the
+            // robot may still get there another way, by jumping).
+            _ => None,
+        };
+        self.blocker_cache.borrow_mut().insert(key, result.clone());
+        result
     }
 
     /// Decides a contract on a configuration. Arguments are already evaluated.

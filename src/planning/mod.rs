@@ -245,7 +245,9 @@ impl<'i> Planner<'i> {
     }
 
     fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
-        let extra = self.relax.geometric_pre(self.inst, s);
+        let extra = self
+            .relax
+            .geometric_pre(self.inst, s, Some(&self.providers));
         let key = (s.discrete_key(), goal.to_vec(), extra);
         if let Some(h) = self.h_cache.get(&key) {
             return *h;

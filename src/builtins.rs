@@ -35,7 +35,9 @@ pub enum ContractKind {
 pub enum Cost {
     /// Checked when a successor is generated.
     Cheap,
-    /// Checked lazily, when the search first reaches the successor through this edge.
+    /// Checked lazily, when the search first reaches the successor through this edge. (A
+    /// mode-dependent contract is cheap in global mode: a point location in the freespace
+    /// decomposition of the configuration.)
     Expensive,
 }
 

@@ -12,7 +12,7 @@ use crate::builtins::ContractKind;
 use crate::compile::{Config, Value};
 use crate::geometry::{self, Freespace, Point, Polygon, Pose, SweepWorld};
 use crate::model::world::{ObjectKind, Role, World};
-use geo::{Distance, Euclidean, Intersects};
+use geo::{BoundingRect, Distance, Euclidean, Intersects};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -127,22 +127,29 @@ impl<'w> Providers<'w> {
     }
 
     /// Obstacles on `support` in `cfg`, leaving out the bodies in `except`.
-    fn obstacles(
+    /// The cache key of the obstacles on `support` in `cfg`, leaving out the bodies in `except`
+    /// (the support's own pose included: a cart moves too).
+    fn obstacle_key(
         &self,
         cfg: &Config,
         support: usize,
         except: &[usize],
-    ) -> (Vec<(usize, [i64; 3])>, Vec<Polygon>) {
-        // The support itself moves too (a cart): its pose is part of the key.
+    ) -> Vec<(usize, [i64; 3])> {
         let mut keys = vec![(support, pose_key(&cfg.poses[support]))];
-        let mut polys = vec![];
         for b in 0..self.world.bodies.len() {
             if cfg.on[b] == Some(support) && !except.contains(&b) {
                 keys.push((b, pose_key(&cfg.poses[b])));
-                polys.push(footprint(self.world, cfg, b));
             }
         }
-        (keys, polys)
+        keys
+    }
+
+    /// Footprints of the obstacles named by a key (all but its first entry, the support).
+    fn obstacle_polygons(&self, cfg: &Config, key: &[(usize, [i64; 3])]) -> Vec<Polygon> {
+        key.iter()
+            .skip(1)
+            .map(|(b, _)| footprint(self.world, cfg, *b))
+            .collect()
     }
 
     /// The freespace of a disk of `radius` on `support`, cached per obstacle configuration.
@@ -153,12 +160,16 @@ impl<'w> Providers<'w> {
         radius: f64,
         except: &[usize],
     ) -> Rc<Freespace> {
-        let (keys, polys) = self.obstacles(cfg, support, except);
-        let key = (support, radius.to_bits(), keys);
+        let key = (
+            support,
+            radius.to_bits(),
+            self.obstacle_key(cfg, support, except),
+        );
         if let Some(f) = self.freespace.borrow().get(&key) {
             self.stats.borrow_mut().freespace_cache_hits += 1;
             return f.clone();
         }
+        let polys = self.obstacle_polygons(cfg, &key.2);
         let f = Rc::new(Freespace::compute(
             &footprint(self.world, cfg, support),
             radius,
@@ -170,11 +181,11 @@ impl<'w> Providers<'w> {
     }
 
     fn sweep_world(&self, cfg: &Config, support: usize, except: &[usize]) -> Rc<SweepWorld> {
-        let (keys, polys) = self.obstacles(cfg, support, except);
-        let key = (support, 0, keys);
+        let key = (support, 0, self.obstacle_key(cfg, support, except));
         if let Some(f) = self.sweeps.borrow().get(&key) {
             return f.clone();
         }
+        let polys = self.obstacle_polygons(cfg, &key.2);
         let f = Rc::new(SweepWorld::new(
             &footprint(self.world, cfg, support),
             &polys,
@@ -243,13 +254,26 @@ impl<'w> Providers<'w> {
             .map(|m| footprint(w, cfg, *m).to_geo())
             .collect();
         let touch = r + 0.05;
+        let bbox = |p: &geo::Polygon<f64>| p.bounding_rect().map(|b| (b.min(), b.max()));
+        let near = |a: &Option<(geo::Coord<f64>, geo::Coord<f64>)>,
+                    b: &Option<(geo::Coord<f64>, geo::Coord<f64>)>,
+                    d: f64| match (a, b) {
+            (Some((alo, ahi)), Some((blo, bhi))) => {
+                alo.x - d <= bhi.x && blo.x - d <= ahi.x && alo.y - d <= bhi.y && blo.y - d <= ahi.y
+            }
+            _ => false,
+        };
+        let comp_boxes: Vec<_> = comps.iter().map(bbox).collect();
+        let fp_boxes: Vec<_> = fps.iter().map(bbox).collect();
         // Nodes: components 0..c, then movables c..c+m.
         let c = comps.len();
         let n = c + movables.len();
         let mut adj: Vec<Vec<(usize, u32)>> = vec![vec![]; n];
         for (i, comp) in comps.iter().enumerate() {
             for (j, fp) in fps.iter().enumerate() {
-                if Euclidean.distance(comp, fp) <= touch {
+                if near(&comp_boxes[i], &fp_boxes[j], touch)
+                    && Euclidean.distance(comp, fp) <= touch
+                {
                     adj[i].push((c + j, 1));
                     adj[c + j].push((i, 0));
                 }
@@ -257,7 +281,9 @@ impl<'w> Providers<'w> {
         }
         for j in 0..fps.len() {
             for k in (j + 1)..fps.len() {
-                if Euclidean.distance(&fps[j], &fps[k]) <= 2.0 * touch {
+                if near(&fp_boxes[j], &fp_boxes[k], 2.0 * touch)
+                    && Euclidean.distance(&fps[j], &fps[k]) <= 2.0 * touch
+                {
                     adj[c + j].push((c + k, 1));
                     adj[c + k].push((c + j, 1));
                 }

@@ -168,8 +168,12 @@ impl<'i> Planner<'i> {
                     let mut cert = false;
                     let mut exp = false;
                     if let Cond::Contract(k, args) = &c.cond {
-                        exp = builtins::contract_sig(inst.domain.contracts[*k].provider).cost
-                            == Cost::Expensive;
+                        // In global mode a motion check is a point location in the freespace
+                        // decomposition, computed once per configuration: cheap, so it is
+                        // checked eagerly. Straight-line sweeps (local mode) stay lazy.
+                        let sig = builtins::contract_sig(inst.domain.contracts[*k].provider);
+                        exp = sig.cost == Cost::Expensive
+                            && !(sig.mode_dependent && opts.mode == Mode::Global);
                         for s in &a.samples {
                             for f in &inst.domain.samplers[s.sampler].certified {
                                 if f.contract != *k || f.args.len() != args.len() {

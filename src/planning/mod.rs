@@ -208,7 +208,11 @@ impl<'i> Planner<'i> {
         Planner {
             inst,
             providers: Providers::new(&inst.problem.world, opts.mode),
-            samplers: Samplers::new(&inst.problem.world, opts.seed),
+            samplers: {
+                let mut s = Samplers::new(&inst.problem.world, opts.seed);
+                s.set_limit(opts.max_samples);
+                s
+            },
             relax: Relaxation::new(inst),
             info,
             h_cache: HashMap::new(),
@@ -469,7 +473,7 @@ impl<'i> Planner<'i> {
                     }
                 }
                 if let Some(m) = opts.max_samples {
-                    if self.samplers.total_drawn() > m {
+                    if self.samplers.total_drawn() >= m {
                         return Err(format!("sample budget of {m} spent"));
                     }
                 }

@@ -63,6 +63,8 @@ pub struct Samplers<'w> {
     world: &'w World,
     seed: u64,
     streams: RefCell<HashMap<Key, Stream>>,
+    drawn_total: std::cell::Cell<u64>,
+    limit: Option<u64>,
     pub stats: RefCell<BTreeMap<String, SamplerCount>>,
 }
 
@@ -158,6 +160,8 @@ impl<'w> Samplers<'w> {
             world,
             seed,
             streams: RefCell::new(HashMap::new()),
+            drawn_total: std::cell::Cell::new(0),
+            limit: None,
             stats: RefCell::new(BTreeMap::new()),
         }
     }
@@ -314,9 +318,13 @@ impl<'w> Samplers<'w> {
             }
         });
         let mut drawn = 0u64;
-        while stream.candidates.len() < n && stream.attempts < n * ATTEMPTS_PER_SAMPLE {
+        while stream.candidates.len() < n
+            && stream.attempts < n * ATTEMPTS_PER_SAMPLE
+            && self.limit.is_none_or(|l| self.drawn_total.get() < l)
+        {
             stream.attempts += 1;
             drawn += 1;
+            self.drawn_total.set(self.drawn_total.get() + 1);
             if let Some(c) = self.candidate(kind, inputs, cfg, stream) {
                 stream.candidates.push(c);
             }
@@ -445,6 +453,11 @@ impl<'w> Samplers<'w> {
 
     /// Total candidates drawn by every sampler.
     pub fn total_drawn(&self) -> u64 {
-        self.stats.borrow().values().map(|s| s.drawn).sum()
+        self.drawn_total.get()
+    }
+
+    /// Stop drawing once `limit` candidates have been drawn in all (`--max-samples`).
+    pub fn set_limit(&mut self, limit: Option<u64>) {
+        self.limit = limit;
     }
 }

@@ -94,6 +94,9 @@ enum Command {
         /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
         #[arg(long, default_value_t = 16)]
         initial_samples: usize,
+        /// Print every node expansion to standard error.
+        #[arg(long)]
+        trace: bool,
         /// Heuristic weight w in f = g + w h.
         #[arg(long, default_value_t = 2.0)]
         weight: f64,
@@ -114,10 +117,19 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
-    /// Plan problems over many seeds in both contract modes, in parallel, and report medians.
-    #[command(after_help = EXIT_HELP)]
+    /// Sweep an experiment of the paper (known, doorways) over its complexity axis and seeds in both contract modes, with figures; or plan problem files over many seeds (`c3c bench DOMAIN PROBLEM...`). Runs in parallel and reports medians.
+    #[command(
+        after_help = EXIT_HELP,
+        args_conflicts_with_subcommands = true,
+        subcommand_negates_reqs = true
+    )]
     Bench {
-        domain: PathBuf,
+        #[command(subcommand)]
+        sweep: Option<c3c::bench::Sweep>,
+        /// The domain, for the form `c3c bench DOMAIN PROBLEM...`.
+        #[arg(required = true)]
+        domain: Option<PathBuf>,
+        /// The problems, for the form `c3c bench DOMAIN PROBLEM...`.
         #[arg(required = true)]
         problems: Vec<PathBuf>,
         /// Seeds 0..N.
@@ -138,6 +150,9 @@ enum Command {
         /// Write the summary as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// No progress bar (it is also hidden when standard error is not a terminal).
+        #[arg(short, long)]
+        quiet: bool,
     },
     /// Generate a scenario of the paper's experiments as a .c3 problem file.
     #[command(after_help = EXIT_HELP)]
@@ -154,6 +169,29 @@ enum Command {
         domain: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "json")]
         format: WorldFormat,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Draw the world of a problem from above (and a plan as numbered steps), as SVG or PNG.
+    #[command(after_help = EXIT_HELP)]
+    Render {
+        problem: PathBuf,
+        /// The domain the problem is written for (by default `domains/DOMAIN.c3` next to the problem's folder).
+        #[arg(long)]
+        domain: Option<PathBuf>,
+        /// A c3c-plan/1 JSON file (`c3c plan DOMAIN PROBLEM --format json -o PLAN.json`) to draw.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        /// The contracts' view: global draws the freespace components, local the sweeps of the walks (default: the plan's, else global).
+        #[arg(long, value_enum)]
+        contracts: Option<Mode>,
+        /// Draw the plan's final state: bodies at their final poses, the initial ones ghosted.
+        #[arg(long = "final", requires = "plan")]
+        final_state: bool,
+        /// Pixels per SVG unit of a PNG output.
+        #[arg(long, default_value_t = 1.0)]
+        scale: f32,
+        /// Write to this file (PNG if it ends in .png, SVG otherwise) instead of SVG on standard output.
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
@@ -195,6 +233,7 @@ fn run(cli: Cli) -> ExitCode {
             max_samples,
             initial_samples,
             weight,
+            trace,
             format,
             output,
         } => {
@@ -222,6 +261,7 @@ fn run(cli: Cli) -> ExitCode {
                 max_samples,
                 initial_samples,
                 weight,
+                trace,
                 ..Options::default()
             };
             let (outcome, validation) = driver::plan(&inst, &opts);
@@ -295,6 +335,7 @@ fn run(cli: Cli) -> ExitCode {
             }
         }
         Command::Bench {
+            sweep,
             domain,
             problems,
             seeds,
@@ -303,52 +344,26 @@ fn run(cli: Cli) -> ExitCode {
             jobs,
             csv,
             json,
+            quiet,
         } => {
-            if !(timeout.is_finite() && timeout > 0.0) {
-                eprintln!("error: --timeout must be positive");
+            if let Some(sweep) = sweep {
+                return c3c::bench::sweep_main(&sweep);
+            }
+            let Some(domain) = domain else {
+                eprintln!("error: expected `c3c bench known|doorways ...` or `c3c bench DOMAIN PROBLEM...`");
                 return ExitCode::from(2);
-            }
-            if let Some(j) = jobs {
-                let _ = rayon::ThreadPoolBuilder::new()
-                    .num_threads(j.max(1))
-                    .build_global();
-            }
-            let modes: Vec<Mode> = match contracts {
-                Some(m) => vec![m],
-                None => vec![Mode::Global, Mode::Local],
             };
-            let base = Options {
-                timeout: Some(Duration::from_secs_f64(timeout)),
-                ..Options::default()
-            };
-            let mut runs = vec![];
-            for p in &problems {
-                let loaded = driver::load(&domain, Some(p));
-                let (Some(d), Some(pr)) = (loaded.domain.clone(), loaded.problem.clone()) else {
-                    report(&loaded);
-                    return ExitCode::from(2);
-                };
-                let inst = Instance::compile(d, pr);
-                runs.extend(c3c::bench::run_all(&inst, &modes, 0..seeds, &base));
-            }
-            let sums = c3c::bench::summarize(&runs);
-            print!("{}", c3c::bench::summary_table(&sums));
-            if let Some(path) = csv {
-                if let Err(c) = write_output(&Some(path), &c3c::bench::csv(&runs)) {
-                    return c;
-                }
-            }
-            if let Some(path) = json {
-                let doc = serde_json::json!({"format": "c3c-bench/1", "seeds": seeds, "timeout_s": timeout, "summary": sums});
-                if let Err(c) = write_output(&Some(path), &format!("{doc:#}\n")) {
-                    return c;
-                }
-            }
-            if runs.iter().any(|r| !r.valid) {
-                eprintln!("error: a plan failed re-validation");
-                return ExitCode::from(3);
-            }
-            ExitCode::SUCCESS
+            c3c::bench::files_main(&c3c::bench::FilesArgs {
+                domain,
+                problems,
+                seeds,
+                contracts,
+                timeout,
+                jobs,
+                csv,
+                json,
+                quiet,
+            })
         }
         Command::Gen { scenario } => {
             let (text, output) = match scenario {
@@ -410,6 +425,77 @@ fn run(cli: Cli) -> ExitCode {
             match write_output(&output, &format!("{:#}\n", driver::world_json(p))) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(c) => c,
+            }
+        }
+        Command::Render {
+            problem,
+            domain,
+            plan,
+            contracts,
+            final_state,
+            scale,
+            output,
+        } => {
+            let Some(domain) = domain.or_else(|| guess_domain(&problem)) else {
+                eprintln!(
+                    "error: cannot tell which domain `{}` is for; pass --domain FILE",
+                    problem.display()
+                );
+                return ExitCode::from(2);
+            };
+            let loaded = driver::load(&domain, Some(&problem));
+            if loaded.has_errors() {
+                report(&loaded);
+                return ExitCode::from(2);
+            }
+            let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) else {
+                report(&loaded);
+                return ExitCode::from(2);
+            };
+            let inst = Instance::compile(d, p);
+            let plan = match plan.as_deref().map(c3c::render::read_plan).transpose() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let opts = c3c::render::RenderOptions {
+                contracts,
+                final_state,
+                ..Default::default()
+            };
+            let svg = match c3c::render::render_svg(&inst, plan.as_ref(), &opts) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let png = output.as_ref().is_some_and(|o| {
+                o.extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+            });
+            if !png {
+                return match write_output(&output, &svg) {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(c) => c,
+                };
+            }
+            let bytes = match c3c::render::svg_to_png(&svg, scale) {
+                Ok(b) => b,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let path = output.unwrap_or_default();
+            match std::fs::write(&path, bytes) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: cannot write `{}`: {e}", path.display());
+                    ExitCode::from(2)
+                }
             }
         }
     }

@@ -332,6 +332,7 @@ impl Relaxation {
         let mut queue: Vec<usize> = vec![];
         let mut seen = vec![false; self.atom_labels.len()];
         let mut plan_len = 0usize;
+        let mut final_steps = 0usize;
         let mut take = |a: usize, queue: &mut Vec<usize>, in_plan: &mut Vec<bool>| {
             if !in_plan[a] {
                 in_plan[a] = true;
@@ -362,7 +363,16 @@ impl Relaxation {
                         .iter()
                         .filter_map(|w| act[*w].map(|c| (c, *w)))
                         .min_by(|x, y| x.0.total_cmp(&y.0))?;
-                    take(best.1, &mut queue, &mut in_plan);
+                    // The step that makes the test true comes after everything the test
+                    // needs first (the bodies in the way), so it counts on its own even when
+                    // the same grounded action also serves as one of those.
+                    final_steps += 1;
+                    queue.extend(
+                        self.pre[best.1]
+                            .iter()
+                            .chain(extra.get(best.1).into_iter().flatten())
+                            .copied(),
+                    );
                 }
             }
             while let Some(atom) = queue.pop() {
@@ -375,7 +385,7 @@ impl Relaxation {
                 }
             }
         }
-        Some(plan_len as f64)
+        Some((plan_len + final_steps) as f64)
     }
 
     /// Explains each goal the relaxation cannot reach from the initial state.

@@ -212,7 +212,9 @@ impl<'w> Providers<'w> {
             return None;
         }
         let r = w.robot.radius;
-        let held: Vec<usize> = cfg.holding.into_iter().collect();
+        // A held body still counts: the robot and its load cannot pass where the body blocks,
+        // so it must be put somewhere else first.
+        let held: Vec<usize> = vec![];
         let free = self.freespace(cfg, s, r, &held);
         let comps = free.components();
         let start = free

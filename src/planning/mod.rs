@@ -36,6 +36,8 @@ pub struct Options {
     pub weight: f64,
     /// Largest number of samples per key before the planner gives up.
     pub max_samples_per_key: usize,
+    /// Print every expansion to standard error (`--trace`).
+    pub trace: bool,
 }
 
 impl Default for Options {
@@ -48,6 +50,7 @@ impl Default for Options {
             initial_samples: 16,
             weight: 2.0,
             max_samples_per_key: 1024,
+            trace: false,
         }
     }
 }
@@ -483,6 +486,29 @@ impl<'i> Planner<'i> {
                 }
                 stats.node_expansions += 1;
                 let g = nodes[id].g;
+                if opts.trace {
+                    let goal = self.goal_holds(&state);
+                    let h = self.h(&state, &goal);
+                    let via = match &nodes[id].step {
+                        Some((a, params, _)) => {
+                            let ga = &self.inst.actions[*a];
+                            let args: Vec<String> =
+                                params.iter().map(|v| self.inst.value_text(v)).collect();
+                            format!(
+                                "({} {})",
+                                self.inst.domain.actions[ga.action].name,
+                                args.join(" ")
+                            )
+                        }
+                        None => "the initial state".to_string(),
+                    };
+                    eprintln!(
+                        "; expansion {} (round {}, {n} samples per key): g = {g:.3}, h = {}, reached by {via}",
+                        stats.node_expansions,
+                        stats.rounds,
+                        h.map_or("unreachable".to_string(), |h| format!("{h}"))
+                    );
+                }
                 for (action, params, cost, next) in self.successors(&state, n) {
                     stats.generated += 1;
                     if closed.contains_key(&next) {

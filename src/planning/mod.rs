@@ -516,6 +516,19 @@ impl<'i> Planner<'i> {
                     }
                     let g2 = g + cost;
                     let goal = self.goal_holds(&next);
+                    // Goal test on generation: a successor that reaches the goal through an
+                    // edge that holds ends the search (the plan is not optimal, and weighted
+                    // A* never promised it).
+                    if goal.iter().all(|b| *b) && self.edge_ok(action, &params, &state) {
+                        let goal_id = nodes.len();
+                        nodes.push(Node {
+                            state: next,
+                            parent: Some(id),
+                            step: Some((action, params, cost)),
+                            g: g2,
+                        });
+                        return Ok(Some(self.extract(&nodes, goal_id)));
+                    }
                     let Some(h) = self.h(&next, &goal) else {
                         continue;
                     };

@@ -1,0 +1,305 @@
+//! `c3c render`: SVG and PNG of a problem's world, with and without a plan, and the errors for
+//! plans that do not belong to the problem.
+
+use assert_cmd::Command;
+use c3c::compile::Instance;
+use c3c::render::{render_svg, svg_to_png, RenderOptions, FONT_FAMILY};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+const DOMAIN: &str = "domains/minitaur.c3";
+const TOY: &str = "problems/toy.c3";
+const CORRIDOR: &str = "problems/corridor.c3";
+
+struct Run {
+    code: Option<i32>,
+    stdout: Vec<u8>,
+    stderr: String,
+}
+
+impl Run {
+    fn text(&self) -> String {
+        String::from_utf8_lossy(&self.stdout).into_owned()
+    }
+}
+
+fn c3c(args: &[&str]) -> Run {
+    let out = Command::cargo_bin("c3c")
+        .expect("the c3c binary is built")
+        .args(args)
+        .timeout(Duration::from_secs(180))
+        .output()
+        .expect("c3c runs");
+    Run {
+        code: out.status.code(),
+        stdout: out.stdout,
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("render-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("UTF-8 path")
+}
+
+/// Plans `problem` with the binary and returns the path of its `c3c-plan/1` JSON.
+fn plan_file(dir: &Path, problem: &str) -> PathBuf {
+    let out = dir.join("plan.json");
+    let run = c3c(&["plan", DOMAIN, problem, "--format", "json", "-o", s(&out)]);
+    assert_eq!(
+        run.code,
+        Some(0),
+        "planning {problem} failed: {}",
+        run.stderr
+    );
+    out
+}
+
+fn read_json(p: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(p).expect("readable")).expect("JSON")
+}
+
+fn toy() -> Instance {
+    let loaded = c3c::driver::load(Path::new(DOMAIN), Some(Path::new(TOY)));
+    assert!(!loaded.has_errors());
+    Instance::compile(
+        loaded.domain.expect("domain"),
+        loaded.problem.expect("problem"),
+    )
+}
+
+/// Parses an SVG with usvg (the embedded font only), returning its size.
+fn parse_svg(svg: &str) -> (f32, f32) {
+    let mut options = resvg::usvg::Options {
+        font_family: FONT_FAMILY.to_string(),
+        ..Default::default()
+    };
+    options
+        .fontdb_mut()
+        .load_font_data(include_bytes!("../assets/DejaVuSans.ttf").to_vec());
+    let tree = resvg::usvg::Tree::from_str(svg, &options)
+        .unwrap_or_else(|e| panic!("usvg cannot parse the SVG: {e}\n{svg}"));
+    (tree.size().width(), tree.size().height())
+}
+
+/// The contents of the `<text>` elements of a class.
+fn texts(svg: &str, class: &str) -> Vec<String> {
+    let mut out = vec![];
+    let mut rest = svg;
+    while let Some(at) = rest.find("<text") {
+        rest = &rest[at..];
+        let Some(close) = rest.find('>') else { break };
+        let Some(end) = rest.find("</text>") else {
+            break;
+        };
+        if rest[..close].contains(&format!("class=\"{class}\"")) {
+            out.push(rest[close + 1..end].trim().to_string());
+        }
+        rest = &rest[end..];
+    }
+    out
+}
+
+fn assert_labels(svg: &str, inst: &Instance) {
+    let w = &inst.problem.world;
+    let labels = texts(svg, "body-label");
+    for b in &w.bodies {
+        assert!(
+            labels.contains(&b.name),
+            "no label for body `{}` in {labels:?}",
+            b.name
+        );
+    }
+    assert_eq!(texts(svg, "robot-label"), vec![w.robot.name.clone()]);
+    assert!(svg.contains(&format!("font-family=\"{FONT_FAMILY}\"")));
+}
+
+fn png_size(png: &[u8]) -> (u32, u32) {
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG signature");
+    assert_eq!(&png[12..16], b"IHDR");
+    let be = |k: usize| u32::from_be_bytes([png[k], png[k + 1], png[k + 2], png[k + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn toy_without_a_plan_to_stdout() {
+    let run = c3c(&["render", TOY]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let svg = run.text();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    parse_svg(&svg);
+    assert_labels(&svg, &toy());
+    // The global contract's view, the goal, the legend with the heights; no steps.
+    assert!(svg.contains("class=\"freespace\""));
+    assert!(svg.contains("z = 2: goal"));
+    assert!(svg.contains("goal: (= (on minitaur) goal)"));
+    assert!(texts(&svg, "step-label").is_empty());
+}
+
+#[test]
+fn toy_with_its_plan_svg_and_png() {
+    let dir = temp_dir("toy-plan");
+    let plan = plan_file(&dir, TOY);
+    let steps = read_json(&plan)["steps"].as_array().expect("steps").len();
+    assert!(steps > 0);
+
+    let svg_path = dir.join("toy.svg");
+    let run = c3c(&["render", TOY, "--plan", s(&plan), "-o", s(&svg_path)]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stdout.is_empty());
+    let svg = std::fs::read_to_string(&svg_path).expect("SVG written");
+    let (w, h) = parse_svg(&svg);
+    assert_labels(&svg, &toy());
+    let numbers: Vec<String> = (1..=steps).map(|k| k.to_string()).collect();
+    assert_eq!(
+        texts(&svg, "step-label"),
+        numbers,
+        "the steps are numbered 1..{steps}"
+    );
+    // The toy plan pushes the cart and jumps twice.
+    assert!(svg.contains("class=\"pushes\""));
+    assert!(svg.contains("class=\"jump\""));
+
+    let png_path = dir.join("toy.png");
+    let run = c3c(&["render", TOY, "--plan", s(&plan), "-o", s(&png_path)]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let png = std::fs::read(&png_path).expect("PNG written");
+    assert_eq!(png_size(&png), (w.ceil() as u32, h.ceil() as u32));
+
+    let big = dir.join("toy-2x.PNG");
+    let run = c3c(&[
+        "render",
+        TOY,
+        "--plan",
+        s(&plan),
+        "--scale",
+        "2",
+        "-o",
+        s(&big),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let png = std::fs::read(&big).expect("PNG written");
+    assert_eq!(
+        png_size(&png),
+        ((2.0 * w).ceil() as u32, (2.0 * h).ceil() as u32)
+    );
+
+    // The final state: the cart solid where it ends, ghosted where it started.
+    let run = c3c(&["render", TOY, "--plan", s(&plan), "--final"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let fin = run.text();
+    parse_svg(&fin);
+    assert!(fin.contains("class=\"ghost\"") && fin.contains("class=\"robot-ghost\""));
+    assert!(fin.contains("final state"));
+    assert_ne!(fin, svg);
+
+    // Local contracts: sweeps instead of freespace.
+    let run = c3c(&["render", TOY, "--plan", s(&plan), "--contracts", "local"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let local = run.text();
+    assert!(local.contains("class=\"sweeps\"") && !local.contains("class=\"freespace\""));
+}
+
+#[test]
+fn a_plan_for_another_problem_is_rejected() {
+    let dir = temp_dir("other-problem");
+    let plan = plan_file(&dir, CORRIDOR);
+    let run = c3c(&["render", TOY, "--plan", s(&plan)]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("the plan is for problem `corridor`, not `toy`"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stdout.is_empty());
+    assert!(!run.stderr.contains("bug in c3c"));
+}
+
+#[test]
+fn broken_plans_are_errors_not_panics() {
+    let dir = temp_dir("broken");
+    let plan = plan_file(&dir, TOY);
+    let good = read_json(&plan);
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).expect("write");
+        p
+    };
+    let renamed = good.to_string().replace("\"cart\"", "\"wagon\"");
+    let mut wrong_start = good.clone();
+    wrong_start["initial"]["robot"]["pose"] = json!([9.0, 1.0, 0.0]);
+    let cases: Vec<(PathBuf, &str)> = vec![
+        (write("renamed.json", &renamed), "body `wagon`"),
+        (
+            write("truncated.json", "{\"format\": \"c3c-plan/1\""),
+            "is not JSON",
+        ),
+        (
+            write("world.json", "{\"format\": \"c3c-world/1\"}"),
+            "not `c3c-plan/1`",
+        ),
+        (
+            write("start.json", &wrong_start.to_string()),
+            "initial state does not match",
+        ),
+        (dir.join("missing.json"), "cannot read plan"),
+    ];
+    for (path, message) in cases {
+        let run = c3c(&["render", TOY, "--plan", s(&path)]);
+        assert_eq!(run.code, Some(2), "{}: {}", path.display(), run.stderr);
+        assert!(
+            run.stderr.contains(message),
+            "{}: expected `{message}` in: {}",
+            path.display(),
+            run.stderr
+        );
+        assert!(!run.stderr.contains("bug in c3c"), "{}", run.stderr);
+    }
+}
+
+#[test]
+fn library_rejects_malformed_steps() {
+    let inst = toy();
+    let opts = RenderOptions::default();
+    let base = |steps: Value| json!({"format": "c3c-plan/1", "problem": "toy", "domain": "minitaur", "steps": steps});
+    let robot =
+        |pose: Value, on: Value| json!({"robot": {"pose": pose, "on": on, "holding": null}});
+    let bad = [
+        json!({"format": "c3c-plan/1", "problem": "toy", "domain": "minitaur"}),
+        base(json!("no")),
+        base(json!([{"action": "fly", "state": robot(json!([1, 3, 0]), json!("ground"))}])),
+        base(json!([{"action": "move", "state": robot(json!([1, "x", 0]), json!("ground"))}])),
+        base(json!([{"action": "move", "state": robot(json!([1, 3]), json!("ground"))}])),
+        base(json!([{"action": "move", "state": robot(json!([1, 3, 0]), json!("moon"))}])),
+        base(json!([{"action": "move", "state": robot(json!([1, 3, 0]), json!(7))}])),
+        base(json!([{"action": "move"}])),
+        base(
+            json!([{"action": "move", "state": {"robot": {"pose": [1, 3, 0], "on": "ground"},
+                                                  "bodies": {"obstacle": {"pose": [0, 0, 0], "on": "ground"}}}}]),
+        ),
+        json!({"format": "c3c-plan/1", "problem": "toy", "domain": "other", "steps": []}),
+        json!([1, 2, 3]),
+        base(json!([{"action": "move", "state": robot(json!([1e300, 3, 0]), json!("ground"))}])),
+    ];
+    for plan in &bad {
+        let r = render_svg(&inst, Some(plan), &opts);
+        assert!(r.is_err(), "accepted {plan}");
+    }
+    // A hand-written plan of one walk is fine, and numbered.
+    let ok =
+        base(json!([{"action": "move", "state": robot(json!([2, 4.5, 1.0]), json!("ground"))}]));
+    let svg = render_svg(&inst, Some(&ok), &opts).expect("renders");
+    assert_eq!(texts(&svg, "step-label"), vec!["1".to_string()]);
+    let png = svg_to_png(&svg, 0.5).expect("PNG");
+    png_size(&png);
+    assert!(svg_to_png(&svg, 0.0).is_err());
+    assert!(svg_to_png("not svg", 1.0).is_err());
+}

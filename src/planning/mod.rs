@@ -155,7 +155,7 @@ pub struct Planner<'i> {
 
 /// What the heuristic of a state depends on: its discrete part, which goals hold, and the
 /// geometric relaxed preconditions.
-type HeuristicKey = (Vec<i64>, Vec<bool>, Vec<Vec<usize>>);
+type HeuristicKey = (Vec<i64>, Vec<bool>, Vec<(usize, Vec<usize>)>);
 
 impl<'i> Planner<'i> {
     pub fn new(inst: &'i Instance, opts: &Options) -> Planner<'i> {
@@ -256,14 +256,22 @@ impl<'i> Planner<'i> {
     }
 
     fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
-        let extra = self
-            .relax
-            .geometric_pre(self.inst, s, Some(&self.providers));
-        let key = (s.discrete_key(), goal.to_vec(), extra);
+        // The freespace view of a region goal (which movable bodies are in the way) is the
+        // global contract's knowledge: the local baseline plans without it.
+        let view = (self.providers.mode == Mode::Global).then_some(&self.providers);
+        let extra = self.relax.geometric_pre(self.inst, s, view);
+        // Most entries are empty: the key keeps only the others.
+        let sparse: Vec<(usize, Vec<usize>)> = extra
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| !e.is_empty())
+            .map(|(i, e)| (i, e.clone()))
+            .collect();
+        let key = (s.discrete_key(), goal.to_vec(), sparse);
         if let Some(h) = self.h_cache.get(&key) {
             return *h;
         }
-        let h = self.relax.h(s, goal, &key.2);
+        let h = self.relax.h(s, goal, &extra);
         self.h_cache.insert(key, h);
         h
     }

@@ -14,6 +14,7 @@ pub mod driver;
 pub mod geometry;
 pub mod model;
 pub mod planning;
+pub mod plots;
 pub mod render;
 pub mod samplers;
 pub mod scenarios;

@@ -221,19 +221,19 @@ pub fn compile_generated(name: &str, text: &str) -> Result<Instance, String> {
             render_human(&d, sources, false)
         )
     };
-    let dom_ast = reader::read_file(dom_id, crate::MINITAUR_DOMAIN)
-        .map_err(|d| render(d.into_vec(), &sources))?;
-    let prob_ast = reader::read_file(prob_id, text).map_err(|d| render(d.into_vec(), &sources))?;
+    let dom_ast =
+        reader::read_file(dom_id, crate::MINITAUR_DOMAIN).map_err(|d| render(d.items, &sources))?;
+    let prob_ast = reader::read_file(prob_id, text).map_err(|d| render(d.items, &sources))?;
     let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
         return Err(render(vec![], &sources));
     };
     let (domain, diags) = crate::model::check::check_domain(&dom_ast);
     let Some(domain) = domain else {
-        return Err(render(diags.into_vec(), &sources));
+        return Err(render(diags.items, &sources));
     };
     let (problem, diags) = crate::model::problem::check_problem(&prob_ast, &domain);
     let Some(problem) = problem else {
-        return Err(render(diags.into_vec(), &sources));
+        return Err(render(diags.items, &sources));
     };
     Ok(Instance::compile(domain, problem))
 }

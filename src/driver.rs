@@ -31,27 +31,35 @@ impl Loaded {
 /// Largest input file accepted (bytes).
 pub const MAX_FILE_SIZE: u64 = 256 * 1024 * 1024;
 
-fn read_source(sources: &mut SourceMap, path: &Path) -> Result<usize, Diagnostic> {
+fn read_source(sources: &mut SourceMap, path: &Path) -> Result<usize, Box<Diagnostic>> {
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
+    let meta = std::fs::metadata(path).map_err(|e| {
+        Box::new(Diagnostic::global(
+            codes::IO,
+            format!("cannot read `{name}`: {e}"),
+        ))
+    })?;
     if meta.is_dir() {
-        return Err(Diagnostic::global(
+        return Err(Box::new(Diagnostic::global(
             codes::IO,
             format!("`{name}` is a directory, not a .c3 file"),
-        ));
+        )));
     }
     if meta.len() > MAX_FILE_SIZE {
-        return Err(Diagnostic::global(
+        return Err(Box::new(Diagnostic::global(
             codes::IO,
             format!(
                 "`{name}` is {} bytes, more than the {MAX_FILE_SIZE} bytes c3c reads",
                 meta.len()
             ),
-        ));
+        )));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| Diagnostic::global(codes::IO, format!("cannot read `{name}`: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| {
+        Box::new(Diagnostic::global(
+            codes::IO,
+            format!("cannot read `{name}`: {e}"),
+        ))
+    })?;
     match String::from_utf8(bytes) {
         Ok(text) => Ok(sources.add(name, text)),
         Err(e) => {
@@ -62,13 +70,21 @@ fn read_source(sources: &mut SourceMap, path: &Path) -> Result<usize, Diagnostic
             let byte = bytes.get(at).copied().unwrap_or(0);
             let text = String::from_utf8_lossy(&bytes).into_owned();
             let id = sources.add(name.clone(), text);
-            let end = sources.files[id].text[at..].chars().next().map(|c| at + c.len_utf8()).unwrap_or(at);
-            Err(Diagnostic::error(
-                codes::IO,
-                format!("`{name}` is not UTF-8 text: invalid byte 0x{byte:02x} at byte offset {at}"),
-                Label::new(Span::new(id, at, end), "not UTF-8"),
-            )
-            .with_help("a .c3 file is plain text; is this a binary file?"))
+            let end = sources.files[id].text[at..]
+                .chars()
+                .next()
+                .map(|c| at + c.len_utf8())
+                .unwrap_or(at);
+            Err(Box::new(
+                Diagnostic::error(
+                    codes::IO,
+                    format!(
+                        "`{name}` is not UTF-8 text: invalid byte 0x{byte:02x} at byte offset {at}"
+                    ),
+                    Label::new(Span::new(id, at, end), "not UTF-8"),
+                )
+                .with_help("a .c3 file is plain text; is this a binary file?"),
+            ))
         }
     }
 }
@@ -82,7 +98,7 @@ fn read_as(
     let id = match read_source(sources, path) {
         Ok(id) => id,
         Err(d) => {
-            diags.push(d);
+            diags.push(*d);
             return None;
         }
     };
@@ -196,7 +212,8 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
 // ------------------------------------------------------------------------------- output
 
 fn pose_json(p: &crate::geometry::Pose) -> Json {
-    let r = |x: f64| (x * 1e6).round() / 1e6;
+    // On the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
+    let r = |x: f64| (x * 1e9).round() / 1e9;
     json!([r(p.x), r(p.y), r(p.theta)])
 }
 

@@ -50,6 +50,8 @@ pub struct Config {
 #[derive(Clone, Debug)]
 pub struct Pruned {
     pub action: usize,
+    /// The parameter binding, as in [`GroundAction::binding`].
+    pub binding: Vec<Value>,
     pub label: String,
     pub reason: String,
 }
@@ -223,6 +225,7 @@ impl Instance {
                     }),
                     Err(reason) => pruned.push(Pruned {
                         action: ai,
+                        binding: binding.clone(),
                         label,
                         reason,
                     }),

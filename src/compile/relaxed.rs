@@ -461,19 +461,42 @@ impl Relaxation {
 
     /// Pruned groundings whose effects would have achieved (var = value), with their reasons.
     fn pruned_achievers(&self, inst: &Instance, g: usize, value: i64) -> Vec<String> {
+        let gv = &inst.vars[g];
         let mut out = vec![];
         for p in &inst.pruned {
-            let a = &inst.domain.actions[p.action];
-            let gv = &inst.vars[g];
-            let writes = a.effects.iter().any(|e| {
+            // Only groundings whose effects would assign exactly this variable this value.
+            let writes = inst.domain.actions[p.action].effects.iter().any(|e| {
+                let args: Option<Vec<usize>> = e
+                    .args
+                    .iter()
+                    .map(|t| inst.static_value(t, &p.binding).and_then(|v| v.as_obj()))
+                    .collect();
                 e.var == gv.var
-                    && match &e.value {
-                        Term::Object(o) => *o as i64 == value,
-                        Term::None => value == -1,
-                        _ => true,
-                    }
+                    && args.as_deref() == Some(gv.args.as_slice())
+                    && inst
+                        .static_value(&e.value, &p.binding)
+                        .is_some_and(|v| vkey(&v) == value)
             });
-            if writes && label_mentions_value(&p.label, inst, value) {
+            // ... and that do not already need it (`jump` from the goal onto the goal).
+            let needs_it =
+                inst.domain.actions[p.action]
+                    .requirement
+                    .iter()
+                    .any(|c| match &c.cond {
+                        Cond::Eq(Term::Var(v, args), x) | Cond::Eq(x, Term::Var(v, args)) => {
+                            let args: Option<Vec<usize>> = args
+                                .iter()
+                                .map(|t| inst.static_value(t, &p.binding).and_then(|v| v.as_obj()))
+                                .collect();
+                            *v == gv.var
+                                && args.as_deref() == Some(gv.args.as_slice())
+                                && inst
+                                    .static_value(x, &p.binding)
+                                    .is_some_and(|v| vkey(&v) == value)
+                        }
+                        _ => false,
+                    });
+            if writes && !needs_it {
                 out.push(format!("{} is impossible: {}", p.label, p.reason));
             }
         }
@@ -485,14 +508,6 @@ impl Relaxation {
         let (_, act) = self.costs(&inst.init, &[]);
         act.iter().map(Option::is_some).collect()
     }
-}
-
-fn label_mentions_value(label: &str, inst: &Instance, value: i64) -> bool {
-    if value < 0 {
-        return true;
-    }
-    let name = &inst.problem.objects[value as usize].0;
-    label.split(['(', ')', ',', ' ']).any(|w| w == name)
 }
 
 fn atom_for(

@@ -14,8 +14,8 @@ use std::time::Duration;
 const EXIT_HELP: &str = "\
 Exit codes:
   0  success: a plan was found (plan), no findings (lint), output written (world)
-  1  no plan (status unsolved or infeasible), or lint findings
-  2  usage or input error: bad arguments, unreadable or invalid files
+  1  no plan (status unsolved or infeasible), or lint findings (lint reports invalid files as findings)
+  2  usage or input error: bad arguments, unreadable files, invalid files (plan, world, render)
   3  internal error: a bug in c3c";
 
 #[derive(Parser)]
@@ -330,6 +330,13 @@ fn run(cli: Cli) -> ExitCode {
             }
             if loaded.diagnostics.is_empty() {
                 ExitCode::SUCCESS
+            } else if loaded
+                .diagnostics
+                .iter()
+                .any(|d| d.code == c3c::diagnostics::codes::IO)
+            {
+                // A file that cannot be read is an input error, not a finding.
+                ExitCode::from(2)
             } else {
                 ExitCode::from(1)
             }
@@ -405,6 +412,10 @@ fn run(cli: Cli) -> ExitCode {
             format: _,
             output,
         } => {
+            if let Err(e) = std::fs::metadata(&problem) {
+                eprintln!("error: cannot read `{}`: {e}", problem.display());
+                return ExitCode::from(2);
+            }
             let domain = domain.or_else(|| guess_domain(&problem));
             let Some(domain) = domain else {
                 eprintln!(

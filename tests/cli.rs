@@ -351,17 +351,17 @@ fn missing_files_exit_2_naming_them() {
     }
 }
 
-/// docs/lints.md: `c3c lint` exits 1 for "at least one finding (error or warning), including
-/// unreadable or invalid files"; the finding is E0001 with no location.
+/// docs/lints.md: `c3c lint` exits 2 for a file it cannot read, still reported as the
+/// diagnostic E0001 with no location.
 #[test]
-fn lint_of_a_missing_file_is_a_finding() {
+fn lint_of_a_missing_file_is_an_input_error() {
     let dir = temp_dir("missing-lint");
     let nope = dir.join("nope.c3");
     let r = c3c(&["lint", s(&nope)]);
-    assert_eq!(r.code, Some(1), "{}{}", r.stdout, r.stderr);
+    assert_eq!(r.code, Some(2), "{}{}", r.stdout, r.stderr);
     assert!(r.stdout.contains(s(&nope)), "{}", r.stdout);
     let r = c3c(&["lint", s(&nope), "--format", "json"]);
-    assert_eq!(r.code, Some(1));
+    assert_eq!(r.code, Some(2));
     let v = r.json();
     assert_eq!(v["format"], "c3c-diagnostics/1");
     let d = &v["diagnostics"][0];

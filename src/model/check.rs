@@ -4,7 +4,7 @@
 use super::types::{builtin_id, Builtin, Ty, TypeTable};
 use super::*;
 use crate::builtins::{self, Slot};
-use crate::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
+use crate::diagnostics::{codes, did_you_mean, plural, Diagnostic, Diagnostics, Label};
 use crate::syntax::ast;
 use std::collections::{HashMap, HashSet};
 
@@ -137,13 +137,17 @@ impl<'d> Checker<'d> {
             ast::Expr::Param(id) => match scope.params.iter().position(|(n, _, _)| *n == id.name) {
                 Some(i) => Some((Term::Param(i), scope.params[i].1.clone())),
                 None => {
-                    self.diags.push(unknown_parameter(id, scope.params.iter().map(|(n, _, _)| n.as_str())));
+                    self.diags.push(unknown_parameter(
+                        id,
+                        scope.params.iter().map(|(n, _, _)| n.as_str()),
+                    ));
                     None
                 }
             },
             ast::Expr::Name(id) if id.name == "none" => Some((Term::None, Ty::of(Builtin::None))),
             ast::Expr::Name(id) => match scope.objects.iter().position(|(n, _, _)| *n == id.name) {
                 Some(i) => Some((Term::Object(i), scope.objects[i].1.clone())),
+                None if self.rejected.contains(&id.name) => None,
                 None => {
                     let mut d = unknown(
                         id.span,
@@ -173,14 +177,10 @@ impl<'d> Checker<'d> {
     }
 
     fn call_term(&mut self, c: &ast::Call, scope: &Scope) -> Option<(Term, Ty)> {
-        if let Some(vi) = self.variables.iter().position(|v| v.name == c.name.name) {
-            let v = &self.variables[vi];
-            let expected: Vec<(String, Ty)> = v
-                .params
-                .iter()
-                .map(|t| (String::new(), t.clone()))
-                .collect();
-            let args = self.args(c, &expected, "state variable", v.span, scope)?;
+        if let Some(vi) = self.variable(&c.name.name) {
+            let variables = self.variables;
+            let v = &variables[vi];
+            let args = self.args(c, &v.signature, "state variable", v.span, scope)?;
             return Some((Term::Var(vi, args), v.value.clone()));
         }
         if let Some(f) = builtins::function(&c.name.name) {
@@ -192,12 +192,21 @@ impl<'d> Checker<'d> {
             let args = self.args_builtin(c, &expected, "function", scope)?;
             return Some((Term::Func(f.func, args), Ty::of(f.result)));
         }
-        if self.contracts.iter().any(|k| k.name == c.name.name) {
-            self.diags.push(Diagnostic::error(
-                codes::TYPE_MISMATCH,
-                format!("contract `{}` is a condition, not a value", c.name.name),
-                Label::new(c.name.span, "used as a value here"),
-            ));
+        if let Some(ci) = self.contract(&c.name.name) {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!("contract `{}` is a condition, not a value", c.name.name),
+                    Label::new(c.name.span, "used as a value here"),
+                )
+                .with_secondary(Label::new(
+                    self.contracts[ci].span,
+                    format!("`{}` is declared here", c.name.name),
+                )),
+            );
+            return None;
+        }
+        if self.rejected.contains(&c.name.name) {
             return None;
         }
         let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
@@ -211,6 +220,40 @@ impl<'d> Checker<'d> {
         None
     }
 
+    /// `(?r - robot ?s - body)`, or `(robot body)` for unnamed parameters.
+    fn signature_text(&self, expected: &[(String, Ty)]) -> String {
+        let parts: Vec<String> = expected
+            .iter()
+            .map(|(n, t)| {
+                if n.is_empty() {
+                    self.types.display(t)
+                } else {
+                    format!("?{n} - {}", self.types.display(t))
+                }
+            })
+            .collect();
+        format!("({})", parts.join(" "))
+    }
+
+    fn arity_error(&self, c: &ast::Call, expected: &[(String, Ty)], kind: &str) -> Diagnostic {
+        let given = c.args.len();
+        Diagnostic::error(
+            codes::WRONG_ARITY,
+            format!(
+                "{kind} `{}` takes {}, but {given} {} given",
+                c.name.name,
+                plural(expected.len(), "argument"),
+                if given == 1 { "was" } else { "were" }
+            ),
+            Label::new(c.span, format!("{} here", plural(given, "argument"))),
+        )
+        .with_help(format!(
+            "`{}` takes {}",
+            c.name.name,
+            self.signature_text(expected)
+        ))
+    }
+
     fn args_builtin(
         &mut self,
         c: &ast::Call,
@@ -219,19 +262,11 @@ impl<'d> Checker<'d> {
         scope: &Scope,
     ) -> Option<Vec<Term>> {
         if c.args.len() != expected.len() {
-            self.diags.push(Diagnostic::error(
-                codes::WRONG_ARITY,
-                format!(
-                    "{kind} `{}` takes {} argument(s), but {} were given",
-                    c.name.name,
-                    expected.len(),
-                    c.args.len()
-                ),
-                Label::new(c.span, format!("{} argument(s) here", c.args.len())),
-            ));
+            let d = self.arity_error(c, expected, kind);
+            self.diags.push(d);
             return None;
         }
-        self.typed_args(c, expected, scope)
+        self.typed_args(c, expected, scope, None)
     }
 
     /// Checks arity and argument types of a call against a declaration.
@@ -244,43 +279,25 @@ impl<'d> Checker<'d> {
         scope: &Scope,
     ) -> Option<Vec<Term>> {
         if c.args.len() != expected.len() {
-            self.diags.push(
-                Diagnostic::error(
-                    codes::WRONG_ARITY,
-                    format!(
-                        "{kind} `{}` takes {} argument(s), but {} were given",
-                        c.name.name,
-                        expected.len(),
-                        c.args.len()
-                    ),
-                    Label::new(c.span, format!("{} argument(s) here", c.args.len())),
-                )
+            let d = self
+                .arity_error(c, expected, kind)
                 .with_secondary(Label::new(
                     decl,
                     format!("`{}` is declared here", c.name.name),
-                )),
-            );
+                ));
+            self.diags.push(d);
             return None;
         }
-        let r = self.typed_args(c, expected, scope);
-        if r.is_none() {
-            if let Some(last) = self.diags.items.last_mut() {
-                if last.code == codes::TYPE_MISMATCH && last.secondary.is_empty() {
-                    last.secondary.push(Label::new(
-                        decl,
-                        format!("`{}` is declared here", c.name.name),
-                    ));
-                }
-            }
-        }
-        r
+        self.typed_args(c, expected, scope, Some(decl))
     }
 
+    /// Argument types; each mismatch also points at the declaration `decl` when there is one.
     fn typed_args(
         &mut self,
         c: &ast::Call,
         expected: &[(String, Ty)],
         scope: &Scope,
+        decl: Option<Span>,
     ) -> Option<Vec<Term>> {
         let mut out = vec![];
         let mut ok = true;
@@ -291,9 +308,9 @@ impl<'d> Checker<'d> {
                         let which = if pname.is_empty() {
                             format!("argument {}", i + 1)
                         } else {
-                            format!("argument {} (`{pname}`)", i + 1)
+                            format!("argument {} (`?{pname}`)", i + 1)
                         };
-                        self.diags.push(Diagnostic::error(
+                        let mut d = Diagnostic::error(
                             codes::TYPE_MISMATCH,
                             format!(
                                 "{which} of `{}` must be {}, but this is {}",
@@ -302,7 +319,18 @@ impl<'d> Checker<'d> {
                                 self.types.display(&ty)
                             ),
                             Label::new(a.span(), format!("this is {}", self.types.display(&ty))),
-                        ));
+                        );
+                        if let Some(decl) = decl {
+                            d = d.with_secondary(Label::new(
+                                decl,
+                                format!(
+                                    "`{}` is declared here, with {}",
+                                    c.name.name,
+                                    self.signature_text(expected)
+                                ),
+                            ));
+                        }
+                        self.diags.push(d);
                         ok = false;
                     }
                     out.push(t);
@@ -345,8 +373,11 @@ impl<'d> Checker<'d> {
                 Some(CondAt { cond, span })
             }
             ast::Condition::Call(call) => {
-                let Some(ci) = self.contracts.iter().position(|k| k.name == call.name.name) else {
-                    if self.variables.iter().any(|v| v.name == call.name.name) {
+                let Some(ci) = self.contract(&call.name.name) else {
+                    if self.rejected.contains(&call.name.name) {
+                        return None;
+                    }
+                    if self.variable(&call.name.name).is_some() {
                         self.diags.push(
                             Diagnostic::error(
                                 codes::TYPE_MISMATCH,
@@ -359,19 +390,25 @@ impl<'d> Checker<'d> {
                             .with_help(format!("compare it: `(= ({} ...) VALUE)`", call.name.name)),
                         );
                     } else {
-                        self.diags.push(unknown(
+                        let mut d = unknown(
                             call.name.span,
                             "contract",
                             &call.name.name,
                             self.contracts.iter().map(|k| k.name.as_str()).collect(),
-                        ));
+                        );
+                        if d.help.is_none() && builtins::contract(&call.name.name).is_some() {
+                            d = d.with_help(format!(
+                                "`{0}` is a contract provider: declare a contract bound to it, `(:contract NAME :parameters (...) :provider {0})`, and call that",
+                                call.name.name
+                            ));
+                        }
+                        self.diags.push(d);
                     }
                     return None;
                 };
-                let k = &self.contracts[ci];
-                let expected = k.params.clone();
-                let decl = k.span;
-                let args = self.args(call, &expected, "contract", decl, scope)?;
+                let contracts = self.contracts;
+                let k = &contracts[ci];
+                let args = self.args(call, &k.params, "contract", k.span, scope)?;
                 Some(CondAt {
                     cond: Cond::Contract(ci, args),
                     span,
@@ -427,9 +464,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             }
             continue;
         }
-        types.names.push(td.name.name.clone());
-        types.parent.push(None);
-        types.spans.push(Some(td.name.span));
+        types.add(&td.name.name, Some(td.name.span));
     }
     pending.retain(|td| {
         types
@@ -473,30 +508,31 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         }
     }
 
+    // Names whose declaration was rejected (the error is reported once, at the declaration).
+    let mut rejected: HashSet<String> = HashSet::new();
+
     let mut variables: Vec<Variable> = vec![];
     {
-        let mut ck = Checker {
-            types: &types,
-            variables: &[],
-            contracts: &[],
-            diags: &mut diags,
-        };
+        let mut ck = Checker::new(&types, &[], &[], &mut diags);
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         for v in &d.variables {
-            if let Some(first) = variables.iter().find(|x| x.name == v.name.name) {
-                let first = first.span;
+            if let Some(first) = seen.get(v.name.name.as_str()) {
                 ck.diags.push(duplicate(
                     "state variable",
                     &v.name.name,
                     v.name.span,
-                    first,
+                    *first,
                 ));
                 continue;
             }
+            seen.insert(&v.name.name, v.name.span);
             let Some(params) = ck.params(&v.params, &format!("state variable `{}`", v.name.name))
             else {
+                rejected.insert(v.name.name.clone());
                 continue;
             };
             let Some(value) = ck.resolve_type(&v.value) else {
+                rejected.insert(v.name.name.clone());
                 continue;
             };
             for (n, t, s) in &params {
@@ -528,6 +564,10 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             };
             variables.push(Variable {
                 name: v.name.name.clone(),
+                signature: params
+                    .iter()
+                    .map(|(n, t, _)| (n.clone(), t.clone()))
+                    .collect(),
                 params: params.into_iter().map(|(_, t, _)| t).collect(),
                 value,
                 world,
@@ -535,33 +575,36 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             });
         }
     }
-    check_world_bindings(&types, &variables, d, &mut diags);
+    // A variable bound with the wrong signature is rejected: its uses, written for the
+    // signature the binding needs, would only repeat the error.
+    for name in check_world_bindings(&types, &variables, d, &mut diags) {
+        variables.retain(|v| v.name != name);
+        rejected.insert(name);
+    }
 
     // Contracts.
     let mut contracts: Vec<Contract> = vec![];
     {
-        let mut ck = Checker {
-            types: &types,
-            variables: &variables,
-            contracts: &[],
-            diags: &mut diags,
-        };
+        let mut ck = Checker::new(&types, &variables, &[], &mut diags);
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         for c in &d.contracts {
-            if let Some(first) = contracts.iter().find(|x| x.name == c.name.name) {
-                let first = first.span;
+            if let Some(first) = seen.get(c.name.name.as_str()) {
                 ck.diags
-                    .push(duplicate("contract", &c.name.name, c.name.span, first));
+                    .push(duplicate("contract", &c.name.name, c.name.span, *first));
                 continue;
             }
+            seen.insert(&c.name.name, c.name.span);
             let Some(sig) = builtins::contract(&c.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &c.provider,
                     "contract",
                     builtins::CONTRACTS.iter().map(|s| s.name).collect(),
                 ));
+                rejected.insert(c.name.name.clone());
                 continue;
             };
             let Some(params) = ck.params(&c.params, &format!("contract `{}`", c.name.name)) else {
+                rejected.insert(c.name.name.clone());
                 continue;
             };
             if !signature_fits(
@@ -573,6 +616,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 "contract",
                 c.span,
             ) {
+                rejected.insert(c.name.name.clone());
                 continue;
             }
             contracts.push(Contract {
@@ -587,32 +631,30 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Samplers.
     let mut samplers: Vec<Sampler> = vec![];
     {
-        let mut ck = Checker {
-            types: &types,
-            variables: &variables,
-            contracts: &contracts,
-            diags: &mut diags,
-        };
+        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
+        ck.rejected = std::mem::take(&mut rejected);
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         for s in &d.samplers {
-            if let Some(first) = samplers.iter().find(|x| x.name == s.name.name) {
-                let first = first.span;
+            if let Some(first) = seen.get(s.name.name.as_str()) {
                 ck.diags
-                    .push(duplicate("sampler", &s.name.name, s.name.span, first));
+                    .push(duplicate("sampler", &s.name.name, s.name.span, *first));
                 continue;
             }
+            seen.insert(&s.name.name, s.name.span);
             let Some(sig) = builtins::sampler(&s.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &s.provider,
                     "sampler",
                     builtins::SAMPLERS.iter().map(|s| s.name).collect(),
                 ));
+                ck.rejected.insert(s.name.name.clone());
                 continue;
             };
             let what = format!("sampler `{}`", s.name.name);
-            let Some(inputs) = ck.params(&s.inputs, &what) else {
-                continue;
-            };
-            let Some(outputs) = ck.params(&s.outputs, &what) else {
+            let (Some(inputs), Some(outputs)) =
+                (ck.params(&s.inputs, &what), ck.params(&s.outputs, &what))
+            else {
+                ck.rejected.insert(s.name.name.clone());
                 continue;
             };
             if let Some((n, _, sp)) = inputs
@@ -627,6 +669,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     ),
                     Label::new(*sp, "declared as input here"),
                 ));
+                ck.rejected.insert(s.name.name.clone());
                 continue;
             }
             if !signature_fits(
@@ -646,10 +689,12 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 "sampler (outputs)",
                 s.span,
             ) {
+                ck.rejected.insert(s.name.name.clone());
                 continue;
             }
             // Certified facts: each must be guaranteed by the provider.
             let mut certified = vec![];
+            let mut all_checked = true;
             let all: Vec<(String, Ty, Span)> =
                 inputs.iter().chain(outputs.iter()).cloned().collect();
             for fact in &s.certified {
@@ -663,6 +708,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     ..
                 }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope)
                 else {
+                    all_checked = false;
                     continue;
                 };
                 let mut slots = vec![];
@@ -681,6 +727,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                         .iter()
                         .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
                 if !guaranteed {
+                    all_checked = false;
                     let offers: Vec<String> = sig
                         .certifies
                         .iter()
@@ -698,25 +745,37 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                                         .unwrap_or_default(),
                                 })
                                 .collect();
-                            format!("({} {})", builtins::contract_sig(*k).name, args.join(" "))
+                            let provider = builtins::contract_sig(*k).name;
+                            match contracts.iter().find(|c| c.provider == *k) {
+                                Some(c) => format!("`({} {})`", c.name, args.join(" ")),
+                                None => format!(
+                                    "`(C {})` for a contract C bound to provider `{provider}`",
+                                    args.join(" ")
+                                ),
+                            }
                         })
                         .collect();
                     ck.diags.push(
                         Diagnostic::error(
                             codes::BAD_CERTIFICATE,
                             format!(
-                                "sampler provider `{}` does not guarantee this fact",
-                                sig.name
+                                "sampler provider `{}` does not guarantee `{}`",
+                                sig.name,
+                                fact_text(fact)
                             ),
                             Label::new(fact.span, "not certified by the provider"),
                         )
+                        .with_secondary(Label::new(
+                            s.provider.span,
+                            format!("`{}` is chosen here", sig.name),
+                        ))
                         .with_note(format!(
                             "`{}` is bound to the `{}` contract provider",
                             contracts[ci].name,
                             builtins::contract_sig(kind).name
                         ))
                         .with_help(format!(
-                            "`{}` certifies, with a contract bound to that provider: {}",
+                            "`{}` certifies only {}",
                             sig.name,
                             offers.join(", ")
                         )),
@@ -729,7 +788,8 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 });
             }
             for (oi, (n, _, sp)) in outputs.iter().enumerate() {
-                if !certified.iter().any(|c| c.args.contains(&Slot::Out(oi))) {
+                // A fact that failed to check may have mentioned it: no warning then.
+                if all_checked && !certified.iter().any(|c| c.args.contains(&Slot::Out(oi))) {
                     ck.diags.push(
                         Diagnostic::warning(
                             codes::UNCERTIFIED_OUTPUT,
@@ -749,35 +809,33 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 span: s.name.span,
             });
         }
+        rejected = std::mem::take(&mut ck.rejected);
     }
 
     // Actions.
     let mut actions: Vec<Action> = vec![];
     {
-        let mut ck = Checker {
-            types: &types,
-            variables: &variables,
-            contracts: &contracts,
-            diags: &mut diags,
-        };
+        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
+        ck.rejected = std::mem::take(&mut rejected);
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         for a in &d.actions {
-            if let Some(first) = actions.iter().find(|x| x.name == a.name.name) {
-                let first = first.span;
+            if let Some(first) = seen.get(a.name.name.as_str()) {
                 ck.diags
-                    .push(duplicate("action", &a.name.name, a.name.span, first));
+                    .push(duplicate("action", &a.name.name, a.name.span, *first));
                 continue;
             }
+            seen.insert(&a.name.name, a.name.span);
             if let Some(act) = check_action(&mut ck, a, &samplers) {
                 actions.push(act);
             }
         }
     }
+
+    // Usage lints, from the source rather than the checked model, so that an action rejected
+    // for an error does not make what it uses look unused.
+    let usage = Usage::of(d);
     for s in &d.samplers {
-        if !d
-            .actions
-            .iter()
-            .any(|a| a.samples.iter().any(|b| b.call.name.name == s.name.name))
-        {
+        if !usage.sampled.contains(s.name.name.as_str()) {
             diags.push(Diagnostic::warning(
                 codes::UNUSED_SAMPLER,
                 format!("sampler `{}` is never used", s.name.name),
@@ -785,24 +843,19 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             ));
         }
     }
-    for (ci, c) in contracts.iter().enumerate() {
-        let used = actions.iter().any(|a| {
-            a.requirement
-                .iter()
-                .any(|r| matches!(r.cond, Cond::Contract(k, _) if k == ci))
-        }) || samplers
-            .iter()
-            .any(|s| s.certified.iter().any(|f| f.contract == ci));
+    for c in &contracts {
         // Goal tests (e.g. `in-region`) are used by problems, which a domain cannot see.
-        if !used && !crate::builtins::contract_sig(c.provider).goal_test {
+        if !usage.called.contains(c.name.as_str())
+            && !crate::builtins::contract_sig(c.provider).goal_test
+        {
             diags.push(Diagnostic::warning(
                 codes::UNUSED_CONTRACT,
                 format!("contract `{}` is never called", c.name),
-                Label::new(c.span, "no requirement calls it"),
+                Label::new(c.span, "no requirement or certified fact calls it"),
             ));
         }
     }
-    variable_lints(&variables, &actions, &mut diags);
+    variable_lints(&variables, &usage, &mut diags);
 
     if diags.has_errors() {
         return (None, diags);
@@ -819,6 +872,89 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         }),
         diags,
     )
+}
+
+/// `(name args...)` as written, for messages.
+fn fact_text(c: &ast::Call) -> String {
+    let mut out = format!("({}", c.name.name);
+    for a in &c.args {
+        out.push(' ');
+        match a {
+            ast::Expr::Param(i) => out.push_str(&format!("?{}", i.name)),
+            ast::Expr::Name(i) => out.push_str(&i.name),
+            ast::Expr::Number(n, _) => out.push_str(&n.to_string()),
+            ast::Expr::Pose(p, _) => out.push_str(&format!("({} {} {})", p[0], p[1], p[2])),
+            ast::Expr::Call(c) => out.push_str(&fact_text(c)),
+        }
+    }
+    out.push(')');
+    out
+}
+
+/// Which names the actions and samplers of a domain use, as written.
+#[derive(Default)]
+struct Usage<'a> {
+    /// Contracts called in requirements or certified facts.
+    called: HashSet<&'a str>,
+    /// Samplers named in `:sample`.
+    sampled: HashSet<&'a str>,
+    /// State variables assigned by effects.
+    written: HashSet<&'a str>,
+    /// State variables read anywhere in an action (requirements, effect values and targets'
+    /// arguments, sampler arguments, costs).
+    read: HashSet<&'a str>,
+}
+
+impl<'a> Usage<'a> {
+    fn of(d: &'a ast::Domain) -> Usage<'a> {
+        let mut u = Usage::default();
+        for s in &d.samplers {
+            for f in &s.certified {
+                u.called.insert(&f.name.name);
+                u.reads_in_args(&f.args);
+            }
+        }
+        for a in &d.actions {
+            for b in &a.samples {
+                u.sampled.insert(&b.call.name.name);
+                u.reads_in_args(&b.call.args);
+            }
+            for c in &a.requirement {
+                match c {
+                    ast::Condition::Eq(x, y, _) | ast::Condition::Neq(x, y, _) => {
+                        u.reads(x);
+                        u.reads(y);
+                    }
+                    ast::Condition::Call(call) => {
+                        u.called.insert(&call.name.name);
+                        u.reads_in_args(&call.args);
+                    }
+                }
+            }
+            for e in &a.effects {
+                u.written.insert(&e.target.name.name);
+                u.reads_in_args(&e.target.args);
+                u.reads(&e.value);
+            }
+            if let Some(c) = &a.cost {
+                u.reads(c);
+            }
+        }
+        u
+    }
+
+    fn reads(&mut self, e: &'a ast::Expr) {
+        if let ast::Expr::Call(c) = e {
+            self.read.insert(&c.name.name);
+            self.reads_in_args(&c.args);
+        }
+    }
+
+    fn reads_in_args(&mut self, args: &'a [ast::Expr]) {
+        for a in args {
+            self.reads(a);
+        }
+    }
 }
 
 /// A declared signature must fit the provider's: same arity, each declared type within the
@@ -841,13 +977,16 @@ fn signature_fits(
             Diagnostic::error(
                 codes::WRONG_ARITY,
                 format!(
-                    "{kind} `{}` declares {} parameter(s), but provider `{}` takes {}",
+                    "{kind} `{}` declares {}, but provider `{}` takes {}",
                     name.name,
-                    params.len(),
+                    plural(params.len(), "parameter"),
                     provider.name,
                     expected.len()
                 ),
-                Label::new(name.span, format!("{} parameter(s) declared", params.len())),
+                Label::new(
+                    name.span,
+                    format!("{} declared", plural(params.len(), "parameter")),
+                ),
             )
             .with_secondary(Label::new(provider.span, "provider chosen here"))
             .with_help(format!(
@@ -882,12 +1021,14 @@ fn signature_fits(
     ok
 }
 
+/// Checks the `:world` bindings; returns the variables bound with the wrong signature.
 fn check_world_bindings(
     types: &TypeTable,
     vars: &[Variable],
     d: &ast::Domain,
     diags: &mut Diagnostics,
-) {
+) -> Vec<String> {
+    let mut bad = vec![];
     let agent = Ty::from_builtins(&[Builtin::Robot, Builtin::Movable]);
     for role in [WorldRole::Pose, WorldRole::Support, WorldRole::Holding] {
         let bound: Vec<&Variable> = vars.iter().filter(|v| v.world == Some(role)).collect();
@@ -955,8 +1096,10 @@ fn check_world_bindings(
                 ),
                 Label::new(v.span, format!("expected the signature {text}")),
             ));
+            bad.push(v.name.clone());
         }
     }
+    bad
 }
 
 fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> Option<Action> {
@@ -972,19 +1115,29 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     // Samples.
     let mut samples = vec![];
     let mut bound: HashMap<usize, Span> = HashMap::new();
+    // Parameters of bindings that failed to check: not reported as unsampled as well.
+    let mut failed: HashSet<usize> = HashSet::new();
     for b in &a.samples {
+        let outputs_of_b = b
+            .outputs
+            .iter()
+            .filter_map(|o| params.iter().position(|(n, _, _)| *n == o.name));
         let Some(si) = samplers.iter().position(|s| s.name == b.call.name.name) else {
-            ck.diags.push(unknown(
-                b.call.name.span,
-                "sampler",
-                &b.call.name.name,
-                samplers.iter().map(|s| s.name.as_str()).collect(),
-            ));
+            if !ck.rejected.contains(&b.call.name.name) {
+                ck.diags.push(unknown(
+                    b.call.name.span,
+                    "sampler",
+                    &b.call.name.name,
+                    samplers.iter().map(|s| s.name.as_str()).collect(),
+                ));
+            }
+            failed.extend(outputs_of_b);
             ok = false;
             continue;
         };
         let s = &samplers[si];
         let Some(args) = ck.args(&b.call, &s.inputs, "sampler", s.span, &scope) else {
+            failed.extend(outputs_of_b);
             ok = false;
             continue;
         };
@@ -993,26 +1146,30 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 Diagnostic::error(
                     codes::WRONG_ARITY,
                     format!(
-                        "sampler `{}` has {} output(s), but {} parameter(s) receive them",
+                        "sampler `{}` has {}, but {} {} them",
                         s.name,
-                        s.outputs.len(),
-                        b.outputs.len()
+                        plural(s.outputs.len(), "output"),
+                        plural(b.outputs.len(), "parameter"),
+                        if b.outputs.len() == 1 {
+                            "receives"
+                        } else {
+                            "receive"
+                        }
                     ),
                     Label::new(b.span, "in this binding"),
                 )
                 .with_secondary(Label::new(s.span, format!("`{}` is declared here", s.name))),
             );
+            failed.extend(outputs_of_b);
             ok = false;
             continue;
         }
         let mut outputs = vec![];
         for (o, (_, oty)) in b.outputs.iter().zip(&s.outputs) {
             let Some(pi) = params.iter().position(|(n, _, _)| *n == o.name) else {
-                ck.diags.push(unknown(
-                    o.span,
-                    "parameter",
-                    &format!("?{}", o.name),
-                    params.iter().map(|(n, _, _)| n.as_str()).collect(),
+                ck.diags.push(unknown_parameter(
+                    o,
+                    params.iter().map(|(n, _, _)| n.as_str()),
                 ));
                 ok = false;
                 continue;
@@ -1039,9 +1196,14 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                         o.name,
                         ck.types.display(&params[pi].1)
                     ),
-                    Label::new(o.span, "type differs"),
+                    Label::new(
+                        o.span,
+                        format!("`?{}` is {}", o.name, ck.types.display(&params[pi].1)),
+                    ),
                 ));
                 ok = false;
+                failed.insert(pi);
+                continue;
             }
             bound.insert(pi, o.span);
             outputs.push(pi);
@@ -1056,7 +1218,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     let mut out_params = vec![];
     for (i, (n, t, s)) in params.iter().enumerate() {
         let continuous = ck.types.is_continuous(t);
-        if continuous && !bound.contains_key(&i) {
+        if continuous && !bound.contains_key(&i) && !failed.contains(&i) {
             ck.diags.push(
                 Diagnostic::error(
                     codes::UNSAMPLED_PARAMETER,
@@ -1098,11 +1260,11 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     // Effects.
     let mut effects: Vec<Effect> = vec![];
     for e in &a.effects {
-        let Some(vi) = ck
-            .variables
-            .iter()
-            .position(|v| v.name == e.target.name.name)
-        else {
+        let Some(vi) = ck.variable(&e.target.name.name) else {
+            if ck.rejected.contains(&e.target.name.name) {
+                ok = false;
+                continue;
+            }
             let mut d = unknown(
                 e.target.name.span,
                 "state variable",
@@ -1125,15 +1287,11 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             ok = false;
             continue;
         };
-        let var = &ck.variables[vi];
-        let expected: Vec<(String, Ty)> = var
-            .params
-            .iter()
-            .map(|t| (String::new(), t.clone()))
-            .collect();
+        let variables = ck.variables;
+        let var = &variables[vi];
         let vspan = var.span;
         let vty = var.value.clone();
-        let Some(args) = ck.args(&e.target, &expected, "state variable", vspan, &scope) else {
+        let Some(args) = ck.args(&e.target, &var.signature, "state variable", vspan, &scope) else {
             ok = false;
             continue;
         };
@@ -1240,32 +1398,9 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
     })
 }
 
-fn variable_lints(vars: &[Variable], actions: &[Action], diags: &mut Diagnostics) {
-    for (vi, v) in vars.iter().enumerate() {
-        let written = actions
-            .iter()
-            .any(|a| a.effects.iter().any(|e| e.var == vi));
-        let mut read = false;
-        for a in actions {
-            let mut f = |x: VarId, _: &[Term]| read |= x == vi;
-            for c in &a.requirement {
-                for t in c.cond.terms() {
-                    t.visit_vars(&mut f);
-                }
-            }
-            for e in &a.effects {
-                e.value.visit_vars(&mut f);
-                for t in &e.args {
-                    t.visit_vars(&mut f);
-                }
-            }
-            for s in &a.samples {
-                for t in &s.args {
-                    t.visit_vars(&mut f);
-                }
-            }
-        }
-        if !written {
+fn variable_lints(vars: &[Variable], usage: &Usage, diags: &mut Diagnostics) {
+    for v in vars {
+        if !usage.written.contains(v.name.as_str()) {
             diags.push(
                 Diagnostic::warning(
                     codes::NEVER_WRITTEN,
@@ -1278,7 +1413,7 @@ fn variable_lints(vars: &[Variable], actions: &[Action], diags: &mut Diagnostics
             );
         }
         // World-bound variables are read by the geometry of every contract.
-        if !read && v.world.is_none() {
+        if !usage.read.contains(v.name.as_str()) && v.world.is_none() {
             diags.push(Diagnostic::warning(
                 codes::NEVER_READ,
                 format!("state variable `{}` is never read", v.name),

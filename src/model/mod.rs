@@ -48,6 +48,8 @@ impl WorldRole {
 pub struct Variable {
     pub name: String,
     pub params: Vec<Ty>,
+    /// The parameters' names as declared (without `?`) with their types, for checking calls.
+    pub signature: Vec<(String, Ty)>,
     pub value: Ty,
     pub world: Option<WorldRole>,
     pub span: Span,

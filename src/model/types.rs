@@ -39,6 +39,8 @@ pub struct TypeTable {
     pub names: Vec<String>,
     pub parent: Vec<Option<TypeId>>,
     pub spans: Vec<Option<Span>>,
+    /// Name to id, for the names added through [`TypeTable::add`].
+    index: std::collections::HashMap<String, TypeId>,
 }
 
 impl Default for TypeTable {
@@ -47,11 +49,11 @@ impl Default for TypeTable {
             names: vec![],
             parent: vec![],
             spans: vec![],
+            index: Default::default(),
         };
         for (_, name, parent) in BUILTINS {
-            t.names.push(name.to_string());
-            t.parent.push(parent.map(builtin_id));
-            t.spans.push(None);
+            let id = t.add(name, None);
+            t.parent[id] = parent.map(builtin_id);
         }
         t
     }
@@ -71,8 +73,23 @@ impl Ty {
 }
 
 impl TypeTable {
+    /// Adds a type with no parent yet (the caller checks that the name is new).
+    pub fn add(&mut self, name: &str, span: Option<Span>) -> TypeId {
+        let id = self.names.len();
+        self.names.push(name.to_string());
+        self.parent.push(None);
+        self.spans.push(span);
+        self.index.entry(name.to_string()).or_insert(id);
+        id
+    }
+
     pub fn lookup(&self, name: &str) -> Option<TypeId> {
-        self.names.iter().position(|n| n == name)
+        if self.index.len() == self.names.len() {
+            self.index.get(name).copied()
+        } else {
+            // Names were pushed directly: fall back to a scan.
+            self.names.iter().position(|n| n == name)
+        }
     }
 
     pub fn is_subtype(&self, a: TypeId, b: TypeId) -> bool {
@@ -93,13 +110,16 @@ impl TypeTable {
 
     /// Every member of `a` belongs to `b`.
     pub fn ty_within(&self, a: &Ty, b: &Ty) -> bool {
-        a.0.iter().all(|x| b.0.iter().any(|y| self.is_subtype(*x, *y)))
+        a.0.iter()
+            .all(|x| b.0.iter().any(|y| self.is_subtype(*x, *y)))
     }
 
     /// `a` and `b` can hold a common value.
     pub fn ty_overlaps(&self, a: &Ty, b: &Ty) -> bool {
-        a.0.iter()
-            .any(|x| b.0.iter().any(|y| self.is_subtype(*x, *y) || self.is_subtype(*y, *x)))
+        a.0.iter().any(|x| {
+            b.0.iter()
+                .any(|y| self.is_subtype(*x, *y) || self.is_subtype(*y, *x))
+        })
     }
 
     /// The built-in a type derives from.
@@ -123,7 +143,12 @@ impl TypeTable {
     pub fn is_object_type(&self, t: TypeId) -> bool {
         matches!(
             self.root(t),
-            Builtin::Body | Builtin::Robot | Builtin::Surface | Builtin::Static | Builtin::Movable | Builtin::Region
+            Builtin::Body
+                | Builtin::Robot
+                | Builtin::Surface
+                | Builtin::Static
+                | Builtin::Movable
+                | Builtin::Region
         )
     }
 
@@ -134,11 +159,10 @@ impl TypeTable {
     }
 
     pub fn display(&self, ty: &Ty) -> String {
-        let names: Vec<&str> = ty
-            .0
-            .iter()
-            .map(|t| self.names.get(*t).map(String::as_str).unwrap_or("?"))
-            .collect();
+        let names: Vec<&str> =
+            ty.0.iter()
+                .map(|t| self.names.get(*t).map(String::as_str).unwrap_or("?"))
+                .collect();
         if names.len() == 1 {
             names[0].to_string()
         } else {

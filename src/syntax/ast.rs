@@ -153,9 +153,14 @@ pub struct Domain {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     Polygon(Vec<([f64; 2], Span)>),
-    Box { width: f64, height: f64 },
+    Box {
+        width: f64,
+        height: f64,
+    },
     /// A disk, replaced by a circumscribing polygon.
-    Disk { radius: f64 },
+    Disk {
+        radius: f64,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]

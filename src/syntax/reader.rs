@@ -13,7 +13,7 @@ pub fn read_file(file: FileId, text: &str) -> Result<File, Diagnostics> {
     let forms = match sexp::parse(file, text) {
         Ok(f) => f,
         Err(d) => {
-            diags.push(d);
+            diags.push(*d);
             return Err(diags);
         }
     };
@@ -21,7 +21,7 @@ pub fn read_file(file: FileId, text: &str) -> Result<File, Diagnostics> {
         file,
         diags: &mut diags,
     };
-    let result = r.file(&forms, text.len());
+    let result = r.file(&forms, text);
     match result {
         Some(f) if !diags.has_errors() => Ok(f),
         _ => Err(diags),
@@ -42,13 +42,33 @@ impl Reader<'_> {
         self.diags.push(d);
     }
 
-    fn file(&mut self, forms: &[Sexp], len: usize) -> Option<File> {
+    fn file(&mut self, forms: &[Sexp], text: &str) -> Option<File> {
         let Some(first) = forms.first() else {
+            // Point at the first line that is not blank (a comment), or at the start.
+            let (span, label) = match text
+                .lines()
+                .scan(0, |at, l| {
+                    let start = *at;
+                    *at += l.len() + 1;
+                    Some((start, l))
+                })
+                .find(|(_, l)| !l.trim().is_empty())
+            {
+                Some((start, l)) => (
+                    Span::new(
+                        self.file,
+                        start + (l.len() - l.trim_start().len()),
+                        start + l.trim_end().len(),
+                    ),
+                    "only comments and blank lines",
+                ),
+                None => (Span::new(self.file, 0, 0), "the file is empty"),
+            };
             self.err(
                 Diagnostic::error(
                     codes::EMPTY_FILE,
                     "empty file: expected `(define (domain NAME) ...)` or `(define (problem NAME) ...)`",
-                    Label::new(Span::new(self.file, 0, len.min(1)), "nothing to read here"),
+                    Label::new(span, label),
                 )
                 .with_help("a .c3 file holds one domain or one problem"),
             );
@@ -110,7 +130,9 @@ impl Reader<'_> {
         };
         match kind.as_str() {
             "domain" => self.domain(name, &items[2..], first.span).map(File::Domain),
-            "problem" => self.problem(name, &items[2..], first.span).map(File::Problem),
+            "problem" => self
+                .problem(name, &items[2..], first.span)
+                .map(File::Problem),
             other => {
                 let span = header.map(|h| h[0].span).unwrap_or(first.span);
                 let mut d = malformed(
@@ -204,7 +226,10 @@ impl Reader<'_> {
             _ => {
                 self.err(malformed(
                     sec.span,
-                    format!("expected a section `(:keyword ...)`, found {}", sec.describe()),
+                    format!(
+                        "expected a section `(:keyword ...)`, found {}",
+                        sec.describe()
+                    ),
                     "expected `(:keyword ...)`",
                 ));
                 None
@@ -212,10 +237,15 @@ impl Reader<'_> {
         }
     }
 
+    /// `what` says where: "domain section", "keyword in action `move`".
     fn unknown_keyword(&mut self, span: Span, kw: &str, allowed: &[&str], what: &str) {
+        let message = match what.strip_prefix("keyword ") {
+            Some(place) => format!("unknown keyword `:{kw}` {place}"),
+            None => format!("unknown {what} `:{kw}`"),
+        };
         let mut d = Diagnostic::error(
             codes::UNKNOWN_KEYWORD,
-            format!("unknown {what} `:{kw}`"),
+            message,
             Label::new(span, "not known here"),
         );
         match did_you_mean(kw, allowed.iter().copied()) {
@@ -260,10 +290,17 @@ impl Reader<'_> {
                     names.push(self.ident(it, "a type name")?);
                 }
                 if names.is_empty() {
-                    self.err(malformed(s.span, "`(either)` needs at least one type", "empty union"));
+                    self.err(malformed(
+                        s.span,
+                        "`(either)` needs at least one type",
+                        "empty union",
+                    ));
                     return None;
                 }
-                Some(TypeExpr { names, span: s.span })
+                Some(TypeExpr {
+                    names,
+                    span: s.span,
+                })
             }
             _ => {
                 self.err(malformed(
@@ -281,7 +318,10 @@ impl Reader<'_> {
         let Some(items) = s.as_list() else {
             self.err(malformed(
                 s.span,
-                format!("expected a parameter list `(?x - type ...)`, found {}", s.describe()),
+                format!(
+                    "expected a parameter list `(?x - type ...)`, found {}",
+                    s.describe()
+                ),
                 "expected `(?x - type ...)`",
             ));
             return None;
@@ -301,11 +341,19 @@ impl Reader<'_> {
                 }
                 SexpKind::Symbol(dash) if dash == "-" => {
                     let Some(ty_s) = items.get(i + 1) else {
-                        self.err(malformed(it.span, "expected a type after `-`", "missing type"));
+                        self.err(malformed(
+                            it.span,
+                            "expected a type after `-`",
+                            "missing type",
+                        ));
                         return None;
                     };
                     if pending.is_empty() {
-                        self.err(malformed(it.span, "`-` must follow one or more `?parameters`", "no parameter before this"));
+                        self.err(malformed(
+                            it.span,
+                            "`-` must follow one or more `?parameters`",
+                            "no parameter before this",
+                        ));
                         return None;
                     }
                     let ty = self.type_expr(ty_s)?;
@@ -331,8 +379,12 @@ impl Reader<'_> {
         }
         if let Some(p) = pending.first() {
             self.err(
-                malformed(p.span, format!("parameter `?{}` has no type", p.name), "missing `- type`")
-                    .with_help("write `?name - type`, e.g. `?b - body`"),
+                malformed(
+                    p.span,
+                    format!("parameter `?{}` has no type", p.name),
+                    "missing `- type`",
+                )
+                .with_help("write `?name - type`, e.g. `?b - body`"),
             );
             return None;
         }
@@ -345,7 +397,11 @@ impl Reader<'_> {
         while i < rest.len() {
             if rest[i].as_symbol() == Some("-") {
                 let Some(parent) = rest.get(i + 1).and_then(|s| self.type_expr(s)) else {
-                    self.err(malformed(rest[i].span, "expected a parent type after `-`", "missing type"));
+                    self.err(malformed(
+                        rest[i].span,
+                        "expected a parent type after `-`",
+                        "missing type",
+                    ));
                     return;
                 };
                 for n in pending.drain(..) {
@@ -364,8 +420,12 @@ impl Reader<'_> {
         }
         if let Some(p) = pending.first() {
             self.err(
-                malformed(p.span.join(span), format!("type `{}` has no parent type", p.name), "missing `- parent`")
-                    .with_help("declare types as `name - parent`, e.g. `crate - movable`"),
+                malformed(
+                    p.span.join(span),
+                    format!("type `{}` has no parent type", p.name),
+                    "missing `- parent`",
+                )
+                .with_help("declare types as `name - parent`, e.g. `crate - movable`"),
             );
         }
     }
@@ -374,10 +434,19 @@ impl Reader<'_> {
         let mut i = 0;
         while i < rest.len() {
             let head = &rest[i];
+            if let Some(k) = head.as_keyword() {
+                // A misspelt `:world` after a declaration: skip it and its value.
+                self.unknown_keyword(head.span, k, &["world"], "keyword in `(:variables ...)`");
+                i += 2;
+                continue;
+            }
             let Some(items) = head.as_list() else {
                 self.err(malformed(
                     head.span,
-                    format!("expected a variable `(name ?x - type ...)`, found {}", head.describe()),
+                    format!(
+                        "expected a variable `(name ?x - type ...)`, found {}",
+                        head.describe()
+                    ),
                     "expected `(name ?params) - type`",
                 ));
                 i += 1;
@@ -385,7 +454,11 @@ impl Reader<'_> {
             };
             let Some(name) = items.first().and_then(|n| self.ident(n, "a variable name")) else {
                 if items.is_empty() {
-                    self.err(malformed(head.span, "a variable declaration needs a name", "empty"));
+                    self.err(malformed(
+                        head.span,
+                        "a variable declaration needs a name",
+                        "empty",
+                    ));
                 }
                 i += 1;
                 continue;
@@ -400,14 +473,24 @@ impl Reader<'_> {
             i += 1;
             if rest.get(i).and_then(Sexp::as_symbol) != Some("-") {
                 self.err(
-                    malformed(head.span, format!("variable `{}` has no value type", name.name), "expected `- type` after this")
-                        .with_help("write `(name ?x - type) - value-type`, e.g. `(on ?b - movable) - body`"),
+                    malformed(
+                        head.span,
+                        format!("variable `{}` has no value type", name.name),
+                        "expected `- type` after this",
+                    )
+                    .with_help(
+                        "write `(name ?x - type) - value-type`, e.g. `(on ?b - movable) - body`",
+                    ),
                 );
                 continue;
             }
             let Some(value) = rest.get(i + 1).and_then(|s| self.type_expr(s)) else {
                 if rest.get(i + 1).is_none() {
-                    self.err(malformed(rest[i].span, "expected a value type after `-`", "missing type"));
+                    self.err(malformed(
+                        rest[i].span,
+                        "expected a value type after `-`",
+                        "missing type",
+                    ));
                 }
                 i += 2;
                 continue;
@@ -416,7 +499,9 @@ impl Reader<'_> {
             let mut world = None;
             let mut end = value.span;
             if rest.get(i).and_then(Sexp::as_keyword) == Some("world") {
-                world = rest.get(i + 1).and_then(|s| self.ident(s, "a world binding name"));
+                world = rest
+                    .get(i + 1)
+                    .and_then(|s| self.ident(s, "a world binding name"));
                 if let Some(w) = &world {
                     end = w.span;
                 }
@@ -433,21 +518,29 @@ impl Reader<'_> {
     }
 
     /// `:key value` pairs after the name of a `:contract`, `:sampler` or `:action`.
-    fn keyed<'s>(&mut self, rest: &'s [Sexp], allowed: &[&str], what: &str) -> Vec<(String, Span, &'s Sexp)> {
+    fn keyed<'s>(
+        &mut self,
+        rest: &'s [Sexp],
+        allowed: &[&str],
+        what: &str,
+    ) -> Vec<(String, Span, &'s Sexp)> {
         let mut out = vec![];
         let mut i = 0;
         while i < rest.len() {
             let Some(k) = rest[i].as_keyword() else {
                 self.err(malformed(
                     rest[i].span,
-                    format!("expected a `:keyword` in {what}, found {}", rest[i].describe()),
+                    format!(
+                        "expected a `:keyword` in {what}, found {}",
+                        rest[i].describe()
+                    ),
                     "expected `:keyword value`",
                 ));
                 i += 1;
                 continue;
             };
             if !allowed.contains(&k) {
-                self.unknown_keyword(rest[i].span, k, allowed, &format!("keyword of {what}"));
+                self.unknown_keyword(rest[i].span, k, allowed, &format!("keyword in {what}"));
             }
             match rest.get(i + 1) {
                 Some(v) if v.as_keyword().is_none() => {
@@ -455,7 +548,11 @@ impl Reader<'_> {
                     i += 2;
                 }
                 _ => {
-                    self.err(malformed(rest[i].span, format!("`:{k}` needs a value"), "missing value"));
+                    self.err(malformed(
+                        rest[i].span,
+                        format!("`:{k}` needs a value"),
+                        "missing value",
+                    ));
                     i += 1;
                 }
             }
@@ -473,7 +570,11 @@ impl Reader<'_> {
         match keyed.iter().find(|(k, _, _)| k == key) {
             Some((_, _, v)) => Some(v),
             None => {
-                self.err(malformed(at, format!("{what} is missing `:{key}`"), format!("this needs `:{key}`")));
+                self.err(malformed(
+                    at,
+                    format!("{what} is missing `:{key}`"),
+                    format!("this needs `:{key}`"),
+                ));
                 None
             }
         }
@@ -481,9 +582,15 @@ impl Reader<'_> {
 
     fn contract(&mut self, rest: &[Sexp], span: Span) -> Option<ContractDecl> {
         let name = self.ident(rest.first()?, "a contract name")?;
-        let kv = self.keyed(&rest[1..], &["parameters", "provider"], "a contract");
+        let kv = self.keyed(
+            &rest[1..],
+            &["parameters", "provider"],
+            &format!("contract `{}`", name.name),
+        );
         let what = format!("contract `{}`", name.name);
-        let params = self.require(&kv, "parameters", name.span, &what).and_then(|s| self.params(s));
+        let params = self
+            .require(&kv, "parameters", name.span, &what)
+            .and_then(|s| self.params(s));
         let provider = self
             .require(&kv, "provider", name.span, &what)
             .and_then(|s| self.ident(s, "a provider name"));
@@ -497,10 +604,18 @@ impl Reader<'_> {
 
     fn sampler(&mut self, rest: &[Sexp], span: Span) -> Option<SamplerDecl> {
         let name = self.ident(rest.first()?, "a sampler name")?;
-        let kv = self.keyed(&rest[1..], &["inputs", "outputs", "provider", "certified"], "a sampler");
+        let kv = self.keyed(
+            &rest[1..],
+            &["inputs", "outputs", "provider", "certified"],
+            &format!("sampler `{}`", name.name),
+        );
         let what = format!("sampler `{}`", name.name);
-        let inputs = self.require(&kv, "inputs", name.span, &what).and_then(|s| self.params(s));
-        let outputs = self.require(&kv, "outputs", name.span, &what).and_then(|s| self.params(s));
+        let inputs = self
+            .require(&kv, "inputs", name.span, &what)
+            .and_then(|s| self.params(s));
+        let outputs = self
+            .require(&kv, "outputs", name.span, &what)
+            .and_then(|s| self.params(s));
         let provider = self
             .require(&kv, "provider", name.span, &what)
             .and_then(|s| self.ident(s, "a provider name"));
@@ -511,7 +626,11 @@ impl Reader<'_> {
                 .filter_map(|c| match c {
                     Condition::Call(c) => Some(c),
                     other => {
-                        self.err(malformed(other.span(), "a certified fact is a contract call", "expected `(contract args...)`"));
+                        self.err(malformed(
+                            other.span(),
+                            "a certified fact is a contract call",
+                            "expected `(contract args...)`",
+                        ));
                         None
                     }
                 })
@@ -532,11 +651,20 @@ impl Reader<'_> {
         let name = self.ident(rest.first()?, "an action name")?;
         let kv = self.keyed(
             &rest[1..],
-            &["parameters", "sample", "requirement", "precondition", "effect", "cost"],
-            "an action",
+            &[
+                "parameters",
+                "sample",
+                "requirement",
+                "precondition",
+                "effect",
+                "cost",
+            ],
+            &format!("action `{}`", name.name),
         );
         let what = format!("action `{}`", name.name);
-        let params = self.require(&kv, "parameters", name.span, &what).and_then(|s| self.params(s));
+        let params = self
+            .require(&kv, "parameters", name.span, &what)
+            .and_then(|s| self.params(s));
         let mut samples = vec![];
         if let Some((_, _, s)) = kv.iter().find(|(k, _, _)| k == "sample") {
             samples = self.samples(s);
@@ -551,7 +679,10 @@ impl Reader<'_> {
         if let Some((_, _, s)) = kv.iter().find(|(k, _, _)| k == "effect") {
             effects = self.effects(s);
         }
-        let cost = kv.iter().find(|(k, _, _)| k == "cost").and_then(|(_, _, v)| self.expr(v));
+        let cost = kv
+            .iter()
+            .find(|(k, _, _)| k == "cost")
+            .and_then(|(_, _, v)| self.expr(v));
         Some(ActionDecl {
             name,
             params: params?,
@@ -565,34 +696,58 @@ impl Reader<'_> {
 
     fn samples(&mut self, s: &Sexp) -> Vec<SampleBinding> {
         let Some(items) = s.as_list() else {
-            self.err(malformed(s.span, "`:sample` takes a list of `(?param (sampler args...))`", "expected a list"));
+            self.err(malformed(
+                s.span,
+                "`:sample` takes a list of `(?param (sampler args...))`",
+                "expected a list",
+            ));
             return vec![];
         };
         // A single binding `(?p (sampler ...))` or a list of them.
         let is_single = matches!(items.first().map(|i| &i.kind), Some(SexpKind::Variable(_)));
-        let bindings: Vec<&Sexp> = if is_single { vec![s] } else { items.iter().collect() };
+        let bindings: Vec<&Sexp> = if is_single {
+            vec![s]
+        } else {
+            items.iter().collect()
+        };
         let mut out = vec![];
         for b in bindings {
             let Some([outs, call]) = b.as_list() else {
-                self.err(malformed(b.span, "a sample binding is `(?param (sampler args...))`", "malformed binding"));
+                self.err(malformed(
+                    b.span,
+                    "a sample binding is `(?param (sampler args...))`",
+                    "malformed binding",
+                ));
                 continue;
             };
             let outputs: Vec<Ident> = match &outs.kind {
-                SexpKind::Variable(v) => vec![Ident { name: v.clone(), span: outs.span }],
+                SexpKind::Variable(v) => vec![Ident {
+                    name: v.clone(),
+                    span: outs.span,
+                }],
                 SexpKind::List(vs) => vs
                     .iter()
                     .filter_map(|v| match &v.kind {
-                        SexpKind::Variable(n) => Some(Ident { name: n.clone(), span: v.span }),
+                        SexpKind::Variable(n) => Some(Ident {
+                            name: n.clone(),
+                            span: v.span,
+                        }),
                         _ => None,
                     })
                     .collect(),
                 _ => vec![],
             };
             if outputs.is_empty() {
-                self.err(malformed(outs.span, "expected the `?parameter` the sampler assigns", "expected `?name`"));
+                self.err(malformed(
+                    outs.span,
+                    "expected the `?parameter` the sampler assigns",
+                    "expected `?name`",
+                ));
                 continue;
             }
-            let Some(call) = self.call(call) else { continue };
+            let Some(call) = self.call(call) else {
+                continue;
+            };
             out.push(SampleBinding {
                 outputs,
                 call,
@@ -629,45 +784,91 @@ impl Reader<'_> {
 
     fn expr(&mut self, s: &Sexp) -> Option<Expr> {
         match &s.kind {
-            SexpKind::Variable(v) => Some(Expr::Param(Ident { name: v.clone(), span: s.span })),
-            SexpKind::Symbol(n) => Some(Expr::Name(Ident { name: n.clone(), span: s.span })),
+            SexpKind::Variable(v) => Some(Expr::Param(Ident {
+                name: v.clone(),
+                span: s.span,
+            })),
+            SexpKind::Symbol(n) => Some(Expr::Name(Ident {
+                name: n.clone(),
+                span: s.span,
+            })),
             SexpKind::Number(n) => {
                 if n.is_finite() {
                     Some(Expr::Number(*n, s.span))
                 } else {
-                    self.err(malformed(s.span, "number out of range", "not a finite number"));
+                    self.err(malformed(
+                        s.span,
+                        "number out of range",
+                        "not a finite number",
+                    ));
                     None
                 }
             }
-            SexpKind::List(items) if matches!(items.first().map(|i| &i.kind), Some(SexpKind::Number(_))) => {
+            SexpKind::List(items)
+                if matches!(items.first().map(|i| &i.kind), Some(SexpKind::Number(_))) =>
+            {
                 self.pose_literal(s).map(|p| Expr::Pose(p, s.span))
             }
             SexpKind::List(_) => self.call(s).map(Expr::Call),
             SexpKind::Keyword(k) => {
-                self.err(malformed(s.span, format!("unexpected keyword `:{k}` where a value was expected"), "expected a value"));
+                self.err(malformed(
+                    s.span,
+                    format!("unexpected keyword `:{k}` where a value was expected"),
+                    "expected a value",
+                ));
                 None
             }
         }
     }
 
     fn numbers(&mut self, s: &Sexp, n: usize, what: &str) -> Option<Vec<f64>> {
-        let items = s.as_list().unwrap_or_default();
-        let nums: Vec<f64> = items
-            .iter()
-            .filter_map(|i| match i.kind {
-                SexpKind::Number(x) if x.is_finite() => Some(x),
-                _ => None,
-            })
-            .collect();
-        if s.as_list().is_none() || nums.len() != items.len() || nums.len() != n {
+        let Some(items) = s.as_list() else {
             self.err(malformed(
                 s.span,
-                format!("expected {what}: a list of {n} numbers, found {}", s.describe()),
+                format!(
+                    "expected {what}: a list of {n} numbers, found {}",
+                    s.describe()
+                ),
+                format!("expected {n} numbers"),
+            ));
+            return None;
+        };
+        // The first item that is not a finite number, if any, is the one to point at.
+        if let Some(bad) = items
+            .iter()
+            .find(|i| !matches!(i.kind, SexpKind::Number(x) if x.is_finite()))
+        {
+            let found = match bad.kind {
+                SexpKind::Number(_) => "a number out of range".to_string(),
+                _ => bad.describe(),
+            };
+            self.err(malformed(
+                bad.span,
+                format!("expected {what}: a list of {n} numbers, found {found} in it"),
+                "not a number",
+            ));
+            return None;
+        }
+        if items.len() != n {
+            self.err(malformed(
+                s.span,
+                format!(
+                    "expected {what}: a list of {n} numbers, found {}",
+                    crate::diagnostics::plural(items.len(), "number")
+                ),
                 format!("expected {n} numbers"),
             ));
             return None;
         }
-        Some(nums)
+        Some(
+            items
+                .iter()
+                .filter_map(|i| match i.kind {
+                    SexpKind::Number(x) => Some(x),
+                    _ => None,
+                })
+                .collect(),
+        )
     }
 
     fn pose_literal(&mut self, s: &Sexp) -> Option<[f64; 3]> {
@@ -682,7 +883,11 @@ impl Reader<'_> {
 
     fn conditions(&mut self, s: &Sexp) -> Vec<Condition> {
         let Some(items) = s.as_list() else {
-            self.err(malformed(s.span, format!("expected a condition, found {}", s.describe()), "expected `(...)`"));
+            self.err(malformed(
+                s.span,
+                format!("expected a condition, found {}", s.describe()),
+                "expected `(...)`",
+            ));
             return vec![];
         };
         if items.first().and_then(Sexp::as_symbol) == Some("and") {
@@ -700,7 +905,11 @@ impl Reader<'_> {
         match head {
             Some("=") | Some("distinct") => {
                 if items.len() != 3 {
-                    self.err(malformed(s.span, format!("`{}` takes exactly two values", head.unwrap_or("=")), "expected `(= a b)`"));
+                    self.err(malformed(
+                        s.span,
+                        format!("`{}` takes exactly two values", head.unwrap_or("=")),
+                        "expected `(= a b)`",
+                    ));
                     return None;
                 }
                 let a = self.expr(&items[1])?;
@@ -716,12 +925,20 @@ impl Reader<'_> {
                 match inner.and_then(|i| self.condition(i)) {
                     Some(Condition::Eq(a, b, _)) => Some(Condition::Neq(a, b, s.span)),
                     Some(_) => {
-                        self.err(malformed(s.span, "`not` applies only to equalities: `(not (= a b))`", "negated contract"));
+                        self.err(malformed(
+                            s.span,
+                            "`not` applies only to equalities: `(not (= a b))`",
+                            "negated contract",
+                        ));
                         None
                     }
                     None => {
                         if inner.is_none() {
-                            self.err(malformed(s.span, "`not` takes one condition", "expected `(not (= a b))`"));
+                            self.err(malformed(
+                                s.span,
+                                "`not` takes one condition",
+                                "expected `(not (= a b))`",
+                            ));
                         }
                         None
                     }
@@ -740,18 +957,30 @@ impl Reader<'_> {
 
     fn effects(&mut self, s: &Sexp) -> Vec<Effect> {
         let Some(items) = s.as_list() else {
-            self.err(malformed(s.span, "expected an effect `(assign (var args) value)`", "expected `(assign ...)`"));
+            self.err(malformed(
+                s.span,
+                "expected an effect `(assign (var args) value)`",
+                "expected `(assign ...)`",
+            ));
             return vec![];
         };
         match items.first().and_then(Sexp::as_symbol) {
             Some("and") => items[1..].iter().flat_map(|e| self.effects(e)).collect(),
             Some("assign") => {
                 if items.len() != 3 {
-                    self.err(malformed(s.span, "`assign` takes a state variable and a value", "expected `(assign (var args) value)`"));
+                    self.err(malformed(
+                        s.span,
+                        "`assign` takes a state variable and a value",
+                        "expected `(assign (var args) value)`",
+                    ));
                     return vec![];
                 }
-                let Some(target) = self.call(&items[1]) else { return vec![] };
-                let Some(value) = self.expr(&items[2]) else { return vec![] };
+                let Some(target) = self.call(&items[1]) else {
+                    return vec![];
+                };
+                let Some(value) = self.expr(&items[2]) else {
+                    return vec![];
+                };
                 vec![Effect {
                     target,
                     value,
@@ -761,8 +990,12 @@ impl Reader<'_> {
             None if items.is_empty() => vec![],
             _ => {
                 self.err(
-                    malformed(s.span, "expected an effect `(assign (var args) value)`", "not an effect")
-                        .with_help("C3 effects assign state variables: `(assign (pose ?r) ?p)`"),
+                    malformed(
+                        s.span,
+                        "expected an effect `(assign (var args) value)`",
+                        "not an effect",
+                    )
+                    .with_help("C3 effects assign state variables: `(assign (pose ?r) ?p)`"),
                 );
                 vec![]
             }
@@ -784,7 +1017,11 @@ impl Reader<'_> {
             match kw.as_str() {
                 "domain" => match rest {
                     [d] => domain = self.ident(d, "a domain name"),
-                    _ => self.err(malformed(sec.span, "expected `(:domain NAME)`", "malformed")),
+                    _ => self.err(malformed(
+                        sec.span,
+                        "expected `(:domain NAME)`",
+                        "malformed",
+                    )),
                 },
                 "world" => {
                     for e in rest {
@@ -806,14 +1043,27 @@ impl Reader<'_> {
                         goal.extend(self.conditions(g));
                     }
                 }
-                _ => self.unknown_keyword(kw_span(sec), &kw, &["domain", "world", "init", "goal"], "problem section"),
+                _ => self.unknown_keyword(
+                    kw_span(sec),
+                    &kw,
+                    &["domain", "world", "init", "goal"],
+                    "problem section",
+                ),
             }
         }
         if !goal_seen {
-            self.err(malformed(name.span, format!("problem `{}` has no `(:goal ...)`", name.name), "declare a goal"));
+            self.err(malformed(
+                name.span,
+                format!("problem `{}` has no `(:goal ...)`", name.name),
+                "declare a goal",
+            ));
         }
         let Some(domain) = domain else {
-            self.err(malformed(name.span, format!("problem `{}` does not name its domain", name.name), "add `(:domain NAME)`"));
+            self.err(malformed(
+                name.span,
+                format!("problem `{}` does not name its domain", name.name),
+                "add `(:domain NAME)`",
+            ));
             return None;
         };
         Some(Problem {
@@ -828,12 +1078,23 @@ impl Reader<'_> {
 
     fn world_entry(&mut self, s: &Sexp) -> Option<WorldEntry> {
         let Some(items) = s.as_list() else {
-            self.err(malformed(s.span, format!("expected a world entry `(kind NAME :key value ...)`, found {}", s.describe()), "expected `(kind NAME ...)`"));
+            self.err(malformed(
+                s.span,
+                format!(
+                    "expected a world entry `(kind NAME :key value ...)`, found {}",
+                    s.describe()
+                ),
+                "expected `(kind NAME ...)`",
+            ));
             return None;
         };
         let kind = self.ident(items.first()?, "a world entry kind")?;
         let Some(name_s) = items.get(1) else {
-            self.err(malformed(s.span, format!("`{}` needs a name", kind.name), "missing name"));
+            self.err(malformed(
+                s.span,
+                format!("`{}` needs a name", kind.name),
+                "missing name",
+            ));
             return None;
         };
         let name = self.ident(name_s, "a name")?;
@@ -841,38 +1102,83 @@ impl Reader<'_> {
         let mut i = 2;
         while i < items.len() {
             let Some(k) = items[i].as_keyword() else {
-                self.err(malformed(items[i].span, format!("expected a `:key` in world entry `{}`, found {}", name.name, items[i].describe()), "expected `:key value`"));
+                self.err(malformed(
+                    items[i].span,
+                    format!(
+                        "expected a `:key` in world entry `{}`, found {}",
+                        name.name,
+                        items[i].describe()
+                    ),
+                    "expected `:key value`",
+                ));
                 i += 1;
                 continue;
             };
-            let key = Ident { name: k.to_string(), span: items[i].span };
+            let key = Ident {
+                name: k.to_string(),
+                span: items[i].span,
+            };
             let Some(v) = items.get(i + 1) else {
-                self.err(malformed(items[i].span, format!("`:{k}` needs a value"), "missing value"));
+                self.err(malformed(
+                    items[i].span,
+                    format!("`:{k}` needs a value"),
+                    "missing value",
+                ));
                 break;
             };
             let value = match (k, &v.kind) {
                 ("polygon", _) => self.polygon(v).map(|p| AttrValue::Shape(Shape::Polygon(p))),
-                ("box", _) => self.numbers(v, 2, "a box size (width height)").map(|n| AttrValue::Shape(Shape::Box { width: n[0], height: n[1] })),
+                ("box", _) => self.numbers(v, 2, "a box size (width height)").map(|n| {
+                    AttrValue::Shape(Shape::Box {
+                        width: n[0],
+                        height: n[1],
+                    })
+                }),
                 ("disk", SexpKind::Number(r)) => Some(AttrValue::Shape(Shape::Disk { radius: *r })),
                 ("pose", _) => self.pose_literal(v).map(AttrValue::Pose),
                 (_, SexpKind::Number(n)) if n.is_finite() => Some(AttrValue::Number(*n)),
-                (_, SexpKind::Symbol(n)) => Some(AttrValue::Name(Ident { name: n.clone(), span: v.span })),
+                (_, SexpKind::Symbol(n)) => Some(AttrValue::Name(Ident {
+                    name: n.clone(),
+                    span: v.span,
+                })),
+                _ if !WORLD_ATTRIBUTES.contains(&k) => {
+                    // An unknown attribute with a list value: say so rather than "wrong value".
+                    self.unknown_keyword(items[i].span, k, WORLD_ATTRIBUTES, "world attribute");
+                    None
+                }
                 _ => {
-                    self.err(malformed(v.span, format!("`:{k}` takes a number or a name, found {}", v.describe()), "unexpected value"));
+                    self.err(malformed(
+                        v.span,
+                        format!("`:{k}` takes a number or a name, found {}", v.describe()),
+                        "unexpected value",
+                    ));
                     None
                 }
             };
             if let Some(value) = value {
-                attrs.push(Attr { key, value, span: items[i].span.join(v.span) });
+                attrs.push(Attr {
+                    key,
+                    value,
+                    span: items[i].span.join(v.span),
+                });
             }
             i += 2;
         }
-        Some(WorldEntry { kind, name, attrs, span: s.span })
+        Some(WorldEntry {
+            kind,
+            name,
+            attrs,
+            span: s.span,
+        })
     }
 
     fn polygon(&mut self, s: &Sexp) -> Option<Vec<([f64; 2], Span)>> {
         let Some(items) = s.as_list() else {
-            self.err(malformed(s.span, "a polygon is a list of points `((x y) ...)`", "expected `((x y) ...)`"));
+            self.err(malformed(
+                s.span,
+                "a polygon is a list of points `((x y) ...)`",
+                "expected `((x y) ...)`",
+            ));
             return None;
         };
         let mut out = vec![];
@@ -888,18 +1194,40 @@ impl Reader<'_> {
             Some([eq, target, value]) if eq.as_symbol() == Some("=") => {
                 let target = self.call(target)?;
                 let value = self.expr(value)?;
-                Some(InitFact { target, value, span: s.span })
+                Some(InitFact {
+                    target,
+                    value,
+                    span: s.span,
+                })
             }
             _ => {
                 self.err(
-                    malformed(s.span, "an initial fact is `(= (variable args) value)`", "expected `(= (var args) value)`")
-                        .with_help("e.g. `(= (holding minitaur) none)`"),
+                    malformed(
+                        s.span,
+                        "an initial fact is `(= (variable args) value)`",
+                        "expected `(= (var args) value)`",
+                    )
+                    .with_help("e.g. `(= (holding minitaur) none)`"),
                 );
                 None
             }
         }
     }
 }
+
+/// Every attribute some world entry takes (the checker says which entry takes which).
+const WORLD_ATTRIBUTES: &[&str] = &[
+    "on",
+    "z",
+    "pose",
+    "polygon",
+    "box",
+    "disk",
+    "radius",
+    "max-jump-height",
+    "max-jump-distance",
+    "holding",
+];
 
 fn kw_span(sec: &Sexp) -> Span {
     sec.as_list()

@@ -1,0 +1,9 @@
+; No movable body: `grasp`, `push` and `release` can never apply (the goal is reachable).
+(define (problem toy)
+  (:domain minitaur)
+  (:world
+    (surface ground :z 0 :polygon ((0 0) (10 0) (10 6) (0 6)))
+    (static step :on ground :z 1 :pose (3 3 0) :box (2 2))
+    (robot minitaur :on ground :pose (1 3 0) :radius 0.25
+           :max-jump-height 1 :max-jump-distance 1))
+  (:goal (= (on minitaur) step)))

@@ -1,0 +1,3 @@
+; A domain passed where the problem is expected.
+(define (domain minitaur)
+  (:requirements :c3))

@@ -1,0 +1,10 @@
+; The goal compares the robot's support with a pose, and calls `on` with two arguments.
+(define (problem toy)
+  (:domain minitaur)
+  (:world
+    (surface ground :z 0 :polygon ((0 0) (10 0) (10 6) (0 6)))
+    (static goal :on ground :z 1 :pose (8.5 3 0) :box (2 2))
+    (robot minitaur :on ground :pose (1 3 0) :radius 0.25
+           :max-jump-height 1 :max-jump-distance 1))
+  (:goal (and (= (on minitaur) (8.5 3 0))
+              (= (on minitaur goal) goal))))

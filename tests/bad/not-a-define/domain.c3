@@ -1,0 +1,3 @@
+; The file must start with `(define ...)`.
+(domain mini
+  (:requirements :c3))

@@ -1,0 +1,3 @@
+; `domian` is a typo for `domain`.
+(define (domian mini)
+  (:requirements :c3))

@@ -1,9 +1,9 @@
 //! The s-expression tree of a `.c3` file.
 //!
 //! `grammar/c3.pest` is the lexical and tree grammar; [`parse`] implements it with a
-//! hand-written scanner (a pest parser derived from the grammar was five times slower and used
-//! a gigabyte of memory more on a 50 MB file). The unit tests below derive the pest parser from
-//! the grammar and check that both accept the same inputs and build the same trees.
+//! hand-written scanner: the parser pest derives from the grammar took ten times longer (about
+//! 12 s against 1.2 s for a 50 MB file in a debug build). The unit tests below derive the pest
+//! parser from the grammar and check that both accept the same inputs and build the same trees.
 
 use super::{FileId, Span};
 use crate::diagnostics::{codes, Diagnostic, Label};

@@ -237,10 +237,9 @@ fn run(cli: Cli) -> ExitCode {
             format,
             output,
         } => {
-            if !(timeout.is_finite() && timeout > 0.0)
-                || !(weight.is_finite() && weight >= 0.0)
-                || initial_samples == 0
-            {
+            let timeout_ok = timeout.is_finite() && timeout > 0.0;
+            let weight_ok = weight.is_finite() && weight >= 0.0;
+            if !timeout_ok || !weight_ok || initial_samples == 0 {
                 eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
                 return ExitCode::from(2);
             }
@@ -483,10 +482,9 @@ fn run(cli: Cli) -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let png = output.as_ref().is_some_and(|o| {
-                o.extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-            });
+            let png = output
+                .as_ref()
+                .is_some_and(|o| o.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")));
             if !png {
                 return match write_output(&output, &svg) {
                     Ok(()) => ExitCode::SUCCESS,

@@ -218,6 +218,25 @@ fn report(loaded: &driver::Loaded) {
     );
 }
 
+/// Reads, checks and compiles a domain and a problem; on errors, reports them (exit code 2).
+fn load_instance(
+    domain: &std::path::Path,
+    problem: &std::path::Path,
+) -> Result<Instance, ExitCode> {
+    let loaded = driver::load(domain, Some(problem));
+    if loaded.has_errors() {
+        report(&loaded);
+        return Err(ExitCode::from(2));
+    }
+    match (loaded.domain.clone(), loaded.problem.clone()) {
+        (Some(d), Some(p)) => Ok(Instance::compile(d, p)),
+        _ => {
+            report(&loaded);
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
 fn run(cli: Cli) -> ExitCode {
     // A deliberate crash, so that tests can check how a bug is reported.
     if std::env::var_os("C3C_INTERNAL_PANIC").is_some() {
@@ -243,16 +262,10 @@ fn run(cli: Cli) -> ExitCode {
                 eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
                 return ExitCode::from(2);
             }
-            let loaded = driver::load(&domain, Some(&problem));
-            if loaded.has_errors() {
-                report(&loaded);
-                return ExitCode::from(2);
-            }
-            let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) else {
-                report(&loaded);
-                return ExitCode::from(2);
+            let inst = match load_instance(&domain, &problem) {
+                Ok(inst) => inst,
+                Err(code) => return code,
             };
-            let inst = Instance::compile(d, p);
             let opts = Options {
                 mode: contracts,
                 seed,
@@ -453,16 +466,10 @@ fn run(cli: Cli) -> ExitCode {
                 );
                 return ExitCode::from(2);
             };
-            let loaded = driver::load(&domain, Some(&problem));
-            if loaded.has_errors() {
-                report(&loaded);
-                return ExitCode::from(2);
-            }
-            let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) else {
-                report(&loaded);
-                return ExitCode::from(2);
+            let inst = match load_instance(&domain, &problem) {
+                Ok(inst) => inst,
+                Err(code) => return code,
             };
-            let inst = Instance::compile(d, p);
             let plan = match plan.as_deref().map(c3c::render::read_plan).transpose() {
                 Ok(p) => p,
                 Err(e) => {

@@ -152,6 +152,19 @@ pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
     if let (Some(d), Some(File::Problem(p))) = (&domain, &prob_ast) {
         let (m, diags) = check_problem(p, d);
         diagnostics.extend(diags.into_vec());
+        // A variable the goal reads is read: the domain alone could not know.
+        if let Some(pm) = &m {
+            let mut read = vec![];
+            for g in &pm.goal {
+                for t in g.cond.terms() {
+                    t.visit_vars(&mut |v, _| read.push(d.variables[v].span));
+                }
+            }
+            diagnostics.retain(|x| {
+                !(x.code == codes::NEVER_READ
+                    && x.primary.as_ref().is_some_and(|l| read.contains(&l.span)))
+            });
+        }
         problem = m;
     }
     Loaded {

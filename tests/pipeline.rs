@@ -191,3 +191,40 @@ fn disks_in_the_world_are_circumscribed() {
         assert!(pillar.polygon.contains_point(p), "{p:?}");
     }
 }
+
+#[test]
+fn a_variable_read_only_by_the_goal_is_read() {
+    let domain = shipped("domains/minitaur.c3")
+        .replace(
+            "(holding ?r - robot) - (either movable none)         :world holding)",
+            "(holding ?r - robot) - (either movable none)         :world holding\n    (last-released ?r - robot) - (either movable none))",
+        )
+        .replace(
+            "    :effect (and (assign (holding ?r) none)\n",
+            "    :effect (and (assign (holding ?r) none)\n                 (assign (last-released ?r) ?m)\n",
+        );
+    assert!(domain.contains("(assign (last-released ?r) ?m)"));
+    let problem = shipped("problems/toy.c3").replace(
+        "(:goal (= (on minitaur) goal))",
+        "(:goal (= (last-released minitaur) cart))",
+    );
+    let dir = std::env::temp_dir().join(format!("c3c-goal-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (d, p) = (dir.join("domain.c3"), dir.join("problem.c3"));
+    std::fs::write(&d, &domain).unwrap();
+    std::fs::write(&p, &problem).unwrap();
+    let never_read = |l: &c3c::driver::Loaded| {
+        l.diagnostics
+            .iter()
+            .filter(|x| x.code == c3c::diagnostics::codes::NEVER_READ)
+            .count()
+    };
+    assert_eq!(
+        never_read(&c3c::driver::load(&d, None)),
+        1,
+        "without a problem, nothing reads it"
+    );
+    let with_problem = c3c::driver::load(&d, Some(&p));
+    assert!(!with_problem.has_errors());
+    assert_eq!(never_read(&with_problem), 0, "the goal reads it");
+}

@@ -1,7 +1,9 @@
 //! The `c3c` command line: determinism, output files, the text format, help, exit codes and
 //! the unsolved and infeasible outcomes. Nothing here depends on a particular plan.
 
-use assert_cmd::Command;
+#[path = "support/run.rs"]
+mod run;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -29,12 +31,7 @@ impl Run {
 
 fn c3c(args: &[&str]) -> Run {
     let start = Instant::now();
-    let out = Command::cargo_bin("c3c")
-        .expect("the c3c binary is built")
-        .args(args)
-        .timeout(Duration::from_secs(180))
-        .output()
-        .expect("c3c runs");
+    let out = run::c3c_output(args);
     Run {
         code: out.status.code(),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -9,11 +9,9 @@
 #[allow(dead_code)]
 mod support;
 
-use assert_cmd::Command;
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 use support::replay::{self, Pose};
 
 const DOMAIN: &str = "domains/minitaur.c3";
@@ -42,12 +40,7 @@ const ROUNDING_TOL: f64 = 1e-5;
 
 /// Runs `c3c ARGS` and returns (exit code, stdout, stderr).
 fn c3c(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::cargo_bin("c3c")
-        .expect("the c3c binary is built")
-        .args(args)
-        .timeout(Duration::from_secs(180))
-        .output()
-        .expect("c3c runs");
+    let out = support::run::c3c_output(args);
     (
         out.status.code(),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -1,12 +1,13 @@
 //! `c3c render`: SVG and PNG of a problem's world, with and without a plan, and the errors for
 //! plans that do not belong to the problem.
 
-use assert_cmd::Command;
+#[path = "support/run.rs"]
+mod run;
+
 use c3c::compile::Instance;
 use c3c::render::{render_svg, svg_to_png, RenderOptions, FONT_FAMILY};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 const DOMAIN: &str = "domains/minitaur.c3";
 const TOY: &str = "problems/toy.c3";
@@ -25,12 +26,7 @@ impl Run {
 }
 
 fn c3c(args: &[&str]) -> Run {
-    let out = Command::cargo_bin("c3c")
-        .expect("the c3c binary is built")
-        .args(args)
-        .timeout(Duration::from_secs(180))
-        .output()
-        .expect("c3c runs");
+    let out = run::c3c_output(args);
     Run {
         code: out.status.code(),
         stdout: out.stdout,

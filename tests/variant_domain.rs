@@ -7,9 +7,7 @@
 #[allow(dead_code)]
 mod support;
 
-use assert_cmd::Command;
 use serde_json::Value;
-use std::time::Duration;
 use support::replay;
 
 const PLAIN: &str = "domains/minitaur.c3";
@@ -19,12 +17,7 @@ const MAX_DZ: f64 = 0.1;
 const MAX_DISTANCE: f64 = 2.5;
 
 fn c3c(args: &[&str]) -> (Option<i32>, Value, String) {
-    let out = Command::cargo_bin("c3c")
-        .expect("the c3c binary is built")
-        .args(args)
-        .timeout(Duration::from_secs(180))
-        .output()
-        .expect("c3c runs");
+    let out = support::run::c3c_output(args);
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     let json = serde_json::from_str(&stdout).unwrap_or_else(|e| {
@@ -159,11 +152,7 @@ fn plain_domain_cannot_cross_the_gap() {
 
 #[test]
 fn the_variant_domain_is_clean() {
-    let out = Command::cargo_bin("c3c")
-        .unwrap()
-        .args(["lint", VARIANT])
-        .output()
-        .unwrap();
+    let out = support::run::c3c_output(&["lint", VARIANT]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{stdout}");
     assert!(stdout.contains("no findings"), "{stdout}");

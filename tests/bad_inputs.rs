@@ -636,9 +636,10 @@ fn fifty_megabytes() {
         codes.contains("E0100") && codes.contains("E0103"),
         "{codes:?}"
     );
-    // Well under 10 s in a debug build (about 4 s of CPU on a 2-core container).
+    // Not a speed test (speed belongs in benchmarks: about 4 s of CPU on an idle 2-core
+    // machine, 10 s when it is loaded): only a guard against a hang.
     assert!(
-        slowest < Duration::from_secs(8),
+        slowest < Duration::from_secs(60),
         "a lint of a 50 MB file took {slowest:?}"
     );
 }

@@ -54,6 +54,24 @@ pub struct RenderOptions {
     pub final_state: bool,
     /// Width of the world's drawing, in pixels (the legend comes beside it).
     pub width: f64,
+    /// An executed run drawn over the world (`c3c run --render`).
+    pub overlay: Option<Overlay>,
+}
+
+/// What `c3c run` draws over the world: the robot's trajectory, the unknown obstacles (sensed
+/// ones filled), and where the run replanned.
+#[derive(Clone, Debug, Default)]
+pub struct Overlay {
+    /// Trajectory pieces: points and whether the robot was pushing.
+    pub pieces: Vec<(Vec<Point>, bool)>,
+    /// Unknown cylinders: centre, radius, sensed.
+    pub unknown: Vec<(Point, f64, bool)>,
+    /// Replans: where the robot was.
+    pub replans: Vec<Point>,
+    /// Collisions: where.
+    pub collisions: Vec<Point>,
+    /// The line under the title.
+    pub subtitle: String,
 }
 
 impl Default for RenderOptions {
@@ -62,6 +80,7 @@ impl Default for RenderOptions {
             contracts: None,
             final_state: false,
             width: 800.0,
+            overlay: None,
         }
     }
 }
@@ -887,6 +906,7 @@ struct Scene<'a> {
     providers: Providers<'a>,
     /// Body indices, lowest top first.
     order: Vec<usize>,
+    overlay: Option<Overlay>,
 }
 
 /// A drawn step: where its number goes, the number and the kind.
@@ -944,6 +964,17 @@ impl<'a> Scene<'a> {
                 grow(*p);
             }
         }
+        if let Some(o) = &opts.overlay {
+            for (pts, _) in &o.pieces {
+                for p in pts {
+                    grow(*p);
+                }
+            }
+            for (c, r, _) in &o.unknown {
+                grow([c[0] - r, c[1] - r]);
+                grow([c[0] + r, c[1] + r]);
+            }
+        }
         if !(lo[0].is_finite() && hi[0].is_finite() && lo[1].is_finite() && hi[1].is_finite()) {
             lo = [0.0, 0.0];
             hi = [1.0, 1.0];
@@ -987,6 +1018,7 @@ impl<'a> Scene<'a> {
             goal_objs: goal_objects(inst),
             providers: Providers::new(w, Mode::Global),
             order,
+            overlay: opts.overlay.clone(),
         }
     }
 
@@ -1397,6 +1429,73 @@ impl<'a> Scene<'a> {
         badges
     }
 
+    fn overlay_layer(&self, g: &mut Group) {
+        let Some(o) = &self.overlay else { return };
+        let mut layer = Group::new().set("class", "run");
+        for (c, r, sensed) in &o.unknown {
+            let mut disk = Circle::new()
+                .set("cx", n(c[0]))
+                .set("cy", n(c[1]))
+                .set("r", n(*r))
+                .set("stroke", INK)
+                .set("stroke-width", n(self.u(1.2)));
+            disk = if *sensed {
+                disk.set("fill", INK).set("fill-opacity", 0.85)
+            } else {
+                disk.set("fill", "none")
+                    .set("stroke-dasharray", dashed(2.0, 2.0, &self.view))
+            };
+            layer.append(disk);
+        }
+        for (pts, pushing) in &o.pieces {
+            if pts.len() < 2 {
+                continue;
+            }
+            let mut d = String::new();
+            for (i, p) in pts.iter().enumerate() {
+                let _ = write!(d, "{}{} {} ", if i == 0 { "M" } else { "L" }, n(p[0]), n(p[1]));
+            }
+            layer.append(
+                path(d)
+                    .set("fill", "none")
+                    .set("stroke", if *pushing { C_PUSH } else { C_MOVE })
+                    .set("stroke-width", n(self.u(2.2)))
+                    .set("stroke-linecap", "round")
+                    .set("stroke-opacity", 0.9),
+            );
+        }
+        for p in &o.replans {
+            let s = self.u(6.0);
+            layer.append(
+                path(format!(
+                    "M{} {} L{} {} M{} {} L{} {}",
+                    n(p[0] - s),
+                    n(p[1] - s),
+                    n(p[0] + s),
+                    n(p[1] + s),
+                    n(p[0] - s),
+                    n(p[1] + s),
+                    n(p[0] + s),
+                    n(p[1] - s)
+                ))
+                .set("stroke", C_JUMP)
+                .set("stroke-width", n(self.u(2.5))),
+            );
+        }
+        for p in &o.collisions {
+            layer.append(
+                Circle::new()
+                    .set("cx", n(p[0]))
+                    .set("cy", n(p[1]))
+                    .set("r", n(self.u(7.0)))
+                    .set("fill", "none")
+                    .set("stroke", "#d62728")
+                    .set("stroke-width", n(self.u(2.0))),
+            );
+        }
+        g.append(layer);
+    }
+
     fn robot(&self, pose: &Pose, ghost: bool) -> Group {
         let radius = self.world().robot.radius;
         let (x, y) = (pose.x, pose.y);
@@ -1543,6 +1642,9 @@ impl<'a> Scene<'a> {
             if self.is_final {
                 sub.push_str("   ·   final state");
             }
+        }
+        if let Some(o) = &self.overlay {
+            let _ = write!(sub, "   ·   {}", o.subtitle);
         }
         Group::new()
             .set("font-family", FONT_FAMILY)
@@ -1794,6 +1896,7 @@ impl<'a> Scene<'a> {
             (!on_surface).then_some((self.shown.robot_on, view)),
         );
         let badges = self.plan_layer(&mut world);
+        self.overlay_layer(&mut world);
         self.robots(&mut world);
         let labels = self.labels(&badges);
         let (legend, bottom) = self.legend(&note);

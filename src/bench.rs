@@ -342,6 +342,13 @@ pub enum Sweep {
     /// doorway count and mode).
     #[command(after_help = SWEEP_HELP)]
     Doorways(DoorwaysArgs),
+    /// The unknown-environment scenario executed on the simulated Minitaur (paper, section 6.B):
+    /// seeded runs in both contract modes over the cases of Fig. 6 (no unknown obstacles, a few
+    /// the hallway survives, a row that blocks it); collisions, goal-reached rate, replans.
+    Unknown(crate::execution::bench::UnknownArgs),
+    /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
+    /// 20 familiar obstacles and sensed unknown ones.
+    Reactive(crate::execution::bench::ReactiveArgs),
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -482,6 +489,9 @@ impl Sweep {
                     out: out_dir(&a.common, "doorways"),
                     quiet: a.common.quiet,
                 })
+            }
+            Sweep::Unknown(_) | Sweep::Reactive(_) => {
+                Err("`c3c bench unknown` and `c3c bench reactive` are not planning sweeps".into())
             }
         }
     }
@@ -1247,6 +1257,11 @@ pub fn run_sweep(cfg: &Config) -> Result<(Vec<Run>, Vec<PathBuf>), String> {
 
 /// `c3c bench known|doorways`: the whole command, exit code included.
 pub fn sweep_main(sweep: &Sweep) -> ExitCode {
+    match sweep {
+        Sweep::Unknown(a) => return crate::execution::bench::unknown_main(a),
+        Sweep::Reactive(a) => return crate::execution::bench::reactive_main(a),
+        _ => {}
+    }
     let cfg = match sweep.config() {
         Ok(c) => c,
         Err(e) => {

@@ -18,6 +18,13 @@ Exit codes:
   2  usage or input error: bad arguments, unreadable files, invalid files (plan, world, render)
   3  internal error: a bug in c3c";
 
+const RUN_EXIT_HELP: &str = "\
+Exit codes:
+  0  the goal was reached without collision
+  1  the goal was not reached (no plan, replanning budget spent, a behaviour failed), or a collision happened
+  2  usage or input error: bad arguments, unreadable or invalid files
+  3  internal error: a bug in c3c";
+
 #[derive(Parser)]
 #[command(name = "c3c", version, about = "Compiler and planner for C3 (continuous constraint contract) domains", after_help = EXIT_HELP)]
 struct Cli {
@@ -66,6 +73,15 @@ enum Scenario {
     },
     /// The unknown-environment scenario's known part: a cheap hallway and a costlier route through a movable object.
     Unknown {
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Unknown obstacles (c3c-unknown/1 JSON) in the unknown-environment scenario's hallway, for the cases of the paper's Fig. 6.
+    Hallway {
+        #[arg(long, value_enum, default_value = "sparse")]
+        case: c3c::execution::unknown::HallwayCase,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(short, long)]
@@ -159,6 +175,46 @@ enum Command {
     Gen {
         #[command(subcommand)]
         scenario: Scenario,
+    },
+    /// Plan, then execute the plan on the simulated Minitaur (reactive and gait layers, range sensor, unknown obstacles, replanning) and report the outcome.
+    #[command(after_help = RUN_EXIT_HELP)]
+    Run {
+        domain: PathBuf,
+        problem: PathBuf,
+        #[arg(long, value_enum, default_value = "global")]
+        contracts: Mode,
+        /// Unknown obstacles from a c3c-unknown/1 JSON file (`c3c gen hallway` writes one).
+        #[arg(long, conflicts_with = "unknown_random")]
+        unknown: Option<PathBuf>,
+        /// N random unknown cylinders (radius 0.1-0.3 m) on the robot's surface.
+        #[arg(long, value_name = "N")]
+        unknown_random: Option<usize>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Planning time limit per (re)plan, seconds.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Largest number of replans.
+        #[arg(long, default_value_t = 10)]
+        max_replans: usize,
+        /// Simulated time limit of the run, seconds.
+        #[arg(long, default_value_t = 1200.0)]
+        sim_limit: f64,
+        /// Rays of the range sensor (3 m range).
+        #[arg(long, default_value_t = 360)]
+        rays: usize,
+        /// Standard deviation of the range noise, metres.
+        #[arg(long, default_value_t = 0.01)]
+        noise: f64,
+        /// Write the c3c-run/1 JSON trace here.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Draw the run (SVG, or PNG if the name ends in .png).
+        #[arg(long)]
+        render: Option<PathBuf>,
+        /// Print the summary as JSON (the trace's outcome) instead of text.
+        #[arg(long)]
+        json: bool,
     },
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
@@ -412,12 +468,50 @@ fn run(cli: Cli) -> ExitCode {
                 Scenario::Unknown { seed: _, output } => {
                     (c3c::scenarios::unknown_environment(), output)
                 }
+                Scenario::Hallway { case, seed, output } => {
+                    let cyl = c3c::execution::unknown::hallway_for_scenario(case, seed);
+                    (
+                        format!("{:#}\n", c3c::execution::unknown::to_json(&cyl)),
+                        output,
+                    )
+                }
             };
             match write_output(&output, &text) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(c) => c,
             }
         }
+        Command::Run {
+            domain,
+            problem,
+            contracts,
+            unknown,
+            unknown_random,
+            seed,
+            timeout,
+            max_replans,
+            sim_limit,
+            rays,
+            noise,
+            output,
+            render,
+            json,
+        } => run_command(RunArgs {
+            domain,
+            problem,
+            contracts,
+            unknown,
+            unknown_random,
+            seed,
+            timeout,
+            max_replans,
+            sim_limit,
+            rays,
+            noise,
+            output,
+            render,
+            json,
+        }),
         Command::World {
             problem,
             domain,
@@ -519,6 +613,128 @@ fn run(cli: Cli) -> ExitCode {
 
 /// `problems/x.c3` names its domain `(:domain NAME)`: look for `domains/NAME.c3` beside the
 /// problem's folder, then in the problem's folder.
+struct RunArgs {
+    domain: PathBuf,
+    problem: PathBuf,
+    contracts: Mode,
+    unknown: Option<PathBuf>,
+    unknown_random: Option<usize>,
+    seed: u64,
+    timeout: f64,
+    max_replans: usize,
+    sim_limit: f64,
+    rays: usize,
+    noise: f64,
+    output: Option<PathBuf>,
+    render: Option<PathBuf>,
+    json: bool,
+}
+
+fn run_command(a: RunArgs) -> ExitCode {
+    use c3c::execution::{executive::RunOptions, session};
+    let ok = a.timeout.is_finite()
+        && a.timeout > 0.0
+        && a.sim_limit.is_finite()
+        && a.sim_limit > 0.0
+        && (8..=100_000).contains(&a.rays)
+        && a.noise.is_finite()
+        && a.noise >= 0.0
+        && a.noise <= 1.0;
+    if !ok {
+        eprintln!("error: --timeout and --sim-limit must be positive, --rays between 8 and 100000, --noise between 0 and 1 m");
+        return ExitCode::from(2);
+    }
+    let loaded = driver::load(&a.domain, Some(&a.problem));
+    if loaded.has_errors() || loaded.problem.is_none() {
+        report(&loaded);
+        return ExitCode::from(2);
+    }
+    let text = |i: usize| loaded.sources.files.get(i).map(|f| (f.name.clone(), f.text.clone()));
+    let (Some((dn, dt)), Some((pn, pt))) = (text(0), text(1)) else {
+        eprintln!("error: cannot read the files again");
+        return ExitCode::from(2);
+    };
+    let prepared = match session::prepare(c3c::execution::replan::Source {
+        domain_name: dn,
+        domain_text: dt,
+        problem_name: pn,
+        problem_text: pt,
+    }) {
+        Ok(p) => p,
+        Err(e) => {
+            eprint!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let from = match (a.unknown, a.unknown_random) {
+        (Some(f), _) => session::UnknownSource::File(f),
+        (None, Some(n)) => session::UnknownSource::Random(n),
+        (None, None) => session::UnknownSource::None,
+    };
+    let unknown = match session::unknown_obstacles(&prepared, &from, a.seed) {
+        Ok(u) => u,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let opts = RunOptions {
+        mode: a.contracts,
+        seed: a.seed,
+        plan_timeout: Duration::from_secs_f64(a.timeout),
+        max_replans: a.max_replans,
+        sim_limit: a.sim_limit,
+        ..RunOptions::default()
+    };
+    let sensor = c3c::execution::sensor::RangeSensor {
+        rays: a.rays,
+        range: 3.0,
+        noise_sd: a.noise,
+    };
+    let s = session::run(&prepared, unknown, sensor, &opts);
+    if let Some(path) = &a.output {
+        if let Err(c) = write_output(&Some(path.clone()), &format!("{:#}\n", s.trace)) {
+            return c;
+        }
+    }
+    if let Some(path) = &a.render {
+        let ropts = c3c::render::RenderOptions {
+            contracts: Some(a.contracts),
+            overlay: Some(s.overlay.clone()),
+            ..Default::default()
+        };
+        let svg = match c3c::render::render_svg(&prepared.inst, None, &ropts) {
+            Ok(svg) => svg,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let written = if png {
+            c3c::render::svg_to_png(&svg, 1.0)
+                .and_then(|bytes| std::fs::write(path, bytes).map_err(|e| e.to_string()))
+        } else {
+            std::fs::write(path, svg).map_err(|e| e.to_string())
+        };
+        if let Err(e) = written {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    if a.json {
+        println!("{:#}", s.trace["outcome"]);
+    } else {
+        print!("{}", session::summary_text(&prepared, &s, &opts));
+    }
+    let o = &s.run.outcome;
+    if o.reached_goal && o.collisions == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
 fn guess_domain(problem: &std::path::Path) -> Option<PathBuf> {
     let text = std::fs::read_to_string(problem).ok()?;
     let at = text.find("(:domain")?;

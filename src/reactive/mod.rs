@@ -1,7 +1,385 @@
 //! The reactive layer: a vector-field controller whose guarantees are the global contracts.
 //!
-//! * [`diffeo`]: the diffeomorphism from the robot's freespace to a convex model world of disks.
+//! * [`diffeo`]: the diffeomorphism `h` from the freespace of a support (familiar obstacles
+//!   grown by the controlled disk's radius) onto a convex model world of disks.
 //! * [`law`]: the sensor-based law of Arslan & Koditschek in the model world.
+//! * [`Controller`] (here): one control step. The robot's position is mapped to the model world,
+//!   the law computes virtual inputs toward the mapped target from model-space range readings
+//!   (ray casts against the model disks and the sensed unknown obstacles), and the inputs are
+//!   pulled back to the robot through `Dh`.
+//!
+//! Pull-back for the unicycle (Vasilopoulos & Koditschek 2018, eqs. 24-25): with `e` the
+//! heading, the model heading is `ξ = ∠(Dh e)`, so `v̂ = |Dh e| v` and
+//! `ŵ = v ∂ξ/∂x·e + (det Dh / |Dh e|²) w`. `Dh` is closed form (see [`diffeo`]); the directional
+//! derivative `∂ξ/∂x·e` (which needs second derivatives of `h`) is a central difference of the
+//! closed-form `Dh` along `e`, with a step of [`FD_STEP`].
+//!
+//! For pushing, the controlled point is the centre of the circumscribed disk of the robot and
+//! the held object (the same disk the `carry` contract uses). That point is rigid with the robot
+//! and ahead of it, so it is fully actuated: the law's holonomic version gives its model
+//! velocity, `Dh⁻¹` pulls it back, and the unicycle inputs follow from the point's offset.
+//!
+//! Unknown obstacles are convex (cylinders) and are not purged: they enter the model world at
+//! `h(centre)` with their radius, which is exact where `h` is the identity (the standing
+//! assumption of the construction: unknown obstacles are separated from familiar ones).
 
 pub mod diffeo;
 pub mod law;
+
+use crate::geometry::convex::{convex_hull, convex_pieces};
+use crate::geometry::{normalize_angle, Point, Polygon};
+use diffeo::{Diffeo, DiffeoParams};
+use law::{LawParams, Scratch};
+use nalgebra::{Matrix2, Vector2};
+
+/// Step of the central difference of `Dh` along the heading, in metres.
+pub const FD_STEP: f64 = 1e-5;
+
+/// Largest angle a corner of a grown obstacle is cut into (circumscribed, so the grown polygon
+/// contains the exact Minkowski sum; the excess is `r (1 / cos(step / 2) - 1)`, 3.5% of `r`).
+pub const CORNER_STEP: f64 = std::f64::consts::PI / 6.0;
+
+#[derive(Clone, Debug)]
+pub struct ReactiveParams {
+    /// Added to the controlled disk's radius when familiar obstacles are grown.
+    pub margin: f64,
+    pub diffeo: DiffeoParams,
+    pub law: LawParams,
+}
+
+impl Default for ReactiveParams {
+    fn default() -> Self {
+        ReactiveParams {
+            margin: 0.0,
+            diffeo: DiffeoParams::default(),
+            law: LawParams::default(),
+        }
+    }
+}
+
+/// A convex CCW polygon containing `piece ⊕ disk(r)`: every edge moved out by `r`, corners cut
+/// into arcs of at most [`CORNER_STEP`] with circumscribed segments.
+pub fn grow_piece(piece: &[Point], r: f64) -> Vec<Point> {
+    let n = piece.len();
+    if n < 3 || r <= 0.0 {
+        return piece.to_vec();
+    }
+    let mut out = Vec::with_capacity(n * 4);
+    for i in 0..n {
+        let prev = piece[(i + n - 1) % n];
+        let cur = piece[i];
+        let next = piece[(i + 1) % n];
+        let normal = |a: Point, b: Point| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l = (dx * dx + dy * dy).sqrt().max(1e-300);
+            [dy / l, -dx / l]
+        };
+        let n0 = normal(prev, cur);
+        let n1 = normal(cur, next);
+        let a0 = n0[1].atan2(n0[0]);
+        let mut turn = normalize_angle(n1[1].atan2(n1[0]) - a0);
+        if turn < 0.0 {
+            turn = 0.0; // collinear or reflex (not convex): no arc
+        }
+        let k = ((turn / CORNER_STEP).ceil() as usize).max(1);
+        let step = turn / k as f64;
+        // Vertices of the circumscribed arc: tangent lines at angles a0 + j step, j = 0..k,
+        // intersect at radius r / cos(step / 2).
+        let rr = r / (step / 2.0).cos();
+        out.push([cur[0] + r * n0[0], cur[1] + r * n0[1]]);
+        for j in 0..k {
+            let a = a0 + (j as f64 + 0.5) * step;
+            out.push([cur[0] + rr * a.cos(), cur[1] + rr * a.sin()]);
+        }
+        out.push([cur[0] + r * n1[0], cur[1] + r * n1[1]]);
+    }
+    convex_hull(&out)
+}
+
+/// The convex hull of `support` shrunk by `r` (intersection of the edge half-planes moved in).
+fn shrink_convex(poly: &[Point], r: f64) -> Vec<Point> {
+    let mut out = poly.to_vec();
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        out = crate::geometry::polygon::clip_half_plane(&out, a, b, r);
+        if out.len() < 3 {
+            return vec![];
+        }
+    }
+    out
+}
+
+/// A valid polygon from a closed geo ring (`None` for slivers).
+fn ring_polygon(ring: &geo::LineString<f64>) -> Option<Polygon> {
+    let mut pts: Vec<Point> = ring.0.iter().map(|c| [c.x, c.y]).collect();
+    if pts.len() > 1 && pts.first() == pts.last() {
+        pts.pop();
+    }
+    Polygon::new(pts).ok().filter(|p| p.area() > 1e-9)
+}
+
+/// One support's reactive controller for a disk of a given radius.
+pub struct Controller {
+    diffeo: Diffeo,
+    params: LawParams,
+    radius: f64,
+    scratch: Scratch,
+    ranges: Vec<f64>,
+    disks: Vec<(Point, f64)>,
+}
+
+fn mat(j: &Matrix2<f64>, v: Point) -> Point {
+    let r = j * Vector2::new(v[0], v[1]);
+    [r[0], r[1]]
+}
+
+impl Controller {
+    /// The controller of a disk of `radius` on `support` among the familiar `obstacles` (world
+    /// footprints), for the freespace component that contains `start` (or the nearest one
+    /// within 0.3 m). The workspace is the support's convex hull shrunk by the radius; what the
+    /// hull adds to a non-convex support becomes obstacles. The diffeomorphism is built for the
+    /// component alone: its holes, and what separates it from the rest of the workspace (merged
+    /// into the boundary), are its obstacles.
+    pub fn new(
+        support: &Polygon,
+        obstacles: &[Polygon],
+        radius: f64,
+        start: Point,
+        p: &ReactiveParams,
+    ) -> Result<Controller, String> {
+        use geo::{BooleanOps, Distance, Euclidean};
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(format!("the controlled radius must be positive, not {radius}"));
+        }
+        let hull = convex_hull(&support.points);
+        let grow = radius + p.margin.max(0.0);
+        let workspace = shrink_convex(&hull, grow);
+        if workspace.len() < 3 {
+            return Err("the support is too small for the robot".into());
+        }
+        let mut grown: Vec<Vec<Point>> = vec![];
+        for o in obstacles {
+            for piece in convex_pieces(o) {
+                if piece.len() >= 3 {
+                    grown.push(grow_piece(&piece, grow));
+                }
+            }
+        }
+        // Parts of the hull that are not support: obstacles too.
+        if let Ok(h) = Polygon::new(hull.clone()) {
+            if (h.area() - support.area()).abs() > 1e-9 {
+                let pockets = h.to_geo().difference(&support.to_geo());
+                for pk in pockets.0 {
+                    if let Some(pp) = ring_polygon(pk.exterior()) {
+                        for piece in convex_pieces(&pp) {
+                            if piece.len() >= 3 {
+                                grown.push(grow_piece(&piece, grow));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let w = Polygon::new(workspace.clone())
+            .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
+            .to_geo();
+        let grown_geo: Vec<geo::Polygon<f64>> = grown
+            .iter()
+            .filter_map(|g| Polygon::new(g.clone()).ok())
+            .map(|g| g.to_geo())
+            .collect();
+        let blocked = geo::unary_union(&grown_geo);
+        let free = w.difference(&blocked);
+        let at = geo::Point::new(start[0], start[1]);
+        let component = free
+            .0
+            .iter()
+            .map(|c| (c, Euclidean.distance(c, &at)))
+            .filter(|(_, d)| *d <= 0.3)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(c, _)| c)
+            .ok_or_else(|| "the start is in no freespace component".to_string())?;
+        let mut parts: Vec<Vec<Point>> = component
+            .interiors()
+            .iter()
+            .filter_map(ring_polygon)
+            .map(|p| p.points)
+            .collect();
+        let outside = w.difference(&geo::Polygon::new(component.exterior().clone(), vec![]));
+        for piece in outside.0 {
+            if let Some(pp) = ring_polygon(piece.exterior()) {
+                parts.push(pp.points);
+            }
+        }
+        let diffeo = Diffeo::new(&workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
+        Ok(Controller {
+            diffeo,
+            params: p.law.clone(),
+            radius,
+            scratch: Scratch::default(),
+            ranges: Vec::with_capacity(p.law.rays),
+            disks: vec![],
+        })
+    }
+
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    pub fn diffeo(&self) -> &Diffeo {
+        &self.diffeo
+    }
+
+    /// Whether the controlled disk's centre may stand at `x` (as the controller sees the world).
+    pub fn is_free(&self, x: Point) -> bool {
+        self.diffeo.is_free(x)
+    }
+
+    /// The free point nearest to `x` within `reach`, searched on rings of 1 cm in 32 directions
+    /// (`x` itself if free).
+    pub fn nearest_free(&self, x: Point, reach: f64) -> Option<Point> {
+        if self.is_free(x) {
+            return Some(x);
+        }
+        let rings = (reach / 0.01).ceil() as usize;
+        for k in 1..=rings {
+            let d = 0.01 * k as f64;
+            for j in 0..32 {
+                let a = j as f64 * std::f64::consts::TAU / 32.0;
+                let q = [x[0] + d * a.cos(), x[1] + d * a.sin()];
+                if self.is_free(q) {
+                    return Some(q);
+                }
+            }
+        }
+        None
+    }
+
+    /// Model-space range readings at the model point `xh`, with the sensed unknown obstacles
+    /// `(centre, radius)` in the world, grown by the controlled radius.
+    fn readings(&mut self, xh: Point, unknown: &[(Point, f64)]) {
+        self.disks.clear();
+        self.disks.extend_from_slice(&self.diffeo.model().disks);
+        for (c, r) in unknown {
+            self.disks.push((self.diffeo.map(*c), r + self.radius));
+        }
+        law::model_ranges(
+            xh,
+            &self.diffeo.model().boundary,
+            &self.disks,
+            &self.params,
+            &mut self.ranges,
+        );
+    }
+
+    /// Unicycle inputs `(v, w)` for a robot at `x` with heading `psi`, toward `target`
+    /// (unsaturated: the gait layer bounds them).
+    pub fn unicycle(
+        &mut self,
+        x: Point,
+        psi: f64,
+        target: Point,
+        unknown: &[(Point, f64)],
+    ) -> (f64, f64) {
+        let (xh, j) = self.diffeo.map_jacobian(x);
+        let e = [psi.cos(), psi.sin()];
+        let je = mat(&j, e);
+        let n2 = je[0] * je[0] + je[1] * je[1];
+        let det = j.determinant();
+        if !(n2 > 1e-18 && det > 1e-12) {
+            return (0.0, 0.0);
+        }
+        let psih = je[1].atan2(je[0]);
+        let gh = self.diffeo.map(target);
+        self.readings(xh, unknown);
+        let (vh, wh) =
+            law::unicycle_command(xh, psih, gh, &self.ranges, &self.params, &mut self.scratch);
+        let v = vh / n2.sqrt();
+        // ∂ξ/∂x · e by a central difference of the closed-form Jacobian.
+        let xi = |p: Point| {
+            let (_, jj) = self.diffeo.map_jacobian(p);
+            let v = mat(&jj, e);
+            v[1].atan2(v[0])
+        };
+        let d = FD_STEP;
+        let ahead = xi([x[0] + d * e[0], x[1] + d * e[1]]);
+        let behind = xi([x[0] - d * e[0], x[1] - d * e[1]]);
+        let dxi = normalize_angle(ahead - behind) / (2.0 * d);
+        let w = (wh - v * dxi) / (det / n2);
+        (v, w)
+    }
+
+    /// World velocity for a fully actuated point at `c`, toward `target`.
+    pub fn holonomic(&mut self, c: Point, target: Point, unknown: &[(Point, f64)]) -> Point {
+        let (ch, j) = self.diffeo.map_jacobian(c);
+        let Some(inv) = j.try_inverse() else {
+            return [0.0, 0.0];
+        };
+        if j.determinant() <= 1e-12 {
+            return [0.0, 0.0];
+        }
+        let gh = self.diffeo.map(target);
+        self.readings(ch, unknown);
+        let u = law::holonomic_command(ch, gh, &self.ranges, &self.params, &mut self.scratch);
+        mat(&inv, u)
+    }
+}
+
+/// Unicycle inputs that move a point rigid with the robot, at `offset` in the robot frame
+/// (`offset[0] > 0`: ahead), with world velocity `u`: the point moves as
+/// `(v - w l) e + w d e⊥` for `offset = (d, l)`.
+pub fn point_inputs(psi: f64, offset: Point, u: Point) -> (f64, f64) {
+    let (d, l) = (offset[0], offset[1]);
+    let e = [psi.cos(), psi.sin()];
+    let ep = [-psi.sin(), psi.cos()];
+    let along = u[0] * e[0] + u[1] * e[1];
+    let across = u[0] * ep[0] + u[1] * ep[1];
+    if d.abs() < 1e-6 {
+        return (along, 0.0);
+    }
+    let w = across / d;
+    (along + w * l, w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grown_pieces_contain_the_minkowski_sum() {
+        let sq = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let g = grow_piece(&sq, 0.3);
+        let poly = Polygon::new(g).expect("valid");
+        // Points at distance 0.3 from the square are inside (or on) the grown polygon.
+        for k in 0..720 {
+            let a = k as f64 * std::f64::consts::TAU / 720.0;
+            for c in &sq {
+                let p = [c[0] + 0.3 * a.cos(), c[1] + 0.3 * a.sin()];
+                assert!(poly.contains_point(p) || poly.boundary_distance(p) < 1e-9);
+            }
+        }
+        // ... and it is tight: no vertex is farther than r / cos(step / 2) from the square.
+        let rr = 0.3 / (CORNER_STEP / 2.0).cos() + 1e-12;
+        for v in &poly.points {
+            let d = Polygon::new(sq.clone()).expect("valid").distance_to_point(*v);
+            assert!(d <= rr, "{d}");
+        }
+    }
+
+    #[test]
+    fn point_inputs_reproduce_the_velocity() {
+        let psi: f64 = 0.7;
+        let offset = [0.8, 0.2];
+        let u = [0.3, -0.1];
+        let (v, w) = point_inputs(psi, offset, u);
+        let e = [psi.cos(), psi.sin()];
+        let ep = [-psi.sin(), psi.cos()];
+        let (d, l) = (offset[0], offset[1]);
+        let got = [
+            (v - w * l) * e[0] + w * d * ep[0],
+            (v - w * l) * e[1] + w * d * ep[1],
+        ];
+        assert!((got[0] - u[0]).abs() < 1e-12 && (got[1] - u[1]).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,205 @@
+//! Replanning problems: the original problem text with the world brought up to date.
+//!
+//! When a contract breaks, the deliberative layer plans again from where the robot really is,
+//! with the obstacles it has sensed added to its map. The new problem is written as `.c3` text,
+//! so that it goes through the same checks as any problem (and can be saved and inspected): the
+//! robot's and the movable bodies' entries are rewritten with their current poses, supports and
+//! grasp, every sensed cylinder becomes a `static` body standing on its support (its
+//! circumscribing 16-gon, grown by the localisation margin), non-world variables get their
+//! current values in `:init`, and everything else (surfaces, static bodies, regions, the goal)
+//! is the original text.
+
+use super::unknown::Cylinder;
+use crate::compile::{Config, Instance, State, Value};
+use crate::diagnostics::render_human;
+use crate::geometry::Pose;
+use crate::model::world::Role;
+use crate::syntax::ast::{File, Problem as AstProblem};
+use crate::syntax::{reader, SourceMap};
+use std::fmt::Write as _;
+
+/// Height of a sensed cylinder's top, metres (taller than any jump: the robot walks around).
+pub const SENSED_HEIGHT: f64 = 1.0e3;
+
+/// A compiled problem with its source text (kept for the next replan).
+pub struct Source {
+    pub domain_name: String,
+    pub domain_text: String,
+    pub problem_name: String,
+    pub problem_text: String,
+}
+
+/// Reads, checks and compiles a domain and a problem given as text; errors are rendered
+/// diagnostics.
+pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
+    let mut sources = SourceMap::default();
+    let dom_id = sources.add(src.domain_name.clone(), src.domain_text.clone());
+    let prob_id = sources.add(src.problem_name.clone(), src.problem_text.clone());
+    let render = |d: Vec<crate::diagnostics::Diagnostic>, sources: &SourceMap| {
+        render_human(&d, sources, false)
+    };
+    let dom_ast = reader::read_file(dom_id, &src.domain_text).map_err(|d| render(d.items, &sources))?;
+    let prob_ast = reader::read_file(prob_id, &src.problem_text).map_err(|d| render(d.items, &sources))?;
+    let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
+        return Err("expected a domain and a problem".into());
+    };
+    let (domain, diags) = crate::model::check::check_domain(&dom_ast);
+    let Some(domain) = domain else {
+        return Err(render(diags.items, &sources));
+    };
+    let (problem, diags) = crate::model::problem::check_problem(&prob_ast, &domain);
+    let Some(problem) = problem else {
+        return Err(render(diags.items, &sources));
+    };
+    Ok((Instance::compile(domain, problem), prob_ast))
+}
+
+fn num(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x }; // no "-0"
+    format!("{x}")
+}
+
+fn pose_text(p: &Pose) -> String {
+    format!("({} {} {})", num(p.x), num(p.y), num(p.theta))
+}
+
+/// The new problem text: `text` (whose AST is `ast`, compiled as `inst`) with the world at `cfg`
+/// (non-world variables from `state`) and the `sensed` cylinders grown by `grow` added as
+/// static bodies. `round` numbers the replan (in the problem's name).
+pub fn problem_text(
+    text: &str,
+    ast: &AstProblem,
+    inst: &Instance,
+    state: &State,
+    cfg: &Config,
+    sensed: &[Cylinder],
+    grow: f64,
+    round: usize,
+) -> String {
+    let w = &inst.problem.world;
+    // (start, end, replacement), spliced from the end.
+    let mut edits: Vec<(usize, usize, String)> = vec![];
+    let mut last_entry_end = 0;
+    for e in &ast.world {
+        last_entry_end = last_entry_end.max(e.span.end);
+        let name = e.name.name.as_str();
+        if e.kind.name == "robot" {
+            let r = &w.robot;
+            let holding = cfg.holding.map(|h| w.bodies[h].name.clone()).unwrap_or_else(|| "none".into());
+            edits.push((
+                e.span.start,
+                e.span.end,
+                format!(
+                    "(robot {} :on {} :pose {} :radius {} :max-jump-height {} :max-jump-distance {} :holding {})",
+                    r.name,
+                    w.bodies[cfg.robot_on].name,
+                    pose_text(&cfg.robot),
+                    num(r.radius),
+                    num(r.max_jump_height),
+                    num(r.max_jump_distance),
+                    holding
+                ),
+            ));
+            continue;
+        }
+        let Some(b) = w.body_index(name) else { continue };
+        let body = &w.bodies[b];
+        if body.role != Role::Movable {
+            continue;
+        }
+        let pts: Vec<String> = body
+            .polygon
+            .points
+            .iter()
+            .map(|p| format!("({} {})", num(p[0]), num(p[1])))
+            .collect();
+        let on = cfg.on[b].or(body.on).map(|s| w.bodies[s].name.clone()).unwrap_or_default();
+        edits.push((
+            e.span.start,
+            e.span.end,
+            format!(
+                "({} {} :on {} :z {} :pose {} :polygon ({}))",
+                e.kind.name,
+                body.name,
+                on,
+                num(body.z),
+                pose_text(&cfg.poses[b]),
+                pts.join(" ")
+            ),
+        ));
+    }
+    // Sensed obstacles, after the last world entry.
+    let taken: Vec<&str> = inst.problem.objects.iter().map(|o| o.0.as_str()).collect();
+    let mut added = String::new();
+    let mut k = 0;
+    for c in sensed {
+        let name = loop {
+            k += 1;
+            let n = format!("sensed-{k}");
+            if !taken.contains(&n.as_str()) {
+                break n;
+            }
+        };
+        let z = w.bodies[c.support].z + SENSED_HEIGHT;
+        let _ = write!(
+            added,
+            "\n    (static {name} :on {} :z {} :pose ({} {} 0) :disk {})",
+            w.bodies[c.support].name,
+            num(z),
+            num(c.x),
+            num(c.y),
+            num(c.radius + grow)
+        );
+    }
+    if !added.is_empty() {
+        edits.push((last_entry_end, last_entry_end, added));
+    }
+    // Non-world variables: their current values replace `:init`.
+    let mut facts = vec![];
+    for (g, gv) in inst.vars.iter().enumerate() {
+        if inst.domain.variables[gv.var].world.is_some() {
+            continue;
+        }
+        let v = state.0.get(g).copied().unwrap_or(Value::Unset);
+        let vt = match v {
+            Value::Unset => continue,
+            Value::None => "none".to_string(),
+            Value::Obj(o) => inst.problem.objects[o].0.clone(),
+            Value::Pose(p) => pose_text(&p),
+            Value::Real(r) => num(r),
+        };
+        facts.push(format!("(= {} {vt})", gv.label));
+    }
+    if let Some(first) = ast.init.first() {
+        for (i, f) in ast.init.iter().enumerate() {
+            let rep = if i == 0 { facts.join(" ") } else { String::new() };
+            edits.push((f.span.start, f.span.end, rep));
+        }
+        let _ = first;
+    } else if !facts.is_empty() {
+        // No `:init` section: add one before `(:goal`.
+        if let Some(g) = ast.goal.first() {
+            if let Some(at) = text[..g_span_start(g)].rfind("(:goal") {
+                edits.push((at, at, format!("(:init {})\n  ", facts.join(" "))));
+            }
+        }
+    }
+    // The problem's name.
+    edits.push((
+        ast.name.span.start,
+        ast.name.span.end,
+        format!("{}-replan-{round}", ast.name.name),
+    ));
+    edits.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.cmp(&a.1)));
+    let mut out = text.to_string();
+    for (s, e, rep) in edits {
+        if s <= e && e <= out.len() {
+            out.replace_range(s..e, &rep);
+        }
+    }
+    out
+}
+
+fn g_span_start(c: &crate::syntax::ast::Condition) -> usize {
+    c.span().start
+}

@@ -1,0 +1,290 @@
+//! End to end: `c3c run` plans and executes on the simulated Minitaur. Every run's trace is
+//! checked against the world printed by `c3c world` (independently of the simulator's own
+//! accounting): every recorded pose of the robot stands on its support and clear of the bodies
+//! there, and the outcome's figures are consistent with the samples.
+
+#[allow(dead_code)]
+mod support;
+
+use serde_json::Value;
+use std::path::PathBuf;
+use support::run::c3c_output;
+
+const DOMAIN: &str = "domains/minitaur.c3";
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("c3c-exec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+struct Ran {
+    code: i32,
+    stdout: String,
+    stderr: String,
+    trace: Value,
+}
+
+fn run(problem: &str, extra: &[&str], tag: &str) -> Ran {
+    let out = tmp(&format!("{tag}.json"));
+    let out_s = out.to_string_lossy().to_string();
+    let mut args = vec!["run", DOMAIN, problem, "-o", &out_s];
+    args.extend_from_slice(extra);
+    let o = c3c_output(&args);
+    let trace = std::fs::read_to_string(&out)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or(Value::Null);
+    Ran {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into(),
+        stderr: String::from_utf8_lossy(&o.stderr).into(),
+        trace,
+    }
+}
+
+fn world_of(problem: &str) -> support::replay::World {
+    let o = c3c_output(&["world", problem, "--domain", DOMAIN]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("world JSON");
+    support::replay::World::from_json(&v).expect("a world")
+}
+
+fn outcome(r: &Ran) -> &Value {
+    &r.trace["outcome"]
+}
+
+/// Checks every sample of a trace against the world (static bodies only: movable ones move),
+/// the sensed unknown obstacles and the support edges, independently of the simulator.
+fn check_samples(problem: &str, r: &Ran) {
+    let world = world_of(problem);
+    let radius = world.robot.radius;
+    let samples = r.trace["samples"].as_array().expect("samples");
+    assert!(samples.len() > 2, "{}", r.stdout);
+    let unknown: Vec<([f64; 2], f64)> = r.trace["run"]["unknown"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|o| {
+                    (
+                        [o["x"].as_f64().unwrap_or(0.0), o["y"].as_f64().unwrap_or(0.0)],
+                        o["radius"].as_f64().unwrap_or(0.0),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut last_t = -1.0;
+    for s in samples {
+        let t = s["t"].as_f64().expect("t");
+        assert!(t >= last_t, "samples go back in time");
+        last_t = t;
+        let p = [s["x"].as_f64().expect("x"), s["y"].as_f64().expect("y")];
+        let on = s["support"].as_str().expect("support");
+        let Some(support) = world.body(on) else {
+            panic!("unknown support {on}")
+        };
+        if world.is_movable(on) {
+            continue; // a movable support may have moved: its footprint here is the initial one
+        }
+        let shape = |b: &support::replay::Body| {
+            support::replay::Shape::new(b.polygon.iter().map(|q| b.pose.apply(*q)).collect())
+        };
+        let excess = support::replay::disk_excess_outside(p, radius, &shape(support));
+        assert!(excess <= 1e-5, "t = {t}: the robot at {p:?} is off `{on}` by {excess}");
+        for b in world.bodies.iter().filter(|b| b.on.as_deref() == Some(on)) {
+            if world.is_movable(&b.name) {
+                continue;
+            }
+            let gap = support::replay::disk_gap(p, radius, &shape(b));
+            assert!(gap >= -1e-5, "t = {t}: the robot at {p:?} is in `{}` ({gap})", b.name);
+        }
+        for (c, rc) in &unknown {
+            let d = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+            assert!(d >= rc + radius - 1e-5, "t = {t}: the robot at {p:?} is in an unknown obstacle");
+        }
+    }
+    let o = outcome(r);
+    assert_eq!(o["collisions"], 0, "{}", r.stdout);
+    assert!(o["min_clearance"].as_f64().expect("min_clearance") >= -1e-6);
+    assert!(o["sim_time_s"].as_f64().expect("sim time") >= last_t - 1e-9);
+    assert!(o["distance"].as_f64().expect("distance") > 0.0);
+}
+
+#[test]
+fn toy_runs_to_the_goal_in_both_modes() {
+    for mode in ["global", "local"] {
+        let r = run("problems/toy.c3", &["--contracts", mode], &format!("toy-{mode}"));
+        assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
+        let o = outcome(&r);
+        assert_eq!(o["reached_goal"], true);
+        assert_eq!(o["replans"], 0);
+        assert!(r.stdout.contains("goal reached"), "{}", r.stdout);
+        // Push-Walk, Mount, Dismount and the two jumps (up onto the cart, then onto the goal).
+        let behaviours: Vec<&str> = r.trace["samples"]
+            .as_array()
+            .expect("samples")
+            .iter()
+            .filter_map(|s| s["behaviour"].as_str())
+            .collect();
+        for b in ["walk", "mount", "push-walk", "dismount", "jump-across"] {
+            assert!(behaviours.contains(&b), "{mode}: no {b} in {behaviours:?}");
+        }
+        check_samples("problems/toy.c3", &r);
+    }
+}
+
+#[test]
+fn doorways_runs_with_random_unknown_obstacles() {
+    let r = run(
+        "problems/doorways-3-3.c3",
+        &["--unknown-random", "4", "--seed", "1"],
+        "doorways",
+    );
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    assert_eq!(outcome(&r)["reached_goal"], true);
+    assert_eq!(outcome(&r)["unknown_obstacles"], 4);
+    check_samples("problems/doorways-3-3.c3", &r);
+}
+
+#[test]
+fn unknown_environment_without_obstacles_takes_the_hallway() {
+    for mode in ["global", "local"] {
+        let r = run("problems/unknown-environment.c3", &["--contracts", mode], &format!("unk-none-{mode}"));
+        assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
+        assert_eq!(outcome(&r)["replans"], 0);
+        assert!(!r.stdout.contains("mount"), "{mode}: the crate was moved: {}", r.stdout);
+        check_samples("problems/unknown-environment.c3", &r);
+    }
+}
+
+#[test]
+fn global_drives_around_sparse_unknown_obstacles_without_replanning() {
+    let r = run(
+        "problems/unknown-environment.c3",
+        &["--unknown", "problems/unknown/hallway-sparse.json"],
+        "unk-sparse-global",
+    );
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    let o = outcome(&r);
+    assert_eq!(o["replans"], 0, "{}", r.stdout);
+    assert!(o["sensed_obstacles"].as_u64().expect("sensed") >= 1, "{}", r.stdout);
+    assert!(r.stdout.contains("sensed"), "{}", r.stdout);
+    check_samples("problems/unknown-environment.c3", &r);
+}
+
+#[test]
+fn local_replans_when_a_waypoint_meets_a_sensed_obstacle() {
+    let r = run(
+        "problems/unknown-environment.c3",
+        &["--unknown", "problems/unknown/hallway-sparse.json", "--contracts", "local"],
+        "unk-sparse-local",
+    );
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    let o = outcome(&r);
+    assert!(o["replans"].as_u64().expect("replans") >= 1, "{}", r.stdout);
+    assert!(r.stdout.contains("a waypoint of the plan meets a sensed obstacle"), "{}", r.stdout);
+    check_samples("problems/unknown-environment.c3", &r);
+}
+
+#[test]
+fn a_blocked_hallway_forces_a_replan_in_both_modes() {
+    for mode in ["global", "local"] {
+        let r = run(
+            "problems/unknown-environment.c3",
+            &["--unknown", "problems/unknown/hallway-blocked.json", "--contracts", mode],
+            &format!("unk-blocked-{mode}"),
+        );
+        assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
+        let o = outcome(&r);
+        assert!(o["replans"].as_u64().expect("replans") >= 1, "{mode}: {}", r.stdout);
+        // The only way left is the costlier one: push the crate out of the gap.
+        assert!(r.stdout.contains("mount `crate`"), "{mode}: {}", r.stdout);
+        let plans = r.trace["plans"].as_array().expect("plans");
+        assert!(plans.len() >= 2);
+        assert!(plans[1]["problem"].as_str().expect("replan problem").contains("(static sensed-1"));
+        check_samples("problems/unknown-environment.c3", &r);
+    }
+}
+
+#[test]
+fn runs_are_deterministic() {
+    let a = run("problems/toy.c3", &["--unknown-random", "3", "--seed", "5"], "det-a");
+    let b = run("problems/toy.c3", &["--unknown-random", "3", "--seed", "5"], "det-b");
+    assert_eq!(a.trace["samples"], b.trace["samples"]);
+    assert_eq!(a.trace["events"], b.trace["events"]);
+    let (mut oa, mut ob) = (outcome(&a).clone(), outcome(&b).clone());
+    for o in [&mut oa, &mut ob] {
+        for k in ["planning_time_s", "control_step_mean_us", "control_step_max_us"] {
+            o[k] = Value::Null;
+        }
+    }
+    assert_eq!(oa, ob);
+}
+
+#[test]
+fn run_renders_svg_and_png() {
+    let svg = tmp("run.svg");
+    let png = tmp("run.png");
+    for f in [&svg, &png] {
+        let o = c3c_output(&[
+            "run",
+            DOMAIN,
+            "problems/unknown-environment.c3",
+            "--unknown",
+            "problems/unknown/hallway-sparse.json",
+            "--render",
+            &f.to_string_lossy(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let text = std::fs::read_to_string(&svg).expect("svg");
+    assert!(text.starts_with("<svg"), "{}", &text[..100.min(text.len())]);
+    assert!(text.contains("class=\"run\""));
+    assert!(text.contains("goal reached"));
+    let bytes = std::fs::read(&png).expect("png");
+    assert_eq!(&bytes[1..4], b"PNG");
+}
+
+#[test]
+fn json_summary_has_the_outcome_fields() {
+    let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--json"]);
+    assert!(o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).expect("json");
+    for k in ["reached_goal", "collisions", "replans", "min_clearance", "sim_time_s", "distance"] {
+        assert!(!v[k].is_null(), "no {k} in {v}");
+    }
+}
+
+#[test]
+fn bad_unknown_files_are_input_errors() {
+    let cases: &[(&str, &str)] = &[
+        ("not json", "not a c3c-unknown/1 file"),
+        (r#"{"format": "c3c-unknown/9", "obstacles": []}"#, "the format is `c3c-unknown/9`"),
+        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": -1}]}"#, "obstacle 1 (at index 0): the radius must be positive"),
+        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "on": "moon"}]}"#, "no body is named `moon`"),
+        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 100, "y": 1, "radius": 0.2}]}"#, "is not on `ground`"),
+        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "colour": 3}]}"#, "unknown field `colour`"),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let f = tmp(&format!("bad-unknown-{i}.json"));
+        std::fs::write(&f, text).expect("write");
+        let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--unknown", &f.to_string_lossy()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(want), "{text}: expected `{want}` in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--unknown", "/nonexistent/x.json"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--rays", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn an_unreachable_goal_is_exit_code_1() {
+    let r = run("tests/problems/gap.c3", &[], "gap");
+    assert_eq!(r.code, 1, "{}\n{}", r.stdout, r.stderr);
+    assert_eq!(outcome(&r)["reached_goal"], false);
+    assert!(r.stdout.contains("found no plan"), "{}", r.stdout);
+}

@@ -649,7 +649,13 @@ fn run_command(a: RunArgs) -> ExitCode {
         report(&loaded);
         return ExitCode::from(2);
     }
-    let text = |i: usize| loaded.sources.files.get(i).map(|f| (f.name.clone(), f.text.clone()));
+    let text = |i: usize| {
+        loaded
+            .sources
+            .files
+            .get(i)
+            .map(|f| (f.name.clone(), f.text.clone()))
+    };
     let (Some((dn, dt)), Some((pn, pt))) = (text(0), text(1)) else {
         eprintln!("error: cannot read the files again");
         return ExitCode::from(2);
@@ -710,7 +716,9 @@ fn run_command(a: RunArgs) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-        let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let png = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         let written = if png {
             c3c::render::svg_to_png(&svg, 1.0)
                 .and_then(|bytes| std::fs::write(path, bytes).map_err(|e| e.to_string()))

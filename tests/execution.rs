@@ -67,7 +67,10 @@ fn check_samples(problem: &str, r: &Ran) {
             a.iter()
                 .map(|o| {
                     (
-                        [o["x"].as_f64().unwrap_or(0.0), o["y"].as_f64().unwrap_or(0.0)],
+                        [
+                            o["x"].as_f64().unwrap_or(0.0),
+                            o["y"].as_f64().unwrap_or(0.0),
+                        ],
                         o["radius"].as_f64().unwrap_or(0.0),
                     )
                 })
@@ -91,17 +94,27 @@ fn check_samples(problem: &str, r: &Ran) {
             support::replay::Shape::new(b.polygon.iter().map(|q| b.pose.apply(*q)).collect())
         };
         let excess = support::replay::disk_excess_outside(p, radius, &shape(support));
-        assert!(excess <= 1e-5, "t = {t}: the robot at {p:?} is off `{on}` by {excess}");
+        assert!(
+            excess <= 1e-5,
+            "t = {t}: the robot at {p:?} is off `{on}` by {excess}"
+        );
         for b in world.bodies.iter().filter(|b| b.on.as_deref() == Some(on)) {
             if world.is_movable(&b.name) {
                 continue;
             }
             let gap = support::replay::disk_gap(p, radius, &shape(b));
-            assert!(gap >= -1e-5, "t = {t}: the robot at {p:?} is in `{}` ({gap})", b.name);
+            assert!(
+                gap >= -1e-5,
+                "t = {t}: the robot at {p:?} is in `{}` ({gap})",
+                b.name
+            );
         }
         for (c, rc) in &unknown {
             let d = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
-            assert!(d >= rc + radius - 1e-5, "t = {t}: the robot at {p:?} is in an unknown obstacle");
+            assert!(
+                d >= rc + radius - 1e-5,
+                "t = {t}: the robot at {p:?} is in an unknown obstacle"
+            );
         }
     }
     let o = outcome(r);
@@ -114,7 +127,11 @@ fn check_samples(problem: &str, r: &Ran) {
 #[test]
 fn toy_runs_to_the_goal_in_both_modes() {
     for mode in ["global", "local"] {
-        let r = run("problems/toy.c3", &["--contracts", mode], &format!("toy-{mode}"));
+        let r = run(
+            "problems/toy.c3",
+            &["--contracts", mode],
+            &format!("toy-{mode}"),
+        );
         assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
         let o = outcome(&r);
         assert_eq!(o["reached_goal"], true);
@@ -150,10 +167,18 @@ fn doorways_runs_with_random_unknown_obstacles() {
 #[test]
 fn unknown_environment_without_obstacles_takes_the_hallway() {
     for mode in ["global", "local"] {
-        let r = run("problems/unknown-environment.c3", &["--contracts", mode], &format!("unk-none-{mode}"));
+        let r = run(
+            "problems/unknown-environment.c3",
+            &["--contracts", mode],
+            &format!("unk-none-{mode}"),
+        );
         assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
         assert_eq!(outcome(&r)["replans"], 0);
-        assert!(!r.stdout.contains("mount"), "{mode}: the crate was moved: {}", r.stdout);
+        assert!(
+            !r.stdout.contains("mount"),
+            "{mode}: the crate was moved: {}",
+            r.stdout
+        );
         check_samples("problems/unknown-environment.c3", &r);
     }
 }
@@ -168,7 +193,11 @@ fn global_drives_around_sparse_unknown_obstacles_without_replanning() {
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
     let o = outcome(&r);
     assert_eq!(o["replans"], 0, "{}", r.stdout);
-    assert!(o["sensed_obstacles"].as_u64().expect("sensed") >= 1, "{}", r.stdout);
+    assert!(
+        o["sensed_obstacles"].as_u64().expect("sensed") >= 1,
+        "{}",
+        r.stdout
+    );
     assert!(r.stdout.contains("sensed"), "{}", r.stdout);
     check_samples("problems/unknown-environment.c3", &r);
 }
@@ -177,13 +206,23 @@ fn global_drives_around_sparse_unknown_obstacles_without_replanning() {
 fn local_replans_when_a_waypoint_meets_a_sensed_obstacle() {
     let r = run(
         "problems/unknown-environment.c3",
-        &["--unknown", "problems/unknown/hallway-sparse.json", "--contracts", "local"],
+        &[
+            "--unknown",
+            "problems/unknown/hallway-sparse.json",
+            "--contracts",
+            "local",
+        ],
         "unk-sparse-local",
     );
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
     let o = outcome(&r);
     assert!(o["replans"].as_u64().expect("replans") >= 1, "{}", r.stdout);
-    assert!(r.stdout.contains("a waypoint of the plan meets a sensed obstacle"), "{}", r.stdout);
+    assert!(
+        r.stdout
+            .contains("a waypoint of the plan meets a sensed obstacle"),
+        "{}",
+        r.stdout
+    );
     check_samples("problems/unknown-environment.c3", &r);
 }
 
@@ -192,30 +231,54 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
     for mode in ["global", "local"] {
         let r = run(
             "problems/unknown-environment.c3",
-            &["--unknown", "problems/unknown/hallway-blocked.json", "--contracts", mode],
+            &[
+                "--unknown",
+                "problems/unknown/hallway-blocked.json",
+                "--contracts",
+                mode,
+            ],
             &format!("unk-blocked-{mode}"),
         );
         assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
         let o = outcome(&r);
-        assert!(o["replans"].as_u64().expect("replans") >= 1, "{mode}: {}", r.stdout);
+        assert!(
+            o["replans"].as_u64().expect("replans") >= 1,
+            "{mode}: {}",
+            r.stdout
+        );
         // The only way left is the costlier one: push the crate out of the gap.
         assert!(r.stdout.contains("mount `crate`"), "{mode}: {}", r.stdout);
         let plans = r.trace["plans"].as_array().expect("plans");
         assert!(plans.len() >= 2);
-        assert!(plans[1]["problem"].as_str().expect("replan problem").contains("(static sensed-1"));
+        assert!(plans[1]["problem"]
+            .as_str()
+            .expect("replan problem")
+            .contains("(static sensed-1"));
         check_samples("problems/unknown-environment.c3", &r);
     }
 }
 
 #[test]
 fn runs_are_deterministic() {
-    let a = run("problems/toy.c3", &["--unknown-random", "3", "--seed", "5"], "det-a");
-    let b = run("problems/toy.c3", &["--unknown-random", "3", "--seed", "5"], "det-b");
+    let a = run(
+        "problems/toy.c3",
+        &["--unknown-random", "3", "--seed", "5"],
+        "det-a",
+    );
+    let b = run(
+        "problems/toy.c3",
+        &["--unknown-random", "3", "--seed", "5"],
+        "det-b",
+    );
     assert_eq!(a.trace["samples"], b.trace["samples"]);
     assert_eq!(a.trace["events"], b.trace["events"]);
     let (mut oa, mut ob) = (outcome(&a).clone(), outcome(&b).clone());
     for o in [&mut oa, &mut ob] {
-        for k in ["planning_time_s", "control_step_mean_us", "control_step_max_us"] {
+        for k in [
+            "planning_time_s",
+            "control_step_mean_us",
+            "control_step_max_us",
+        ] {
             o[k] = Value::Null;
         }
     }
@@ -251,7 +314,14 @@ fn json_summary_has_the_outcome_fields() {
     let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--json"]);
     assert!(o.status.success());
     let v: Value = serde_json::from_slice(&o.stdout).expect("json");
-    for k in ["reached_goal", "collisions", "replans", "min_clearance", "sim_time_s", "distance"] {
+    for k in [
+        "reached_goal",
+        "collisions",
+        "replans",
+        "min_clearance",
+        "sim_time_s",
+        "distance",
+    ] {
         assert!(!v[k].is_null(), "no {k} in {v}");
     }
 }
@@ -260,22 +330,49 @@ fn json_summary_has_the_outcome_fields() {
 fn bad_unknown_files_are_input_errors() {
     let cases: &[(&str, &str)] = &[
         ("not json", "not a c3c-unknown/1 file"),
-        (r#"{"format": "c3c-unknown/9", "obstacles": []}"#, "the format is `c3c-unknown/9`"),
-        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": -1}]}"#, "obstacle 1 (at index 0): the radius must be positive"),
-        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "on": "moon"}]}"#, "no body is named `moon`"),
-        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 100, "y": 1, "radius": 0.2}]}"#, "is not on `ground`"),
-        (r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "colour": 3}]}"#, "unknown field `colour`"),
+        (
+            r#"{"format": "c3c-unknown/9", "obstacles": []}"#,
+            "the format is `c3c-unknown/9`",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": -1}]}"#,
+            "obstacle 1 (at index 0): the radius must be positive",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "on": "moon"}]}"#,
+            "no body is named `moon`",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 100, "y": 1, "radius": 0.2}]}"#,
+            "is not on `ground`",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "colour": 3}]}"#,
+            "unknown field `colour`",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let f = tmp(&format!("bad-unknown-{i}.json"));
         std::fs::write(&f, text).expect("write");
-        let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--unknown", &f.to_string_lossy()]);
+        let o = c3c_output(&[
+            "run",
+            DOMAIN,
+            "problems/toy.c3",
+            "--unknown",
+            &f.to_string_lossy(),
+        ]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{text}: {err}");
         assert!(err.contains(want), "{text}: expected `{want}` in: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
-    let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--unknown", "/nonexistent/x.json"]);
+    let o = c3c_output(&[
+        "run",
+        DOMAIN,
+        "problems/toy.c3",
+        "--unknown",
+        "/nonexistent/x.json",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let o = c3c_output(&["run", DOMAIN, "problems/toy.c3", "--rays", "2"]);
     assert_eq!(o.status.code(), Some(2));

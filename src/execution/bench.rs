@@ -120,7 +120,11 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
     };
     let s = session::run(&prepared, cyl.clone(), RangeSensor::default(), &opts);
     let o = &s.run.outcome;
-    let pushed = s.run.events.iter().any(|e| e.kind == "behaviour" && e.detail.starts_with("mount"));
+    let pushed = s
+        .run
+        .events
+        .iter()
+        .any(|e| e.kind == "behaviour" && e.detail.starts_with("mount"));
     Ok(UnknownRun {
         seed,
         mode: mode.name(),
@@ -184,7 +188,10 @@ pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
                 blocked_runs: rs.iter().filter(|r| r.blocked).count(),
                 replans_when_open: rs.iter().filter(|r| !r.blocked).map(|r| r.replans).sum(),
                 pushed_crate: rs.iter().filter(|r| r.pushed_crate).count(),
-                min_clearance: rs.iter().map(|r| r.min_clearance).fold(f64::INFINITY, f64::min),
+                min_clearance: rs
+                    .iter()
+                    .map(|r| r.min_clearance)
+                    .fold(f64::INFINITY, f64::min),
                 mean_sim_time_s: rs.iter().map(|r| r.sim_time_s).sum::<f64>() / n as f64,
             });
         }
@@ -318,7 +325,9 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
         let p = a.out.join(name);
         std::fs::write(&p, text).map_err(|e| format!("cannot write `{}`: {e}", p.display()))
     };
-    if let Err(e) = write("runs.csv", csv(&runs)).and_then(|_| write("summary.json", format!("{doc:#}\n"))) {
+    if let Err(e) =
+        write("runs.csv", csv(&runs)).and_then(|_| write("summary.json", format!("{doc:#}\n")))
+    {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
@@ -334,7 +343,8 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
 
 /// A 15 m x 15 m world of `n` separated random boxes (0.3-1.2 m a side), for timing.
 pub fn timing_world(n: usize, seed: u64) -> (Polygon, Vec<Polygon>) {
-    let ground = Polygon::rectangle(15.0, 15.0).transformed(&crate::geometry::Pose::new(7.5, 7.5, 0.0));
+    let ground =
+        Polygon::rectangle(15.0, 15.0).transformed(&crate::geometry::Pose::new(7.5, 7.5, 0.0));
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
     let mut boxes: Vec<(Point, f64)> = vec![];
     let mut out = vec![];
@@ -342,11 +352,13 @@ pub fn timing_world(n: usize, seed: u64) -> (Polygon, Vec<Polygon>) {
     while out.len() < n && tries < 100_000 {
         tries += 1;
         let s = 0.3 + 0.9 * rng.random::<f64>();
-        let c = [1.5 + 12.0 * rng.random::<f64>(), 1.5 + 12.0 * rng.random::<f64>()];
-        if boxes
-            .iter()
-            .any(|(d, t)| (c[0] - d[0]).abs() < (s + t) / 2.0 + 1.4 && (c[1] - d[1]).abs() < (s + t) / 2.0 + 1.4)
-        {
+        let c = [
+            1.5 + 12.0 * rng.random::<f64>(),
+            1.5 + 12.0 * rng.random::<f64>(),
+        ];
+        if boxes.iter().any(|(d, t)| {
+            (c[0] - d[0]).abs() < (s + t) / 2.0 + 1.4 && (c[1] - d[1]).abs() < (s + t) / 2.0 + 1.4
+        }) {
             continue;
         }
         boxes.push((c, s));
@@ -360,9 +372,12 @@ pub fn timing_world(n: usize, seed: u64) -> (Polygon, Vec<Polygon>) {
 pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
     let (ground, obstacles) = timing_world(a.obstacles, a.seed);
     let r = 0.3;
-    let mut rng0 = rand::rngs::ChaCha8Rng::seed_from_u64(a.seed ^ 0x7374_6172_74);
+    let mut rng0 = rand::rngs::ChaCha8Rng::seed_from_u64(a.seed ^ 0x73_7461_7274);
     let start = loop {
-        let p = [1.0 + 13.0 * rng0.random::<f64>(), 1.0 + 13.0 * rng0.random::<f64>()];
+        let p = [
+            1.0 + 13.0 * rng0.random::<f64>(),
+            1.0 + 13.0 * rng0.random::<f64>(),
+        ];
         if obstacles.iter().all(|o| o.distance_to_point(p) > r + 0.1) {
             break p;
         }
@@ -378,7 +393,10 @@ pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
     let build = t_build.elapsed();
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(a.seed ^ 0x7265_6163);
     let mut free = || loop {
-        let p = [1.0 + 13.0 * rng.random::<f64>(), 1.0 + 13.0 * rng.random::<f64>()];
+        let p = [
+            1.0 + 13.0 * rng.random::<f64>(),
+            1.0 + 13.0 * rng.random::<f64>(),
+        ];
         if ctl.is_free(p) {
             break p;
         }
@@ -386,7 +404,9 @@ pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
     let points: Vec<(Point, f64, Point)> = (0..a.steps.max(1))
         .map(|k| (free(), k as f64 * 0.7, free()))
         .collect();
-    let unknown: Vec<(Point, f64)> = (0..a.unknown).map(|k| ([2.0 + 2.5 * k as f64, 7.5], 0.2)).collect();
+    let unknown: Vec<(Point, f64)> = (0..a.unknown)
+        .map(|k| ([2.0 + 2.5 * k as f64, 7.5], 0.2))
+        .collect();
     let mut times = Vec::with_capacity(points.len());
     let mut sink = 0.0;
     for (x, psi, goal) in &points {

@@ -310,7 +310,12 @@ impl<'a, B: Backend> Exec<'a, B> {
     }
 
     /// The map's footprints of the bodies on `support`, except `except`, at their current poses.
-    fn map_obstacles(&self, inst: &Instance, support: usize, except: Option<usize>) -> Vec<Polygon> {
+    fn map_obstacles(
+        &self,
+        inst: &Instance,
+        support: usize,
+        except: Option<usize>,
+    ) -> Vec<Polygon> {
         let w = &inst.problem.world;
         (0..w.bodies.len())
             .filter(|b| *b != support && Some(*b) != except && w.bodies[*b].on == Some(support))
@@ -496,16 +501,21 @@ impl<'a, B: Backend> Exec<'a, B> {
         );
         if self.opts.mode == Mode::Local {
             // Off the plan's line (after a Dismount's back-off, or a push that turned the robot):
-            // go straight from here if the map says it is clear, else back to the plan's start.
-            if let Some(p0) = planned_from {
-                let p0 = p0.xy();
-                if dist(from, p0) > 0.002 && !self.straight_clear(inst, support, None, r, from, to) {
-                    if self.straight_clear(inst, support, None, r, from, p0) {
+            // go straight from here if the map says it is clear, else back to the plan's start
+            // if both legs are clear, else the local contract is broken.
+            if !self.straight_clear(inst, support, None, r, from, to) {
+                let rejoin = planned_from.map(|p| p.xy()).filter(|p0| {
+                    self.straight_clear(inst, support, None, r, from, *p0)
+                        && self.straight_clear(inst, support, None, r, *p0, to)
+                });
+                match rejoin {
+                    Some(p0) => {
                         self.event("rejoin", "back to the start of the plan's line");
                         self.straight_walk(p0, &|_: &Self| true, "")?;
-                    } else {
+                    }
+                    None => {
                         self.contract_breaks += 1;
-                        let msg = "contract broken: the robot is off the plan's line and cannot go straight".to_string();
+                        let msg = "contract broken: the robot is off the plan's line and the straight way is not clear".to_string();
                         self.event("contract-broken", msg.clone());
                         return Err(Stop::Replan(msg));
                     }
@@ -544,18 +554,29 @@ impl<'a, B: Backend> Exec<'a, B> {
                 return Err(Stop::Fail(msg));
             }
         };
-        self.reactive_drive(&mut ctl, None, to, &check, &what)?;
+        self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
         // The last few centimetres: straight, if the map says the way is clear.
         let here = self.b.state().pose.xy();
         if self.straight_clear(inst, support, None, r, here, to) {
             self.straight_walk(to, &check, &what)?;
         } else {
-            self.event("approach-skipped", "the straight approach to the target is not clear; stopping short");
+            self.event(
+                "approach-skipped",
+                "the straight approach to the target is not clear; stopping short",
+            );
         }
         Ok(())
     }
 
-    fn straight_clear(&self, inst: &Instance, support: usize, except: Option<usize>, r: f64, a: Point, b: Point) -> bool {
+    fn straight_clear(
+        &self,
+        inst: &Instance,
+        support: usize,
+        except: Option<usize>,
+        r: f64,
+        a: Point,
+        b: Point,
+    ) -> bool {
         let mut obs = self.map_obstacles(inst, support, except);
         for c in self.new_sensed(support) {
             obs.push(super::unknown::footprint(&c, self.opts.grow));
@@ -568,6 +589,7 @@ impl<'a, B: Backend> Exec<'a, B> {
     /// `offset`: the pair's disk centre in the robot frame (Push-Walk), or `None` (Walk).
     fn reactive_drive(
         &mut self,
+        inst: &Instance,
         ctl: &mut Controller,
         offset: Option<Point>,
         to: Point,
@@ -583,7 +605,13 @@ impl<'a, B: Backend> Exec<'a, B> {
         if !ctl.is_free(here) {
             match ctl.nearest_free(here, 0.2) {
                 Some(q) => {
-                    self.event("reactive-start", format!("stepping {:.3} m to where the reactive layer can start", dist(here, q)));
+                    self.event(
+                        "reactive-start",
+                        format!(
+                            "stepping {:.3} m to where the reactive layer can start",
+                            dist(here, q)
+                        ),
+                    );
                     match offset {
                         Some(o) => self.straight_push(o, q, check, what)?,
                         None => self.straight_walk(q, check, what)?,
@@ -598,29 +626,96 @@ impl<'a, B: Backend> Exec<'a, B> {
         let goal = match ctl.nearest_free(to, 0.3) {
             Some(g) => g,
             None => {
-                self.event("reactive-target", "the target is too close to obstacles for the reactive layer; going straight");
+                self.event(
+                    "reactive-target",
+                    "the target is too close to obstacles for the reactive layer; going straight",
+                );
                 return Ok(());
             }
         };
-        let start = self.b.state().time;
-        let here = point(&self.b.state().pose);
-        let (vmax, behaviour) = match offset {
-            Some(_) => (0.25, Behaviour::PushWalk),
-            None => (0.5, Behaviour::Walk),
+        if self.reactive_to(ctl, offset, goal, self.opts.tolerance, check, what)? {
+            return Ok(());
+        }
+        // Stalled: intermediate targets at the corners of a shortest route in the component.
+        let s = self.b.state();
+        let here = point(&s.pose);
+        let except = s.holding;
+        let f = self.map_freespace(Some(inst), s.support, except, ctl.radius());
+        let route = f.and_then(|f| {
+            let i = f
+                .component_of(here, 1e-6)
+                .or_else(|| nearest_component(&f, here, 0.3))?;
+            crate::geometry::route::shortest_route(&f.components()[i], here, goal)
+        });
+        let Some(route) = route else {
+            return Err(Stop::Replan(format!(
+                "the reactive layer made no progress toward ({:.2}, {:.2}), and no route was found",
+                to[0], to[1]
+            )));
         };
-        let limit = 60.0 + 10.0 * dist(here, goal) / vmax;
-        let tol = self.opts.tolerance.min(dist(goal, to).max(0.0) + self.opts.tolerance);
-        loop {
-            let s = self.b.state();
-            let c = point(&s.pose);
-            if dist(c, goal) < tol.max(0.01) {
-                return Ok(());
-            }
-            if s.time - start > limit || !self.time_left() {
+        self.event(
+            "reactive-waypoints",
+            format!(
+                "the reactive layer stalled; {} intermediate target(s) along a shortest route in the component",
+                route.len().saturating_sub(2)
+            ),
+        );
+        let n = route.len();
+        for (k, wp) in route.into_iter().enumerate().skip(1) {
+            let last = k + 1 == n;
+            let target = if last {
+                goal
+            } else {
+                match ctl.nearest_free(wp, 0.3) {
+                    Some(q) => q,
+                    None => continue,
+                }
+            };
+            let tol = if last { self.opts.tolerance } else { 0.15 };
+            if !self.reactive_to(ctl, offset, target, tol, check, what)? {
                 return Err(Stop::Replan(format!(
                     "the reactive layer made no progress toward ({:.2}, {:.2})",
                     to[0], to[1]
                 )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Drives the controlled point to within `tol` of `goal`; `Ok(false)` if it stalls (no
+    /// 5 cm of progress in 15 s) or runs out of time.
+    fn reactive_to(
+        &mut self,
+        ctl: &mut Controller,
+        offset: Option<Point>,
+        goal: Point,
+        tol: f64,
+        check: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<bool, Stop> {
+        let point = |p: &Pose| match offset {
+            Some(o) => p.apply(o),
+            None => p.xy(),
+        };
+        let (vmax, behaviour) = match offset {
+            Some(_) => (0.25, Behaviour::PushWalk),
+            None => (0.5, Behaviour::Walk),
+        };
+        let mut best = f64::INFINITY;
+        let mut best_at = self.b.state().time;
+        loop {
+            let s = self.b.state();
+            let c = point(&s.pose);
+            let d = dist(c, goal);
+            if d < tol.max(0.01) {
+                return Ok(true);
+            }
+            if d < best - 0.05 {
+                best = d;
+                best_at = s.time;
+            }
+            if s.time - best_at > 15.0 || !self.time_left() {
+                return Ok(false);
             }
             let unknown = self.new_sensed_disks(s.support);
             let (mut v, mut w) = match offset {
@@ -633,7 +728,6 @@ impl<'a, B: Backend> Exec<'a, B> {
             // Safety filter: never step into what the map says is occupied (the law keeps the
             // robot out in theory; this guards the discretisation and the approximations).
             let dt = self.b.period();
-            let vmax = if offset.is_some() { 0.25 } else { 0.5 };
             let vs = v.clamp(-vmax, vmax);
             let next = s.pose.compose(&Pose::new(vs * dt, 0.0, 0.0));
             let np = point(&next);
@@ -654,11 +748,39 @@ impl<'a, B: Backend> Exec<'a, B> {
         }
     }
 
-    fn push(&mut self, inst: &Instance, object: usize, target: Pose, rest: &[(Point, Point, f64)]) -> Result<(), Stop> {
+    /// The map's freespace of a disk of `radius` on `support` (sensed obstacles included).
+    fn map_freespace(
+        &self,
+        inst: Option<&Instance>,
+        support: usize,
+        except: Option<usize>,
+        radius: f64,
+    ) -> Option<Freespace> {
+        let inst = inst?;
+        let mut obs = self.map_obstacles(inst, support, except);
+        for c in self.new_sensed(support) {
+            obs.push(super::unknown::footprint(&c, self.opts.grow));
+        }
+        Some(Freespace::compute(
+            &self.support_footprint(inst, support),
+            radius,
+            &obs,
+        ))
+    }
+
+    fn push(
+        &mut self,
+        inst: &Instance,
+        object: usize,
+        target: Pose,
+        rest: &[(Point, Point, f64)],
+    ) -> Result<(), Stop> {
         let s = self.b.state();
         let support = s.support;
         let w = &inst.problem.world;
-        let obj = w.bodies[object].polygon.transformed(&self.b.body_pose(object));
+        let obj = w.bodies[object]
+            .polygon
+            .transformed(&self.b.body_pose(object));
         let (local, radius) = pair_disk(w, &s.pose, &obj);
         let to = target.apply(local);
         let what = format!(
@@ -692,7 +814,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         let foot = self.support_footprint(inst, support);
         let here = s.pose.apply(local);
         match Controller::new(&foot, &obstacles, radius, here, &self.opts.reactive) {
-            Ok(mut ctl) => self.reactive_drive(&mut ctl, Some(local), to, &check, &what)?,
+            Ok(mut ctl) => self.reactive_drive(inst, &mut ctl, Some(local), to, &check, &what)?,
             Err(e) => {
                 let msg = format!("the reactive layer cannot push here: {e}");
                 self.event("reactive-unavailable", msg.clone());
@@ -703,7 +825,10 @@ impl<'a, B: Backend> Exec<'a, B> {
         if self.straight_clear(inst, support, Some(object), radius, here, to) {
             self.straight_push(local, to, &check, &what)?;
         } else {
-            self.event("approach-skipped", "the straight approach of the pair is not clear; stopping short");
+            self.event(
+                "approach-skipped",
+                "the straight approach of the pair is not clear; stopping short",
+            );
         }
         Ok(())
     }
@@ -725,7 +850,8 @@ impl<'a, B: Backend> Exec<'a, B> {
         after: &Config,
         rest: &[(Point, Point, f64)],
     ) -> Result<(), Stop> {
-        let plan = classify(before, after).map_err(|e| Stop::Fail(format!("the gait layer cannot execute this step: {e}")))?;
+        let plan = classify(before, after)
+            .map_err(|e| Stop::Fail(format!("the gait layer cannot execute this step: {e}")))?;
         let s = self.b.state();
         match plan {
             Plan::Nothing => Ok(()),
@@ -767,7 +893,10 @@ impl<'a, B: Backend> Exec<'a, B> {
                 self.b
                     .transition(&Transition::Mount { object, contact: c })
                     .map_err(|e| Stop::Replan(format!("Mount refused: {e}")))?;
-                self.event("behaviour", format!("mount `{}`", inst.problem.world.bodies[object].name));
+                self.event(
+                    "behaviour",
+                    format!("mount `{}`", inst.problem.world.bodies[object].name),
+                );
                 Ok(())
             }
             Plan::Release { target } => {
@@ -776,17 +905,15 @@ impl<'a, B: Backend> Exec<'a, B> {
                     .map_err(|e| Stop::Fail(format!("Dismount refused: {e}")))?;
                 self.event("behaviour", "dismount");
                 let t = self.reexpress(inst, before, s.support, target);
-                // The plan's line starts where the robot let go (before the back-off).
-                self.walk(inst, Some(s.pose), t, rest)
+                let from = self.reexpress(inst, before, s.support, before.robot);
+                self.walk(inst, Some(from), t, rest)
             }
             Plan::Jump { to, landing } => {
                 let l = self.reexpress(inst, before, to, landing);
                 let b = self
                     .b
                     .transition(&Transition::Jump { to, landing: l })
-                    .map_err(|e| {
-                        Stop::Replan(format!("{} refused: {e}", "jump"))
-                    })?;
+                    .map_err(|e| Stop::Replan(format!("{} refused: {e}", "jump")))?;
                 self.event(
                     "behaviour",
                     format!("{} onto `{}`", b.name(), inst.problem.world.bodies[to].name),
@@ -811,7 +938,12 @@ fn nearest_component(f: &Freespace, p: Point, within: f64) -> Option<usize> {
 }
 
 /// The straight segments of the plan's later steps on `support` (for the local monitor).
-fn later_segments(inst: &Instance, configs: &[Config], from: usize, support: usize) -> Vec<(Point, Point, f64)> {
+fn later_segments(
+    inst: &Instance,
+    configs: &[Config],
+    from: usize,
+    support: usize,
+) -> Vec<(Point, Point, f64)> {
     let w = &inst.problem.world;
     let r = w.robot.radius;
     let mut out = vec![];
@@ -886,7 +1018,10 @@ pub fn goal_reached<B: Backend>(inst: &Instance, b: &B, mode: Mode) -> bool {
         mode,
         ..Options::default()
     };
-    Planner::new(inst, &opts).goal_holds(&state).iter().all(|x| *x)
+    Planner::new(inst, &opts)
+        .goal_holds(&state)
+        .iter()
+        .all(|x| *x)
 }
 
 fn plan_once(inst: &Instance, opts: &RunOptions) -> (crate::planning::Outcome, Json) {
@@ -959,7 +1094,9 @@ pub fn execute<B: Backend>(
         if outcome.status != Status::Solved {
             let why = outcome.reason.clone().unwrap_or_else(|| "no plan".into());
             ex.event("plan-failed", why.clone());
-            failure = Some(format!("the deliberative layer found no plan ({reason}): {why}"));
+            failure = Some(format!(
+                "the deliberative layer found no plan ({reason}): {why}"
+            ));
             break;
         }
         ex.event(
@@ -978,7 +1115,14 @@ pub fn execute<B: Backend>(
         for k in 0..outcome.steps.len() {
             let ga = &inst.actions[outcome.steps[k].action];
             let label = inst.domain.actions[ga.action].name.clone();
-            ex.event("step", format!("{} {}", k + 1, inst.value_text_step(&outcome.steps[k], &label)));
+            ex.event(
+                "step",
+                format!(
+                    "{} {}",
+                    k + 1,
+                    inst.value_text_step(&outcome.steps[k], &label)
+                ),
+            );
             let rest = later_segments(inst, &configs, k + 1, configs[k + 1].robot_on);
             match ex.run_step(inst, &configs[k], &configs[k + 1], &rest) {
                 Ok(()) => steps_executed += 1,
@@ -989,7 +1133,10 @@ pub fn execute<B: Backend>(
                 }
                 Err(Stop::Replan(why)) => {
                     if replans >= opts.max_replans {
-                        failure = Some(format!("{why}; the replanning budget ({}) is spent", opts.max_replans));
+                        failure = Some(format!(
+                            "{why}; the replanning budget ({}) is spent",
+                            opts.max_replans
+                        ));
                         ex.event("failed", failure.clone().unwrap_or_default());
                         break 'plans;
                     }
@@ -1006,7 +1153,13 @@ pub fn execute<B: Backend>(
                         .iter()
                         .map(|(_, c)| c.clone())
                         .collect();
-                    let new_text = replan::problem_text(&text, &ast, inst, &state, &cfg, &new, opts.grow, replans);
+                    let current = replan::Current {
+                        text: &text,
+                        ast: &ast,
+                        inst,
+                    };
+                    let new_text =
+                        replan::problem_text(&current, &state, &cfg, &new, opts.grow, replans);
                     let new_src = Source {
                         domain_name: src.domain_name.clone(),
                         domain_text: src.domain_text.clone(),
@@ -1034,7 +1187,8 @@ pub fn execute<B: Backend>(
     }
     let reached = failure.is_none() && goal_reached(original, &*ex.b, opts.mode);
     if failure.is_none() && !reached {
-        failure = Some("the plan was executed but the goal does not hold in the actual state".into());
+        failure =
+            Some("the plan was executed but the goal does not hold in the actual state".into());
     }
     let s = ex.b.state();
     let outcome = RunOutcome {
@@ -1047,7 +1201,11 @@ pub fn execute<B: Backend>(
         unknown_obstacles: unknown_count,
         sensed_obstacles: ex.sensed.len(),
         control_steps: ex.steps,
-        control_step_mean_us: if ex.steps > 0 { ex.ctl_time / ex.steps as f64 * 1e6 } else { 0.0 },
+        control_step_mean_us: if ex.steps > 0 {
+            ex.ctl_time / ex.steps as f64 * 1e6
+        } else {
+            0.0
+        },
         control_step_max_us: ex.ctl_max * 1e6,
         safety_stops: ex.filtered,
         failure,

@@ -13,9 +13,9 @@
 //!   contract of the running step against what has been sensed, and replans when it breaks.
 //! * [`replan`]: the problem text of a replan (the world brought up to date).
 
+pub mod bench;
 pub mod executive;
 pub mod replan;
-pub mod bench;
 pub mod sensor;
 pub mod session;
 pub mod sim;

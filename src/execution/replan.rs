@@ -38,8 +38,10 @@ pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
     let render = |d: Vec<crate::diagnostics::Diagnostic>, sources: &SourceMap| {
         render_human(&d, sources, false)
     };
-    let dom_ast = reader::read_file(dom_id, &src.domain_text).map_err(|d| render(d.items, &sources))?;
-    let prob_ast = reader::read_file(prob_id, &src.problem_text).map_err(|d| render(d.items, &sources))?;
+    let dom_ast =
+        reader::read_file(dom_id, &src.domain_text).map_err(|d| render(d.items, &sources))?;
+    let prob_ast =
+        reader::read_file(prob_id, &src.problem_text).map_err(|d| render(d.items, &sources))?;
     let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
         return Err("expected a domain and a problem".into());
     };
@@ -63,19 +65,25 @@ fn pose_text(p: &Pose) -> String {
     format!("({} {} {})", num(p.x), num(p.y), num(p.theta))
 }
 
+/// The problem being executed: its text, AST and compiled instance.
+pub struct Current<'a> {
+    pub text: &'a str,
+    pub ast: &'a AstProblem,
+    pub inst: &'a Instance,
+}
+
 /// The new problem text: `text` (whose AST is `ast`, compiled as `inst`) with the world at `cfg`
 /// (non-world variables from `state`) and the `sensed` cylinders grown by `grow` added as
 /// static bodies. `round` numbers the replan (in the problem's name).
 pub fn problem_text(
-    text: &str,
-    ast: &AstProblem,
-    inst: &Instance,
+    current: &Current,
     state: &State,
     cfg: &Config,
     sensed: &[Cylinder],
     grow: f64,
     round: usize,
 ) -> String {
+    let (text, ast, inst) = (current.text, current.ast, current.inst);
     let w = &inst.problem.world;
     // (start, end, replacement), spliced from the end.
     let mut edits: Vec<(usize, usize, String)> = vec![];
@@ -85,7 +93,10 @@ pub fn problem_text(
         let name = e.name.name.as_str();
         if e.kind.name == "robot" {
             let r = &w.robot;
-            let holding = cfg.holding.map(|h| w.bodies[h].name.clone()).unwrap_or_else(|| "none".into());
+            let holding = cfg
+                .holding
+                .map(|h| w.bodies[h].name.clone())
+                .unwrap_or_else(|| "none".into());
             edits.push((
                 e.span.start,
                 e.span.end,
@@ -102,7 +113,9 @@ pub fn problem_text(
             ));
             continue;
         }
-        let Some(b) = w.body_index(name) else { continue };
+        let Some(b) = w.body_index(name) else {
+            continue;
+        };
         let body = &w.bodies[b];
         if body.role != Role::Movable {
             continue;
@@ -113,7 +126,10 @@ pub fn problem_text(
             .iter()
             .map(|p| format!("({} {})", num(p[0]), num(p[1])))
             .collect();
-        let on = cfg.on[b].or(body.on).map(|s| w.bodies[s].name.clone()).unwrap_or_default();
+        let on = cfg.on[b]
+            .or(body.on)
+            .map(|s| w.bodies[s].name.clone())
+            .unwrap_or_default();
         edits.push((
             e.span.start,
             e.span.end,
@@ -172,7 +188,11 @@ pub fn problem_text(
     }
     if let Some(first) = ast.init.first() {
         for (i, f) in ast.init.iter().enumerate() {
-            let rep = if i == 0 { facts.join(" ") } else { String::new() };
+            let rep = if i == 0 {
+                facts.join(" ")
+            } else {
+                String::new()
+            };
             edits.push((f.span.start, f.span.end, rep));
         }
         let _ = first;

@@ -45,7 +45,11 @@ pub fn prepare(src: Source) -> Result<Prepared, String> {
 }
 
 /// The unknown obstacles of a run.
-pub fn unknown_obstacles(p: &Prepared, from: &UnknownSource, seed: u64) -> Result<Vec<Cylinder>, String> {
+pub fn unknown_obstacles(
+    p: &Prepared,
+    from: &UnknownSource,
+    seed: u64,
+) -> Result<Vec<Cylinder>, String> {
     let w = &p.inst.problem.world;
     Ok(match from {
         UnknownSource::None => vec![],
@@ -60,7 +64,12 @@ pub fn unknown_obstacles(p: &Prepared, from: &UnknownSource, seed: u64) -> Resul
 }
 
 /// Plans and executes, with the given unknown obstacles and sensor.
-pub fn run(p: &Prepared, unknown: Vec<Cylinder>, sensor: RangeSensor, opts: &RunOptions) -> Session {
+pub fn run(
+    p: &Prepared,
+    unknown: Vec<Cylinder>,
+    sensor: RangeSensor,
+    opts: &RunOptions,
+) -> Session {
     let world = &p.inst.problem.world;
     let mut sim = Minitaur::new(world, unknown.clone(), sensor.clone(), opts.seed);
     let mut run = executive::execute(&p.src, &p.inst, &p.ast, &mut sim, unknown.len(), opts);
@@ -168,7 +177,11 @@ fn overlay_of(run: &Run, samples: &[super::sim::Sample], unknown: &[Cylinder]) -
         collisions: vec![],
         subtitle: format!(
             "run: {}, {} replan{}, {} collision{}, {:.1} s",
-            if o.reached_goal { "goal reached" } else { "goal not reached" },
+            if o.reached_goal {
+                "goal reached"
+            } else {
+                "goal not reached"
+            },
             o.replans,
             if o.replans == 1 { "" } else { "s" },
             o.collisions,

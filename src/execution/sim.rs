@@ -168,7 +168,8 @@ impl Minitaur {
             }
         }
         for (b, body) in self.world.bodies.iter().enumerate() {
-            if self.on[b] != Some(s) || Some(b) == self.state.holding || body.role == Role::Surface {
+            if self.on[b] != Some(s) || Some(b) == self.state.holding || body.role == Role::Surface
+            {
                 continue;
             }
             let fp = self.footprint(b);
@@ -254,7 +255,7 @@ impl Minitaur {
     fn after_step(&mut self, v: f64, w: f64) {
         self.steps += 1;
         self.account();
-        if self.steps % self.record_every.max(1) == 0 {
+        if self.steps.is_multiple_of(self.record_every.max(1)) {
             self.record(v, w);
         }
     }
@@ -446,7 +447,11 @@ impl Backend for Minitaur {
                 }
                 self.state = saved;
                 if best > 0.0 {
-                    let to = Pose::new(p.x - best * p.theta.cos(), p.y - best * p.theta.sin(), p.theta);
+                    let to = Pose::new(
+                        p.x - best * p.theta.cos(),
+                        p.y - best * p.theta.sin(),
+                        p.theta,
+                    );
                     self.straight(to, l.approach_v);
                 }
                 self.record(0.0, 0.0);

@@ -82,7 +82,9 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
     for (i, o) in f.obstacles.into_iter().enumerate() {
         let at = format!("obstacle {} (at index {i})", i + 1);
         if !(o.x.is_finite() && o.y.is_finite() && o.x.abs() < 1e6 && o.y.abs() < 1e6) {
-            return Err(format!("{at}: the centre must be finite (and within 1e6 m)"));
+            return Err(format!(
+                "{at}: the centre must be finite (and within 1e6 m)"
+            ));
         }
         if !(o.radius.is_finite() && o.radius > 0.0 && o.radius < 1e3) {
             return Err(format!(
@@ -103,7 +105,9 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
                 }
             },
         };
-        let foot = world.bodies[support].polygon.transformed(&world.bodies[support].pose);
+        let foot = world.bodies[support]
+            .polygon
+            .transformed(&world.bodies[support].pose);
         if !foot.contains_point(o.centre_point()) {
             return Err(format!(
                 "{at}: its centre ({}, {}) is not on `{}`",
@@ -149,7 +153,9 @@ pub fn footprint(c: &Cylinder, grow: f64) -> Polygon {
 /// Whether a disk at `p` of radius `r` keeps `gap` from every body standing on `support`,
 /// stays `gap` inside the support and out of every region.
 fn clear_spot(world: &World, support: usize, p: Point, r: f64, gap: f64) -> bool {
-    let foot = world.bodies[support].polygon.transformed(&world.bodies[support].pose);
+    let foot = world.bodies[support]
+        .polygon
+        .transformed(&world.bodies[support].pose);
     if !crate::geometry::disk_inside_polygon(p, r + gap, &foot) {
         return false;
     }
@@ -161,9 +167,10 @@ fn clear_spot(world: &World, support: usize, p: Point, r: f64, gap: f64) -> bool
             }
         }
     }
-    world.regions.iter().all(|g| {
-        !g.polygon.contains_point(p) && g.polygon.distance_to_point(p) >= r + gap
-    })
+    world
+        .regions
+        .iter()
+        .all(|g| !g.polygon.contains_point(p) && g.polygon.distance_to_point(p) >= r + gap)
 }
 
 /// `n` random cylinders (radius 0.1-0.3 m) on the surface the robot starts on: clear of the
@@ -171,7 +178,9 @@ fn clear_spot(world: &World, support: usize, p: Point, r: f64, gap: f64) -> bool
 /// from the robot's start. Deterministic in `seed`. Fewer than `n` if the surface is full.
 pub fn random(world: &World, n: usize, seed: u64) -> Vec<Cylinder> {
     let support = base_surface(world);
-    let foot = world.bodies[support].polygon.transformed(&world.bodies[support].pose);
+    let foot = world.bodies[support]
+        .polygon
+        .transformed(&world.bodies[support].pose);
     let (lo, hi) = foot.bounding_box();
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ 0x756e_6b6e_6f77_6e00);
     let start = world.robot.pose.xy();
@@ -234,7 +243,13 @@ impl HallwayCase {
 /// `robot_radius` sets what "passable" means: sparse cylinders leave gaps of at least
 /// `2 robot_radius + 0.3` between each other and the walls, a blocking row gaps below
 /// `2 robot_radius - 0.1`.
-pub fn hallway(case: HallwayCase, seed: u64, support: usize, support_name: &str, robot_radius: f64) -> Vec<Cylinder> {
+pub fn hallway(
+    case: HallwayCase,
+    seed: u64,
+    support: usize,
+    support_name: &str,
+    robot_radius: f64,
+) -> Vec<Cylinder> {
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ 0x6861_6c6c_7761_7900);
     let (lo, hi) = HALLWAY;
     let wall = (lo[0] + 0.1, hi[0]); // inner faces: hall-west's east face, the east edge
@@ -267,9 +282,9 @@ pub fn hallway(case: HallwayCase, seed: u64, support: usize, support_name: &str,
             if left < pass.min(0.05) || right < pass.min(0.05) {
                 continue;
             }
-            let near = out.iter().any(|c| {
-                ((c.x - x).powi(2) + (c.y - y).powi(2)).sqrt() < c.radius + r + pass
-            });
+            let near = out
+                .iter()
+                .any(|c| ((c.x - x).powi(2) + (c.y - y).powi(2)).sqrt() < c.radius + r + pass);
             if near {
                 continue;
             }
@@ -294,7 +309,11 @@ pub fn hallway(case: HallwayCase, seed: u64, support: usize, support_name: &str,
                 if cx - r >= wall.1 - 1e-9 {
                     break;
                 }
-                out.push(mk(cx.min(wall.1 - 0.01), y + 0.1 * (rng.random::<f64>() - 0.5), r));
+                out.push(mk(
+                    cx.min(wall.1 - 0.01),
+                    y + 0.1 * (rng.random::<f64>() - 0.5),
+                    r,
+                ));
                 x = cx + r;
                 if wall.1 - x < gap_max {
                     break;
@@ -326,8 +345,16 @@ pub fn hallway(case: HallwayCase, seed: u64, support: usize, support_name: &str,
 /// Whether the robot (radius `r`) at `start` can still reach a point of `goal` on `support`
 /// with every body there and the cylinders in place (movable bodies count as obstacles): the
 /// "really blocked" test of the hallway cases.
-pub fn connected(world: &World, cylinders: &[Cylinder], support: usize, start: Point, goal: &Polygon) -> bool {
-    let foot = world.bodies[support].polygon.transformed(&world.bodies[support].pose);
+pub fn connected(
+    world: &World,
+    cylinders: &[Cylinder],
+    support: usize,
+    start: Point,
+    goal: &Polygon,
+) -> bool {
+    let foot = world.bodies[support]
+        .polygon
+        .transformed(&world.bodies[support].pose);
     let mut obstacles: Vec<Polygon> = world
         .bodies
         .iter()
@@ -335,7 +362,12 @@ pub fn connected(world: &World, cylinders: &[Cylinder], support: usize, start: P
         .filter(|(b, body)| body.on == Some(support) && *b != support && body.role != Role::Surface)
         .map(|(_, body)| body.polygon.transformed(&body.pose))
         .collect();
-    obstacles.extend(cylinders.iter().filter(|c| c.support == support).map(|c| footprint(c, 0.0)));
+    obstacles.extend(
+        cylinders
+            .iter()
+            .filter(|c| c.support == support)
+            .map(|c| footprint(c, 0.0)),
+    );
     let free = Freespace::compute(&foot, world.robot.radius, &obstacles);
     let Some(a) = free.component_of(start, 1e-6) else {
         return false;

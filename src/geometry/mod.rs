@@ -7,12 +7,14 @@
 //!   by construction, split into connected components (geo boolean operations).
 //! * [`sweep`]: the local contract, collision checks for a disk moving straight
 //!   ([`SweepWorld::capsule_free`], parry2d-f64 capsules).
+//! * [`route`]: shortest routes inside a freespace component (visibility graph).
 //! * [`convex`]: convex decomposition and conservative disk Minkowski sums shared by the two.
 
 pub mod convex;
 pub mod freespace;
 pub mod polygon;
 pub mod pose;
+pub mod route;
 pub mod sweep;
 
 pub use freespace::Freespace;

@@ -150,7 +150,9 @@ impl Controller {
     ) -> Result<Controller, String> {
         use geo::{BooleanOps, Distance, Euclidean};
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(format!("the controlled radius must be positive, not {radius}"));
+            return Err(format!(
+                "the controlled radius must be positive, not {radius}"
+            ));
         }
         let hull = convex_hull(&support.points);
         let grow = radius + p.margin.max(0.0);
@@ -362,9 +364,139 @@ mod tests {
         // ... and it is tight: no vertex is farther than r / cos(step / 2) from the square.
         let rr = 0.3 / (CORNER_STEP / 2.0).cos() + 1e-12;
         for v in &poly.points {
-            let d = Polygon::new(sq.clone()).expect("valid").distance_to_point(*v);
+            let d = Polygon::new(sq.clone())
+                .expect("valid")
+                .distance_to_point(*v);
             assert!(d <= rr, "{d}");
         }
+    }
+
+    /// A 10 x 8 world: boxes, an L-shaped obstacle and a wall from the boundary.
+    fn test_world() -> (Polygon, Vec<Polygon>) {
+        let ground =
+            Polygon::new(vec![[0.0, 0.0], [10.0, 0.0], [10.0, 8.0], [0.0, 8.0]]).expect("ground");
+        let boxed = |x: f64, y: f64, w: f64, h: f64| {
+            Polygon::new(vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]]).expect("box")
+        };
+        let l = Polygon::new(vec![
+            [6.0, 1.5],
+            [8.0, 1.5],
+            [8.0, 2.1],
+            [6.6, 2.1],
+            [6.6, 4.0],
+            [6.0, 4.0],
+        ])
+        .expect("L");
+        (
+            ground,
+            vec![
+                boxed(2.0, 2.0, 0.8, 0.8),
+                boxed(3.5, 5.0, 1.2, 0.6),
+                boxed(8.5, 5.5, 0.5, 0.5),
+                l,
+                boxed(0.0, 6.4, 2.5, 0.3), // from the west boundary
+            ],
+        )
+    }
+
+    fn clearance(obstacles: &[Polygon], ground: &Polygon, p: Point, r: f64) -> f64 {
+        let mut c = -ground.signed_distance(p) - r;
+        for o in obstacles {
+            c = c.min(o.signed_distance(p) - r);
+        }
+        c
+    }
+
+    #[test]
+    fn closed_loop_robot_converges_without_collision_from_random_starts() {
+        use rand::{RngExt, SeedableRng};
+        let (ground, obstacles) = test_world();
+        let r = 0.3;
+        let free = crate::geometry::Freespace::compute(&ground, r, &obstacles);
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+        let mut draw = |rng: &mut rand::rngs::ChaCha8Rng| loop {
+            let p = [10.0 * rng.random::<f64>(), 8.0 * rng.random::<f64>()];
+            // Clear of everything by 0.1 m: goals right on an obstacle are the final approach's.
+            if clearance(&obstacles, &ground, p, r) > 0.1 {
+                break p;
+            }
+        };
+        let (mut runs, mut arrived) = (0, 0);
+        let mut worst = f64::INFINITY;
+        while runs < 40 {
+            let (start, goal) = (draw(&mut rng), draw(&mut rng));
+            if !free.same_component(start, goal, 1e-9) {
+                continue;
+            }
+            runs += 1;
+            let mut ctl =
+                Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default())
+                    .expect("controller");
+            let (mut x, mut psi) = (start, std::f64::consts::TAU * rng.random::<f64>());
+            let dt = 0.01;
+            for _ in 0..8000 {
+                if ((x[0] - goal[0]).powi(2) + (x[1] - goal[1]).powi(2)).sqrt() < 0.1 {
+                    arrived += 1;
+                    break;
+                }
+                let (v, w) = ctl.unicycle(x, psi, goal, &[]);
+                let s = 1.0f64
+                    .min(0.5 / v.abs().max(1e-12))
+                    .min(1.5 / w.abs().max(1e-12));
+                let (v, w) = (v * s, w * s);
+                x = [x[0] + v * dt * psi.cos(), x[1] + v * dt * psi.sin()];
+                psi += w * dt;
+                let c = clearance(&obstacles, &ground, x, r);
+                worst = worst.min(c);
+                assert!(
+                    c > -1e-9,
+                    "from {start:?} to {goal:?}: the robot entered an obstacle at {x:?} ({c})"
+                );
+            }
+        }
+        assert_eq!(
+            arrived, runs,
+            "{arrived} of {runs} runs arrived (worst clearance {worst})"
+        );
+    }
+
+    #[test]
+    fn closed_loop_pair_converges_around_unknown_obstacles() {
+        let (ground, obstacles) = test_world();
+        let r = 0.45; // a robot-object pair's disk
+                      // The unknown cylinder stands on the straight way, clear of the familiar obstacles'
+                      // collars (the standing assumption: there h is the identity).
+        let start = [4.3, 0.6]; // off the axis: the law converges from almost every start
+        let goal = [4.4, 3.8];
+        let unknown = [([4.4, 2.2], 0.15)];
+        let mut ctl = Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default())
+            .expect("controller");
+        let mut c = start;
+        let dt = 0.01;
+        let mut arrived = false;
+        for _ in 0..20000 {
+            if ((c[0] - goal[0]).powi(2) + (c[1] - goal[1]).powi(2)).sqrt() < 0.1 {
+                arrived = true;
+                break;
+            }
+            let u = ctl.holonomic(c, goal, &unknown);
+            let n = (u[0] * u[0] + u[1] * u[1]).sqrt();
+            let s = 1.0f64.min(0.25 / n.max(1e-12));
+            c = [c[0] + s * u[0] * dt, c[1] + s * u[1] * dt];
+            assert!(
+                clearance(&obstacles, &ground, c, r) > -1e-9,
+                "entered an obstacle at {c:?}"
+            );
+            for (uc, ur) in &unknown {
+                let d = ((c[0] - uc[0]).powi(2) + (c[1] - uc[1]).powi(2)).sqrt();
+                assert!(
+                    d > ur + r - 1e-9,
+                    "entered an unknown obstacle at {c:?} by {}",
+                    ur + r - d
+                );
+            }
+        }
+        assert!(arrived, "the pair stopped at {c:?}");
     }
 
     #[test]

@@ -137,14 +137,14 @@ fn toy_runs_to_the_goal_in_both_modes() {
         assert_eq!(o["reached_goal"], true);
         assert_eq!(o["replans"], 0);
         assert!(r.stdout.contains("goal reached"), "{}", r.stdout);
-        // Push-Walk, Mount, Dismount and the two jumps (up onto the cart, then onto the goal).
+        // Mount, Push-Walk, Dismount and the two jumps up (onto the cart, then onto the goal).
         let behaviours: Vec<&str> = r.trace["samples"]
             .as_array()
             .expect("samples")
             .iter()
             .filter_map(|s| s["behaviour"].as_str())
             .collect();
-        for b in ["walk", "mount", "push-walk", "dismount", "jump-across"] {
+        for b in ["walk", "mount", "push-walk", "dismount", "jump-up"] {
             assert!(behaviours.contains(&b), "{mode}: no {b} in {behaviours:?}");
         }
         check_samples("problems/toy.c3", &r);
@@ -260,16 +260,12 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
 
 #[test]
 fn runs_are_deterministic() {
-    let a = run(
-        "problems/toy.c3",
-        &["--unknown-random", "3", "--seed", "5"],
-        "det-a",
-    );
-    let b = run(
-        "problems/toy.c3",
-        &["--unknown-random", "3", "--seed", "5"],
-        "det-b",
-    );
+    // Seed 4 senses an obstacle that makes the deliberative layer replan once.
+    let args = ["--unknown-random", "3", "--seed", "4", "--timeout", "30"];
+    let a = run("problems/toy.c3", &args, "det-a");
+    let b = run("problems/toy.c3", &args, "det-b");
+    assert_eq!(a.code, 0, "{}", a.stdout);
+    assert!(outcome(&a)["replans"].as_u64() >= Some(1), "{}", a.stdout);
     assert_eq!(a.trace["samples"], b.trace["samples"]);
     assert_eq!(a.trace["events"], b.trace["events"]);
     let (mut oa, mut ob) = (outcome(&a).clone(), outcome(&b).clone());

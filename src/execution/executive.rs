@@ -1102,10 +1102,9 @@ pub fn execute<B: Backend>(
         ex.event(
             "plan",
             format!(
-                "{} steps, {} expansions, {:.1} ms ({reason})",
+                "{} steps, {} expansions ({reason})",
                 outcome.steps.len(),
                 outcome.stats.node_expansions,
-                outcome.stats.planning_time_s * 1e3
             ),
         );
         let mut configs = vec![inst.config(&inst.init)];

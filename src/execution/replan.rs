@@ -12,7 +12,7 @@
 use super::unknown::Cylinder;
 use crate::compile::{Config, Instance, State, Value};
 use crate::diagnostics::render_human;
-use crate::geometry::Pose;
+use crate::geometry::{Point, Polygon, Pose};
 use crate::model::world::Role;
 use crate::syntax::ast::{File, Problem as AstProblem};
 use crate::syntax::{reader, SourceMap};
@@ -148,7 +148,7 @@ pub fn problem_text(
     let taken: Vec<&str> = inst.problem.objects.iter().map(|o| o.0.as_str()).collect();
     let mut added = String::new();
     let mut k = 0;
-    for c in sensed {
+    for (support, ring) in sensed_pieces(inst, cfg, sensed, grow) {
         let name = loop {
             k += 1;
             let n = format!("sensed-{k}");
@@ -156,15 +156,17 @@ pub fn problem_text(
                 break n;
             }
         };
-        let z = w.bodies[c.support].z + SENSED_HEIGHT;
+        let z = w.bodies[support].z + SENSED_HEIGHT;
+        let pts: Vec<String> = ring
+            .iter()
+            .map(|p| format!("({} {})", num(p[0]), num(p[1])))
+            .collect();
         let _ = write!(
             added,
-            "\n    (static {name} :on {} :z {} :pose ({} {} 0) :disk {})",
-            w.bodies[c.support].name,
+            "\n    (static {name} :on {} :z {} :polygon ({}))",
+            w.bodies[support].name,
             num(z),
-            num(c.x),
-            num(c.y),
-            num(c.radius + grow)
+            pts.join(" ")
         );
     }
     if !added.is_empty() {
@@ -220,6 +222,88 @@ pub fn problem_text(
     out
 }
 
+/// The sensed cylinders as static footprints, per support: their circumscribing 16-gons grown
+/// by `grow`, merged where they overlap, minus what already stands on the support (bodies, the
+/// robot, the held object: the cylinders did not overlap them, only their margins can) and
+/// clipped to the support. Holes of a merged piece are filled (conservative).
+pub fn sensed_pieces(
+    inst: &Instance,
+    cfg: &Config,
+    sensed: &[Cylinder],
+    grow: f64,
+) -> Vec<(usize, Vec<Point>)> {
+    use geo::BooleanOps;
+    let w = &inst.problem.world;
+    let mut supports: Vec<usize> = sensed.iter().map(|c| c.support).collect();
+    supports.sort_unstable();
+    supports.dedup();
+    let mut out = vec![];
+    for s in supports {
+        if s >= w.bodies.len() {
+            continue;
+        }
+        let disks: Vec<geo::Polygon<f64>> = sensed
+            .iter()
+            .filter(|c| c.support == s)
+            .map(|c| super::unknown::footprint(c, grow).to_geo())
+            .collect();
+        let merged = geo::unary_union(&disks);
+        let mut taken: Vec<geo::Polygon<f64>> = (0..w.bodies.len())
+            .filter(|b| *b != s && cfg.on[*b] == Some(s))
+            .map(|b| w.bodies[b].polygon.transformed(&cfg.poses[b]).to_geo())
+            .collect();
+        if cfg.robot_on == s {
+            taken.push(Polygon::circumscribing_disk(cfg.robot.xy(), w.robot.radius, 16).to_geo());
+        }
+        let support = w.bodies[s].polygon.transformed(&cfg.poses[s]).to_geo();
+        let free = merged.intersection(&support);
+        let pieces = if taken.is_empty() {
+            free
+        } else {
+            free.difference(&geo::unary_union(&taken))
+        };
+        for piece in pieces.0 {
+            let mut ring: Vec<Point> = piece.exterior().0.iter().map(|c| [c.x, c.y]).collect();
+            if ring.len() > 1 && ring.first() == ring.last() {
+                ring.pop();
+            }
+            if let Ok(p) = Polygon::new(ring) {
+                if p.area() > 1e-6 {
+                    out.push((s, p.points));
+                }
+            }
+        }
+    }
+    out
+}
+
 fn g_span_start(c: &crate::syntax::ast::Condition) -> usize {
     c.span().start
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sensed_cylinders_become_static_pieces() {
+        let src = Source {
+            domain_name: "d".into(),
+            domain_text: crate::MINITAUR_DOMAIN.into(),
+            problem_name: "p".into(),
+            problem_text: crate::scenarios::unknown_environment(),
+        };
+        let (inst, _) = compile(&src).expect("compiles");
+        let cfg = inst.config(&inst.init);
+        let ground = inst.problem.world.body_index("ground").expect("ground");
+        let cyl = super::super::unknown::hallway(
+            super::super::unknown::HallwayCase::Blocked,
+            2,
+            ground,
+            "ground",
+            0.3,
+        );
+        let pieces = sensed_pieces(&inst, &cfg, &cyl, 0.05);
+        assert!(!pieces.is_empty(), "{cyl:?}");
+    }
 }

@@ -414,7 +414,7 @@ mod tests {
         let r = 0.3;
         let free = crate::geometry::Freespace::compute(&ground, r, &obstacles);
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
-        let mut draw = |rng: &mut rand::rngs::ChaCha8Rng| loop {
+        let draw = |rng: &mut rand::rngs::ChaCha8Rng| loop {
             let p = [10.0 * rng.random::<f64>(), 8.0 * rng.random::<f64>()];
             // Clear of everything by 0.1 m: goals right on an obstacle are the final approach's.
             if clearance(&obstacles, &ground, p, r) > 0.1 {

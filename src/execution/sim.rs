@@ -586,3 +586,142 @@ impl Minitaur {
         self.record(0.0, 0.0);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::execution::replan::{compile, Source};
+
+    fn toy() -> Minitaur {
+        let src = Source {
+            domain_name: "d".into(),
+            domain_text: crate::MINITAUR_DOMAIN.into(),
+            problem_name: "toy".into(),
+            problem_text: include_str!("../../problems/toy.c3").into(),
+        };
+        let (inst, _) = compile(&src).expect("toy compiles");
+        Minitaur::new(&inst.problem.world, vec![], RangeSensor::default(), 0)
+    }
+
+    #[test]
+    fn commands_are_saturated_to_the_behaviour_limits() {
+        let mut m = toy();
+        let (v, w) = m.command(Behaviour::Walk, 3.0, 0.3);
+        assert!(
+            (v - 0.5).abs() < 1e-12 && (w - 0.05).abs() < 1e-12,
+            "{v} {w}"
+        );
+        // Walk never reverses; Push-Walk without a held object does nothing.
+        assert_eq!(m.command(Behaviour::Walk, -1.0, 0.0), (0.0, 0.0));
+        assert_eq!(m.command(Behaviour::PushWalk, 0.2, 0.0), (0.0, 0.0));
+        let (v, w) = m.command(Behaviour::Walk, 0.1, 30.0);
+        assert!(
+            (w - 1.5).abs() < 1e-12 && (v - 0.005).abs() < 1e-12,
+            "{v} {w}"
+        );
+    }
+
+    #[test]
+    fn jumps_beyond_the_robots_limits_are_refused_without_moving() {
+        let mut m = toy();
+        let w = m.world().clone();
+        let goal = w.body_index("goal").expect("goal");
+        let cart = w.body_index("cart").expect("cart");
+        let before = m.state();
+        // The goal platform is 2 m up: the robot jumps at most 1 m.
+        let e = m
+            .transition(&Transition::Jump {
+                to: goal,
+                landing: Pose::new(8.5, 3.0, 0.0),
+            })
+            .expect_err("too high");
+        assert!(e.contains("beyond the robot's 1 m"), "{e}");
+        // The cart is 1 m up but its centre is 2 m away: at most 1.5 m across.
+        let e = m
+            .transition(&Transition::Jump {
+                to: cart,
+                landing: Pose::new(3.0, 1.5, 0.0),
+            })
+            .expect_err("too long");
+        assert!(e.contains("longer than the robot's 1.5 m"), "{e}");
+        assert_eq!(m.state(), before);
+        // A landing spot off the body is refused too.
+        m.set_pose(Pose::new(2.0, 2.7, 0.0));
+        let e = m
+            .transition(&Transition::Jump {
+                to: cart,
+                landing: Pose::new(2.5, 2.3, 0.0),
+            })
+            .expect_err("off the cart");
+        assert!(e.contains("is not on `cart`"), "{e}");
+        // Within the limits: Jump-Up, with its duration.
+        let t0 = m.state().time;
+        let b = m
+            .transition(&Transition::Jump {
+                to: cart,
+                landing: Pose::new(3.0, 1.6, 0.0),
+            })
+            .expect("a jump within the limits");
+        assert_eq!(b, Behaviour::JumpUp);
+        assert_eq!(m.state().support, cart);
+        assert!((m.state().time - t0 - m.limits.jump_up_s).abs() < 1e-9);
+    }
+
+    #[test]
+    fn mount_needs_the_contact_within_reach_and_touching() {
+        let mut m = toy();
+        let cart = m.world().body_index("cart").expect("cart");
+        // The robot starts at (1, 3), 1.5 m from the cart's edge.
+        let e = m
+            .transition(&Transition::Mount {
+                object: cart,
+                contact: Pose::new(2.0, 1.5, 0.0),
+            })
+            .expect_err("out of reach");
+        assert!(e.contains("beyond the Mount reach"), "{e}");
+        m.set_pose(Pose::new(2.0, 2.5, 0.0));
+        let e = m
+            .transition(&Transition::Mount {
+                object: cart,
+                contact: Pose::new(2.0, 2.6, 0.0),
+            })
+            .expect_err("not touching");
+        assert!(e.contains("from `cart`"), "{e}");
+        // Touching the cart's west edge (x = 2.4) with the standoff.
+        m.set_pose(Pose::new(1.8, 1.5, 0.0));
+        m.transition(&Transition::Mount {
+            object: cart,
+            contact: Pose::new(2.14, 1.5, 0.0),
+        })
+        .expect("mount");
+        assert_eq!(m.state().holding, Some(cart));
+        // Pushing moves the cart rigidly.
+        let before = m.body_pose(cart);
+        for _ in 0..100 {
+            m.command(Behaviour::PushWalk, 0.2, 0.0);
+        }
+        let after = m.body_pose(cart);
+        assert!(
+            (after.x - before.x - 0.2).abs() < 1e-9,
+            "{before:?} {after:?}"
+        );
+        assert_eq!(m.acct.collisions, 0);
+    }
+
+    #[test]
+    fn collisions_are_counted_once_per_contact() {
+        let mut m = toy();
+        // Walk east along y = 3.8 into the west face (x = 3.75) of the box `obstacle`.
+        m.set_pose(Pose::new(3.0, 3.8, 0.0));
+        for _ in 0..400 {
+            m.command(Behaviour::Walk, 0.5, 0.0);
+        }
+        assert_eq!(m.acct.collisions, 1);
+        assert!(m.acct.min_clearance < -0.1);
+        assert!(m
+            .acct
+            .first_collision
+            .as_deref()
+            .is_some_and(|c| c.contains("`obstacle`")));
+    }
+}

@@ -81,6 +81,8 @@ pub struct UnknownRun {
     pub planning_time_s: f64,
     pub control_steps: u64,
     pub control_step_mean_us: f64,
+    pub safety_stops: u64,
+    pub route_fallbacks: u64,
     pub wall_time_s: f64,
     pub pushed_crate: bool,
     pub failure: String,
@@ -141,6 +143,8 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
         planning_time_s: o.planning_time_s,
         control_steps: o.control_steps,
         control_step_mean_us: o.control_step_mean_us,
+        safety_stops: o.safety_stops,
+        route_fallbacks: o.route_fallbacks,
         wall_time_s: t0.elapsed().as_secs_f64(),
         pushed_crate: pushed,
         failure: o.failure.clone().unwrap_or_default(),
@@ -163,6 +167,8 @@ pub struct UnknownSummary {
     pub pushed_crate: usize,
     pub min_clearance: f64,
     pub mean_sim_time_s: f64,
+    /// Runs where the reactive layer stalled and the route fallback finished a motion.
+    pub runs_with_fallback: usize,
 }
 
 pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
@@ -193,6 +199,7 @@ pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
                     .map(|r| r.min_clearance)
                     .fold(f64::INFINITY, f64::min),
                 mean_sim_time_s: rs.iter().map(|r| r.sim_time_s).sum::<f64>() / n as f64,
+                runs_with_fallback: rs.iter().filter(|r| r.route_fallbacks > 0).count(),
             });
         }
     }
@@ -203,13 +210,13 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | min clearance (m) | mean sim time (s) |"
+        "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | route fallback | min clearance (m) | mean sim time (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for u in sums {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} | {} | {} | {} | {:.3} | {:.1} |",
+            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
             u.mode,
             u.case,
             u.runs,
@@ -221,6 +228,7 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
             u.blocked_runs,
             u.replans_when_open,
             u.pushed_crate,
+            u.runs_with_fallback,
             u.min_clearance,
             u.mean_sim_time_s
         );
@@ -229,11 +237,11 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
 }
 
 fn csv(runs: &[UnknownRun]) -> String {
-    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,wall_time_s,pushed_crate,failure\n");
+    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,safety_stops,route_fallbacks,wall_time_s,pushed_crate,failure\n");
     for r in runs {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{:.3},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{},{},{:.3},{},\"{}\"",
             r.seed,
             r.mode,
             r.case,
@@ -249,6 +257,8 @@ fn csv(runs: &[UnknownRun]) -> String {
             r.planning_time_s,
             r.control_steps,
             r.control_step_mean_us,
+            r.safety_stops,
+            r.route_fallbacks,
             r.wall_time_s,
             r.pushed_crate,
             r.failure.replace('"', "'")

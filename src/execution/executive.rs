@@ -124,6 +124,9 @@ pub struct RunOutcome {
     /// Control steps where the safety filter held the robot back (the reactive layer's command
     /// would have entered an obstacle of the map).
     pub safety_stops: u64,
+    /// Motions the reactive layer could not finish, completed along a shortest route of the
+    /// map's component with straight segments.
+    pub route_fallbacks: u64,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
 }
@@ -159,6 +162,8 @@ struct Exec<'a, B: Backend> {
     contract_breaks: usize,
     /// Control steps where the safety filter stopped the robot's forward motion.
     filtered: u64,
+    /// Motions finished by the route fallback.
+    fallbacks: u64,
     /// The map's planned poses of bodies, to re-express targets: (body, planned pose).
     since_sense: usize,
 }
@@ -549,9 +554,11 @@ impl<'a, B: Backend> Exec<'a, B> {
         let mut ctl = match Controller::new(&foot, &obstacles, r, from, &self.opts.reactive) {
             Ok(c) => c,
             Err(e) => {
-                let msg = format!("the reactive layer cannot drive here: {e}");
-                self.event("reactive-unavailable", msg.clone());
-                return Err(Stop::Fail(msg));
+                self.event(
+                    "reactive-unavailable",
+                    format!("the reactive layer cannot drive here: {e}"),
+                );
+                return self.route_fallback(inst, None, r, to, &check, &what);
             }
         };
         self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
@@ -559,6 +566,14 @@ impl<'a, B: Backend> Exec<'a, B> {
         let here = self.b.state().pose.xy();
         if self.straight_clear(inst, support, None, r, here, to) {
             self.straight_walk(to, &check, &what)?;
+        } else if dist(here, to) > self.opts.tolerance {
+            // Too far to count as arrived: plan again from here.
+            return Err(Stop::Replan(format!(
+                "the robot stopped {:.2} m short of its target ({:.2}, {:.2})",
+                dist(here, to),
+                to[0],
+                to[1]
+            )));
         } else {
             self.event(
                 "approach-skipped",
@@ -618,19 +633,24 @@ impl<'a, B: Backend> Exec<'a, B> {
                     }
                 }
                 None => {
-                    self.event("reactive-start", "the robot is too close to an obstacle for the reactive layer; going straight");
-                    return Ok(());
+                    self.event(
+                        "reactive-start",
+                        "the robot is too close to an obstacle for the reactive layer",
+                    );
+                    return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
                 }
             }
         }
         let goal = match ctl.nearest_free(to, 0.3) {
             Some(g) => g,
             None => {
+                // Not in the controller's component (its margin closes a passage the contract's
+                // freespace leaves open): the contract's own freespace gives the way.
                 self.event(
                     "reactive-target",
-                    "the target is too close to obstacles for the reactive layer; going straight",
+                    "the target is not in the reactive layer's component",
                 );
-                return Ok(());
+                return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
             }
         };
         if self.reactive_to(ctl, offset, goal, self.opts.tolerance, check, what)? {
@@ -673,13 +693,96 @@ impl<'a, B: Backend> Exec<'a, B> {
             };
             let tol = if last { self.opts.tolerance } else { 0.15 };
             if !self.reactive_to(ctl, offset, target, tol, check, what)? {
-                return Err(Stop::Replan(format!(
-                    "the reactive layer made no progress toward ({:.2}, {:.2})",
-                    to[0], to[1]
-                )));
+                return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
             }
         }
         Ok(())
+    }
+
+    /// The last resort when the reactive layer stalls twice (or cannot start or reach the
+    /// target within its margin): follow a shortest route of the map's
+    /// freespace component with straight segments, each monitored against newly sensed
+    /// obstacles (a blocked segment recomputes the route, at most 3 times). Counted in the
+    /// outcome as `route_fallbacks`.
+    fn route_fallback(
+        &mut self,
+        inst: &Instance,
+        offset: Option<Point>,
+        radius: f64,
+        to: Point,
+        check: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        self.fallbacks += 1;
+        let point = |p: &Pose| match offset {
+            Some(o) => p.apply(o),
+            None => p.xy(),
+        };
+        for _attempt in 0..3 {
+            let s = self.b.state();
+            let here = point(&s.pose);
+            let support = s.support;
+            // With 2 cm to spare where there is room, so that tracking errors touch nothing.
+            let route = [radius + 0.02, radius + 0.005, radius]
+                .iter()
+                .find_map(|r| {
+                    let f = self.map_freespace(Some(inst), support, s.holding, *r)?;
+                    let i = f
+                        .component_of(here, 1e-6)
+                        .or_else(|| nearest_component(&f, here, 0.3))?;
+                    f.component_of(to, 1e-6).filter(|j| *j == i)?;
+                    crate::geometry::route::shortest_route(&f.components()[i], here, to)
+                });
+            let Some(route) = route else {
+                break;
+            };
+            self.event(
+                "route-fallback",
+                format!(
+                    "following a shortest route of {} segment(s) straight",
+                    route.len().saturating_sub(1)
+                ),
+            );
+            let mut blocked = false;
+            for k in 1..route.len() {
+                let wp = route[k];
+                let later: Vec<(Point, Point, f64)> = route[k..]
+                    .windows(2)
+                    .map(|w| (w[0], w[1], radius))
+                    .collect();
+                // The rest of the route stays clear of what is sensed on the way.
+                let seg_ok = |e: &Self| {
+                    let here = point(&e.b.state().pose);
+                    let mut segs = vec![(here, wp, radius)];
+                    segs.extend_from_slice(&later);
+                    e.local_ok(support, &segs) && check(e)
+                };
+                let r = match offset {
+                    Some(o) => {
+                        self.straight_push(o, wp, &seg_ok, "a sensed obstacle blocks the route")
+                    }
+                    None => self.straight_walk(wp, &seg_ok, "a sensed obstacle blocks the route"),
+                };
+                match r {
+                    Ok(()) => {}
+                    Err(Stop::Replan(m)) if m.contains("blocks the route") && check(self) => {
+                        // Still connected: a new route around what was sensed.
+                        self.contract_breaks -= 1;
+                        blocked = true;
+                        break;
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            if !blocked {
+                return Ok(());
+            }
+        }
+        let _ = what;
+        Err(Stop::Replan(format!(
+            "the reactive layer made no progress toward ({:.2}, {:.2})",
+            to[0], to[1]
+        )))
     }
 
     /// Drives the controlled point to within `tol` of `goal`; `Ok(false)` if it stalls (no
@@ -816,14 +919,23 @@ impl<'a, B: Backend> Exec<'a, B> {
         match Controller::new(&foot, &obstacles, radius, here, &self.opts.reactive) {
             Ok(mut ctl) => self.reactive_drive(inst, &mut ctl, Some(local), to, &check, &what)?,
             Err(e) => {
-                let msg = format!("the reactive layer cannot push here: {e}");
-                self.event("reactive-unavailable", msg.clone());
-                return Err(Stop::Fail(msg));
+                self.event(
+                    "reactive-unavailable",
+                    format!("the reactive layer cannot push here: {e}"),
+                );
+                return self.route_fallback(inst, Some(local), radius, to, &check, &what);
             }
         }
         let here = self.b.state().pose.apply(local);
         if self.straight_clear(inst, support, Some(object), radius, here, to) {
             self.straight_push(local, to, &check, &what)?;
+        } else if dist(here, to) > self.opts.tolerance {
+            return Err(Stop::Replan(format!(
+                "the pushed pair stopped {:.2} m short of its target ({:.2}, {:.2})",
+                dist(here, to),
+                to[0],
+                to[1]
+            )));
         } else {
             self.event(
                 "approach-skipped",
@@ -1024,10 +1136,12 @@ pub fn goal_reached<B: Backend>(inst: &Instance, b: &B, mode: Mode) -> bool {
         .all(|x| *x)
 }
 
-fn plan_once(inst: &Instance, opts: &RunOptions) -> (crate::planning::Outcome, Json) {
+/// Plans `inst`; replan `round` k > 0 uses planner seed `seed + k` (so a replan after a stall
+/// does not draw the same samples again; still deterministic).
+fn plan_once(inst: &Instance, opts: &RunOptions, round: usize) -> (crate::planning::Outcome, Json) {
     let popts = Options {
         mode: opts.mode,
-        seed: opts.seed,
+        seed: opts.seed.wrapping_add(round as u64),
         timeout: Some(opts.plan_timeout),
         ..Options::default()
     };
@@ -1063,6 +1177,7 @@ pub fn execute<B: Backend>(
         ctl_max: 0.0,
         contract_breaks: 0,
         filtered: 0,
+        fallbacks: 0,
         since_sense: 0,
     };
     let mut plans: Vec<PlanRecord> = vec![];
@@ -1080,7 +1195,7 @@ pub fn execute<B: Backend>(
             Some((i, a, t)) => (i, a, t.as_str()),
             None => (original, original_ast, src.problem_text.as_str()),
         };
-        let (outcome, json) = plan_once(inst, opts);
+        let (outcome, json) = plan_once(inst, opts, replans);
         planning_time += outcome.stats.planning_time_s;
         plans.push(PlanRecord {
             time: ex.b.state().time,
@@ -1207,6 +1322,7 @@ pub fn execute<B: Backend>(
         },
         control_step_max_us: ex.ctl_max * 1e6,
         safety_stops: ex.filtered,
+        route_fallbacks: ex.fallbacks,
         failure,
         ..RunOutcome::default()
     };

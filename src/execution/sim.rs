@@ -149,6 +149,11 @@ impl Minitaur {
 
     /// Clearances of the robot (and the held object) now: (known, unknown, what is closest).
     fn clearances(&self) -> (f64, f64, String) {
+        self.clearances_ignoring(None)
+    }
+
+    /// [`Minitaur::clearances`], with one body left out.
+    fn clearances_ignoring(&self, ignore: Option<usize>) -> (f64, f64, String) {
         let s = self.state.support;
         let r = self.world.robot.radius;
         let c = self.state.pose.xy();
@@ -168,7 +173,10 @@ impl Minitaur {
             }
         }
         for (b, body) in self.world.bodies.iter().enumerate() {
-            if self.on[b] != Some(s) || Some(b) == self.state.holding || body.role == Role::Surface
+            if self.on[b] != Some(s)
+                || Some(b) == self.state.holding
+                || Some(b) == ignore
+                || body.role == Role::Surface
             {
                 continue;
             }
@@ -428,9 +436,11 @@ impl Backend for Minitaur {
                 self.behaviour = Behaviour::Dismount;
                 self.record(0.0, 0.0);
                 self.wait(l.dismount_s);
+                let released = self.state.holding;
                 self.state.holding = None;
                 self.grip = None;
-                // Back off straight, as far as stays 2 cm clear (at most `back_off`).
+                // Back off straight (away from the released body), as far as everything else
+                // stays 2 cm clear (at most `back_off`).
                 let p = self.state.pose;
                 let mut best = 0.0;
                 let steps = (l.back_off / 0.01).round() as usize;
@@ -439,7 +449,7 @@ impl Backend for Minitaur {
                     let d = 0.01 * k as f64;
                     self.state.pose =
                         Pose::new(p.x - d * p.theta.cos(), p.y - d * p.theta.sin(), p.theta);
-                    let (kn, un, _) = self.clearances();
+                    let (kn, un, _) = self.clearances_ignoring(released);
                     if kn.min(un) < 0.02 {
                         break;
                     }

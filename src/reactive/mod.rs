@@ -50,7 +50,8 @@ pub struct ReactiveParams {
 impl Default for ReactiveParams {
     fn default() -> Self {
         ReactiveParams {
-            margin: 0.0,
+            // 2 cm to spare: the discretised loop and the safety filter then never graze.
+            margin: 0.02,
             diffeo: DiffeoParams::default(),
             law: LawParams::default(),
         }

@@ -508,7 +508,8 @@ impl<'a, B: Backend> Exec<'a, B> {
             // Off the plan's line (after a Dismount's back-off, or a push that turned the robot):
             // go straight from here if the map says it is clear, else back to the plan's start
             // if both legs are clear, else the local contract is broken.
-            if !self.straight_clear(inst, support, None, r, from, to) {
+            let off_line = planned_from.is_some_and(|p0| dist(from, p0.xy()) > 0.002);
+            if off_line && !self.straight_clear(inst, support, None, r, from, to) {
                 let rejoin = planned_from.map(|p| p.xy()).filter(|p0| {
                     self.straight_clear(inst, support, None, r, from, *p0)
                         && self.straight_clear(inst, support, None, r, *p0, to)

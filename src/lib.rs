@@ -2,8 +2,9 @@
 //!
 //! The pipeline: [`syntax`] (text → AST) → [`model`] (checked, typed domain and problem) →
 //! [`compile`] (grounded instance) → [`planning`] (lazy weighted A* over sampled parameters) →
-//! [`validate`] (replay before printing). [`geometry`], [`contracts`] and [`samplers`] are
-//! their own layers; [`driver`] ties the phases together for the command line.
+//! [`validate`] (replay before printing) → [`execution`] (a simulated Minitaur runs the plan with
+//! the [`reactive`] layer, senses unknown obstacles and replans). [`geometry`], [`contracts`] and
+//! [`samplers`] are their own layers; [`driver`] ties the phases together for the command line.
 
 pub mod bench;
 pub mod builtins;

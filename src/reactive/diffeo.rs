@@ -12,18 +12,34 @@
 //!    are cut off and short edges between two convex vertices are replaced by the meeting point
 //!    of their neighbours' lines, each new vertex within [`DiffeoParams::simplify`] of the
 //!    original ring, which it never enters. The union is redone until nothing changes. Vertices
-//!    within `1e-7 * diam(W)` of a side of `W` are snapped onto it.
-//! 2. **Trees.** Each merged obstacle is split into convex pieces (Hertel-Mehlhorn,
-//!    [`convex_pieces`]); pieces sharing an edge are neighbours. An obstacle away from `∂W` is a
-//!    tree rooted at its largest piece, purged deepest first; the root becomes a disk. In an
-//!    obstacle touching `∂W` *every* piece with an edge on `∂W` is merged into the boundary
-//!    across its longest such edge (its *merge edge*): repeatedly, a piece without an edge on
-//!    `∂W` and with one remaining neighbour is purged into it; when there is none, a piece with an
-//!    edge on `∂W` and at most one remaining neighbour (sharing an edge next to the merge edge) is
-//!    merged, shortest merge edge first. (Should that get stuck, the piece with the longest edge
+//!    within `1e-7 * diam(W)` of a side of `W` are snapped onto it, and what that leaves of a
+//!    sliver along `∂W` (repeated vertices, a ring running along a side and back) is dropped.
+//! 2. **Pieces.** Each merged obstacle is cut into convex pieces (`purge_pieces`) by cuts from
+//!    its reflex vertices, each cut an edge extension or a diagonal that leaves its reflex vertex
+//!    convex on both sides, never ending inside an earlier cut (so pieces share whole edges, along
+//!    a tree). A cut's *purged side* is the one away from `∂W` (the smaller one for an obstacle
+//!    off `∂W`); the cut is *well conditioned* when that side's angles at both ends are at least
+//!    `GOOD_PURGE` = 0.5 rad below `π`, since the free wedge next to an end, where the switch
+//!    falls from 1 to 0, is `π - angle - ∠(v0 v1, v0 c)` wide. The shortest well-conditioned cut
+//!    is taken, else the best conditioned one. Hertel-Mehlhorn ([`convex_pieces`]) is the
+//!    alternative: of the two decompositions, the one whose purge plan (below) has the better
+//!    worst conditioning wins.
+//!    (Hertel-Mehlhorn fans out of a few vertices into slivers purged across long diagonals with
+//!    angles near `π` at their ends; in the blocked-hallway world that left a free wedge 1e-3 m
+//!    wide at the corner of an 11 m wall, the switch a step there, and free points next to the
+//!    wall mapped to themselves while the wall was merged into `∂W`.)
+//! 3. **Trees.** Pieces sharing an edge are neighbours. An obstacle away from `∂W` is a tree
+//!    rooted at the piece whose tree purges best (the largest on ties), purged deepest first; the
+//!    root becomes a disk. In an obstacle touching `∂W` *every* piece with an edge on `∂W` is
+//!    merged into the boundary across one such edge (its *merge edge*): repeatedly, a piece
+//!    without an edge on `∂W` and with one remaining neighbour is purged into it; when there is
+//!    none, a piece with an edge on `∂W` and at most one remaining neighbour (sharing an edge next
+//!    to the merge edge, the piece's angle at that edge's free end counting as above) is merged:
+//!    well-conditioned merges first, the shortest merge edge first among them (its longest
+//!    well-conditioned edge for a piece). (Should that get stuck, the piece with the longest edge
 //!    on `∂W` roots a tree as above.) An obstacle touching `∂W` in two separate places, which
 //!    disconnects `F`, is refused.
-//! 3. **Purges**, one node per piece, applied in that order, tree after tree:
+//! 4. **Purges**, one node per piece, applied in that order, tree after tree:
 //!    `h_k(x) = x + σ(x) (ν(x) - 1) (x - c)`.
 //!    * *Child* piece `P` purged into its neighbour `A` across the shared edge `v0 v1`: the centre
 //!      `c` lies on the median ray from the vertex of `P` farthest from the shared edge through
@@ -86,6 +102,12 @@
 //! * An obstacle touching `∂W` or another obstacle at a single point, or touching three sides of
 //!   `W`: `h` is still a local diffeomorphism into the model freespace, but not onto near that
 //!   point or side.
+//! * Nested purges multiply: a free point `δ` from a piece that is purged into a piece that is
+//!   purged into ... lands about `Π_k C_k δ` from the model boundary, with `C_k` the travel of
+//!   level `k` (up to its piece's length) over the switch's width (`ε² σγ / μ1`, a few tenths of a
+//!   metre). Long arms deep in a tree (walls hanging off walls that reach `∂W` far away) thus give
+//!   `|Dh|` of 1e3 to 1e4 within a few millimetres of their far ends and of the concave corners
+//!   where arms meet: the pulled-back speed `v̂ / |Dh e|` is then tiny and the robot crawls.
 
 use crate::geometry::convex::convex_pieces;
 use crate::geometry::polygon::{cross, dist, dot, segments_intersect, signed_area, sub};
@@ -196,7 +218,10 @@ impl Diffeo {
         let mut trees = Vec::with_capacity(merged.len());
         let mut shapes = Vec::with_capacity(merged.len());
         for ring in merged {
-            let ring = snap_to_walls(&ring, &wplanes, tol_wall);
+            let ring = drop_spikes(snap_to_walls(&ring, &wplanes, tol_wall), tol_wall);
+            if ring.len() < 3 {
+                continue;
+            }
             let poly = Polygon::new(ring).map_err(|e| {
                 DiffeoError::Unsupported(format!("a merged obstacle is not simple: {e}"))
             })?;
@@ -865,11 +890,417 @@ fn snap_to_walls(ring: &[Point], wplanes: &[HalfPlane], tol: f64) -> Vec<Point> 
         .collect()
 }
 
+/// Removes what snapping can leave in a ring: repeated vertices (within `eps`) and spikes, where
+/// the ring runs along a line and comes back on it (a sliver along `∂W` left by the boolean
+/// operations, snapped flat).
+fn drop_spikes(ring: Vec<Point>, eps: f64) -> Vec<Point> {
+    let mut ring = dedup_ring(ring, eps);
+    loop {
+        let n = ring.len();
+        if n < 3 {
+            return ring;
+        }
+        let spike = (0..n).find(|&i| {
+            let (a, v, b) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+            let (e1, e2) = (sub(v, a), sub(b, v));
+            cross(e1, e2).abs() <= 1e-12 * norm(e1) * norm(e2) && dot(e1, e2) < 0.0
+        });
+        match spike {
+            Some(i) => {
+                ring.remove(i);
+                ring = dedup_ring(ring, eps);
+            }
+            None => return ring,
+        }
+    }
+}
+
 /// The side of `W` the segment `a b` lies on, if any.
 fn wall_side(a: Point, b: Point, wplanes: &[HalfPlane], tol: f64) -> Option<usize> {
     wplanes
         .iter()
         .position(|h| h.value(a).abs() <= tol && h.value(b).abs() <= tol)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Construction: convex pieces cut for purging.
+
+/// A purge is well conditioned when the purged piece's angles at the ends of the edge it is
+/// purged across (or of the edge it shares with the neighbour that blocks its merge) stay this
+/// far below `π` (rad): the free wedge there, where the switch falls from 1 to 0, is
+/// `π - angle - ∠(v0 v1, v0 c)` wide.
+const GOOD_PURGE: f64 = 0.5;
+
+/// Kind of an edge of a sub-polygon while an obstacle is cut into convex pieces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum EdgeKind {
+    /// The obstacle's boundary, off `∂W`.
+    Free,
+    /// The obstacle's boundary on `∂W`: the pieces holding it are merged into the boundary.
+    Wall,
+    /// A cut.
+    Cut,
+    /// The cut this sub-polygon hangs from: its pieces are purged toward it.
+    Root,
+}
+
+impl EdgeKind {
+    fn anchor(self) -> bool {
+        matches!(self, EdgeKind::Wall | EdgeKind::Root)
+    }
+
+    fn cut(self) -> bool {
+        matches!(self, EdgeKind::Cut | EdgeKind::Root)
+    }
+}
+
+#[derive(Clone, Debug)]
+struct SubPolygon {
+    pts: Vec<Point>,
+    /// `kinds[i]` is the kind of the edge `pts[i] pts[i + 1]`.
+    kinds: Vec<EdgeKind>,
+}
+
+/// Angle from `u` counter-clockwise to `w`, in `[0, 2π)`.
+fn ccw_angle(u: Point, w: Point) -> f64 {
+    let a = cross(u, w).atan2(dot(u, w));
+    if a < 0.0 {
+        a + std::f64::consts::TAU
+    } else {
+        a
+    }
+}
+
+/// Interior angle at `v` of a counter-clockwise ring `... a v b ...`.
+fn interior_angle(a: Point, v: Point, b: Point) -> f64 {
+    ccw_angle(sub(b, v), sub(a, v))
+}
+
+fn is_reflex(a: Point, v: Point, b: Point) -> bool {
+    let (e1, e2) = (sub(v, a), sub(b, v));
+    cross(e1, e2) < -1e-9 * norm(e1) * norm(e2)
+}
+
+/// Where a cut from a reflex vertex ends.
+#[derive(Clone, Copy, Debug)]
+enum CutEnd {
+    Vertex(usize),
+    /// Inside edge `k`, at the point.
+    Edge(usize, Point),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct CutChoice {
+    from: usize,
+    to: CutEnd,
+    len: f64,
+    quality: f64,
+    /// Which side hangs from the other (`Some(0)`: the side from `from` forward), if any.
+    child: Option<usize>,
+}
+
+impl SubPolygon {
+    fn len(&self) -> usize {
+        self.pts.len()
+    }
+
+    fn at(&self, i: usize) -> Point {
+        self.pts[i % self.len()]
+    }
+
+    fn reflex(&self, i: usize) -> bool {
+        let n = self.len();
+        is_reflex(self.at(i + n - 1), self.at(i), self.at(i + 1))
+    }
+
+    /// The two sides of the cut `from -> to`: vertex rings (counter-clockwise) with edge kinds,
+    /// the cut being the last edge of each (kind `Cut` for now).
+    fn split(&self, from: usize, to: CutEnd) -> [SubPolygon; 2] {
+        let n = self.len();
+        let walk = |a: usize, b: usize| -> Vec<usize> {
+            let mut v = vec![a % n];
+            let mut k = a % n;
+            while k != b % n {
+                k = (k + 1) % n;
+                v.push(k);
+            }
+            v
+        };
+        let (mut s0, mut s1) = (
+            SubPolygon {
+                pts: vec![],
+                kinds: vec![],
+            },
+            SubPolygon {
+                pts: vec![],
+                kinds: vec![],
+            },
+        );
+        match to {
+            CutEnd::Vertex(j) => {
+                for k in walk(from, j) {
+                    s0.pts.push(self.pts[k]);
+                    s0.kinds
+                        .push(if k == j { EdgeKind::Cut } else { self.kinds[k] });
+                }
+                for k in walk(j, from) {
+                    s1.pts.push(self.pts[k]);
+                    s1.kinds.push(if k == from {
+                        EdgeKind::Cut
+                    } else {
+                        self.kinds[k]
+                    });
+                }
+            }
+            CutEnd::Edge(e, h) => {
+                for k in walk(from, e) {
+                    s0.pts.push(self.pts[k]);
+                    s0.kinds.push(self.kinds[k]);
+                }
+                s0.pts.push(h);
+                s0.kinds.push(EdgeKind::Cut);
+                s1.pts.push(h);
+                s1.kinds.push(self.kinds[e]);
+                for k in walk(e + 1, from) {
+                    s1.pts.push(self.pts[k]);
+                    s1.kinds.push(if k == from {
+                        EdgeKind::Cut
+                    } else {
+                        self.kinds[k]
+                    });
+                }
+            }
+        }
+        [s0, s1]
+    }
+
+    /// First crossing of the ray from vertex `i` along `d` with an edge not at `i`.
+    fn ray_hit(&self, i: usize, d: Point, snap: f64) -> Option<CutEnd> {
+        let n = self.len();
+        let v = self.pts[i];
+        let mut best: Option<(f64, usize, f64)> = None;
+        for k in 0..n {
+            if k == i || (k + 1) % n == i {
+                continue;
+            }
+            let (p, q) = (self.pts[k], self.at(k + 1));
+            let e = sub(q, p);
+            let den = cross(d, e);
+            if den.abs() <= 1e-12 * norm(e) {
+                continue;
+            }
+            let t = cross(sub(p, v), e) / den;
+            let s = cross(sub(p, v), d) / den;
+            if t > snap && (-1e-12..=1.0 + 1e-12).contains(&s) && best.is_none_or(|b| t < b.0) {
+                best = Some((t, k, s));
+            }
+        }
+        let (t, k, _) = best?;
+        let h = [v[0] + t * d[0], v[1] + t * d[1]];
+        if dist(h, self.pts[k]) <= snap {
+            Some(CutEnd::Vertex(k))
+        } else if dist(h, self.at(k + 1)) <= snap {
+            Some(CutEnd::Vertex((k + 1) % n))
+        } else if self.kinds[k].cut() {
+            None // (a T-junction on a cut would break the shared-edge tree)
+        } else {
+            Some(CutEnd::Edge(k, h))
+        }
+    }
+
+    /// The cut `from -> to` if it is valid (inside, resolving the reflex vertex `from`, no
+    /// slivers), with its length, quality and the side that hangs from the other.
+    fn judge(&self, from: usize, to: CutEnd, on_wall: &dyn Fn(Point) -> bool) -> Option<CutChoice> {
+        let n = self.len();
+        let (a, v, b) = (self.at(from + n - 1), self.pts[from], self.at(from + 1));
+        let (t, tp, tn, skip) = match to {
+            CutEnd::Vertex(j) => {
+                if j == from || j == (from + 1) % n || (j + 1) % n == from {
+                    return None;
+                }
+                (
+                    self.pts[j],
+                    self.at(j + n - 1),
+                    self.at(j + 1),
+                    [j, (j + n - 1) % n],
+                )
+            }
+            CutEnd::Edge(k, h) => (h, self.pts[k], self.at(k + 1), [k, k]),
+        };
+        let len = dist(v, t);
+        if len.is_nan() || len <= 0.0 {
+            return None;
+        }
+        // angles at `from` and at the far end, on side 0 (from forward to the end) and side 1
+        let alpha = interior_angle(a, v, b);
+        let on_side0 = ccw_angle(sub(b, v), sub(t, v));
+        let at_v = [on_side0, alpha - on_side0];
+        let at_t = [interior_angle(tp, t, v), interior_angle(v, t, tn)];
+        let tol = 1e-7;
+        let sliver = 0.05;
+        if at_v.iter().chain(&at_t).any(|&x| x < sliver)
+            || at_v.iter().any(|&x| x > std::f64::consts::PI + tol)
+            || at_t[0] + at_t[1] > std::f64::consts::TAU - sliver
+        {
+            return None;
+        }
+        if let CutEnd::Vertex(_) = to {
+            // inside the interior angle at the far end too
+            let beta = interior_angle(tp, t, tn);
+            if (at_t[0] + at_t[1] - beta).abs() > 1e-6 {
+                return None;
+            }
+        }
+        for k in 0..n {
+            if k == from || (k + 1) % n == from || skip.contains(&k) {
+                continue;
+            }
+            if segments_intersect(v, t, self.pts[k], self.at(k + 1)) {
+                return None;
+            }
+        }
+        let sides = self.split(from, to);
+        let anchored: Vec<bool> = sides
+            .iter()
+            .map(|s| s.kinds[..s.len() - 1].iter().any(|k| k.anchor()))
+            .collect();
+        let worst = |side: usize, ends: &[(Point, [f64; 2])]| {
+            ends.iter().map(|(_, ang)| ang[side]).fold(0.0f64, f64::max)
+        };
+        let ends = [(v, at_v), (t, at_t)];
+        let (child, quality) = match (anchored[0], anchored[1]) {
+            (true, true) => {
+                // both sides reach ∂W: the one merged first must not leave a flat angle at the
+                // cut's free end(s)
+                let free: Vec<(Point, [f64; 2])> =
+                    ends.iter().copied().filter(|(p, _)| !on_wall(*p)).collect();
+                let q = (0..2)
+                    .map(|s| std::f64::consts::PI - worst(s, &free))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                (None, q)
+            }
+            (a0, a1) => {
+                // the side away from the anchor (the smaller one if neither has one)
+                let c = usize::from(
+                    a0 || (!a1 && signed_area(&sides[0].pts) >= signed_area(&sides[1].pts)),
+                );
+                let q = if ends.iter().any(|(p, _)| on_wall(*p)) {
+                    -1.0 // the purged side would touch ∂W at a point
+                } else {
+                    std::f64::consts::PI - worst(c, &ends)
+                };
+                (Some(c), q)
+            }
+        };
+        Some(CutChoice {
+            from,
+            to,
+            len,
+            quality,
+            child,
+        })
+    }
+
+    /// The best cut from a reflex vertex: among those that leave well-conditioned purges the
+    /// shortest, else the best conditioned.
+    fn best_cut(&self, on_wall: &dyn Fn(Point) -> bool, snap: f64) -> Option<CutChoice> {
+        let n = self.len();
+        let mut best: Option<CutChoice> = None;
+        let better =
+            |c: &CutChoice, b: &CutChoice| match (c.quality >= GOOD_PURGE, b.quality >= GOOD_PURGE)
+            {
+                (true, true) => c.len < b.len,
+                (true, false) => true,
+                (false, true) => false,
+                (false, false) => c.quality > b.quality,
+            };
+        for i in (0..n).filter(|&i| self.reflex(i)) {
+            let (a, v, b) = (self.at(i + n - 1), self.pts[i], self.at(i + 1));
+            let mut ends: Vec<CutEnd> = [unit(sub(v, a)), unit(sub(v, b))]
+                .iter()
+                .filter_map(|d| self.ray_hit(i, *d, snap))
+                .collect();
+            if n <= 120 {
+                ends.extend((0..n).map(CutEnd::Vertex));
+            }
+            for to in ends {
+                if let Some(c) = self.judge(i, to, on_wall) {
+                    if best.as_ref().is_none_or(|b| better(&c, b)) {
+                        best = Some(c);
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Splits a simple counter-clockwise obstacle ring into convex pieces (collinear vertices kept)
+/// by cuts from its reflex vertices (edge extensions and diagonals, each resolving its reflex
+/// vertex), chosen so that every piece can be purged toward the rest with wide free wedges at
+/// the ends of its shared edge: the shortest cut whose purged side (the one away from `∂W`, or
+/// the smaller one for an obstacle off `∂W`) has angles at least [`GOOD_PURGE`] below `π` at both
+/// ends, else the best conditioned one. `None` if no valid cut is found (the caller then falls
+/// back on Hertel-Mehlhorn).
+fn purge_pieces(ring: &[Point], wplanes: &[HalfPlane], tol_wall: f64) -> Option<Vec<Vec<Point>>> {
+    let n = ring.len();
+    if n < 3 {
+        return None;
+    }
+    let on_wall = |p: Point| wplanes.iter().any(|h| h.value(p).abs() <= tol_wall);
+    let kinds = (0..n)
+        .map(|i| {
+            if wall_side(ring[i], ring[(i + 1) % n], wplanes, tol_wall).is_some() {
+                EdgeKind::Wall
+            } else {
+                EdgeKind::Free
+            }
+        })
+        .collect();
+    let (lo, hi) = bbox(ring);
+    let snap = 1e-9 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-300);
+    let mut todo = vec![SubPolygon {
+        pts: ring.to_vec(),
+        kinds,
+    }];
+    let mut out = Vec::new();
+    let mut cuts = 0;
+    while let Some(s) = todo.pop() {
+        if (0..s.len()).all(|i| !s.reflex(i)) {
+            out.push(s.pts);
+            continue;
+        }
+        cuts += 1;
+        if cuts > 4 * n + 16 {
+            return None;
+        }
+        let c = s.best_cut(&on_wall, snap)?;
+        let mut sides = s.split(c.from, c.to);
+        if let Some(k) = c.child {
+            let last = sides[k].len() - 1;
+            sides[k].kinds[last] = EdgeKind::Root;
+        }
+        if sides
+            .iter()
+            .any(|s| s.len() < 3 || signed_area(&s.pts) <= 0.0)
+        {
+            return None;
+        }
+        todo.extend(sides);
+    }
+    Some(out)
+}
+
+/// How well conditioned the purge of piece `points` is (see [`GOOD_PURGE`]): `π` minus its
+/// largest angle at the ends (off `∂W`) of edge `k`.
+fn purge_quality(points: &[Point], k: usize, on_wall: &dyn Fn(Point) -> bool) -> f64 {
+    let n = points.len();
+    let at = |i: usize| points[i % n];
+    [k, k + 1]
+        .iter()
+        .filter(|&&i| !on_wall(at(i)))
+        .map(|&i| std::f64::consts::PI - interior_angle(at(i + n - 1), at(i), at(i + 1)))
+        .fold(std::f64::consts::PI, f64::min)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -912,6 +1343,9 @@ enum Role {
     },
 }
 
+/// Roles of the pieces of a tree and their purge order.
+type Plan = (Vec<Role>, Vec<usize>);
+
 struct Tree {
     pieces: Vec<Piece>,
     roles: Vec<Role>,
@@ -947,16 +1381,51 @@ fn build_tree(
              disconnects the freespace (pass the workspace of one component)"
         )));
     }
-    let raw = convex_pieces(poly);
-    let area: f64 = raw.iter().map(|p| signed_area(p)).sum();
-    if raw.is_empty()
-        || raw.iter().any(|p| p.len() < 3)
-        || (area - poly.area()).abs() > 1e-9 * poly.area().max(1.0)
-    {
-        return Err(DiffeoError::Unsupported(
-            "an obstacle could not be split into convex pieces".to_string(),
-        ));
+    let touches = on_wall.iter().any(|&b| b);
+    let valid = |raw: &[Vec<Point>]| {
+        let area: f64 = raw.iter().map(|p| signed_area(p)).sum();
+        !raw.is_empty()
+            && raw.iter().all(|p| {
+                let k = p.len();
+                k >= 3 && (0..k).all(|i| !is_reflex(p[(i + k - 1) % k], p[i], p[(i + 1) % k]))
+            })
+            && (area - poly.area()).abs() <= 1e-9 * poly.area().max(1.0)
+    };
+    // Both decompositions; the one whose purges are better conditioned wins (cut first on ties).
+    let mut best: Option<(f64, Tree)> = None;
+    let candidates = [
+        purge_pieces(ring, wplanes, tol_wall),
+        Some(convex_pieces(poly)),
+    ];
+    for raw in candidates.into_iter().flatten() {
+        if !valid(&raw) {
+            continue;
+        }
+        if let Some((q, tree)) = plan_tree(raw, touches, wplanes, tol_wall, scale) {
+            if best.as_ref().is_none_or(|b| q > b.0 + 1e-9) {
+                best = Some((q, tree));
+            }
+        }
     }
+    match best {
+        Some((_, tree)) => Ok(tree),
+        None => Err(DiffeoError::Unsupported(
+            "an obstacle could not be split into convex pieces connected by shared edges"
+                .to_string(),
+        )),
+    }
+}
+
+/// The purge tree of an obstacle cut into convex `raw` pieces, with its conditioning (the
+/// smallest [`purge_quality`] of its purges); `None` if the pieces are not connected by shared
+/// edges.
+fn plan_tree(
+    raw: Vec<Vec<Point>>,
+    touches: bool,
+    wplanes: &[HalfPlane],
+    tol_wall: f64,
+    scale: f64,
+) -> Option<(f64, Tree)> {
     let pieces: Vec<Piece> = raw.into_iter().map(Piece::new).collect();
     let m = pieces.len();
     let walls: Vec<Vec<Option<usize>>> = pieces
@@ -991,8 +1460,17 @@ fn build_tree(
         let p = &pieces[i].points;
         dist(p[k], p[(k + 1) % p.len()])
     };
-    let plan = if on_wall.iter().any(|&b| b) {
-        boundary_plan(&adj, &walls, &edge_len).or_else(|| {
+    let on_wall = |p: Point| wplanes.iter().any(|h| h.value(p).abs() <= tol_wall);
+    let quality = |i: usize, k: usize| purge_quality(&pieces[i].points, k, &on_wall);
+    let plan_quality = |roles: &[Role]| {
+        roles
+            .iter()
+            .enumerate()
+            .map(|(i, r)| role_quality(&pieces[i].points, *r, &quality, i))
+            .fold(std::f64::consts::PI, f64::min)
+    };
+    let plan = if touches {
+        boundary_plan(&adj, &walls, &edge_len, &quality).or_else(|| {
             // the piece with the longest edge on ∂W is merged, the others hang from it
             let mut best: Option<(f64, usize, usize, usize)> = None;
             for (i, w) in walls.iter().enumerate() {
@@ -1013,24 +1491,58 @@ fn build_tree(
             tree_plan(&adj, root, role)
         })
     } else {
-        let root = (0..m)
-            .max_by(|&a, &b| {
-                signed_area(&pieces[a].points).total_cmp(&signed_area(&pieces[b].points))
-            })
-            .unwrap_or(0);
-        tree_plan(&adj, root, Role::Disk)
+        // the root whose tree purges best (the largest on ties)
+        let mut best: Option<(f64, f64, Plan)> = None;
+        for (root, piece) in pieces.iter().enumerate() {
+            if let Some(plan) = tree_plan(&adj, root, Role::Disk) {
+                let q = plan_quality(&plan.0);
+                let area = signed_area(&piece.points);
+                if best
+                    .as_ref()
+                    .is_none_or(|b| q > b.0 + 1e-9 || (q > b.0 - 1e-9 && area > b.1))
+                {
+                    best = Some((q, area, plan));
+                }
+            }
+        }
+        best.map(|b| b.2)
     };
-    let Some((roles, order)) = plan else {
-        return Err(DiffeoError::Unsupported(
-            "the convex pieces of an obstacle are not connected by shared edges".to_string(),
-        ));
-    };
-    Ok(Tree {
-        pieces,
-        roles,
-        order,
-        walls,
-    })
+    let (roles, order) = plan?;
+    let q = plan_quality(&roles);
+    Some((
+        q,
+        Tree {
+            pieces,
+            roles,
+            order,
+            walls,
+        },
+    ))
+}
+
+/// [`purge_quality`] of one piece's removal: across its edge for a child, at the free ends of
+/// the edges it shares with pieces still present for a merge.
+fn role_quality(
+    points: &[Point],
+    role: Role,
+    quality: &dyn Fn(usize, usize) -> f64,
+    i: usize,
+) -> f64 {
+    let n = points.len();
+    match role {
+        Role::Child { edge, .. } => quality(i, edge),
+        Role::Disk => std::f64::consts::PI,
+        Role::Boundary { edge, blocked, .. } => {
+            let mut q = std::f64::consts::PI;
+            if blocked[0] {
+                q = q.min(quality(i, (edge + n - 1) % n));
+            }
+            if blocked[1] {
+                q = q.min(quality(i, (edge + 1) % n));
+            }
+            q
+        }
+    }
 }
 
 /// Breadth-first tree from `root`; every other piece is purged into its parent, deepest first.
@@ -1072,11 +1584,13 @@ fn boundary_plan(
     adj: &[Vec<(usize, usize)>],
     walls: &[Vec<Option<usize>>],
     edge_len: &dyn Fn(usize, usize) -> f64,
+    quality: &dyn Fn(usize, usize) -> f64,
 ) -> Option<(Vec<Role>, Vec<usize>)> {
     let m = adj.len();
     let mut present = vec![true; m];
     let mut roles = vec![Role::Disk; m];
     let mut order = Vec::with_capacity(m);
+    let good = |q: f64| q >= GOOD_PURGE;
     while order.len() < m {
         let neighbours = |i: usize, present: &[bool]| -> Vec<(usize, usize)> {
             adj[i]
@@ -1095,14 +1609,15 @@ fn boundary_plan(
             order.push(i);
             continue;
         }
-        let mut best: Option<(f64, usize, Role)> = None;
+        // (quality, merge edge length, piece, role)
+        let mut best: Option<(f64, f64, usize, Role)> = None;
         for i in (0..m).filter(|&i| present[i]) {
             let nb = neighbours(i, &present);
             if nb.len() > 1 {
                 continue;
             }
             let np = walls[i].len();
-            let mut piece_best: Option<(f64, Role)> = None;
+            let mut piece_best: Option<(f64, f64, Role)> = None;
             for (k, side) in walls[i].iter().enumerate() {
                 let Some(side) = *side else { continue };
                 let (prev, next) = ((k + np - 1) % np, (k + 1) % np);
@@ -1113,9 +1628,23 @@ fn boundary_plan(
                     nb.iter().any(|(_, e)| *e == prev),
                     nb.iter().any(|(_, e)| *e == next),
                 ];
+                let mut q = std::f64::consts::PI;
+                if blocked[0] {
+                    q = q.min(quality(i, prev));
+                }
+                if blocked[1] {
+                    q = q.min(quality(i, next));
+                }
                 let len = edge_len(i, k);
-                if piece_best.is_none_or(|b| len > b.0) {
+                // well conditioned first, then the longest edge (the best conditioned if none)
+                let better = piece_best.is_none_or(|b| match (good(q), good(b.0)) {
+                    (true, true) => len > b.1,
+                    (x, y) if x != y => x,
+                    _ => q > b.0,
+                });
+                if better {
                     piece_best = Some((
+                        q,
                         len,
                         Role::Boundary {
                             edge: k,
@@ -1125,13 +1654,19 @@ fn boundary_plan(
                     ));
                 }
             }
-            if let Some((len, role)) = piece_best {
-                if best.is_none_or(|b| len < b.0) {
-                    best = Some((len, i, role));
+            if let Some((q, len, role)) = piece_best {
+                // well conditioned first, then the shortest merge edge
+                let better = best.is_none_or(|b| match (good(q), good(b.0)) {
+                    (true, true) => len < b.1,
+                    (x, y) if x != y => x,
+                    _ => q > b.0 || (q >= b.0 && len < b.1),
+                });
+                if better {
+                    best = Some((q, len, i, role));
                 }
             }
         }
-        let (_, i, role) = best?;
+        let (_, _, i, role) = best?;
         roles[i] = role;
         present[i] = false;
         order.push(i);
@@ -1510,6 +2045,7 @@ fn build_node(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reactive::{Controller, ReactiveParams};
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
         vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
@@ -1967,5 +2503,281 @@ mod tests {
         let notch = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 0.99], [0.0, 1.0]];
         assert_eq!(simplify_outward(&notch, 0.02).len(), 4);
         assert_eq!(simplify_outward(&notch, 0.001).len(), 5);
+    }
+
+    /// The world of `c3c run domains/minitaur.c3 problems/unknown-environment.c3 --unknown
+    /// problems/unknown/hallway-blocked.json` after the replan: the walls and the crate of the
+    /// problem and the given cylinders `(x, y, r)` as 16-gons of radius `r + 0.05` (the map's
+    /// growth of sensed obstacles), on the 15 m ground.
+    fn hallway_world(cylinders: &[(f64, f64, f64)]) -> (Polygon, Vec<Polygon>) {
+        let ground = Polygon::new(world(15.0)).unwrap();
+        let mut obstacles: Vec<Polygon> = [
+            rect(11.9, 1.0, 12.1, 12.0), // hall-west
+            rect(6.9, 11.9, 11.9, 12.1), // room-south
+            rect(6.9, 12.1, 7.1, 13.0),  // room-west-a
+            rect(6.9, 14.2, 7.1, 15.0),  // room-west-b
+        ]
+        .into_iter()
+        .map(|r| Polygon::new(r).unwrap())
+        .collect();
+        #[allow(clippy::approx_constant)] // the problem's 1.5708
+        let crate_pose = crate::geometry::Pose::new(6.35, 13.6, 1.5708);
+        obstacles.push(Polygon::rectangle(1.5, 0.5).transformed(&crate_pose));
+        for &(x, y, r) in cylinders {
+            obstacles.push(Polygon::circumscribing_disk([x, y], r + 0.05, 16));
+        }
+        (ground, obstacles)
+    }
+
+    /// The cylinders of `problems/unknown/hallway-blocked.json`.
+    const HALLWAY_BLOCKED: [(f64, f64, f64); 5] = [
+        (12.463336, 5.211238, 0.164548),
+        (13.385362, 5.187844, 0.28485),
+        (14.176654, 5.202654, 0.128771),
+        (14.642416, 5.254127, 0.200721),
+        (12.954868, 10.256524, 0.202688),
+    ];
+
+    /// The four the executive sensed, where its sensor put them (the static bodies `sensed-1`
+    /// to `sensed-4` of `plans[1].problem` in the run's trace).
+    const HALLWAY_SENSED: [(f64, f64, f64); 4] = [
+        (13.387862921369992, 5.208499099752176, 0.28485),
+        (14.169607169569872, 5.2200198571503424, 0.128771),
+        (12.477903548324084, 5.220156535920576, 0.164548),
+        (14.665108965868502, 5.2555440967318585, 0.200721),
+    ];
+
+    /// The pre-contact pose of the replanned walk to the crate.
+    const CRATE_APPROACH: Point = [5.44, 13.51];
+
+    fn hallway_controller(cylinders: &[(f64, f64, f64)], start: Point) -> Controller {
+        let (ground, obstacles) = hallway_world(cylinders);
+        Controller::new(&ground, &obstacles, 0.3, start, &ReactiveParams::default()).unwrap()
+    }
+
+    struct Drive {
+        arrived: bool,
+        steps: usize,
+        /// Steps where the safety filter held the robot back.
+        stops: usize,
+        /// Steps that ended in an obstacle.
+        entered: usize,
+        end: Point,
+    }
+
+    /// The executive's closed loop for a Walk: start and goal moved to where the controller
+    /// can work (as `reactive_drive` does), `Controller::unicycle`, the safety filter (the step
+    /// the command asks for, clamped to 0.5 m/s, must be free, else `v = 0`), the gait layer
+    /// (`v >= 0`, `|v| <= 0.5`, `|w| <= 1.5` by common scaling) and the exact unicycle step,
+    /// `dt = 0.01`, until within 0.1 m of the goal.
+    fn drive(ctl: &mut Controller, start: Point, psi: f64, goal: Point, max_steps: usize) -> Drive {
+        let start = ctl.nearest_free(start, 0.2).expect("a free start");
+        let goal = ctl.nearest_free(goal, 0.3).expect("a free goal");
+        let (mut x, mut psi) = (start, psi);
+        let dt = 0.01;
+        let (mut stops, mut entered) = (0, 0);
+        for step in 0..max_steps {
+            if dist(x, goal) < 0.1 {
+                return Drive {
+                    arrived: true,
+                    steps: step,
+                    stops,
+                    entered,
+                    end: x,
+                };
+            }
+            let (mut v, mut w) = ctl.unicycle(x, psi, goal, &[]);
+            let vs = v.clamp(-0.5, 0.5);
+            if !ctl.is_free([x[0] + vs * dt * psi.cos(), x[1] + vs * dt * psi.sin()]) {
+                stops += 1;
+                v = 0.0;
+                if w.abs() < 1e-9 {
+                    w = 0.5;
+                }
+            }
+            let v = if v.is_finite() { v.max(0.0) } else { 0.0 };
+            let w = if w.is_finite() { w } else { 0.0 };
+            let s = [(v, 0.5), (w.abs(), 1.5)]
+                .iter()
+                .filter(|(a, m)| a > m)
+                .map(|(a, m)| m / a)
+                .fold(1.0, f64::min);
+            let (v, w) = (v * s, w * s);
+            if w.abs() > 1e-9 {
+                x = [
+                    x[0] + v / w * ((psi + w * dt).sin() - psi.sin()),
+                    x[1] - v / w * ((psi + w * dt).cos() - psi.cos()),
+                ];
+            } else {
+                x = [x[0] + v * dt * psi.cos(), x[1] + v * dt * psi.sin()];
+            }
+            psi += w * dt;
+            if !ctl.is_free(x) {
+                entered += 1;
+            }
+        }
+        Drive {
+            arrived: false,
+            steps: max_steps,
+            stops,
+            entered,
+            end: x,
+        }
+    }
+
+    /// The stall of the replanned walk to the crate (robot against `hall-west` at about
+    /// (12.40, 4.68), over 100,000 safety stops): the merged obstacle (everything beyond the
+    /// blocked hallway, with the 11 m wall as an arm) was cut by Hertel-Mehlhorn into slivers
+    /// fanning out of two vertices, so pieces were purged across long diagonal edges with
+    /// angles near π at their ends (173° at (12.4, 4.71), the arm's top corner). There the
+    /// collar left a free wedge about 1e-3 m wide, the switch was numerically a step, and free
+    /// points next to the obstacle were mapped deep into the model freespace: the law drove
+    /// into the wall. Now: around the bottom end of the wall and up to the crate.
+    #[test]
+    fn hallway_blocked_walk_reaches_the_crate() {
+        let runs = [
+            (&HALLWAY_BLOCKED[..], [12.5, 4.5], std::f64::consts::PI),
+            // from where the replanned walk started, with the sensed cylinders
+            (
+                &HALLWAY_SENSED[..],
+                [13.50064707900223, 2.2999989254661113],
+                1.565317835975801,
+            ),
+        ];
+        for (cylinders, start, psi) in runs {
+            let mut ctl = hallway_controller(cylinders, start);
+            let r = drive(&mut ctl, start, psi, CRATE_APPROACH, 15000);
+            assert!(
+                r.arrived && r.entered == 0,
+                "from {start:?}: arrived {} after {} steps ({} safety stops, {} in obstacles), \
+                 at {:?}",
+                r.arrived,
+                r.steps,
+                r.stops,
+                r.entered,
+                r.end
+            );
+        }
+    }
+
+    /// The merged obstacle of the blocked hallway: every purge is well conditioned with the cut
+    /// decomposition, and was not with Hertel-Mehlhorn (the cause of the stall above).
+    #[test]
+    fn hallway_obstacle_purges_are_well_conditioned() {
+        let ctl = hallway_controller(&HALLWAY_BLOCKED, [12.5, 4.5]);
+        let d = ctl.diffeo();
+        let w = &d.model().boundary;
+        let wplanes = edge_planes(w, 0.0);
+        let (lo, hi) = bbox(w);
+        let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let tol_wall = 1e-7 * scale;
+        let big = d
+            .obstacles()
+            .iter()
+            .max_by(|a, b| signed_area(a).total_cmp(&signed_area(b)))
+            .unwrap();
+        let touches = (0..big.len())
+            .any(|i| wall_side(big[i], big[(i + 1) % big.len()], &wplanes, tol_wall).is_some());
+        assert!(touches && big.len() > 20, "{}", big.len());
+        let cut = purge_pieces(big, &wplanes, tol_wall).expect("cut");
+        let (q_cut, tree) = plan_tree(cut, true, &wplanes, tol_wall, scale).expect("tree");
+        assert!(q_cut >= GOOD_PURGE, "{q_cut}");
+        assert!(tree.pieces.len() <= 10, "{}", tree.pieces.len());
+        let poly = Polygon::new(big.clone()).unwrap();
+        let (q_hm, _) = plan_tree(convex_pieces(&poly), true, &wplanes, tol_wall, scale)
+            .expect("Hertel-Mehlhorn tree");
+        assert!(q_hm < 0.2, "{q_hm}");
+        // Free points 3e-4 m off the wall where the robot stalled map near the model boundary,
+        // as the wall itself does (with Hertel-Mehlhorn they stayed where they were, 2.26 m
+        // from it: the map was numerically discontinuous there).
+        let wp = Polygon { points: w.clone() };
+        for y in [4.3, 4.4, 4.5, 4.6, 4.65] {
+            let (mut inside, mut free) = (12.3, 12.5);
+            for _ in 0..60 {
+                let m = 0.5 * (inside + free);
+                if d.is_free([m, y]) {
+                    free = m;
+                } else {
+                    inside = m;
+                }
+            }
+            let x = [inside + 3e-4, y];
+            let h = d.map(x);
+            assert!(-wp.signed_distance(h) < 0.3, "{x:?} -> {h:?}");
+        }
+    }
+
+    /// Cut pieces are convex, tile the obstacle and share whole edges along a tree.
+    #[test]
+    fn cut_pieces_tile_obstacles_along_a_tree() {
+        let w = world(15.0);
+        let wplanes = edge_planes(&w, 0.0);
+        let comb = vec![
+            [2.0, 2.0],
+            [8.0, 2.0],
+            [8.0, 5.0],
+            [7.0, 5.0],
+            [7.0, 3.0],
+            [6.0, 3.0],
+            [6.0, 6.0],
+            [5.0, 6.0],
+            [5.0, 3.0],
+            [4.0, 3.0],
+            [4.0, 5.0],
+            [3.0, 5.0],
+            [3.0, 3.0],
+            [2.0, 3.0],
+        ];
+        let hallway = hallway_controller(&HALLWAY_BLOCKED, [12.5, 4.5])
+            .diffeo()
+            .obstacles()
+            .to_vec();
+        let mut rings = vec![l_shape(), u_shape(), comb];
+        rings.extend(hallway);
+        for ring in rings {
+            let poly = Polygon::new(ring.clone()).unwrap();
+            let pieces = purge_pieces(&poly.points, &wplanes, 1.5e-6).expect("pieces");
+            let area: f64 = pieces.iter().map(|p| signed_area(p)).sum();
+            assert!((area - poly.area()).abs() < 1e-9 * poly.area().max(1.0));
+            let mut shared = 0;
+            for (i, p) in pieces.iter().enumerate() {
+                let k = p.len();
+                assert!((0..k).all(|j| !is_reflex(p[(j + k - 1) % k], p[j], p[(j + 1) % k])));
+                for q in &pieces[i + 1..] {
+                    for a in 0..k {
+                        let (u, v) = (p[a], p[(a + 1) % k]);
+                        shared += (0..q.len())
+                            .filter(|&b| u == q[(b + 1) % q.len()] && v == q[b])
+                            .count();
+                    }
+                }
+            }
+            assert_eq!(shared + 1, pieces.len(), "{ring:?}");
+        }
+        // the L: one cut from its reflex vertex, both pieces 1 m wide
+        let pieces = purge_pieces(&l_shape(), &wplanes, 1.5e-6).unwrap();
+        assert_eq!(pieces.len(), 2);
+        assert!(pieces
+            .iter()
+            .all(|p| (signed_area(p) - 3.0).abs() < 1e-9 || (signed_area(p) - 4.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn spikes_along_a_line_are_dropped() {
+        // a ring running down a side of W and back (as a sliver snapped flat leaves it)
+        let ring = vec![
+            [10.0, 4.0],
+            [15.0, 4.7],
+            [15.0, 0.0],
+            [15.0, 0.0],
+            [15.0, 15.0],
+            [10.0, 15.0],
+        ];
+        let clean = drop_spikes(ring, 1e-9);
+        assert_eq!(
+            clean,
+            vec![[10.0, 4.0], [15.0, 4.7], [15.0, 15.0], [10.0, 15.0]]
+        );
+        assert!(Polygon::new(clean).is_ok());
     }
 }

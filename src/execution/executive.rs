@@ -654,7 +654,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
             }
         };
-        if self.reactive_to(ctl, offset, goal, self.opts.tolerance, check, what)? {
+        if self.reactive_to(inst, ctl, offset, goal, self.opts.tolerance, check, what)? {
             return Ok(());
         }
         // Stalled: intermediate targets at the corners of a shortest route in the component.
@@ -662,17 +662,9 @@ impl<'a, B: Backend> Exec<'a, B> {
         let here = point(&s.pose);
         let except = s.holding;
         let f = self.map_freespace(Some(inst), s.support, except, ctl.radius());
-        let route = f.and_then(|f| {
-            let i = f
-                .component_of(here, 1e-6)
-                .or_else(|| nearest_component(&f, here, 0.3))?;
-            crate::geometry::route::shortest_route(&f.components()[i], here, goal)
-        });
+        let route = f.and_then(|f| route_in(&f, here, goal));
         let Some(route) = route else {
-            return Err(Stop::Replan(format!(
-                "the reactive layer made no progress toward ({:.2}, {:.2}), and no route was found",
-                to[0], to[1]
-            )));
+            return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
         };
         self.event(
             "reactive-waypoints",
@@ -693,7 +685,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 }
             };
             let tol = if last { self.opts.tolerance } else { 0.15 };
-            if !self.reactive_to(ctl, offset, target, tol, check, what)? {
+            if !self.reactive_to(inst, ctl, offset, target, tol, check, what)? {
                 return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
             }
         }
@@ -728,11 +720,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 .iter()
                 .find_map(|r| {
                     let f = self.map_freespace(Some(inst), support, s.holding, *r)?;
-                    let i = f
-                        .component_of(here, 1e-6)
-                        .or_else(|| nearest_component(&f, here, 0.3))?;
-                    f.component_of(to, 1e-6).filter(|j| *j == i)?;
-                    crate::geometry::route::shortest_route(&f.components()[i], here, to)
+                    route_in(&f, here, to)
                 });
             let Some(route) = route else {
                 break;
@@ -787,9 +775,12 @@ impl<'a, B: Backend> Exec<'a, B> {
     }
 
     /// Drives the controlled point to within `tol` of `goal`; `Ok(false)` if it stalls (no
-    /// 5 cm of progress in 15 s) or runs out of time.
+    /// 5 cm of progress in 15 s, progress measured along a shortest route of the map's
+    /// component, recomputed every second, so that a detour is progress) or runs out of time.
+    #[allow(clippy::too_many_arguments)]
     fn reactive_to(
         &mut self,
+        inst: &Instance,
         ctl: &mut Controller,
         offset: Option<Point>,
         goal: Point,
@@ -801,12 +792,22 @@ impl<'a, B: Backend> Exec<'a, B> {
             Some(o) => p.apply(o),
             None => p.xy(),
         };
-        let (vmax, behaviour) = match offset {
-            Some(_) => (0.25, Behaviour::PushWalk),
-            None => (0.5, Behaviour::Walk),
+        let behaviour = match offset {
+            Some(_) => Behaviour::PushWalk,
+            None => Behaviour::Walk,
+        };
+        let s0 = self.b.state();
+        let free = self.map_freespace(Some(inst), s0.support, s0.holding, ctl.radius());
+        let geodesic = |c: Point| -> f64 {
+            let route = free.as_ref().and_then(|f| route_in(f, c, goal));
+            match route {
+                Some(r) => r.windows(2).map(|w| dist(w[0], w[1])).sum(),
+                None => dist(c, goal),
+            }
         };
         let mut best = f64::INFINITY;
-        let mut best_at = self.b.state().time;
+        let mut best_at = s0.time;
+        let mut measured_at = f64::NEG_INFINITY;
         loop {
             let s = self.b.state();
             let c = point(&s.pose);
@@ -814,9 +815,13 @@ impl<'a, B: Backend> Exec<'a, B> {
             if d < tol.max(0.01) {
                 return Ok(true);
             }
-            if d < best - 0.05 {
-                best = d;
-                best_at = s.time;
+            if s.time - measured_at >= 1.0 {
+                measured_at = s.time;
+                let g = geodesic(c);
+                if g < best - 0.05 {
+                    best = g;
+                    best_at = s.time;
+                }
             }
             if s.time - best_at > 15.0 || !self.time_left() {
                 return Ok(false);
@@ -831,9 +836,13 @@ impl<'a, B: Backend> Exec<'a, B> {
             };
             // Safety filter: never step into what the map says is occupied (the law keeps the
             // robot out in theory; this guards the discretisation and the approximations).
+            // The step the gait layer will take: saturated the same way.
             let dt = self.b.period();
-            let vs = v.clamp(-vmax, vmax);
-            let next = s.pose.compose(&Pose::new(vs * dt, 0.0, 0.0));
+            let (vs, ws) = self
+                .b
+                .limits()
+                .saturate(behaviour, v, w, s.holding.is_some());
+            let next = super::unicycle_step(&s.pose, vs, ws, dt);
             let np = point(&next);
             let clear = ctl.is_free(np)
                 && unknown
@@ -1040,6 +1049,39 @@ impl<'a, B: Backend> Exec<'a, B> {
             }
         }
     }
+}
+
+/// A shortest route from `a` to `b` in the component of `a` (or the nearest one within 0.3 m).
+/// An end just outside the component (a robot touching an obstacle) is joined to the closest
+/// point of the component; `b` must be in the same component.
+fn route_in(f: &Freespace, a: Point, b: Point) -> Option<Vec<Point>> {
+    use geo::{Closest, ClosestPoint};
+    let i = f
+        .component_of(a, 1e-6)
+        .or_else(|| nearest_component(f, a, 0.3))?;
+    let comp = &f.components()[i];
+    let snap = |p: Point, within: f64| -> Option<Point> {
+        if f.component_of(p, 1e-6) == Some(i) {
+            return Some(p);
+        }
+        match comp.closest_point(&geo::Point::new(p[0], p[1])) {
+            Closest::Intersection(q) | Closest::SinglePoint(q)
+                if dist(p, [q.x(), q.y()]) <= within =>
+            {
+                Some([q.x(), q.y()])
+            }
+            _ => None,
+        }
+    };
+    let (sa, sb) = (snap(a, 0.3)?, snap(b, 0.05)?);
+    let mut route = crate::geometry::route::shortest_route(comp, sa, sb)?;
+    if sa != a {
+        route.insert(0, a);
+    }
+    if sb != b {
+        route.push(b);
+    }
+    Some(route)
 }
 
 fn nearest_component(f: &Freespace, p: Point, within: f64) -> Option<usize> {

@@ -93,6 +93,45 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// `(v, w)` saturated to a steady-state behaviour's limits by scaling both (the commanded
+    /// curvature is kept); Walk never reverses; anything else stands still.
+    pub fn saturate(&self, behaviour: Behaviour, v: f64, w: f64, holding: bool) -> (f64, f64) {
+        let (vmin, vmax, wmax, v) = match behaviour {
+            Behaviour::Walk => (0.0, self.walk_v, self.walk_w, v.max(0.0)),
+            Behaviour::PushWalk if holding => (-self.push_v, self.push_v, self.push_w, v),
+            _ => return (0.0, 0.0),
+        };
+        let v = if v.is_finite() { v } else { 0.0 };
+        let w = if w.is_finite() { w } else { 0.0 };
+        let mut s: f64 = 1.0;
+        if v > vmax {
+            s = s.min(vmax / v);
+        }
+        if v < vmin {
+            s = s.min(vmin / v);
+        }
+        if w.abs() > wmax {
+            s = s.min(wmax / w.abs());
+        }
+        (v * s, w * s)
+    }
+}
+
+/// The exact motion of a first-order unicycle with `(v, w)` for `dt`.
+pub fn unicycle_step(p: &Pose, v: f64, w: f64, dt: f64) -> Pose {
+    let th = p.theta;
+    let (x, y) = if w.abs() > 1e-9 {
+        (
+            p.x + v / w * ((th + w * dt).sin() - th.sin()),
+            p.y - v / w * ((th + w * dt).cos() - th.cos()),
+        )
+    } else {
+        (p.x + v * dt * th.cos(), p.y + v * dt * th.sin())
+    };
+    Pose::new(x, y, th + w * dt)
+}
+
 /// What the robot knows of itself.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotState {
@@ -137,6 +176,8 @@ pub trait Backend {
     fn command(&mut self, behaviour: Behaviour, v: f64, w: f64) -> (f64, f64);
     /// The control period, seconds.
     fn period(&self) -> f64;
+    /// The behaviours' limits.
+    fn limits(&self) -> &Limits;
     /// Runs a transitional behaviour to its end, or refuses it (the reason) without moving.
     fn transition(&mut self, t: &Transition) -> Result<Behaviour, String>;
     /// Perceives: the unknown obstacles the range sensor sees now.

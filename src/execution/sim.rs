@@ -326,22 +326,6 @@ fn poly_clearance(a: &Polygon, b: &Polygon) -> f64 {
     }
 }
 
-fn saturate(v: f64, w: f64, vmin: f64, vmax: f64, wmax: f64) -> (f64, f64) {
-    let v = if v.is_finite() { v } else { 0.0 };
-    let w = if w.is_finite() { w } else { 0.0 };
-    let mut s: f64 = 1.0;
-    if v > vmax {
-        s = s.min(vmax / v);
-    }
-    if v < vmin {
-        s = s.min(vmin / v);
-    }
-    if w.abs() > wmax {
-        s = s.min(wmax / w.abs());
-    }
-    (v * s, w * s)
-}
-
 impl Backend for Minitaur {
     fn state(&self) -> RobotState {
         self.state.clone()
@@ -360,33 +344,22 @@ impl Backend for Minitaur {
     }
 
     fn command(&mut self, behaviour: Behaviour, v: f64, w: f64) -> (f64, f64) {
-        let l = &self.limits;
-        let (v, w) = match behaviour {
-            Behaviour::Walk => saturate(v.max(0.0), w, 0.0, l.walk_v, l.walk_w),
-            Behaviour::PushWalk if self.state.holding.is_some() => {
-                saturate(v, w, -l.push_v, l.push_v, l.push_w)
-            }
-            _ => (0.0, 0.0),
-        };
+        let (v, w) = self
+            .limits
+            .saturate(behaviour, v, w, self.state.holding.is_some());
         if self.behaviour != behaviour {
             self.behaviour = behaviour;
             self.record(v, w);
         }
-        let p = self.state.pose;
-        let dt = PERIOD;
-        let th = p.theta;
-        let (x, y) = if w.abs() > 1e-9 {
-            (
-                p.x + v / w * ((th + w * dt).sin() - th.sin()),
-                p.y - v / w * ((th + w * dt).cos() - th.cos()),
-            )
-        } else {
-            (p.x + v * dt * th.cos(), p.y + v * dt * th.sin())
-        };
-        self.set_pose(Pose::new(x, y, th + w * dt));
-        self.state.time += dt;
+        let next = super::unicycle_step(&self.state.pose, v, w, PERIOD);
+        self.set_pose(next);
+        self.state.time += PERIOD;
         self.after_step(v, w);
         (v, w)
+    }
+
+    fn limits(&self) -> &Limits {
+        &self.limits
     }
 
     fn transition(&mut self, t: &Transition) -> Result<Behaviour, String> {

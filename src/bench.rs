@@ -17,11 +17,9 @@
 
 use crate::compile::Instance;
 use crate::contracts::Mode;
-use crate::diagnostics::{render_human, Diagnostic};
+use crate::diagnostics::render_human;
 use crate::planning::{Options, Status};
 use crate::plots::{self, Figure, Scale, Series};
-use crate::syntax::ast::File;
-use crate::syntax::{reader, SourceMap};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -212,30 +210,15 @@ fn measure(
 
 /// Reads, checks and compiles a generated problem for the shipped Minitaur domain.
 pub fn compile_generated(name: &str, text: &str) -> Result<Instance, String> {
-    let mut sources = SourceMap::default();
-    let dom_id = sources.add("domains/minitaur.c3", crate::MINITAUR_DOMAIN);
-    let prob_id = sources.add(format!("{name}.c3"), text);
-    let render = |d: Vec<Diagnostic>, sources: &SourceMap| {
-        format!(
-            "generated problem `{name}` does not compile (a bug in c3c):\n{}",
-            render_human(&d, sources, false)
-        )
+    let src = crate::execution::replan::Source {
+        domain_name: "domains/minitaur.c3".into(),
+        domain_text: crate::MINITAUR_DOMAIN.into(),
+        problem_name: format!("{name}.c3"),
+        problem_text: text.into(),
     };
-    let dom_ast =
-        reader::read_file(dom_id, crate::MINITAUR_DOMAIN).map_err(|d| render(d.items, &sources))?;
-    let prob_ast = reader::read_file(prob_id, text).map_err(|d| render(d.items, &sources))?;
-    let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
-        return Err(render(vec![], &sources));
-    };
-    let (domain, diags) = crate::model::check::check_domain(&dom_ast);
-    let Some(domain) = domain else {
-        return Err(render(diags.items, &sources));
-    };
-    let (problem, diags) = crate::model::problem::check_problem(&prob_ast, &domain);
-    let Some(problem) = problem else {
-        return Err(render(diags.items, &sources));
-    };
-    Ok(Instance::compile(domain, problem))
+    crate::execution::replan::compile(&src)
+        .map(|(inst, _)| inst)
+        .map_err(|e| format!("generated problem `{name}` does not compile (a bug in c3c):\n{e}"))
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -178,44 +178,7 @@ enum Command {
     },
     /// Plan, then execute the plan on the simulated Minitaur (reactive and gait layers, range sensor, unknown obstacles, replanning) and report the outcome.
     #[command(after_help = RUN_EXIT_HELP)]
-    Run {
-        domain: PathBuf,
-        problem: PathBuf,
-        #[arg(long, value_enum, default_value = "global")]
-        contracts: Mode,
-        /// Unknown obstacles from a c3c-unknown/1 JSON file (`c3c gen hallway` writes one).
-        #[arg(long, conflicts_with = "unknown_random")]
-        unknown: Option<PathBuf>,
-        /// N random unknown cylinders (radius 0.1-0.3 m) on the robot's surface.
-        #[arg(long, value_name = "N")]
-        unknown_random: Option<usize>,
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Planning time limit per (re)plan, seconds.
-        #[arg(long, default_value_t = 60.0)]
-        timeout: f64,
-        /// Largest number of replans.
-        #[arg(long, default_value_t = 10)]
-        max_replans: usize,
-        /// Simulated time limit of the run, seconds.
-        #[arg(long, default_value_t = 1200.0)]
-        sim_limit: f64,
-        /// Rays of the range sensor (3 m range).
-        #[arg(long, default_value_t = 360)]
-        rays: usize,
-        /// Standard deviation of the range noise, metres.
-        #[arg(long, default_value_t = 0.01)]
-        noise: f64,
-        /// Write the c3c-run/1 JSON trace here.
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Draw the run (SVG, or PNG if the name ends in .png).
-        #[arg(long)]
-        render: Option<PathBuf>,
-        /// Print the summary as JSON (the trace's outcome) instead of text.
-        #[arg(long)]
-        json: bool,
-    },
+    Run(RunArgs),
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
     World {
@@ -481,37 +444,7 @@ fn run(cli: Cli) -> ExitCode {
                 Err(c) => c,
             }
         }
-        Command::Run {
-            domain,
-            problem,
-            contracts,
-            unknown,
-            unknown_random,
-            seed,
-            timeout,
-            max_replans,
-            sim_limit,
-            rays,
-            noise,
-            output,
-            render,
-            json,
-        } => run_command(RunArgs {
-            domain,
-            problem,
-            contracts,
-            unknown,
-            unknown_random,
-            seed,
-            timeout,
-            max_replans,
-            sim_limit,
-            rays,
-            noise,
-            output,
-            render,
-            json,
-        }),
+        Command::Run(a) => run_command(a),
         Command::World {
             problem,
             domain,
@@ -613,20 +546,43 @@ fn run(cli: Cli) -> ExitCode {
 
 /// `problems/x.c3` names its domain `(:domain NAME)`: look for `domains/NAME.c3` beside the
 /// problem's folder, then in the problem's folder.
+#[derive(clap::Args)]
 struct RunArgs {
     domain: PathBuf,
     problem: PathBuf,
+    #[arg(long, value_enum, default_value = "global")]
     contracts: Mode,
+    /// Unknown obstacles from a c3c-unknown/1 JSON file (`c3c gen hallway` writes one).
+    #[arg(long, conflicts_with = "unknown_random")]
     unknown: Option<PathBuf>,
+    /// N random unknown cylinders (radius 0.1-0.3 m) on the robot's surface.
+    #[arg(long, value_name = "N")]
     unknown_random: Option<usize>,
+    #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Planning time limit per (re)plan, seconds.
+    #[arg(long, default_value_t = 60.0)]
     timeout: f64,
+    /// Largest number of replans.
+    #[arg(long, default_value_t = 10)]
     max_replans: usize,
+    /// Simulated time limit of the run, seconds.
+    #[arg(long, default_value_t = 1200.0)]
     sim_limit: f64,
+    /// Rays of the range sensor (3 m range).
+    #[arg(long, default_value_t = 360)]
     rays: usize,
+    /// Standard deviation of the range noise, metres.
+    #[arg(long, default_value_t = 0.01)]
     noise: f64,
+    /// Write the c3c-run/1 JSON trace here.
+    #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Draw the run (SVG, or PNG if the name ends in .png).
+    #[arg(long)]
     render: Option<PathBuf>,
+    /// Print the summary as JSON (the trace's outcome) instead of text.
+    #[arg(long)]
     json: bool,
 }
 

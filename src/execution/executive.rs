@@ -563,14 +563,38 @@ impl<'a, B: Backend> Exec<'a, B> {
             }
         };
         self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
-        // The last few centimetres: straight, if the map says the way is clear.
-        let here = self.b.state().pose.xy();
-        if self.straight_clear(inst, support, None, r, here, to) {
-            self.straight_walk(to, &check, &what)?;
+        self.settle(inst, support, None, r, None, to, &check, &what)
+    }
+
+    /// The last few centimetres of a walk (`offset` None) or push (the pair's disk centre):
+    /// straight to `to` if the map says the way is clear; else, farther than the tolerance, a
+    /// replan from here; else done where it stands.
+    #[allow(clippy::too_many_arguments)]
+    fn settle(
+        &mut self,
+        inst: &Instance,
+        support: usize,
+        except: Option<usize>,
+        radius: f64,
+        offset: Option<Point>,
+        to: Point,
+        check: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        let pose = self.b.state().pose;
+        let (here, who) = match offset {
+            Some(o) => (pose.apply(o), "the pushed pair"),
+            None => (pose.xy(), "the robot"),
+        };
+        if self.straight_clear(inst, support, except, radius, here, to) {
+            match offset {
+                Some(o) => self.straight_push(o, to, check, what)?,
+                None => self.straight_walk(to, check, what)?,
+            }
         } else if dist(here, to) > self.opts.tolerance {
             // Too far to count as arrived: plan again from here.
             return Err(Stop::Replan(format!(
-                "the robot stopped {:.2} m short of its target ({:.2}, {:.2})",
+                "{who} stopped {:.2} m short of its target ({:.2}, {:.2})",
                 dist(here, to),
                 to[0],
                 to[1]
@@ -578,7 +602,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         } else {
             self.event(
                 "approach-skipped",
-                "the straight approach to the target is not clear; stopping short",
+                format!("the straight approach of {who} is not clear; stopping short"),
             );
         }
         Ok(())
@@ -936,23 +960,16 @@ impl<'a, B: Backend> Exec<'a, B> {
                 return self.route_fallback(inst, Some(local), radius, to, &check, &what);
             }
         }
-        let here = self.b.state().pose.apply(local);
-        if self.straight_clear(inst, support, Some(object), radius, here, to) {
-            self.straight_push(local, to, &check, &what)?;
-        } else if dist(here, to) > self.opts.tolerance {
-            return Err(Stop::Replan(format!(
-                "the pushed pair stopped {:.2} m short of its target ({:.2}, {:.2})",
-                dist(here, to),
-                to[0],
-                to[1]
-            )));
-        } else {
-            self.event(
-                "approach-skipped",
-                "the straight approach of the pair is not clear; stopping short",
-            );
-        }
-        Ok(())
+        self.settle(
+            inst,
+            support,
+            Some(object),
+            radius,
+            Some(local),
+            to,
+            &check,
+            &what,
+        )
     }
 
     /// A target of the plan, re-expressed on the body it is relative to (as planned at `planned`).

@@ -19,6 +19,7 @@
 //! that hits nothing reads exactly `range` (as a real LIDAR reports "no return").
 //! [`RangeSensor::scan_exact`] is the noise-free version.
 
+use crate::geometry::polygon::{cross, dot, finite, sub};
 use crate::geometry::Point;
 use rand::RngExt;
 use std::f64::consts::TAU;
@@ -58,26 +59,6 @@ impl Default for RangeSensor {
 pub struct Scan {
     pub ranges: Vec<f64>,
     pub hits: Vec<Option<usize>>,
-}
-
-#[inline]
-fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-#[inline]
-fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-#[inline]
-fn cross(a: Point, b: Point) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-#[inline]
-fn finite(p: Point) -> bool {
-    p[0].is_finite() && p[1].is_finite()
 }
 
 /// First intersection of the ray `origin + t dir` (`t >= 0`) with the solid disk of centre `c`

@@ -88,18 +88,23 @@ pub struct Polygon {
 // ---------------------------------------------------------------------------------------------
 // Small vector helpers and exact predicates (crate-internal).
 
+#[inline]
 pub(crate) fn sub(a: Point, b: Point) -> Point {
     [a[0] - b[0], a[1] - b[1]]
 }
+#[inline]
 pub(crate) fn dot(a: Point, b: Point) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
+#[inline]
 pub(crate) fn cross(a: Point, b: Point) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
+#[inline]
 pub(crate) fn dist(a: Point, b: Point) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
+#[inline]
 pub(crate) fn finite(p: Point) -> bool {
     p[0].is_finite() && p[1].is_finite()
 }

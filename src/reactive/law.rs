@@ -54,6 +54,7 @@
 //! convex sphere worlds", IJRR 2019 (WAFR 2016); the pipeline of
 //! `/work/shared/reference/reactive-layer.md`.
 
+use crate::geometry::polygon::{cross, dot, finite, sub};
 use crate::geometry::Point;
 use std::f64::consts::TAU;
 
@@ -122,11 +123,6 @@ impl Scratch {
 }
 
 #[inline]
-fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-#[inline]
 fn add(a: Point, b: Point) -> Point {
     [a[0] + b[0], a[1] + b[1]]
 }
@@ -134,21 +130,6 @@ fn add(a: Point, b: Point) -> Point {
 #[inline]
 fn scale(a: Point, s: f64) -> Point {
     [a[0] * s, a[1] * s]
-}
-
-#[inline]
-fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-#[inline]
-fn cross(a: Point, b: Point) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-#[inline]
-fn finite(p: Point) -> bool {
-    p[0].is_finite() && p[1].is_finite()
 }
 
 /// Unit direction of ray `k` of `n`: angle `2πk/n` in the world frame.

@@ -490,7 +490,16 @@ fn out_dir(c: &SweepArgs, scenario: &str) -> PathBuf {
     })
 }
 
-fn progress(len: u64, prefix: &'static str, quiet: bool) -> ProgressBar {
+/// A thread pool of `jobs` workers (0: one per core).
+pub(crate) fn worker_pool(jobs: usize) -> Result<rayon::ThreadPool, String> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("cannot start the worker threads: {e}"))
+}
+
+/// A progress bar on standard error (hidden with `quiet`, or when it is not a terminal).
+pub(crate) fn progress(len: u64, prefix: &'static str, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }
@@ -1150,10 +1159,7 @@ pub fn run_sweep(cfg: &Config) -> Result<(Vec<Run>, Vec<PathBuf>), String> {
     std::fs::create_dir_all(&worlds)
         .map_err(|e| format!("cannot create `{}`: {e}", worlds.display()))?;
     plots::register_font()?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(cfg.jobs)
-        .build()
-        .map_err(|e| format!("cannot start the worker threads: {e}"))?;
+    let pool = worker_pool(cfg.jobs)?;
     let jobs = pool.current_num_threads();
     let pb = progress(0, cfg.scenario.name(), cfg.quiet);
     let start = Instant::now();
@@ -1313,13 +1319,10 @@ pub fn files_main(a: &FilesArgs) -> ExitCode {
             }
         }
     }
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs.unwrap_or(0))
-        .build()
-    {
+    let pool = match worker_pool(a.jobs.unwrap_or(0)) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };

@@ -345,6 +345,21 @@ fn ring_path(points: &[Point], out: &mut String) {
     }
 }
 
+/// An open polyline as SVG path data (`M x y L x y ...`).
+fn polyline_path(points: &[Point]) -> String {
+    let mut d = String::new();
+    for (i, p) in points.iter().enumerate() {
+        let _ = write!(
+            d,
+            "{}{} {} ",
+            if i == 0 { "M" } else { "L" },
+            n(p[0]),
+            n(p[1])
+        );
+    }
+    d.trim_end().to_string()
+}
+
 fn poly_path(points: &[Point]) -> String {
     let mut d = String::new();
     ring_path(points, &mut d);
@@ -1232,18 +1247,8 @@ impl<'a> Scene<'a> {
                     self.walk_route(s)
                 };
                 mid = halfway(&pts);
-                let mut d = String::new();
-                for (i, p) in pts.iter().enumerate() {
-                    let _ = write!(
-                        d,
-                        "{}{} {} ",
-                        if i == 0 { "M" } else { "L" },
-                        n(p[0]),
-                        n(p[1])
-                    );
-                }
                 pg.append(
-                    path(d.trim_end().to_string())
+                    path(polyline_path(&pts))
                         .set("class", kind_label(kind))
                         .set("stroke", line.color())
                         .set("stroke-width", n(self.u(2.2)))
@@ -1307,18 +1312,8 @@ impl<'a> Scene<'a> {
             if pts.len() < 2 {
                 continue;
             }
-            let mut d = String::new();
-            for (i, p) in pts.iter().enumerate() {
-                let _ = write!(
-                    d,
-                    "{}{} {} ",
-                    if i == 0 { "M" } else { "L" },
-                    n(p[0]),
-                    n(p[1])
-                );
-            }
             layer.append(
-                path(d)
+                path(polyline_path(pts))
                     .set("fill", "none")
                     .set("stroke", if *pushing { C_PUSH } else { C_MOVE })
                     .set("stroke-width", n(self.u(2.2)))

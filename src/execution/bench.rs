@@ -14,13 +14,12 @@ use super::unknown::{self, HallwayCase};
 use crate::contracts::Mode;
 use crate::geometry::{Point, Polygon};
 use crate::reactive::{Controller, ReactiveParams};
-use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+use indicatif::ParallelProgressIterator;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -285,22 +284,11 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
         .iter()
         .flat_map(|m| (0..a.seeds).map(move |s| (s, *m)))
         .collect();
-    let pb = if a.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(jobs.len() as u64)
-    };
-    pb.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} ({eta} left)")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs.unwrap_or(0))
-        .build()
-    {
+    let pb = crate::bench::progress(jobs.len() as u64, "unknown", a.quiet);
+    let pool = match crate::bench::worker_pool(a.jobs.unwrap_or(0)) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: cannot start the worker threads: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };

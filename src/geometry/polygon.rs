@@ -491,7 +491,11 @@ pub(crate) fn clip_half_plane(poly: &[Point], a: Point, b: Point, shift: f64) ->
         return poly.to_vec();
     }
     // side(p) >= 0 means kept.
-    let side = |p: Point| cross(d, sub(p, a)) / len - shift;
+    clip_convex_by(poly, |p| cross(d, sub(p, a)) / len - shift)
+}
+
+/// Clips a convex ring to `{p : side(p) >= 0}`, for an affine `side`.
+pub(crate) fn clip_convex_by(poly: &[Point], side: impl Fn(Point) -> f64) -> Vec<Point> {
     let mut out = Vec::with_capacity(poly.len() + 1);
     for i in 0..poly.len() {
         let p = poly[i];

@@ -1764,20 +1764,7 @@ fn dedup_ring(mut ring: Vec<Point>, eps: f64) -> Vec<Point> {
 
 /// Clips a convex ring to a half-plane.
 fn clip(poly: &[Point], h: &HalfPlane) -> Vec<Point> {
-    let n = poly.len();
-    let mut out = Vec::with_capacity(n + 1);
-    for i in 0..n {
-        let (p, q) = (poly[i], poly[(i + 1) % n]);
-        let (sp, sq) = (h.value(p), h.value(q));
-        if sp >= 0.0 {
-            out.push(p);
-        }
-        if (sp >= 0.0) != (sq >= 0.0) {
-            let t = sp / (sp - sq);
-            out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
-        }
-    }
-    out
+    crate::geometry::polygon::clip_convex_by(poly, |p| h.value(p))
 }
 
 /// A half-plane containing the convex ring `s` and no interior point of the convex ring `q`,

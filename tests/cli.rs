@@ -1,8 +1,8 @@
 //! The `c3c` command line: determinism, output files, the text format, help, exit codes and
 //! the unsolved and infeasible outcomes. Nothing here depends on a particular plan.
 
-#[path = "support/run.rs"]
-mod run;
+mod support;
+use support::run;
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};

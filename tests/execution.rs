@@ -3,7 +3,6 @@
 //! accounting): every recorded pose of the robot stands on its support and clear of the bodies
 //! there, and the outcome's figures are consistent with the samples.
 
-#[allow(dead_code)]
 mod support;
 
 use serde_json::Value;
@@ -43,11 +42,11 @@ fn run(problem: &str, extra: &[&str], tag: &str) -> Ran {
     }
 }
 
-fn world_of(problem: &str) -> support::replay::World {
+fn world_of(problem: &str) -> c3c_replay::World {
     let o = c3c_output(&["world", problem, "--domain", DOMAIN]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: Value = serde_json::from_slice(&o.stdout).expect("world JSON");
-    support::replay::World::from_json(&v).expect("a world")
+    c3c_replay::World::from_json(&v).expect("a world")
 }
 
 fn outcome(r: &Ran) -> &Value {
@@ -90,10 +89,10 @@ fn check_samples(problem: &str, r: &Ran) {
         if world.is_movable(on) {
             continue; // a movable support may have moved: its footprint here is the initial one
         }
-        let shape = |b: &support::replay::Body| {
-            support::replay::Shape::new(b.polygon.iter().map(|q| b.pose.apply(*q)).collect())
+        let shape = |b: &c3c_replay::Body| {
+            c3c_replay::Shape::new(b.polygon.iter().map(|q| b.pose.apply(*q)).collect())
         };
-        let excess = support::replay::disk_excess_outside(p, radius, &shape(support));
+        let excess = c3c_replay::disk_excess_outside(p, radius, &shape(support));
         assert!(
             excess <= 1e-5,
             "t = {t}: the robot at {p:?} is off `{on}` by {excess}"
@@ -102,7 +101,7 @@ fn check_samples(problem: &str, r: &Ran) {
             if world.is_movable(&b.name) {
                 continue;
             }
-            let gap = support::replay::disk_gap(p, radius, &shape(b));
+            let gap = c3c_replay::disk_gap(p, radius, &shape(b));
             assert!(
                 gap >= -1e-5,
                 "t = {t}: the robot at {p:?} is in `{}` ({gap})",

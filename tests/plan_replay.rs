@@ -1,18 +1,17 @@
 //! End to end: plan every `minitaur` problem of `problems/` with the `c3c` binary, in both
 //! contract modes and with several seeds, and replay each plan with the independent validator
-//! in `tests/support/replay.rs` against the world printed by `c3c world`.
+//! in the `c3c-replay` crate (`crates/c3c-replay`) against the world printed by `c3c world`.
 //!
 //! The planner is being tuned, so nothing here depends on a particular plan: only on the plan
 //! being solved, valid, reaching the goal and (for the toy problem) having the shape the problem
 //! forces: move the cart, then jump twice (ground → cart → goal).
 
-#[allow(dead_code)]
 mod support;
 
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use support::replay::{self, Pose};
+use c3c_replay::{self as replay, Pose};
 
 const DOMAIN: &str = "domains/minitaur.c3";
 const MODES: [&str; 2] = ["global", "local"];

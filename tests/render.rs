@@ -1,8 +1,8 @@
 //! `c3c render`: SVG and PNG of a problem's world, with and without a plan, and the errors for
 //! plans that do not belong to the problem.
 
-#[path = "support/run.rs"]
-mod run;
+mod support;
+use support::run;
 
 use c3c::compile::Instance;
 use c3c::render::{render_svg, svg_to_png, RenderOptions, FONT_FAMILY};

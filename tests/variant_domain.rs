@@ -4,11 +4,10 @@
 //! than the robot's max-jump-distance: the plain domain is infeasible, the variant solves it
 //! with a `jump-across` step, using the unchanged `c3c` binary.
 
-#[allow(dead_code)]
 mod support;
 
 use serde_json::Value;
-use support::replay;
+use c3c_replay as replay;
 
 const PLAIN: &str = "domains/minitaur.c3";
 const VARIANT: &str = "tests/domains/minitaur-jump-across.c3";

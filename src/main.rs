@@ -125,7 +125,8 @@ enum Command {
     /// Check a domain (and a problem) and report errors and lint findings.
     #[command(after_help = EXIT_HELP)]
     Lint {
-        domain: PathBuf,
+        #[arg(required_unless_present = "list")]
+        domain: Option<PathBuf>,
         problem: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "human")]
         format: LintFormat,
@@ -337,6 +338,10 @@ fn run(cli: Cli) -> ExitCode {
                 }
                 return ExitCode::SUCCESS;
             }
+            let Some(domain) = domain else {
+                eprintln!("error: a DOMAIN is required (unless --list)");
+                return ExitCode::from(2);
+            };
             let mut loaded = driver::load(&domain, problem.as_deref());
             if !loaded.has_errors() {
                 if let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) {

@@ -72,8 +72,8 @@ fn plan_json(mode: &str, seed: &str) -> Value {
         seed,
         "--format",
         "json",
-        "--timeout",
-        "60",
+        "--max-samples",
+        "100000",
     ]);
     assert_eq!(r.code, Some(0), "stderr:\n{}", r.stderr);
     let v = r.json();

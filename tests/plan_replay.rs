@@ -8,15 +8,19 @@
 
 mod support;
 
+use c3c_replay::{self as replay, Pose};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use c3c_replay::{self as replay, Pose};
 
 const DOMAIN: &str = "domains/minitaur.c3";
 const MODES: [&str; 2] = ["global", "local"];
 /// Seeds per problem and mode; `C3C_TEST_SEEDS=0..50` (or `=4,8,15`) runs others.
 const SEEDS: [u64; 3] = [0, 1, 2];
+/// The sample budget of every plan: deterministic, unlike a time limit. The default seeds draw
+/// at most about 20,000 samples (toy, local contracts, seed 2); the planner's default 60 s
+/// limit stays only as a guard against a hang.
+const MAX_SAMPLES: &str = "100000";
 /// (file name in `problems/`, contract mode or `*`) too slow for the default test profile: in
 /// the debug profile, local contracts take 4-35 s a seed on doorways-5-7 and often time out
 /// on known-20 (global: under 0.5 s). `C3C_TEST_SLOW=1` runs them too.
@@ -64,8 +68,8 @@ fn plan(problem: &Path, mode: &str, seed: u64) -> Result<Value, String> {
         &seed_s,
         "--format",
         "json",
-        "--timeout",
-        "60",
+        "--max-samples",
+        MAX_SAMPLES,
     ];
     let (code, stdout, stderr) = c3c(&args);
     let what = format!("`c3c {}`", args.join(" "));

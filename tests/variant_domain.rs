@@ -6,12 +6,14 @@
 
 mod support;
 
-use serde_json::Value;
 use c3c_replay as replay;
+use serde_json::Value;
 
 const PLAIN: &str = "domains/minitaur.c3";
 const VARIANT: &str = "tests/domains/minitaur-jump-across.c3";
 const GAP: &str = "tests/problems/gap.c3";
+/// The sample budget of every plan (deterministic, unlike a time limit).
+const MAX_SAMPLES: &str = "100000";
 const MAX_DZ: f64 = 0.1;
 const MAX_DISTANCE: f64 = 2.5;
 
@@ -37,8 +39,8 @@ fn plan(domain: &str, problem: &str, mode: &str, seed: u64) -> (Option<i32>, Val
         &seed,
         "--format",
         "json",
-        "--timeout",
-        "60",
+        "--max-samples",
+        MAX_SAMPLES,
     ])
 }
 

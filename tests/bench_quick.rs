@@ -1,6 +1,11 @@
 //! `c3c bench`: tiny sweeps (smaller than `--quick`) write the CSV with one row per run, a
 //! summary that parses, and every figure; the `c3c bench DOMAIN PROBLEM...` form still works.
-//! Nothing here depends on a measured number.
+//!
+//! Every run of these sweeps solves its world (each in under 0.5 s in the debug build), so the
+//! rows are known exactly: their number, protocol and status, and the node expansions and
+//! samples of a run equal those of `c3c plan` with the same seed. `c3c bench` has no sample
+//! budget, only a time limit per run: [`LIMIT`] is far above what any of these runs needs, so
+//! it never decides an outcome. No assertion depends on a measured time.
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -8,6 +13,9 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 const HEADER: &str = "scenario,problem,obstacles,doorways,objects,seed,draw,planner_seed,mode,protocol,status,planning_time_s,node_expansions,time_per_expansion_s,samples,plan_length,plan_cost,valid";
+
+/// The time limit per run, seconds: 60 times what the slowest run here needs.
+const LIMIT: &str = "30";
 
 fn out_dir(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("bench-{name}"));
@@ -55,6 +63,19 @@ fn summary(dir: &Path) -> Value {
     doc
 }
 
+/// Every run solved its world, and its plan was re-validated.
+fn check_solved(rows: &[std::collections::HashMap<String, String>]) {
+    for r in rows {
+        assert_eq!(
+            r["status"], "solved",
+            "{} {} {}",
+            r["problem"], r["mode"], r["protocol"]
+        );
+        assert_eq!(r["valid"], "true");
+        assert!(r["node_expansions"].parse::<u64>().is_ok_and(|n| n > 0));
+    }
+}
+
 fn check_figures(dir: &Path, stems: &[&str]) {
     for stem in stems {
         let png = std::fs::read(dir.join(format!("{stem}.png"))).expect("the PNG is written");
@@ -80,7 +101,7 @@ fn tiny_known_sweep_writes_every_output() {
         "--seeds",
         "1",
         "--timeout",
-        "5",
+        LIMIT,
         "--retries",
         "2",
         "--out",
@@ -93,7 +114,13 @@ fn tiny_known_sweep_writes_every_output() {
     assert_eq!(doc["runs"].as_u64(), Some(rows.len() as u64));
     assert_eq!(doc["scenario"], "known");
 
-    // Per world: one main run per mode, and the retries if the global mode solved it.
+    // Per world: one main run per mode, and the retries (the global mode solves every world
+    // at the first draw, so there is no redraw).
+    assert_eq!(
+        rows.len(),
+        8,
+        "2 obstacle counts x (2 main runs + 2 retries)"
+    );
     for n in ["0", "5"] {
         let at = |protocol: &str, mode: &str| {
             rows.iter()
@@ -107,28 +134,21 @@ fn tiny_known_sweep_writes_every_output() {
             1,
             "one local main run at {n} obstacles"
         );
+        assert_eq!(
+            global[0]["status"], "solved",
+            "the global mode solves the first draw"
+        );
+        assert_eq!(global[0]["draw"], "1");
         let retries = at("retry", "local");
-        let expected = if global[0]["status"] == "solved" {
-            2
-        } else {
-            0
-        };
-        assert_eq!(retries.len(), expected, "retries at {n} obstacles");
+        assert_eq!(retries.len(), 2, "retries at {n} obstacles");
         // Retries plan the main run's world with other planner seeds.
         for r in &retries {
             assert_eq!(r["seed"], global[0]["seed"]);
             assert_eq!(r["draw"], global[0]["draw"]);
             assert_ne!(r["planner_seed"], global[0]["planner_seed"]);
         }
-        assert!(rows
-            .iter()
-            .filter(|r| r["obstacles"] == n)
-            .all(|r| r["protocol"] != "redraw" || r["mode"] == "global"));
     }
-    for r in &rows {
-        assert!(["solved", "unsolved", "infeasible"].contains(&r["status"].as_str()));
-        assert_eq!(r["valid"], "true");
-    }
+    check_solved(&rows);
     let rates = doc["success_rate"].as_array().expect("success rates");
     assert_eq!(rates.len(), 2);
     assert_eq!(doc["summary"].as_array().map(|s| s.len()), Some(4));
@@ -168,7 +188,7 @@ fn tiny_doorways_sweep_writes_every_output() {
         "--seeds",
         "1",
         "--timeout",
-        "5",
+        LIMIT,
         "--out",
         &d,
         "--quiet",
@@ -183,6 +203,7 @@ fn tiny_doorways_sweep_writes_every_output() {
     assert!(rows
         .iter()
         .all(|r| r["protocol"] == "main" && r["doorways"] == "1"));
+    check_solved(&rows);
     let doc = summary(&dir);
     assert_eq!(doc["runs"].as_u64(), Some(4));
     check_figures(&dir, &["doorways-planning-time"]);
@@ -200,7 +221,7 @@ fn problem_files_form_still_works() {
         "--seeds",
         "2",
         "--timeout",
-        "10",
+        LIMIT,
         "--csv",
         &csv.to_string_lossy(),
         "--json",
@@ -211,7 +232,35 @@ fn problem_files_form_still_works() {
     let rows = rows(&csv);
     assert_eq!(rows.len(), 4, "2 seeds x 2 modes");
     assert!(rows.iter().all(|r| r["scenario"] == "files"));
+    check_solved(&rows);
     summary(&dir);
+    // A bench run is the planner's run: the same expansions and samples as `c3c plan`.
+    for r in &rows {
+        let (code, stdout, stderr) = c3c(&[
+            "plan",
+            "domains/minitaur.c3",
+            "problems/toy.c3",
+            "--contracts",
+            &r["mode"],
+            "--seed",
+            &r["planner_seed"],
+            "--format",
+            "json",
+            "--max-samples",
+            "100000",
+        ]);
+        assert_eq!(code, Some(0), "stderr:\n{stderr}");
+        let plan: Value = serde_json::from_str(&stdout).expect("the plan is JSON");
+        let stats = &plan["stats"];
+        let what = format!("{} seed {}", r["mode"], r["planner_seed"]);
+        assert_eq!(
+            r["node_expansions"],
+            stats["node_expansions"].to_string(),
+            "{what}"
+        );
+        assert_eq!(r["samples"], stats["samples"].to_string(), "{what}");
+        assert_eq!(r["plan_length"], stats["plan_length"].to_string(), "{what}");
+    }
 }
 
 #[test]

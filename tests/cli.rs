@@ -15,7 +15,6 @@ struct Run {
     code: Option<i32>,
     stdout: String,
     stderr: String,
-    elapsed: Duration,
 }
 
 impl Run {
@@ -30,13 +29,11 @@ impl Run {
 }
 
 fn c3c(args: &[&str]) -> Run {
-    let start = Instant::now();
     let out = run::c3c_output(args);
     Run {
         code: out.status.code(),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
         stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        elapsed: start.elapsed(),
     }
 }
 
@@ -422,7 +419,6 @@ fn infeasible_problem() {
         let reason = v["reason"].as_str().expect("a reason");
         assert!(reason.contains("(= (on minitaur) goal)"), "{reason}");
         assert!(r.stderr.starts_with("infeasible"), "{}", r.stderr);
-        assert!(r.elapsed < Duration::from_secs(20), "{:?}", r.elapsed);
     }
     // The text format says so too.
     let r = c3c(&["plan", DOMAIN, s(&p)]);
@@ -434,14 +430,8 @@ fn infeasible_problem() {
 }
 
 fn assert_unsolved(args: &[&str], reason_word: &str) -> Value {
-    let start = Instant::now();
     let r = c3c(args);
     assert_eq!(r.code, Some(1), "c3c {args:?}: stderr:\n{}", r.stderr);
-    assert!(
-        start.elapsed() < Duration::from_secs(20),
-        "c3c {args:?} took {:?}",
-        start.elapsed()
-    );
     let v = r.json();
     assert_eq!(v["status"], "unsolved", "c3c {args:?}: {v}");
     assert_eq!(v["steps"], Value::Array(vec![]));
@@ -457,6 +447,8 @@ fn assert_unsolved(args: &[&str], reason_word: &str) -> Value {
 #[test]
 fn tiny_timeout_is_unsolved() {
     for mode in ["global", "local"] {
+        // The subject here is the time limit itself: the run stops long before 20 s.
+        let start = Instant::now();
         let _ = assert_unsolved(
             &[
                 "plan",
@@ -470,6 +462,11 @@ fn tiny_timeout_is_unsolved() {
                 "json",
             ],
             "timeout",
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "--contracts {mode} took {:?}",
+            start.elapsed()
         );
     }
 }

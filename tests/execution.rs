@@ -259,8 +259,9 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
 
 #[test]
 fn runs_are_deterministic() {
-    // Seed 4 senses an obstacle that makes the deliberative layer replan once.
-    let args = ["--unknown-random", "3", "--seed", "4", "--timeout", "30"];
+    // Seed 4 senses an obstacle that makes the deliberative layer replan once. `c3c run` has no
+    // sample budget; its (re)plans here take well under a second, far below the default limit.
+    let args = ["--unknown-random", "3", "--seed", "4"];
     let a = run("problems/toy.c3", &args, "det-a");
     let b = run("problems/toy.c3", &args, "det-b");
     assert_eq!(a.code, 0, "{}", a.stdout);

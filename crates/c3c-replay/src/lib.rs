@@ -5,6 +5,11 @@
 //! replays the plan step by step against the world semantics, without using
 //! any of the planner's code. Only `serde_json` and `geo` are used.
 //!
+//! A dev-only crate of the workspace: the integration tests of the `c3c` package (plan replay,
+//! execution traces, the happy-path fixtures) use it as a dev-dependency, and it depends on no
+//! crate of the workspace (`tests/independence.rs` checks its manifest), so its own tests run
+//! once, with `cargo test -p c3c-replay` or the workspace's `cargo test`.
+//!
 //! # Rules checked
 //!
 //! Documents: both `format` fields; the plan's `status` must be `solved`; the

@@ -568,6 +568,9 @@ struct RunArgs {
     /// Planning time limit per (re)plan, seconds.
     #[arg(long, default_value_t = 60.0)]
     timeout: f64,
+    /// Stop a (re)plan after drawing this many samples in all.
+    #[arg(long)]
+    max_samples: Option<u64>,
     /// Largest number of replans.
     #[arg(long, default_value_t = 10)]
     max_replans: usize,
@@ -649,6 +652,7 @@ fn run_command(a: RunArgs) -> ExitCode {
         mode: a.contracts,
         seed: a.seed,
         plan_timeout: Duration::from_secs_f64(a.timeout),
+        plan_max_samples: a.max_samples,
         max_replans: a.max_replans,
         sim_limit: a.sim_limit,
         ..RunOptions::default()

@@ -10,6 +10,9 @@ use std::path::PathBuf;
 use support::run::c3c_output;
 
 const DOMAIN: &str = "domains/minitaur.c3";
+/// The sample budget of every (re)plan of [`run`]: deterministic, unlike a time limit (the
+/// default 60 s limit stays only as a guard against a hang).
+const MAX_SAMPLES: &str = "100000";
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("c3c-exec-{}", std::process::id()));
@@ -27,7 +30,15 @@ struct Ran {
 fn run(problem: &str, extra: &[&str], tag: &str) -> Ran {
     let out = tmp(&format!("{tag}.json"));
     let out_s = out.to_string_lossy().to_string();
-    let mut args = vec!["run", DOMAIN, problem, "-o", &out_s];
+    let mut args = vec![
+        "run",
+        DOMAIN,
+        problem,
+        "-o",
+        &out_s,
+        "--max-samples",
+        MAX_SAMPLES,
+    ];
     args.extend_from_slice(extra);
     let o = c3c_output(&args);
     let trace = std::fs::read_to_string(&out)
@@ -259,8 +270,7 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
 
 #[test]
 fn runs_are_deterministic() {
-    // Seed 4 senses an obstacle that makes the deliberative layer replan once. `c3c run` has no
-    // sample budget; its (re)plans here take well under a second, far below the default limit.
+    // Seed 4 senses an obstacle that makes the deliberative layer replan once.
     let args = ["--unknown-random", "3", "--seed", "4"];
     let a = run("problems/toy.c3", &args, "det-a");
     let b = run("problems/toy.c3", &args, "det-b");

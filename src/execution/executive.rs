@@ -51,6 +51,8 @@ pub struct RunOptions {
     pub seed: u64,
     /// Planning time limit per (re)plan.
     pub plan_timeout: Duration,
+    /// Sample budget per (re)plan (`None`: only the time limit).
+    pub plan_max_samples: Option<u64>,
     pub max_replans: usize,
     /// Simulated time limit of the whole run, seconds.
     pub sim_limit: f64,
@@ -69,6 +71,7 @@ impl Default for RunOptions {
             mode: Mode::Global,
             seed: 0,
             plan_timeout: Duration::from_secs(60),
+            plan_max_samples: None,
             max_replans: 10,
             sim_limit: 1200.0,
             reactive: ReactiveParams::default(),
@@ -1203,6 +1206,7 @@ fn plan_once(inst: &Instance, opts: &RunOptions, round: usize) -> (crate::planni
         mode: opts.mode,
         seed: opts.seed.wrapping_add(round as u64),
         timeout: Some(opts.plan_timeout),
+        max_samples: opts.plan_max_samples,
         ..Options::default()
     };
     let (outcome, validation) = crate::driver::plan(inst, &popts);

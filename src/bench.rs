@@ -328,10 +328,10 @@ pub enum Sweep {
     /// The unknown-environment scenario executed on the simulated Minitaur (paper, section 6.B):
     /// seeded runs in both contract modes over the cases of Fig. 6 (no unknown obstacles, a few
     /// the hallway survives, a row that blocks it); collisions, goal-reached rate, replans.
-    Unknown(crate::execution::bench::UnknownArgs),
+    Unknown(crate::bench_exec::UnknownArgs),
     /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
     /// 20 familiar obstacles and sensed unknown ones.
-    Reactive(crate::execution::bench::ReactiveArgs),
+    Reactive(crate::bench_exec::ReactiveArgs),
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -1247,8 +1247,8 @@ pub fn run_sweep(cfg: &Config) -> Result<(Vec<Run>, Vec<PathBuf>), String> {
 /// `c3c bench known|doorways`: the whole command, exit code included.
 pub fn sweep_main(sweep: &Sweep) -> ExitCode {
     match sweep {
-        Sweep::Unknown(a) => return crate::execution::bench::unknown_main(a),
-        Sweep::Reactive(a) => return crate::execution::bench::reactive_main(a),
+        Sweep::Unknown(a) => return crate::bench_exec::unknown_main(a),
+        Sweep::Reactive(a) => return crate::bench_exec::reactive_main(a),
         _ => {}
     }
     let cfg = match sweep.config() {

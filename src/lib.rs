@@ -7,12 +7,14 @@
 //! [`samplers`] are their own layers; [`driver`] ties the phases together for the command line.
 
 pub mod bench;
+pub mod bench_exec;
 pub mod builtins;
 pub mod compile;
 pub mod contracts;
 pub mod diagnostics;
 pub mod driver;
 pub mod execution;
+pub mod formats;
 pub mod geometry;
 pub mod model;
 pub mod planning;

@@ -81,7 +81,7 @@ enum Scenario {
     /// Unknown obstacles (c3c-unknown/1 JSON) in the unknown-environment scenario's hallway, for the cases of the paper's Fig. 6.
     Hallway {
         #[arg(long, value_enum, default_value = "sparse")]
-        case: c3c::execution::unknown::HallwayCase,
+        case: c3c::bench_exec::hallway::HallwayCase,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(short, long)]
@@ -437,11 +437,14 @@ fn run(cli: Cli) -> ExitCode {
                     (c3c::scenarios::unknown_environment(), output)
                 }
                 Scenario::Hallway { case, seed, output } => {
-                    let cyl = c3c::execution::unknown::hallway_for_scenario(case, seed);
-                    (
-                        format!("{:#}\n", c3c::execution::unknown::to_json(&cyl)),
-                        output,
-                    )
+                    let cyl = c3c::bench_exec::hallway::hallway_for_scenario(case, seed);
+                    match c3c::execution::unknown::to_file(&cyl).to_json() {
+                        Ok(text) => (text + "\n", output),
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(3);
+                        }
+                    }
                 }
             };
             match write_output(&output, &text) {
@@ -637,7 +640,16 @@ fn run_command(a: RunArgs) -> ExitCode {
         }
     };
     let from = match (a.unknown, a.unknown_random) {
-        (Some(f), _) => session::UnknownSource::File(f),
+        (Some(f), _) => match std::fs::read_to_string(&f) {
+            Ok(text) => session::UnknownSource::File {
+                name: f.display().to_string(),
+                text,
+            },
+            Err(e) => {
+                eprintln!("error: cannot read `{}`: {e}", f.display());
+                return ExitCode::from(2);
+            }
+        },
         (None, Some(n)) => session::UnknownSource::Random(n),
         (None, None) => session::UnknownSource::None,
     };
@@ -664,14 +676,21 @@ fn run_command(a: RunArgs) -> ExitCode {
     };
     let s = session::run(&prepared, unknown, sensor, &opts);
     if let Some(path) = &a.output {
-        if let Err(c) = write_output(&Some(path.clone()), &format!("{:#}\n", s.trace)) {
+        let text = match s.trace.to_json() {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: the trace cannot be written: {e}");
+                return ExitCode::from(3);
+            }
+        };
+        if let Err(c) = write_output(&Some(path.clone()), &format!("{text}\n")) {
             return c;
         }
     }
     if let Some(path) = &a.render {
         let ropts = c3c::render::RenderOptions {
             contracts: Some(a.contracts),
-            overlay: Some(s.overlay.clone()),
+            overlay: Some(c3c::render::overlay::overlay_of(&s.trace)),
             ..Default::default()
         };
         let svg = match c3c::render::render_svg(&prepared.inst, None, &ropts) {
@@ -696,7 +715,13 @@ fn run_command(a: RunArgs) -> ExitCode {
         }
     }
     if a.json {
-        println!("{:#}", s.trace["outcome"]);
+        match serde_json::to_string_pretty(&s.trace.outcome) {
+            Ok(t) => println!("{t}"),
+            Err(e) => {
+                eprintln!("error: the outcome cannot be written: {e}");
+                return ExitCode::from(3);
+            }
+        }
     } else {
         print!("{}", session::summary_text(&prepared, &s, &opts));
     }

@@ -5,8 +5,10 @@
 //! grounded variables, grounded actions (discrete parameters fixed, continuous ones left to
 //! samplers), the initial state and the goal.
 
+pub mod config_ext;
 pub mod relaxed;
 pub mod state;
+pub mod steps;
 
 use crate::builtins::Function;
 use crate::contracts;

@@ -280,30 +280,3 @@ pub fn sensed_pieces(
 fn g_span_start(c: &crate::syntax::ast::Condition) -> usize {
     c.span().start
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sensed_cylinders_become_static_pieces() {
-        let src = Source {
-            domain_name: "d".into(),
-            domain_text: crate::MINITAUR_DOMAIN.into(),
-            problem_name: "p".into(),
-            problem_text: crate::scenarios::unknown_environment(),
-        };
-        let (inst, _) = compile(&src).expect("compiles");
-        let cfg = inst.config(&inst.init);
-        let ground = inst.problem.world.body_index("ground").expect("ground");
-        let cyl = super::super::unknown::hallway(
-            super::super::unknown::HallwayCase::Blocked,
-            2,
-            ground,
-            "ground",
-            0.3,
-        );
-        let pieces = sensed_pieces(&inst, &cfg, &cyl, 0.05);
-        assert!(!pieces.is_empty(), "{cyl:?}");
-    }
-}

@@ -1,24 +1,25 @@
 //! `c3c run`: plan, execute on the simulated Minitaur, and report (text, `c3c-run/1` JSON trace,
 //! rendered trajectory). The command line only parses arguments and prints what this returns.
 
-use super::executive::{self, Run, RunOptions};
+use super::executive::{self, trace::trace, Run, RunOptions};
 use super::replan::{self, Source};
 use super::sensor::RangeSensor;
 use super::sim::Minitaur;
 use super::unknown::{self, Cylinder};
-use super::Behaviour;
 use crate::compile::Instance;
-use crate::geometry::Point;
-use crate::render::Overlay;
+use crate::formats::run::{RunInfo, RunTrace, SensorInfo};
 use crate::syntax::ast::Problem as AstProblem;
-use serde_json::{json, Value as Json};
 use std::fmt::Write as _;
 
 /// Where unknown obstacles come from.
 #[derive(Clone, Debug)]
 pub enum UnknownSource {
     None,
-    File(std::path::PathBuf),
+    /// A `c3c-unknown/1` document: its name (for messages) and text.
+    File {
+        name: String,
+        text: String,
+    },
     Random(usize),
     Given(Vec<Cylinder>),
 }
@@ -26,9 +27,8 @@ pub enum UnknownSource {
 pub struct Session {
     pub run: Run,
     pub unknown: Vec<Cylinder>,
-    pub samples: Vec<super::sim::Sample>,
-    pub trace: Json,
-    pub overlay: Overlay,
+    /// The `c3c-run/1` document (its samples are the run's recorded samples).
+    pub trace: RunTrace,
 }
 
 /// A problem ready to run: its source, compiled instance and AST.
@@ -55,10 +55,8 @@ pub fn unknown_obstacles(
         UnknownSource::None => vec![],
         UnknownSource::Given(v) => v.clone(),
         UnknownSource::Random(n) => unknown::random(w, *n, seed),
-        UnknownSource::File(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            unknown::parse(&text, w).map_err(|e| format!("`{}`: {e}", path.display()))?
+        UnknownSource::File { name, text } => {
+            unknown::parse(text, w).map_err(|e| format!("`{name}`: {e}"))?
         }
     })
 }
@@ -84,34 +82,33 @@ pub fn run(
         run.outcome.failure = Some(format!("collision with {what}"));
     }
     let samples = std::mem::take(&mut sim.samples);
-    let overlay = overlay_of(&run, &samples, &unknown);
-    let trace = executive::trace_json(
-        &run,
-        json!({
-            "domain": p.inst.domain.name,
-            "problem": p.inst.problem.name,
-            "contracts": opts.mode.name(),
-            "seed": opts.seed,
-            "sensor": {"rays": sensor.rays, "range": sensor.range, "noise_sd": sensor.noise_sd},
-            "limits": sim.limits,
-            "control_period_s": super::sim::PERIOD,
-            "unknown": unknown::to_json(&unknown)["obstacles"],
-            "first_collision": a.first_collision,
-        }),
+    let mut limits = sim.limits.named();
+    limits.extend(
+        sim.profile
+            .named()
+            .into_iter()
+            .map(|(k, v)| (format!("profile.{k}"), v)),
     );
-    let mut trace = trace;
-    if let Some(m) = trace.as_object_mut() {
-        m.insert(
-            "samples".into(),
-            serde_json::to_value(&samples).unwrap_or(Json::Null),
-        );
-    }
+    let info = RunInfo {
+        domain: p.inst.domain.name.clone(),
+        problem: p.inst.problem.name.clone(),
+        contracts: opts.mode.name().into(),
+        seed: opts.seed,
+        sensor: SensorInfo {
+            rays: sensor.rays,
+            range: sensor.range,
+            noise_sd: sensor.noise_sd,
+        },
+        limits,
+        control_period_s: super::sim::PERIOD,
+        unknown: unknown::to_file(&unknown).obstacles,
+        first_collision: a.first_collision.clone(),
+    };
+    let trace = trace(&run, info, samples);
     Session {
         run,
         unknown,
-        samples,
         trace,
-        overlay,
     }
 }
 
@@ -120,74 +117,6 @@ fn round(x: f64) -> f64 {
         (x * 1e6).round() / 1e6
     } else {
         x
-    }
-}
-
-fn overlay_of(run: &Run, samples: &[super::sim::Sample], unknown: &[Cylinder]) -> Overlay {
-    let mut pieces: Vec<(Vec<Point>, bool)> = vec![];
-    let mut last_support = String::new();
-    for s in samples {
-        let pushing = s.behaviour == Behaviour::PushWalk;
-        let jump = matches!(s.behaviour, Behaviour::JumpUp | Behaviour::JumpAcross);
-        let new_piece = match pieces.last() {
-            None => true,
-            Some((_, p)) => *p != pushing || s.support != last_support || jump,
-        };
-        if new_piece {
-            let mut pts = vec![];
-            if let Some((prev, _)) = pieces.last() {
-                if s.support == last_support && !jump {
-                    if let Some(q) = prev.last() {
-                        pts.push(*q);
-                    }
-                }
-            }
-            pieces.push((pts, pushing));
-        }
-        if let Some((pts, _)) = pieces.last_mut() {
-            pts.push([s.x, s.y]);
-        }
-        last_support = s.support.clone();
-    }
-    let sensed_near = |c: &Cylinder| {
-        run.sensed
-            .iter()
-            .any(|s| ((s.x - c.x).powi(2) + (s.y - c.y).powi(2)).sqrt() < c.radius.max(0.05))
-    };
-    let replan_times: Vec<f64> = run
-        .events
-        .iter()
-        .filter(|e| e.kind == "replan")
-        .map(|e| e.t)
-        .collect();
-    let at = |t: f64| {
-        samples
-            .iter()
-            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
-            .map(|s| [s.x, s.y])
-    };
-    let o = &run.outcome;
-    Overlay {
-        pieces,
-        unknown: unknown
-            .iter()
-            .map(|c| (c.centre(), c.radius, sensed_near(c)))
-            .collect(),
-        replans: replan_times.iter().filter_map(|t| at(*t)).collect(),
-        collisions: vec![],
-        subtitle: format!(
-            "run: {}, {} replan{}, {} collision{}, {:.1} s",
-            if o.reached_goal {
-                "goal reached"
-            } else {
-                "goal not reached"
-            },
-            o.replans,
-            if o.replans == 1 { "" } else { "s" },
-            o.collisions,
-            if o.collisions == 1 { "" } else { "s" },
-            o.sim_time_s
-        ),
     }
 }
 

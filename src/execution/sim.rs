@@ -12,7 +12,9 @@
 
 use super::sensor::{RangeSensor, Scan, Shape};
 use super::unknown::Cylinder;
-use super::{Backend, Behaviour, Detection, Limits, RobotState, Transition};
+use super::{
+    Backend, Behaviour, Detection, Limits, Profile, RobotState, Transition, TransitionError,
+};
 use crate::geometry::{polygons_overlap, Point, Polygon, Pose};
 use crate::model::world::{Role, World};
 use rand::SeedableRng;
@@ -27,18 +29,8 @@ pub const PENETRATION_TOL: f64 = 1e-6;
 /// Readings that must hit an unknown obstacle before it counts as detected.
 pub const MIN_HITS: usize = 3;
 
-/// One recorded moment of a run.
-#[derive(Clone, Debug, Serialize)]
-pub struct Sample {
-    pub t: f64,
-    pub x: f64,
-    pub y: f64,
-    pub theta: f64,
-    pub v: f64,
-    pub w: f64,
-    pub behaviour: Behaviour,
-    pub support: String,
-}
+/// One recorded moment of a run (as the `c3c-run/1` trace holds it).
+pub use crate::formats::run::Sample;
 
 /// Collision and clearance accounting.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -64,6 +56,7 @@ pub struct Minitaur {
     grip: Option<Pose>,
     behaviour: Behaviour,
     pub limits: Limits,
+    pub profile: Profile,
     pub sensor: RangeSensor,
     rng: rand::rngs::ChaCha8Rng,
     pub acct: Accounting,
@@ -99,6 +92,7 @@ impl Minitaur {
             grip,
             behaviour: Behaviour::Stand,
             limits: Limits::default(),
+            profile: Profile::default(),
             sensor,
             rng: rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ 0x7365_6e73_6f72_0000),
             acct: Accounting {
@@ -276,21 +270,24 @@ impl Minitaur {
         }
     }
 
-    fn landing_ok(&self, to: usize, landing: &Pose) -> Result<(), String> {
+    fn landing_ok(&self, to: usize, landing: &Pose) -> Result<(), TransitionError> {
         let r = self.world.robot.radius;
         let foot = self.footprint(to);
         let p = landing.xy();
         if !crate::geometry::disk_inside_polygon(p, r, &foot) {
-            return Err(format!(
-                "the landing spot ({:.3}, {:.3}) is not on `{}`",
-                p[0], p[1], self.world.bodies[to].name
-            ));
+            return Err(TransitionError::LandingOff {
+                x: p[0],
+                y: p[1],
+                support: self.world.bodies[to].name.clone(),
+            });
         }
         for (b, body) in self.world.bodies.iter().enumerate() {
             if self.on[b] == Some(to) && b != to {
                 let fp = self.footprint(b);
                 if !crate::geometry::disk_clear_of_polygon(p, r, &fp) {
-                    return Err(format!("the landing spot is on `{}`", body.name));
+                    return Err(TransitionError::LandingOnBody {
+                        body: body.name.clone(),
+                    });
                 }
             }
         }
@@ -298,7 +295,7 @@ impl Minitaur {
             if u.support == to
                 && ((p[0] - u.x).powi(2) + (p[1] - u.y).powi(2)).sqrt() < u.radius + r
             {
-                return Err(format!("the landing spot is on unknown obstacle {}", i + 1));
+                return Err(TransitionError::LandingOnUnknown { number: i + 1 });
             }
         }
         Ok(())
@@ -362,36 +359,39 @@ impl Backend for Minitaur {
         &self.limits
     }
 
-    fn transition(&mut self, t: &Transition) -> Result<Behaviour, String> {
+    fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    fn transition(&mut self, t: &Transition) -> Result<Behaviour, TransitionError> {
         let l = self.limits.clone();
         match t {
             Transition::Mount { object, contact } => {
                 let Some(body) = self.world.bodies.get(*object) else {
-                    return Err("no such object".into());
+                    return Err(TransitionError::NoSuchObject);
                 };
                 if self.state.holding.is_some() {
-                    return Err("already holding an object".into());
+                    return Err(TransitionError::AlreadyHolding);
                 }
                 if body.role != Role::Movable || self.on[*object] != Some(self.state.support) {
-                    return Err(format!(
-                        "`{}` is not a movable body on the robot's support",
-                        body.name
-                    ));
+                    return Err(TransitionError::NotGraspable {
+                        body: body.name.clone(),
+                    });
                 }
                 let d = self.state.pose.distance_xy(contact);
                 if d > l.mount_reach + 1e-9 {
-                    return Err(format!(
-                        "the contact pose is {d:.2} m away, beyond the Mount reach of {} m",
-                        l.mount_reach
-                    ));
+                    return Err(TransitionError::OutOfReach {
+                        distance: d,
+                        reach: l.mount_reach,
+                    });
                 }
                 let gap = self.footprint(*object).distance_to_point(contact.xy())
                     - self.world.robot.radius;
                 if gap > 0.05 {
-                    return Err(format!(
-                        "at the contact pose the robot would be {gap:.3} m from `{}`",
-                        body.name
-                    ));
+                    return Err(TransitionError::ContactGap {
+                        gap,
+                        body: body.name.clone(),
+                    });
                 }
                 self.behaviour = Behaviour::Mount;
                 self.record(0.0, 0.0);
@@ -404,7 +404,7 @@ impl Backend for Minitaur {
             }
             Transition::Dismount => {
                 if self.state.holding.is_none() {
-                    return Err("not holding anything".into());
+                    return Err(TransitionError::NotHolding);
                 }
                 self.behaviour = Behaviour::Dismount;
                 self.record(0.0, 0.0);
@@ -443,25 +443,25 @@ impl Backend for Minitaur {
             Transition::Jump { to, landing } => {
                 let r = &self.world.robot;
                 let Some(target) = self.world.bodies.get(*to) else {
-                    return Err("no such body".into());
+                    return Err(TransitionError::NoSuchBody);
                 };
                 if self.state.holding.is_some() {
-                    return Err("cannot jump while holding an object".into());
+                    return Err(TransitionError::JumpHolding);
                 }
                 let from = self.state.support;
                 let dz = target.z - self.world.bodies[from].z;
                 if dz.abs() > r.max_jump_height + 1e-9 {
-                    return Err(format!(
-                        "a jump of {dz:.2} m in height is beyond the robot's {} m",
-                        r.max_jump_height
-                    ));
+                    return Err(TransitionError::TooHigh {
+                        height: dz,
+                        max: r.max_jump_height,
+                    });
                 }
                 let dist = self.state.pose.distance_xy(landing);
                 if dist > r.max_jump_distance + 1e-9 {
-                    return Err(format!(
-                        "a jump of {dist:.3} m is longer than the robot's {} m",
-                        r.max_jump_distance
-                    ));
+                    return Err(TransitionError::TooLong {
+                        distance: dist,
+                        max: r.max_jump_distance,
+                    });
                 }
                 self.landing_ok(*to, landing)?;
                 let b = if dz > l.jump_up_above {
@@ -617,7 +617,8 @@ mod tests {
                 to: goal,
                 landing: Pose::new(8.5, 3.0, 0.0),
             })
-            .expect_err("too high");
+            .expect_err("too high")
+            .to_string();
         assert!(e.contains("beyond the robot's 1 m"), "{e}");
         // The cart is 1 m up but its centre is 2 m away: at most 1.5 m across.
         let e = m
@@ -625,7 +626,8 @@ mod tests {
                 to: cart,
                 landing: Pose::new(3.0, 1.5, 0.0),
             })
-            .expect_err("too long");
+            .expect_err("too long")
+            .to_string();
         assert!(e.contains("longer than the robot's 1.5 m"), "{e}");
         assert_eq!(m.state(), before);
         // A landing spot off the body is refused too.
@@ -635,7 +637,8 @@ mod tests {
                 to: cart,
                 landing: Pose::new(2.5, 2.3, 0.0),
             })
-            .expect_err("off the cart");
+            .expect_err("off the cart")
+            .to_string();
         assert!(e.contains("is not on `cart`"), "{e}");
         // Within the limits: Jump-Up, with its duration.
         let t0 = m.state().time;
@@ -660,7 +663,8 @@ mod tests {
                 object: cart,
                 contact: Pose::new(2.0, 1.5, 0.0),
             })
-            .expect_err("out of reach");
+            .expect_err("out of reach")
+            .to_string();
         assert!(e.contains("beyond the Mount reach"), "{e}");
         m.set_pose(Pose::new(2.0, 2.5, 0.0));
         let e = m
@@ -668,7 +672,8 @@ mod tests {
                 object: cart,
                 contact: Pose::new(2.0, 2.6, 0.0),
             })
-            .expect_err("not touching");
+            .expect_err("not touching")
+            .to_string();
         assert!(e.contains("from `cart`"), "{e}");
         // Touching the cart's west edge (x = 2.4) with the standoff.
         m.set_pose(Pose::new(1.8, 1.5, 0.0));

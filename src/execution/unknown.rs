@@ -9,6 +9,7 @@
 //! ```
 //! `on` names the body the cylinder stands on (default: the surface the robot starts on).
 
+use crate::formats::unknown::{UnknownFile, UnknownObstacle};
 use crate::geometry::{Freespace, Point, Polygon};
 use crate::model::world::{Role, World};
 use rand::{RngExt, SeedableRng};
@@ -36,24 +37,7 @@ impl Cylinder {
     }
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileObstacle {
-    x: f64,
-    y: f64,
-    radius: f64,
-    #[serde(default)]
-    on: Option<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct File {
-    format: String,
-    obstacles: Vec<FileObstacle>,
-}
-
-pub const FORMAT: &str = "c3c-unknown/1";
+pub use crate::formats::unknown::FORMAT;
 
 /// The surface under the robot at the start (the default support of unknown obstacles).
 fn base_surface(world: &World) -> usize {
@@ -71,13 +55,7 @@ fn base_surface(world: &World) -> usize {
 
 /// Parses a `c3c-unknown/1` document against a world. Errors say which obstacle and why.
 pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
-    let f: File = serde_json::from_str(text).map_err(|e| format!("not a {FORMAT} file: {e}"))?;
-    if f.format != FORMAT {
-        return Err(format!(
-            "the format is `{}`, but c3c reads `{FORMAT}`",
-            f.format
-        ));
-    }
+    let f = UnknownFile::from_json(text)?;
     let mut out = vec![];
     for (i, o) in f.obstacles.into_iter().enumerate() {
         let at = format!("obstacle {} (at index {i})", i + 1);
@@ -108,7 +86,7 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
         let foot = world.bodies[support]
             .polygon
             .transformed(&world.bodies[support].pose);
-        if !foot.contains_point(o.centre_point()) {
+        if !foot.contains_point([o.x, o.y]) {
             return Err(format!(
                 "{at}: its centre ({}, {}) is not on `{}`",
                 o.x, o.y, world.bodies[support].name
@@ -125,20 +103,18 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
     Ok(out)
 }
 
-impl FileObstacle {
-    fn centre_point(&self) -> Point {
-        [self.x, self.y]
-    }
-}
-
-/// The `c3c-unknown/1` document of a set of cylinders.
-pub fn to_json(cyl: &[Cylinder]) -> serde_json::Value {
-    serde_json::json!({
-        "format": FORMAT,
-        "obstacles": cyl.iter().map(|c| serde_json::json!({
-            "x": round(c.x), "y": round(c.y), "radius": round(c.radius), "on": c.on,
-        })).collect::<Vec<_>>(),
-    })
+/// The `c3c-unknown/1` document of a set of cylinders (coordinates rounded to 1e-6 m).
+pub fn to_file(cyl: &[Cylinder]) -> UnknownFile {
+    UnknownFile::new(
+        cyl.iter()
+            .map(|c| UnknownObstacle {
+                x: round(c.x),
+                y: round(c.y),
+                radius: round(c.radius),
+                on: c.on.clone(),
+            })
+            .collect(),
+    )
 }
 
 fn round(x: f64) -> f64 {
@@ -214,134 +190,6 @@ pub fn random(world: &World, n: usize, seed: u64) -> Vec<Cylinder> {
     out
 }
 
-/// The unknown-environment scenario's hallway (see `scenarios::unknown_environment`).
-pub const HALLWAY: (Point, Point) = ([12.1, 3.5], [15.0, 11.0]);
-
-/// The cases of the paper's Fig. 6.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum HallwayCase {
-    /// No unknown obstacles.
-    None,
-    /// 2-5 cylinders scattered in the hallway, which stays passable.
-    Sparse,
-    /// A row of cylinders across the hallway (gaps narrower than the robot), plus 0-2 more.
-    Blocked,
-}
-
-impl HallwayCase {
-    pub fn name(self) -> &'static str {
-        match self {
-            HallwayCase::None => "none",
-            HallwayCase::Sparse => "sparse",
-            HallwayCase::Blocked => "blocked",
-        }
-    }
-}
-
-/// Unknown cylinders in the hallway of the unknown-environment scenario, for a case and seed.
-/// `robot_radius` sets what "passable" means: sparse cylinders leave gaps of at least
-/// `2 robot_radius + 0.3` between each other and the walls, a blocking row gaps below
-/// `2 robot_radius - 0.1`.
-pub fn hallway(
-    case: HallwayCase,
-    seed: u64,
-    support: usize,
-    support_name: &str,
-    robot_radius: f64,
-) -> Vec<Cylinder> {
-    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ 0x6861_6c6c_7761_7900);
-    let (lo, hi) = HALLWAY;
-    let wall = (lo[0] + 0.1, hi[0]); // inner faces: hall-west's east face, the east edge
-    let mk = |x: f64, y: f64, r: f64| Cylinder {
-        x,
-        y,
-        radius: r,
-        support,
-        on: Some(support_name.to_string()),
-    };
-    let mut out: Vec<Cylinder> = vec![];
-    let draw_r = |rng: &mut rand::rngs::ChaCha8Rng| {
-        RANDOM_RADIUS.0 + (RANDOM_RADIUS.1 - RANDOM_RADIUS.0) * rng.random::<f64>()
-    };
-    let pass = 2.0 * robot_radius + 0.3;
-    let scatter = |out: &mut Vec<Cylinder>, rng: &mut rand::rngs::ChaCha8Rng, k: usize| {
-        let mut tries = 0;
-        let mut placed = 0;
-        while placed < k && tries < 5000 {
-            tries += 1;
-            let r = draw_r(rng);
-            let x = wall.0 + r + (wall.1 - wall.0 - 2.0 * r) * rng.random::<f64>();
-            let y = lo[1] + (hi[1] - lo[1]) * rng.random::<f64>();
-            // Passable: a gap of `pass` on one side at least, from the walls and every other.
-            let left = x - r - wall.0;
-            let right = wall.1 - (x + r);
-            if left < pass && right < pass {
-                continue;
-            }
-            if left < pass.min(0.05) || right < pass.min(0.05) {
-                continue;
-            }
-            let near = out
-                .iter()
-                .any(|c| ((c.x - x).powi(2) + (c.y - y).powi(2)).sqrt() < c.radius + r + pass);
-            if near {
-                continue;
-            }
-            out.push(mk(x, y, r));
-            placed += 1;
-        }
-    };
-    match case {
-        HallwayCase::None => {}
-        HallwayCase::Sparse => {
-            let k = 2 + (rng.random::<u32>() % 4) as usize;
-            scatter(&mut out, &mut rng, k);
-        }
-        HallwayCase::Blocked => {
-            let y = 5.0 + 5.0 * rng.random::<f64>();
-            let gap_max = (2.0 * robot_radius - 0.1).max(0.02);
-            let mut x = wall.0;
-            loop {
-                let r = draw_r(&mut rng);
-                let gap = gap_max * rng.random::<f64>();
-                let cx = x + gap + r;
-                if cx - r >= wall.1 - 1e-9 {
-                    break;
-                }
-                out.push(mk(
-                    cx.min(wall.1 - 0.01),
-                    y + 0.1 * (rng.random::<f64>() - 0.5),
-                    r,
-                ));
-                x = cx + r;
-                if wall.1 - x < gap_max {
-                    break;
-                }
-            }
-            let k = (rng.random::<u32>() % 3) as usize;
-            let row = out.clone();
-            let mut extra = vec![];
-            let mut tries = 0;
-            while extra.len() < k && tries < 1000 {
-                tries += 1;
-                let mut one = row.clone();
-                one.extend(extra.iter().cloned());
-                let before = one.len();
-                scatter(&mut one, &mut rng, 1);
-                if one.len() > before {
-                    let c = one.pop().expect("just pushed");
-                    if (c.y - y).abs() > 1.0 {
-                        extra.push(c);
-                    }
-                }
-            }
-            out.extend(extra);
-        }
-    }
-    out
-}
-
 /// Whether the robot (radius `r`) at `start` can still reach a point of `goal` on `support`
 /// with every body there and the cylinders in place (movable bodies count as obstacles): the
 /// "really blocked" test of the hallway cases.
@@ -374,12 +222,4 @@ pub fn connected(
     };
     use geo::Intersects;
     free.components()[a].intersects(&goal.to_geo())
-}
-
-/// Robot radius of the generated scenarios (`scenarios::ROBOT_RADIUS`).
-pub const SCENARIO_ROBOT_RADIUS: f64 = crate::scenarios::ROBOT_RADIUS;
-
-/// [`hallway`] for the generated unknown-environment scenario (cylinders on `ground`).
-pub fn hallway_for_scenario(case: HallwayCase, seed: u64) -> Vec<Cylinder> {
-    hallway(case, seed, 0, "ground", SCENARIO_ROBOT_RADIUS)
 }

@@ -1,4 +1,4 @@
-//! Benchmarks of the execution backend:
+//! Benchmarks of the execution backend (the tools layer, beside `bench`):
 //! * `c3c bench unknown`: seeded runs of the unknown-environment scenario in both contract modes,
 //!   over the three cases of the paper's Fig. 6 (no unknown obstacles, scattered ones the hallway
 //!   survives, a row that blocks it), with collisions, goal-reached rate and replans per run.
@@ -6,14 +6,17 @@
 //!   Jacobian, model-space readings, the law, the pull-back) in a world of 20 familiar obstacles
 //!   with sensed unknown ones.
 
-use super::executive::RunOptions;
-use super::replan::Source;
-use super::sensor::RangeSensor;
-use super::session;
-use super::unknown::{self, HallwayCase};
+pub mod hallway;
+
 use crate::contracts::Mode;
+use crate::execution::executive::RunOptions;
+use crate::execution::replan::Source;
+use crate::execution::sensor::RangeSensor;
+use crate::execution::session;
+use crate::execution::unknown;
 use crate::geometry::{Point, Polygon};
 use crate::reactive::{Controller, ReactiveParams};
+use hallway::HallwayCase;
 use indicatif::ParallelProgressIterator;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -105,7 +108,7 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
     let w = &prepared.inst.problem.world;
     let ground = w.body_index("ground").ok_or("the scenario has no ground")?;
     let case = CASES[(seed % 3) as usize];
-    let cyl = unknown::hallway(case, seed, ground, "ground", w.robot.radius);
+    let cyl = hallway::hallway(case, seed, ground, "ground", w.robot.radius);
     let goal = w
         .regions
         .iter()

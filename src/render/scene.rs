@@ -1,792 +1,49 @@
-//! `c3c render`: the world of a problem seen from above, as SVG (and PNG through resvg).
-//!
-//! What is drawn, bottom to top: surfaces shaded by height; the robot's freespace components
-//! on its support (the global contract's view) or, with local contracts, the straight sweeps
-//! of the plan's walks; regions (those a goal names highlighted); static and movable bodies
-//! (movables hatched); a plan as numbered steps (walks as arrows, pushes with the object's
-//! swept outline, jumps as arcs, grasps and releases as small diamonds); the robot with its
-//! radius and heading; labels; a legend with the heights.
-//!
-//! What a step does is read off the states before and after it (support changed: a jump; a
-//! body moved: a push; holding changed: a grasp or release; else a walk), so the steps of any
-//! domain are drawn. In global mode a walk follows a shortest route inside its freespace
-//! component (the global contract only promises that one exists); in local mode walks are
-//! straight, and sweeps that are not clear are marked.
-//!
-//! Geometry is written in world coordinates inside one group whose transform flips the y
-//! axis (the world's y points up); labels are placed in page pixels so that text stays
-//! upright. A plan is read from its `c3c-plan/1` JSON (see `docs/formats.md`) and checked
-//! against the instance: a plan for another problem, or naming bodies the problem does not
-//! have, is an error, never a panic.
+//! The scene: the drawing's layers, bottom to top (surfaces, contracts' view, regions, bodies,
+//! the plan, the run overlay, the robot, labels).
 
-use crate::compile::{Config, Instance};
-use crate::contracts::{Mode, Providers};
-use crate::geometry::{Point, Polygon, Pose, SweepWorld};
-use crate::model::world::Role;
-use crate::model::{Cond, Term};
-use serde_json::Value as Json;
-use std::fmt::Write as _;
-use svg::node::element::{
-    Circle, Definitions, Element, Group, Line, Marker, Path, Pattern, Rectangle,
-};
-use svg::{Document, Node as _};
-
-/// The font every label uses; [`svg_to_png`] loads only this one (embedded), so that the PNG
-/// does not depend on the fonts of the machine.
-pub const FONT_FAMILY: &str = "DejaVu Sans";
-static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-
-/// Largest coordinate (or angle) accepted in a plan.
-pub const MAX_COORDINATE: f64 = 1e6;
-
-/// Largest PNG side, in pixels.
-pub const MAX_PNG_SIDE: u32 = 16384;
-
-/// How to render.
-#[derive(Clone, Debug)]
-pub struct RenderOptions {
-    /// The contracts' view: `Global` draws the freespace components of the robot's support,
-    /// `Local` the straight-line sweeps of the plan's walks. `None`: the plan's mode, else
-    /// global.
-    pub contracts: Option<Mode>,
-    /// Draw the plan's final state: bodies and robot at their final poses, solid, with the
-    /// initial poses ghosted. Without a plan this is the initial state.
-    pub final_state: bool,
-    /// Width of the world's drawing, in pixels (the legend comes beside it).
-    pub width: f64,
-    /// An executed run drawn over the world (`c3c run --render`).
-    pub overlay: Option<Overlay>,
-}
-
-/// What `c3c run` draws over the world: the robot's trajectory, the unknown obstacles (sensed
-/// ones filled), and where the run replanned.
-#[derive(Clone, Debug, Default)]
-pub struct Overlay {
-    /// Trajectory pieces: points and whether the robot was pushing.
-    pub pieces: Vec<(Vec<Point>, bool)>,
-    /// Unknown cylinders: centre, radius, sensed.
-    pub unknown: Vec<(Point, f64, bool)>,
-    /// Replans: where the robot was.
-    pub replans: Vec<Point>,
-    /// Collisions: where.
-    pub collisions: Vec<Point>,
-    /// The line under the title.
-    pub subtitle: String,
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        RenderOptions {
-            contracts: None,
-            final_state: false,
-            width: 800.0,
-            overlay: None,
-        }
-    }
-}
-
-// ----------------------------------------------------------------------------- plan input
-
-/// Reads a `c3c-plan/1` JSON file (only parsed here; checked against the instance by
-/// [`render_svg`]).
-pub fn read_plan(path: &std::path::Path) -> Result<Json, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read plan `{}`: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("`{}` is not JSON: {e}", path.display()))
-}
-
-/// One step of a plan, as the configurations before and after it.
-struct Step {
-    action: String,
-    before: Config,
-    after: Config,
-}
-
-/// A plan read and checked against the instance.
-struct PlanView {
-    steps: Vec<Step>,
-    mode: Option<Mode>,
-    status: String,
-    validated: bool,
-    cost: Option<f64>,
-}
-
-fn pose_of(v: &Json, at: &str) -> Result<Pose, String> {
-    let bad = || format!("plan: `{at}` is not a pose [x, y, theta]");
-    let a = v.as_array().ok_or_else(bad)?;
-    if a.len() != 3 {
-        return Err(bad());
-    }
-    let mut xs = [0.0; 3];
-    for (k, x) in a.iter().enumerate() {
-        xs[k] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(bad)?;
-    }
-    if xs.iter().any(|x| x.abs() > MAX_COORDINATE) {
-        return Err(format!(
-            "plan: `{at}` is out of range (coordinates and angles up to {MAX_COORDINATE:e})"
-        ));
-    }
-    Ok(Pose::new(xs[0], xs[1], xs[2]))
-}
-
-fn str_of<'a>(v: &'a Json, at: &str) -> Result<&'a str, String> {
-    v.as_str()
-        .ok_or_else(|| format!("plan: `{at}` is not a string"))
-}
-
-/// The body named `name`, or an error naming the problem.
-fn body_named(inst: &Instance, name: &str, at: &str) -> Result<usize, String> {
-    inst.problem.world.body_index(name).ok_or_else(|| {
-        format!(
-            "plan: `{at}` names body `{name}`, which problem `{}` does not have",
-            inst.problem.name
-        )
-    })
-}
-
-/// A `state` object of the plan, as a configuration (bodies it does not list keep their
-/// poses in `base`).
-fn state_config(inst: &Instance, v: &Json, base: &Config, at: &str) -> Result<Config, String> {
-    let w = &inst.problem.world;
-    let mut cfg = base.clone();
-    let robot = v
-        .get("robot")
-        .ok_or_else(|| format!("plan: `{at}` has no `robot`"))?;
-    cfg.robot = pose_of(
-        robot.get("pose").unwrap_or(&Json::Null),
-        &format!("{at}.robot.pose"),
-    )?;
-    let on_at = format!("{at}.robot.on");
-    cfg.robot_on = body_named(
-        inst,
-        str_of(robot.get("on").unwrap_or(&Json::Null), &on_at)?,
-        &on_at,
-    )?;
-    let hold_at = format!("{at}.robot.holding");
-    cfg.holding = match robot.get("holding") {
-        None | Some(Json::Null) => None,
-        Some(h) => Some(body_named(inst, str_of(h, &hold_at)?, &hold_at)?),
-    };
-    if let Some(bodies) = v.get("bodies") {
-        let bodies = bodies
-            .as_object()
-            .ok_or_else(|| format!("plan: `{at}.bodies` is not an object"))?;
-        for (name, b) in bodies {
-            let bat = format!("{at}.bodies.{name}");
-            let i = body_named(inst, name, &bat)?;
-            if w.bodies[i].role != Role::Movable {
-                return Err(format!(
-                    "plan: `{bat}`: `{name}` is not a movable body of problem `{}`",
-                    inst.problem.name
-                ));
-            }
-            cfg.poses[i] = pose_of(b.get("pose").unwrap_or(&Json::Null), &format!("{bat}.pose"))?;
-            let on_at = format!("{bat}.on");
-            cfg.on[i] = match b.get("on") {
-                None | Some(Json::Null) => None,
-                Some(s) => Some(body_named(inst, str_of(s, &on_at)?, &on_at)?),
-            };
-        }
-    }
-    Ok(cfg)
-}
-
-fn pose_close(a: &Pose, b: &Pose) -> bool {
-    let da = crate::geometry::normalize_angle(a.theta - b.theta).abs();
-    a.distance_xy(b) <= 1e-4 && da <= 1e-4
-}
-
-fn read_plan_view(inst: &Instance, plan: &Json) -> Result<PlanView, String> {
-    let name = &inst.problem.name;
-    let format = plan.get("format").and_then(Json::as_str);
-    if format != Some("c3c-plan/1") {
-        return Err(match format {
-            Some(f) => format!("the plan is a `{f}` document, not `c3c-plan/1`"),
-            None => "the plan is not a `c3c-plan/1` document (no `format` field)".into(),
-        });
-    }
-    let problem = plan.get("problem").and_then(Json::as_str).unwrap_or("?");
-    if problem != name {
-        return Err(format!(
-            "the plan is for problem `{problem}`, not `{name}`: plan this problem with `c3c plan DOMAIN PROBLEM --format json -o PLAN.json`"
-        ));
-    }
-    let domain = plan.get("domain").and_then(Json::as_str).unwrap_or("?");
-    if domain != inst.domain.name {
-        return Err(format!(
-            "the plan is for domain `{domain}`, not `{}`",
-            inst.domain.name
-        ));
-    }
-    let init = inst.config(&inst.init);
-    if let Some(i) = plan.get("initial") {
-        let c = state_config(inst, i, &init, "initial")?;
-        let w = &inst.problem.world;
-        let moved = (0..w.bodies.len()).find(|b| !pose_close(&c.poses[*b], &init.poses[*b]));
-        if !pose_close(&c.robot, &init.robot) || c.robot_on != init.robot_on {
-            return Err(format!(
-                "the plan's initial state does not match problem `{name}`: the robot starts at ({:.3}, {:.3}) on `{}` in the plan, at ({:.3}, {:.3}) on `{}` in the problem",
-                c.robot.x, c.robot.y, w.bodies[c.robot_on].name,
-                init.robot.x, init.robot.y, w.bodies[init.robot_on].name
-            ));
-        }
-        if let Some(b) = moved {
-            return Err(format!(
-                "the plan's initial state does not match problem `{name}`: body `{}` starts at ({:.3}, {:.3}) in the plan, at ({:.3}, {:.3}) in the problem",
-                w.bodies[b].name, c.poses[b].x, c.poses[b].y, init.poses[b].x, init.poses[b].y
-            ));
-        }
-    }
-    let steps_json = match plan.get("steps") {
-        Some(Json::Array(a)) => a.as_slice(),
-        _ => return Err("plan: `steps` is not an array".into()),
-    };
-    let mut steps = vec![];
-    let mut before = init;
-    for (k, st) in steps_json.iter().enumerate() {
-        let at = format!("steps[{k}]");
-        let action = str_of(
-            st.get("action").unwrap_or(&Json::Null),
-            &format!("{at}.action"),
-        )?;
-        if !inst.domain.actions.iter().any(|a| a.name == action) {
-            return Err(format!(
-                "plan: `{at}` is action `{action}`, which domain `{}` does not have",
-                inst.domain.name
-            ));
-        }
-        let state = st
-            .get("state")
-            .ok_or_else(|| format!("plan: `{at}` has no `state`"))?;
-        let after = state_config(inst, state, &before, &format!("{at}.state"))?;
-        steps.push(Step {
-            action: action.to_string(),
-            before: before.clone(),
-            after: after.clone(),
-        });
-        before = after;
-    }
-    let mode = match plan.get("contracts").and_then(Json::as_str) {
-        Some("global") => Some(Mode::Global),
-        Some("local") => Some(Mode::Local),
-        _ => None,
-    };
-    Ok(PlanView {
-        steps,
-        mode,
-        status: plan
-            .get("status")
-            .and_then(Json::as_str)
-            .unwrap_or("?")
-            .to_string(),
-        validated: plan
-            .get("validated")
-            .and_then(Json::as_bool)
-            .unwrap_or(true),
-        cost: plan
-            .get("stats")
-            .and_then(|s| s.get("plan_cost"))
-            .and_then(Json::as_f64),
-    })
-}
-
-// ------------------------------------------------------------------------------ routes
-
-fn cross(o: Point, a: Point, b: Point) -> f64 {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
-
-/// The point halfway along a polyline.
-fn halfway(pts: &[Point]) -> Point {
-    let total: f64 = pts.windows(2).map(|w| dist(w[0], w[1])).sum();
-    let mut left = total / 2.0;
-    for w in pts.windows(2) {
-        let l = dist(w[0], w[1]);
-        if l >= left && l > 0.0 {
-            let t = left / l;
-            return [
-                w[0][0] + t * (w[1][0] - w[0][0]),
-                w[0][1] + t * (w[1][1] - w[0][1]),
-            ];
-        }
-        left -= l;
-    }
-    pts.last().copied().unwrap_or([0.0, 0.0])
-}
-
-// ------------------------------------------------------------------------------ drawing
-
-/// A number for SVG attributes: at most 4 decimals, no trailing zeros.
-fn n(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    match s {
-        "-0" | "" => "0".into(),
-        _ => s.into(),
-    }
-}
-
-fn ring_path(points: &[Point], out: &mut String) {
-    for (k, p) in points.iter().enumerate() {
-        let _ = write!(
-            out,
-            "{}{} {} ",
-            if k == 0 { "M" } else { "L" },
-            n(p[0]),
-            n(p[1])
-        );
-    }
-    if !points.is_empty() {
-        out.push_str("Z ");
-    }
-}
-
-/// An open polyline as SVG path data (`M x y L x y ...`).
-fn polyline_path(points: &[Point]) -> String {
-    let mut d = String::new();
-    for (i, p) in points.iter().enumerate() {
-        let _ = write!(
-            d,
-            "{}{} {} ",
-            if i == 0 { "M" } else { "L" },
-            n(p[0]),
-            n(p[1])
-        );
-    }
-    d.trim_end().to_string()
-}
-
-fn poly_path(points: &[Point]) -> String {
-    let mut d = String::new();
-    ring_path(points, &mut d);
-    d.trim_end().to_string()
-}
-
-/// Convex hull (Andrew's monotone chain), counter-clockwise.
-fn hull(mut pts: Vec<Point>) -> Vec<Point> {
-    pts.retain(|p| p[0].is_finite() && p[1].is_finite());
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let mut h: Vec<Point> = vec![];
-    for pass in 0..2 {
-        let start = h.len();
-        let it: Box<dyn Iterator<Item = &Point>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in it {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], p) <= 0.0 {
-                h.pop();
-            }
-            h.push(p);
-        }
-        h.pop();
-    }
-    h
-}
-
-/// Interpolated colour of a height: light sand (lowest) to slate blue (highest).
-fn height_color(z: f64, zmin: f64, zmax: f64) -> String {
-    const STOPS: [[f64; 3]; 5] = [
-        [243.0, 240.0, 231.0],
-        [221.0, 230.0, 200.0],
-        [163.0, 201.0, 178.0],
-        [108.0, 155.0, 170.0],
-        [74.0, 101.0, 138.0],
-    ];
-    let t = if zmax - zmin > 1e-12 {
-        ((z - zmin) / (zmax - zmin)).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * (STOPS.len() - 1) as f64;
-    let k = (x.floor() as usize).min(STOPS.len() - 2);
-    let f = x - k as f64;
-    let c: Vec<u8> = (0..3)
-        .map(|i| (STOPS[k][i] + f * (STOPS[k + 1][i] - STOPS[k][i])).round() as u8)
-        .collect();
-    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-}
-
-const INK: &str = "#343a40";
-const MOVABLE: &str = "#d9480f";
-const ROBOT: &str = "#e03131";
-const ROBOT_DARK: &str = "#a51111";
-const GOAL_TEXT: &str = "#b35c00";
-const MOVABLE_TEXT: &str = "#a33a08";
-const GOAL: &str = "#f59f00";
-const REGION: &str = "#2b8a3e";
-const FREE: &str = "#1c7ed6";
-const FREE_OTHER: &str = "#9c36b5";
-const C_MOVE: &str = "#1971c2";
-const C_PUSH: &str = "#e8590c";
-const C_JUMP: &str = "#7048e8";
-const C_HAND: &str = "#2f9e44";
-const C_OTHER: &str = "#868e96";
-const BLOCKED: &str = "#e03131";
-
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    Move,
-    Push,
-    Jump,
-    Grasp,
-    Release,
-    Other,
-}
-
-impl Kind {
-    fn color(self) -> &'static str {
-        match self {
-            Kind::Move => C_MOVE,
-            Kind::Push => C_PUSH,
-            Kind::Jump => C_JUMP,
-            Kind::Grasp | Kind::Release => C_HAND,
-            Kind::Other => C_OTHER,
-        }
-    }
-    fn marker(self) -> &'static str {
-        match self {
-            Kind::Move => "url(#arrow-move)",
-            Kind::Push => "url(#arrow-push)",
-            Kind::Jump => "url(#arrow-jump)",
-            Kind::Grasp | Kind::Release => "url(#arrow-hand)",
-            Kind::Other => "url(#arrow-other)",
-        }
-    }
-}
-
-/// Bodies whose pose changed between two configurations.
-fn moved_bodies(a: &Config, b: &Config) -> Vec<usize> {
-    (0..a.poses.len())
-        .filter(|i| !pose_close(&a.poses[*i], &b.poses[*i]))
-        .collect()
-}
-
-/// What a step does, read off the configurations (so any domain's actions are drawn).
-fn kind_of(s: &Step) -> Kind {
-    if s.before.robot_on != s.after.robot_on {
-        Kind::Jump
-    } else if !moved_bodies(&s.before, &s.after).is_empty() {
-        Kind::Push
-    } else if s.before.holding.is_none() && s.after.holding.is_some() {
-        Kind::Grasp
-    } else if s.before.holding.is_some() && s.after.holding.is_none() {
-        Kind::Release
-    } else if s.before.robot.distance_xy(&s.after.robot) > 1e-6 {
-        Kind::Move
-    } else {
-        Kind::Other
-    }
-}
-
-fn kind_label(k: Kind) -> &'static str {
-    match k {
-        Kind::Move => "walk",
-        Kind::Push => "push",
-        Kind::Jump => "jump",
-        Kind::Grasp => "grasp",
-        Kind::Release => "release",
-        Kind::Other => "other",
-    }
-}
-
-/// World to page mapping.
-struct View {
-    scale: f64,
-    x0: f64,
-    y1: f64,
-    left: f64,
-    top: f64,
-    width: f64,
-    height: f64,
-}
-
-impl View {
-    fn px(&self, p: Point) -> (f64, f64) {
-        (
-            self.left + (p[0] - self.x0) * self.scale,
-            self.top + (self.y1 - p[1]) * self.scale,
-        )
-    }
-    /// World length of `px` pixels.
-    fn u(&self, px: f64) -> f64 {
-        px / self.scale
-    }
-    fn transform(&self) -> String {
-        format!(
-            "matrix({} 0 0 {} {} {})",
-            n(self.scale),
-            n(-self.scale),
-            n(self.left - self.x0 * self.scale),
-            n(self.top + self.y1 * self.scale)
-        )
-    }
-}
-
-/// How a label looks.
-struct Style {
-    fill: &'static str,
-    bold: bool,
-    class: &'static str,
-}
-
-/// Greedy label placement: each label takes the first free spot around its anchor.
-struct Labels {
-    boxes: Vec<[f64; 4]>,
-    group: Group,
-    area: [f64; 4],
-}
-
-fn overlaps(a: &[f64; 4], b: &[f64; 4]) -> bool {
-    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
-}
-
-impl Labels {
-    fn spot(&self, x: f64, y: f64, w: f64, h: f64) -> (f64, f64) {
-        const DIRS: [(f64, f64); 8] = [
-            (0.0, -1.0),
-            (0.0, 1.0),
-            (1.0, 0.0),
-            (-1.0, 0.0),
-            (0.7, -0.7),
-            (-0.7, -0.7),
-            (0.7, 0.7),
-            (-0.7, 0.7),
-        ];
-        let fits = |cx: f64, cy: f64| {
-            let b = [cx - w / 2.0, cy - h / 2.0, cx + w / 2.0, cy + h / 2.0];
-            b[0] >= self.area[0]
-                && b[2] <= self.area[2]
-                && b[1] >= self.area[1]
-                && b[3] <= self.area[3]
-                && !self.boxes.iter().any(|o| overlaps(o, &b))
-        };
-        if fits(x, y) {
-            return (x, y);
-        }
-        for ring in 1..=6 {
-            let r = ring as f64 * (h * 0.8).max(8.0);
-            for (dx, dy) in DIRS {
-                let (cx, cy) = (x + dx * r * (w / h).clamp(1.0, 2.5), y + dy * r);
-                if fits(cx, cy) {
-                    return (cx, cy);
-                }
-            }
-        }
-        (x, y)
-    }
-
-    fn reserve(&mut self, cx: f64, cy: f64, w: f64, h: f64) {
-        self.boxes
-            .push([cx - w / 2.0, cy - h / 2.0, cx + w / 2.0, cy + h / 2.0]);
-    }
-
-    /// A text label centred near (x, y) (page pixels).
-    fn text(&mut self, x: f64, y: f64, content: &str, style: &Style) {
-        let size = LABEL_SIZE;
-        let w = 0.62 * size * content.chars().count() as f64 + 4.0;
-        let h = size * 1.2;
-        let (cx, cy) = self.spot(x, y, w, h);
-        self.reserve(cx, cy, w, h);
-        let mut t = text(content)
-            .set("x", n(cx))
-            .set("y", n(cy + 0.36 * size))
-            .set("font-size", n(size))
-            .set("fill", style.fill)
-            .set("class", style.class);
-        if style.bold {
-            t = t.set("font-weight", "bold");
-        }
-        self.group.append(t);
-    }
-
-    /// A numbered step badge near (x, y).
-    fn badge(&mut self, x: f64, y: f64, number: usize, color: &str) {
-        let label = number.to_string();
-        let r = if label.len() > 2 { 10.5 } else { 9.0 };
-        let (cx, cy) = self.spot(x, y, 2.0 * r + 2.0, 2.0 * r + 2.0);
-        self.reserve(cx, cy, 2.0 * r + 2.0, 2.0 * r + 2.0);
-        let g = Group::new()
-            .set("class", "step")
-            .add(
-                Circle::new()
-                    .set("cx", n(cx))
-                    .set("cy", n(cy))
-                    .set("r", n(r))
-                    .set("fill", color)
-                    .set("stroke", "white")
-                    .set("stroke-width", 1.5)
-                    .set("paint-order", "normal"),
-            )
-            .add(
-                text(label)
-                    .set("x", n(cx))
-                    .set("y", n(cy + 3.8))
-                    .set("font-size", 10.5)
-                    .set("font-weight", "bold")
-                    .set("fill", "white")
-                    .set("stroke", "none")
-                    .set("class", "step-label"),
-            );
-        self.group.append(g);
-    }
-}
-
-/// A `<text>` element written on one line (the `svg` crate's own `Text` puts its content on
-/// lines of its own).
-struct TextEl(Element);
-
-impl TextEl {
-    fn set<V: Into<svg::node::Value>>(mut self, name: &str, value: V) -> TextEl {
-        self.0.assign(name, value);
-        self
-    }
-}
-
-impl From<TextEl> for Box<dyn svg::Node> {
-    fn from(t: TextEl) -> Self {
-        Box::new(t.0)
-    }
-}
-
-fn text(content: impl Into<String>) -> TextEl {
-    let mut e = Element::new("text");
-    e.append(svg::node::Text::new(content));
-    TextEl(e)
-}
-
-fn path(d: String) -> Path {
-    Path::new().set("d", d)
-}
-
-fn arrow_marker(id: &str, color: &str) -> Marker {
-    Marker::new()
-        .set("id", id)
-        .set("viewBox", "0 0 10 10")
-        .set("refX", 8)
-        .set("refY", 5)
-        .set("markerWidth", 4.5)
-        .set("markerHeight", 4.5)
-        .set("orient", "auto")
-        .set("markerUnits", "strokeWidth")
-        .add(path("M0 0 L10 5 L0 10 L2.5 5 Z".into()).set("fill", color))
-}
-
-/// Objects (bodies and regions) a goal condition names, as world object ids.
-fn goal_objects(inst: &Instance) -> Vec<usize> {
-    fn visit(t: &Term, out: &mut Vec<usize>) {
-        match t {
-            Term::Object(o) => out.push(*o),
-            Term::Var(_, args) | Term::Func(_, args) => {
-                for a in args {
-                    visit(a, out);
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut out = vec![];
-    for g in inst.goal() {
-        let terms: Vec<&Term> = match &g.cond {
-            Cond::Eq(a, b) | Cond::Neq(a, b) => vec![a, b],
-            Cond::Contract(_, args) => args.iter().collect(),
-        };
-        for t in terms {
-            visit(t, &mut out);
-        }
-    }
-    out
-}
-
-fn fp(inst: &Instance, cfg: &Config, b: usize) -> Polygon {
-    inst.problem.world.bodies[b]
-        .polygon
-        .transformed(&cfg.poses[b])
-}
-
-/// Where the robot's disk touches a body: the point of the disk's boundary towards it.
-fn contact_point(inst: &Instance, cfg: &Config, b: usize) -> Point {
-    let c = fp(inst, cfg, b).centroid();
-    let (x, y) = (cfg.robot.x, cfg.robot.y);
-    let (dx, dy) = (c[0] - x, c[1] - y);
-    let d = (dx * dx + dy * dy).sqrt().max(1e-12);
-    let r = inst.problem.world.robot.radius;
-    [x + dx / d * r, y + dy / d * r]
-}
-
-fn short_list(names: &[&str], max_chars: usize) -> String {
-    let mut out = String::new();
-    for (k, name) in names.iter().enumerate() {
-        let more = names.len() - k;
-        let sep = if k == 0 { "" } else { ", " };
-        if out.len() + sep.len() + name.len() > max_chars && k > 0 {
-            let _ = write!(out, " +{more}");
-            return out;
-        }
-        out.push_str(sep);
-        out.push_str(name);
-    }
-    out
-}
-
-fn truncate(s: &str, max: usize) -> String {
-    if s.chars().count() <= max {
-        s.to_string()
-    } else {
-        let t: String = s.chars().take(max.saturating_sub(1)).collect();
-        format!("{t}…")
-    }
-}
-
-fn dashed(px_on: f64, px_off: f64, v: &View) -> String {
-    format!("{} {}", n(v.u(px_on)), n(v.u(px_off)))
-}
+use super::*;
+use crate::geometry::convex::convex_hull;
 
 /// Label sizes, page pixels.
-const LABEL_SIZE: f64 = 12.0;
-const LEGEND_SIZE: f64 = 12.0;
-const LEGEND_W: f64 = 290.0;
-const ROW: f64 = 21.0;
+pub(super) const LABEL_SIZE: f64 = 12.0;
+pub(super) const LEGEND_SIZE: f64 = 12.0;
+pub(super) const LEGEND_W: f64 = 290.0;
+pub(super) const ROW: f64 = 21.0;
 
 /// Everything a rendering needs, computed once.
-struct Scene<'a> {
-    inst: &'a Instance,
-    plan: Option<PlanView>,
-    mode: Mode,
-    init: Config,
+pub(super) struct Scene<'a> {
+    pub(super) inst: &'a Instance,
+    pub(super) plan: Option<PlanView>,
+    pub(super) mode: Mode,
+    pub(super) init: Config,
     /// The configuration drawn solid: the initial one, or the plan's last with `final_state`.
-    shown: Config,
+    pub(super) shown: Config,
     /// The plan's last configuration, if it has steps.
-    last: Option<Config>,
-    is_final: bool,
-    view: View,
-    zmin: f64,
-    zmax: f64,
-    goal_objs: Vec<usize>,
-    providers: Providers<'a>,
+    pub(super) last: Option<Config>,
+    pub(super) is_final: bool,
+    pub(super) view: View,
+    pub(super) zmin: f64,
+    pub(super) zmax: f64,
+    pub(super) goal_objs: Vec<usize>,
+    pub(super) providers: Providers<'a>,
     /// Body indices, lowest top first.
-    order: Vec<usize>,
-    overlay: Option<Overlay>,
+    pub(super) order: Vec<usize>,
+    pub(super) overlay: Option<Overlay>,
 }
 
 /// A drawn step: where its number goes, the number and the kind.
-struct Badge {
-    at: Point,
-    number: usize,
-    kind: Kind,
+pub(super) struct Badge {
+    pub(super) at: Point,
+    pub(super) number: usize,
+    pub(super) kind: Kind,
 }
 
 impl<'a> Scene<'a> {
-    fn new(inst: &'a Instance, plan: Option<PlanView>, opts: &RenderOptions) -> Scene<'a> {
+    pub(super) fn new(
+        inst: &'a Instance,
+        plan: Option<PlanView>,
+        opts: &RenderOptions,
+    ) -> Scene<'a> {
         let w = &inst.problem.world;
         let mode = opts
             .contracts
@@ -891,30 +148,30 @@ impl<'a> Scene<'a> {
         }
     }
 
-    fn world(&self) -> &'a crate::model::world::World {
+    pub(super) fn world(&self) -> &'a crate::model::world::World {
         &self.inst.problem.world
     }
-    fn u(&self, px: f64) -> f64 {
+    pub(super) fn u(&self, px: f64) -> f64 {
         self.view.u(px)
     }
-    fn steps(&self) -> &[Step] {
+    pub(super) fn steps(&self) -> &[Step] {
         self.plan
             .as_ref()
             .map(|p| p.steps.as_slice())
             .unwrap_or(&[])
     }
-    fn z_color(&self, z: f64) -> String {
+    pub(super) fn z_color(&self, z: f64) -> String {
         height_color(z, self.zmin, self.zmax)
     }
-    fn goal_body(&self, b: usize) -> bool {
+    pub(super) fn goal_body(&self, b: usize) -> bool {
         self.goal_objs.contains(&self.world().object_of_body(b))
     }
-    fn goal_region(&self, r: usize) -> bool {
+    pub(super) fn goal_region(&self, r: usize) -> bool {
         self.goal_objs
             .contains(&(1 + self.world().bodies.len() + r))
     }
 
-    fn defs(&self) -> Definitions {
+    pub(super) fn defs(&self) -> Definitions {
         Definitions::new()
             .add(arrow_marker("arrow-move", C_MOVE))
             .add(arrow_marker("arrow-push", C_PUSH))
@@ -940,7 +197,7 @@ impl<'a> Scene<'a> {
             )
     }
 
-    fn surfaces(&self, g: &mut Group) {
+    pub(super) fn surfaces(&self, g: &mut Group) {
         let w = self.world();
         for &b in self
             .order
@@ -959,7 +216,7 @@ impl<'a> Scene<'a> {
 
     /// The freespace components of the robot's support (global) or the straight sweeps of the
     /// plan's walks (local). Returns a note for the legend.
-    fn contracts_view(&self, g: &mut Group) -> String {
+    pub(super) fn contracts_view(&self, g: &mut Group) -> String {
         let w = self.world();
         let radius = w.robot.radius;
         if self.mode == Mode::Global {
@@ -1038,7 +295,7 @@ impl<'a> Scene<'a> {
         }
     }
 
-    fn regions(&self, g: &mut Group) {
+    pub(super) fn regions(&self, g: &mut Group) {
         for (r, reg) in self.world().regions.iter().enumerate() {
             let goal = self.goal_region(r);
             let color = if goal { GOAL } else { REGION };
@@ -1056,7 +313,7 @@ impl<'a> Scene<'a> {
 
     /// Ghosts of the bodies the plan moved: their initial poses (final state) or their final
     /// poses (otherwise).
-    fn ghosts(&self, g: &mut Group) {
+    pub(super) fn ghosts(&self, g: &mut Group) {
         let Some(end) = &self.last else { return };
         let (ghost_of, solid) = if self.is_final {
             (&self.init, end)
@@ -1079,7 +336,7 @@ impl<'a> Scene<'a> {
     }
 
     /// The bodies that are not surfaces, lowest first; `above` is drawn right after its body.
-    fn bodies(&self, g: &mut Group, mut above: Option<(usize, Group)>) {
+    pub(super) fn bodies(&self, g: &mut Group, mut above: Option<(usize, Group)>) {
         let w = self.world();
         for &b in self
             .order
@@ -1118,7 +375,7 @@ impl<'a> Scene<'a> {
 
     /// The route a walk is drawn along: in global mode a shortest route inside the freespace
     /// component it stays in, else (or if there is none) the straight segment.
-    fn walk_route(&self, s: &Step) -> Vec<Point> {
+    pub(super) fn walk_route(&self, s: &Step) -> Vec<Point> {
         let (a, b) = (s.before.robot.xy(), s.after.robot.xy());
         if self.mode == Mode::Global {
             let radius = self.world().robot.radius;
@@ -1139,7 +396,7 @@ impl<'a> Scene<'a> {
         vec![a, b]
     }
 
-    fn diamond(&self, p: Point, filled: bool) -> Path {
+    pub(super) fn diamond(&self, p: Point, filled: bool) -> Path {
         let r = self.u(5.5);
         path(format!(
             "M{} {} L{} {} L{} {} L{} {} Z",
@@ -1158,7 +415,7 @@ impl<'a> Scene<'a> {
     }
 
     /// The plan's steps; returns where their numbers go.
-    fn plan_layer(&self, g: &mut Group) -> Vec<Badge> {
+    pub(super) fn plan_layer(&self, g: &mut Group) -> Vec<Badge> {
         let inst = self.inst;
         let radius = self.world().robot.radius;
         let mut badges = vec![];
@@ -1172,7 +429,7 @@ impl<'a> Scene<'a> {
                     let mut all = p0.points.clone();
                     all.extend(p1.points.iter().copied());
                     swept.append(
-                        path(poly_path(&hull(all)))
+                        path(poly_path(&convex_hull(&all)))
                             .set("fill", C_PUSH)
                             .set("fill-opacity", 0.1)
                             .set("stroke", C_PUSH)
@@ -1290,7 +547,7 @@ impl<'a> Scene<'a> {
         badges
     }
 
-    fn overlay_layer(&self, g: &mut Group) {
+    pub(super) fn overlay_layer(&self, g: &mut Group) {
         let Some(o) = &self.overlay else { return };
         let mut layer = Group::new().set("class", "run");
         for (c, r, sensed) in &o.unknown {
@@ -1353,7 +610,7 @@ impl<'a> Scene<'a> {
         g.append(layer);
     }
 
-    fn robot(&self, pose: &Pose, ghost: bool) -> Group {
+    pub(super) fn robot(&self, pose: &Pose, ghost: bool) -> Group {
         let radius = self.world().robot.radius;
         let (x, y) = (pose.x, pose.y);
         let (s, c) = pose.theta.sin_cos();
@@ -1388,7 +645,7 @@ impl<'a> Scene<'a> {
         )
     }
 
-    fn robots(&self, g: &mut Group) {
+    pub(super) fn robots(&self, g: &mut Group) {
         if let Some(end) = &self.last {
             let ghost = if self.is_final { &self.init } else { end };
             g.append(self.robot(&ghost.robot, true));
@@ -1397,7 +654,7 @@ impl<'a> Scene<'a> {
     }
 
     /// Step numbers, then names of the robot, regions and bodies, placed to avoid each other.
-    fn labels(&self, badges: &[Badge]) -> Group {
+    pub(super) fn labels(&self, badges: &[Badge]) -> Group {
         let w = self.world();
         let v = &self.view;
         let mut labels = Labels {
@@ -1466,7 +723,7 @@ impl<'a> Scene<'a> {
         labels.group
     }
 
-    fn title(&self, page_w: f64) -> Group {
+    pub(super) fn title(&self, page_w: f64) -> Group {
         let inst = self.inst;
         let goals: Vec<String> = inst
             .goal()
@@ -1524,7 +781,7 @@ impl<'a> Scene<'a> {
             )
     }
 
-    fn scale_bar(&self) -> Group {
+    pub(super) fn scale_bar(&self) -> Group {
         let v = &self.view;
         let target = 120.0 / v.scale;
         let mag = 10f64.powf(target.log10().floor());
@@ -1564,7 +821,7 @@ impl<'a> Scene<'a> {
     }
 
     /// The legend beside the world; returns it and its bottom (page y).
-    fn legend(&self, note: &str) -> (Group, f64) {
+    pub(super) fn legend(&self, note: &str) -> (Group, f64) {
         let w = self.world();
         let v = &self.view;
         let lx = v.left + v.width + 24.0;
@@ -1733,7 +990,7 @@ impl<'a> Scene<'a> {
         (l.g, l.y)
     }
 
-    fn document(&self) -> String {
+    pub(super) fn document(&self) -> String {
         let mut world = Group::new()
             .set("class", "world")
             .set("transform", self.view.transform())
@@ -1792,148 +1049,4 @@ impl<'a> Scene<'a> {
             .add(legend);
         format!("{doc}\n")
     }
-}
-
-/// The legend's rows, top to bottom.
-struct Legend {
-    x: f64,
-    y: f64,
-    g: Group,
-}
-
-impl Legend {
-    fn header(&mut self, t: &str) {
-        self.g.append(
-            text(t)
-                .set("x", n(self.x))
-                .set("y", n(self.y + 4.0))
-                .set("font-size", 13)
-                .set("font-weight", "bold"),
-        );
-        self.y += ROW;
-    }
-    fn gap(&mut self) {
-        self.y += 8.0;
-    }
-    /// The text of a row, after its symbol; moves to the next row.
-    fn entry(&mut self, t: &str) {
-        self.g
-            .append(text(t).set("x", n(self.x + 32.0)).set("y", n(self.y + 4.0)));
-        self.y += ROW;
-    }
-    fn note(&mut self, t: &str) {
-        self.g.append(
-            text(t)
-                .set("x", n(self.x + 32.0))
-                .set("y", n(self.y + 4.0))
-                .set("font-size", 11)
-                .set("fill", "#5c636a"),
-        );
-        self.y += ROW;
-    }
-    fn swatch(&mut self, fill: &str, stroke: &str, sw: f64, dash: Option<&str>, opacity: f64) {
-        let mut r = Rectangle::new()
-            .set("x", n(self.x))
-            .set("y", n(self.y - 7.0))
-            .set("width", 22)
-            .set("height", 14)
-            .set("fill", fill)
-            .set("fill-opacity", n(opacity))
-            .set("stroke", stroke)
-            .set("stroke-width", n(sw));
-        if let Some(d) = dash {
-            r = r.set("stroke-dasharray", d);
-        }
-        self.g.append(r);
-    }
-    fn arrow(&mut self, kind: Kind, curve: bool) {
-        let (x, y) = (self.x, self.y);
-        let p = if curve {
-            path(format!(
-                "M{} {} Q{} {} {} {}",
-                n(x),
-                n(y + 5.0),
-                n(x + 11.0),
-                n(y - 9.0),
-                n(x + 21.0),
-                n(y + 4.0)
-            ))
-            .set("stroke-dasharray", "5 2.5")
-        } else {
-            path(format!("M{} {} L{} {}", n(x), n(y), n(x + 20.0), n(y)))
-        };
-        self.g.append(
-            p.set("fill", "none")
-                .set("stroke", kind.color())
-                .set("stroke-width", 2)
-                .set("marker-end", kind.marker()),
-        );
-    }
-    fn diamond(&mut self, x: f64, filled: bool) {
-        let y = self.y;
-        self.g.append(
-            path(format!(
-                "M{} {} L{} {} L{} {} L{} {} Z",
-                n(x + 5.0),
-                n(y),
-                n(x),
-                n(y - 5.0),
-                n(x - 5.0),
-                n(y),
-                n(x),
-                n(y + 5.0)
-            ))
-            .set("fill", if filled { C_HAND } else { "white" })
-            .set("stroke", C_HAND)
-            .set("stroke-width", 1.5),
-        );
-    }
-}
-
-/// Renders the world of `inst` (and a `c3c-plan/1` plan, if given) as an SVG document.
-///
-/// Errors (never panics) on a plan that is malformed or does not belong to the instance: another
-/// format, problem or domain, an initial state that differs, or names the problem lacks.
-pub fn render_svg(
-    inst: &Instance,
-    plan: Option<&Json>,
-    opts: &RenderOptions,
-) -> Result<String, String> {
-    let plan = plan.map(|p| read_plan_view(inst, p)).transpose()?;
-    Ok(Scene::new(inst, plan, opts).document())
-}
-
-/// Rasterises an SVG (as written by [`render_svg`]) to PNG bytes, `scale` pixels per SVG unit,
-/// with the embedded DejaVu Sans as the only font.
-pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(format!("the PNG scale must be positive, not {scale}"));
-    }
-    let mut options = resvg::usvg::Options {
-        font_family: FONT_FAMILY.to_string(),
-        ..Default::default()
-    };
-    options.fontdb_mut().load_font_data(FONT.to_vec());
-    let tree = resvg::usvg::Tree::from_str(svg, &options)
-        .map_err(|e| format!("cannot read the SVG: {e}"))?;
-    let size = tree.size();
-    let (w, h) = (
-        (size.width() * scale).ceil(),
-        (size.height() * scale).ceil(),
-    );
-    if !(w >= 1.0 && h >= 1.0 && w <= MAX_PNG_SIDE as f32 && h <= MAX_PNG_SIDE as f32) {
-        return Err(format!(
-            "a PNG of {w} x {h} pixels is out of range (1 to {MAX_PNG_SIDE} a side)"
-        ));
-    }
-    let mut pixmap = resvg::tiny_skia::Pixmap::new(w as u32, h as u32)
-        .ok_or_else(|| format!("cannot allocate a {w} x {h} image"))?;
-    resvg::render(
-        &tree,
-        resvg::tiny_skia::Transform::from_scale(scale, scale),
-        &mut pixmap.as_mut(),
-    );
-    pixmap
-        .encode_png()
-        .map_err(|e| format!("cannot encode the PNG: {e}"))
 }

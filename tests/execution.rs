@@ -41,8 +41,14 @@ fn run(problem: &str, extra: &[&str], tag: &str) -> Ran {
     ];
     args.extend_from_slice(extra);
     let o = c3c_output(&args);
-    let trace = std::fs::read_to_string(&out)
-        .ok()
+    let text = std::fs::read_to_string(&out).ok();
+    if let Some(t) = &text {
+        // Every trace reads back through the format's own types.
+        if let Err(e) = c3c::formats::run::RunTrace::from_json(t) {
+            panic!("the trace of {problem} is not a c3c-run/1 document: {e}");
+        }
+    }
+    let trace = text
         .and_then(|t| serde_json::from_str(&t).ok())
         .unwrap_or(Value::Null);
     Ran {
@@ -355,6 +361,10 @@ fn bad_unknown_files_are_input_errors() {
         (
             r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1, "y": 1, "radius": 0.2, "colour": 3}]}"#,
             "unknown field `colour`",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [[1, 1, 0.2]]}"#,
+            "invalid type: sequence",
         ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {

@@ -715,8 +715,9 @@ fn run_command(a: RunArgs) -> ExitCode {
         }
     }
     if a.json {
-        match serde_json::to_string_pretty(&s.trace.outcome) {
-            Ok(t) => println!("{t}"),
+        // Through a JSON value, so the keys are sorted as they always were.
+        match serde_json::to_value(&s.trace.outcome) {
+            Ok(t) => println!("{t:#}"),
             Err(e) => {
                 eprintln!("error: the outcome cannot be written: {e}");
                 return ExitCode::from(3);

@@ -1,7 +1,7 @@
 //! One diagnostic type for every phase (syntax, checking, compilation, lints), rendered as
 //! rustc-style text through miette or as JSON for editors and CI.
 
-use crate::syntax::{SourceMap, Span};
+use crate::syntax::span::{SourceFile, SourceMap, Span};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -442,7 +442,7 @@ fn ceil_boundary(text: &str, mut i: usize) -> usize {
 }
 
 /// The labels of `d` in `file`, primary first, clamped to the text and to a few lines.
-fn draw_labels(d: &Diagnostic, file: &crate::syntax::SourceFile, id: usize) -> Vec<DrawLabel> {
+fn draw_labels(d: &Diagnostic, file: &SourceFile, id: usize) -> Vec<DrawLabel> {
     let text = file.text.as_str();
     let starts = file.line_starts();
     let mut out = vec![];
@@ -472,7 +472,7 @@ fn draw_labels(d: &Diagnostic, file: &crate::syntax::SourceFile, id: usize) -> V
 }
 
 /// Whether any line a snippet of these labels would show is too long to print whole.
-fn has_long_lines(file: &crate::syntax::SourceFile, labels: &[DrawLabel]) -> bool {
+fn has_long_lines(file: &SourceFile, labels: &[DrawLabel]) -> bool {
     let starts = file.line_starts();
     let len_of = |i: usize| starts.get(i + 1).copied().unwrap_or(file.text.len()) - starts[i];
     labels.iter().any(|l| {
@@ -486,7 +486,7 @@ fn has_long_lines(file: &crate::syntax::SourceFile, labels: &[DrawLabel]) -> boo
 /// A compact snippet for labels on very long lines: a window of each labelled line.
 fn window_snippet(
     out: &mut String,
-    file: &crate::syntax::SourceFile,
+    file: &SourceFile,
     text: &str,
     labels: &[DrawLabel],
 ) {

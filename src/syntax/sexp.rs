@@ -1,12 +1,22 @@
 //! The s-expression tree of a `.c3` file.
 //!
-//! `grammar/c3.pest` is the lexical and tree grammar; [`parse`] implements it with a
-//! hand-written scanner: the parser pest derives from the grammar took ten times longer (about
-//! 12 s against 1.2 s for a 50 MB file in a debug build). The unit tests below derive the pest
-//! parser from the grammar and check that both accept the same inputs and build the same trees.
+//! `grammar/c3.pest` is the lexical and tree grammar, and [`parse`] runs the parser pest derives
+//! from it. Two things happen outside the grammar: a bracket pre-pass ([`check_brackets`]) that
+//! reports an unclosed `(` where it was opened and bounds the nesting depth (so that pest's
+//! recursive descent, and every later pass, stays far from the stack limit), and the tree is
+//! built by walking pest's flat token queue with an explicit stack (no `Pair` per node).
+//! When pest stops, the diagnostic is worded from the character at the offset where it stopped
+//! ([`syntax_error`]). The unit tests keep a hand-written scanner of the same grammar as an
+//! independent oracle: both must build the same trees and stop at the same offsets.
 
 use super::{FileId, Span};
 use crate::diagnostics::{codes, Diagnostic, Label};
+use pest::Parser as _;
+
+/// The parser pest derives from the grammar.
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/c3.pest"]
+struct Grammar;
 
 /// Deepest list nesting accepted. Real files nest less than 10 levels; the limit keeps the
 /// recursive parser and every later pass far from the stack limit.
@@ -65,133 +75,68 @@ impl Sexp {
 /// Parses a whole file into its top-level forms.
 pub fn parse(file: FileId, text: &str) -> Result<Vec<Sexp>, Box<Diagnostic>> {
     check_brackets(file, text)?;
-    scan(file, text).map_err(|at| Box::new(syntax_error(file, text, at)))
+    tree(file, text).map_err(|at| Box::new(syntax_error(file, text, at)))
 }
 
-/// `name_start` of the grammar.
-fn name_start(b: u8) -> bool {
-    b.is_ascii_alphabetic() || b"_-+*/<>=!".contains(&b)
+/// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
+fn tree(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
+    let pairs = Grammar::parse(Rule::file, text).map_err(|e| match e.location {
+        pest::error::InputLocation::Pos(at) => at,
+        pest::error::InputLocation::Span((at, _)) => at,
+    })?;
+    use pest::Token;
+    // The items of the lists still open (the file's top level first) and where each opened.
+    let mut items: Vec<Vec<Sexp>> = vec![vec![]];
+    let mut opened: Vec<usize> = vec![];
+    let mut atom_start = 0;
+    for token in pairs.tokens() {
+        match token {
+            Token::Start {
+                rule: Rule::list,
+                pos,
+            } => {
+                opened.push(pos.pos());
+                items.push(vec![]);
+            }
+            Token::Start { pos, .. } => atom_start = pos.pos(),
+            Token::End { rule, pos } => {
+                let (start, end) = (atom_start, pos.pos());
+                let kind = match rule {
+                    Rule::list => {
+                        let (Some(at), Some(list)) = (opened.pop(), items.pop()) else {
+                            continue;
+                        };
+                        if let Some(outer) = items.last_mut() {
+                            outer.push(Sexp {
+                                kind: SexpKind::List(list),
+                                span: Span::new(file, at, end),
+                            });
+                        }
+                        continue;
+                    }
+                    Rule::number => {
+                        SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN))
+                    }
+                    Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
+                    Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
+                    Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
+                    _ => continue,
+                };
+                if let Some(current) = items.last_mut() {
+                    current.push(Sexp {
+                        kind,
+                        span: Span::new(file, start, end),
+                    });
+                }
+            }
+        }
+    }
+    Ok(items.pop().unwrap_or_default())
 }
 
 /// `name_char` of the grammar.
 fn name_char(b: u8) -> bool {
     b.is_ascii_alphanumeric() || b"_-+*/<>=!.".contains(&b)
-}
-
-fn digits(b: &[u8], from: usize) -> usize {
-    b.get(from..)
-        .map(|r| r.iter().take_while(|c| c.is_ascii_digit()).count())
-        .unwrap_or(0)
-}
-
-/// The end of the `number` that starts at `i`, if one does (PEG semantics: each optional part
-/// is taken greedily, and the whole fails if a name character follows).
-fn number_end(b: &[u8], i: usize) -> Option<usize> {
-    let mut j = i;
-    if matches!(b.get(j), Some(b'+' | b'-')) {
-        j += 1;
-    }
-    let d = digits(b, j);
-    if d > 0 {
-        j += d;
-        if b.get(j) == Some(&b'.') {
-            j += 1 + digits(b, j + 1);
-        }
-    } else if b.get(j) == Some(&b'.') && digits(b, j + 1) > 0 {
-        j += 1 + digits(b, j + 1);
-    } else {
-        return None;
-    }
-    if matches!(b.get(j), Some(b'e' | b'E')) {
-        let mut k = j + 1;
-        if matches!(b.get(k), Some(b'+' | b'-')) {
-            k += 1;
-        }
-        let d = digits(b, k);
-        if d > 0 {
-            j = k + d;
-        }
-    }
-    match b.get(j) {
-        Some(c) if name_char(*c) => None,
-        _ => Some(j),
-    }
-}
-
-/// The end of the name characters from `i`.
-fn name_end(b: &[u8], i: usize) -> usize {
-    i + b[i..].iter().take_while(|c| name_char(**c)).count()
-}
-
-/// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
-/// Iterative, so that nesting depth cannot exhaust the stack.
-fn scan(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
-    let b = text.as_bytes();
-    let mut open: Vec<(usize, Vec<Sexp>)> = vec![];
-    let mut items: Vec<Sexp> = vec![];
-    let mut i = 0;
-    loop {
-        // WHITESPACE and COMMENT.
-        while i < b.len() {
-            match b[i] {
-                b' ' | b'\t' | b'\r' | b'\n' => i += 1,
-                0xEF if b[i..].starts_with("\u{feff}".as_bytes()) => i += 3,
-                b';' => {
-                    i += b[i..]
-                        .iter()
-                        .position(|c| *c == b'\n')
-                        .unwrap_or(b.len() - i)
-                }
-                _ => break,
-            }
-        }
-        if i == b.len() {
-            break;
-        }
-        let start = i;
-        let kind = match b[i] {
-            b'(' => {
-                open.push((i, std::mem::take(&mut items)));
-                i += 1;
-                continue;
-            }
-            b')' => {
-                let (at, outer) = open.pop().ok_or(i)?;
-                let list = std::mem::replace(&mut items, outer);
-                i += 1;
-                items.push(Sexp {
-                    kind: SexpKind::List(list),
-                    span: Span::new(file, at, i),
-                });
-                continue;
-            }
-            _ => {
-                if let Some(end) = number_end(b, i) {
-                    i = end;
-                    SexpKind::Number(text[start..i].parse().unwrap_or(f64::NAN))
-                } else if b[i] == b':' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
-                    i = name_end(b, i + 1);
-                    SexpKind::Keyword(text[start + 1..i].to_string())
-                } else if b[i] == b'?' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
-                    i = name_end(b, i + 1);
-                    SexpKind::Variable(text[start + 1..i].to_string())
-                } else if name_start(b[i]) {
-                    i = name_end(b, i + 1);
-                    SexpKind::Symbol(text[start..i].to_string())
-                } else {
-                    return Err(i);
-                }
-            }
-        };
-        items.push(Sexp {
-            kind,
-            span: Span::new(file, start, i),
-        });
-    }
-    match open.last() {
-        Some(_) => Err(b.len()),
-        None => Ok(items),
-    }
 }
 
 /// The diagnostic for a place where no form can start.
@@ -315,55 +260,146 @@ fn check_brackets(file: FileId, text: &str) -> Result<(), Box<Diagnostic>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pest::Parser;
 
-    /// The parser pest derives from the grammar, the reference for the scanner.
-    #[derive(pest_derive::Parser)]
-    #[grammar = "../grammar/c3.pest"]
-    struct Grammar;
+    /// The oracle: a hand-written scanner of the same grammar, independent of pest.
+    mod oracle {
+        use super::super::{name_char, FileId, Sexp, SexpKind, Span};
 
-    fn convert(pair: pest::iterators::Pair<'_, Rule>) -> Sexp {
-        let sp = pair.as_span();
-        let span = Span::new(0, sp.start(), sp.end());
-        let kind = match pair.as_rule() {
-            Rule::list => SexpKind::List(
-                pair.into_inner()
-                    .filter(|p| !matches!(p.as_rule(), Rule::open | Rule::close))
-                    .map(convert)
-                    .collect(),
-            ),
-            Rule::number => SexpKind::Number(pair.as_str().parse().unwrap_or(f64::NAN)),
-            Rule::keyword => SexpKind::Keyword(pair.as_str()[1..].to_string()),
-            Rule::variable => SexpKind::Variable(pair.as_str()[1..].to_string()),
-            _ => SexpKind::Symbol(pair.as_str().to_string()),
-        };
-        Sexp { kind, span }
-    }
+        /// `name_start` of the grammar.
+        fn name_start(b: u8) -> bool {
+            b.is_ascii_alphabetic() || b"_-+*/<>=!".contains(&b)
+        }
 
-    fn by_grammar(text: &str) -> Option<Vec<Sexp>> {
-        let pairs = Grammar::parse(Rule::file, text).ok()?;
-        let mut out = vec![];
-        for pair in pairs {
-            for inner in pair.into_inner() {
-                if inner.as_rule() != Rule::EOI {
-                    out.push(convert(inner));
+        fn digits(b: &[u8], from: usize) -> usize {
+            b.get(from..)
+                .map(|r| r.iter().take_while(|c| c.is_ascii_digit()).count())
+                .unwrap_or(0)
+        }
+
+        /// The end of the `number` that starts at `i`, if one does (PEG semantics: each optional part
+        /// is taken greedily, and the whole fails if a name character follows).
+        fn number_end(b: &[u8], i: usize) -> Option<usize> {
+            let mut j = i;
+            if matches!(b.get(j), Some(b'+' | b'-')) {
+                j += 1;
+            }
+            let d = digits(b, j);
+            if d > 0 {
+                j += d;
+                if b.get(j) == Some(&b'.') {
+                    j += 1 + digits(b, j + 1);
+                }
+            } else if b.get(j) == Some(&b'.') && digits(b, j + 1) > 0 {
+                j += 1 + digits(b, j + 1);
+            } else {
+                return None;
+            }
+            if matches!(b.get(j), Some(b'e' | b'E')) {
+                let mut k = j + 1;
+                if matches!(b.get(k), Some(b'+' | b'-')) {
+                    k += 1;
+                }
+                let d = digits(b, k);
+                if d > 0 {
+                    j = k + d;
                 }
             }
+            match b.get(j) {
+                Some(c) if name_char(*c) => None,
+                _ => Some(j),
+            }
         }
-        Some(out)
+
+        /// The end of the name characters from `i`.
+        fn name_end(b: &[u8], i: usize) -> usize {
+            i + b[i..].iter().take_while(|c| name_char(**c)).count()
+        }
+
+        /// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
+        /// Iterative, so that nesting depth cannot exhaust the stack.
+        pub fn scan(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
+            let b = text.as_bytes();
+            let mut open: Vec<(usize, Vec<Sexp>)> = vec![];
+            let mut items: Vec<Sexp> = vec![];
+            let mut i = 0;
+            loop {
+                // WHITESPACE and COMMENT.
+                while i < b.len() {
+                    match b[i] {
+                        b' ' | b'\t' | b'\r' | b'\n' => i += 1,
+                        0xEF if b[i..].starts_with("\u{feff}".as_bytes()) => i += 3,
+                        b';' => {
+                            i += b[i..]
+                                .iter()
+                                .position(|c| *c == b'\n')
+                                .unwrap_or(b.len() - i)
+                        }
+                        _ => break,
+                    }
+                }
+                if i == b.len() {
+                    break;
+                }
+                let start = i;
+                let kind = match b[i] {
+                    b'(' => {
+                        open.push((i, std::mem::take(&mut items)));
+                        i += 1;
+                        continue;
+                    }
+                    b')' => {
+                        let (at, outer) = open.pop().ok_or(i)?;
+                        let list = std::mem::replace(&mut items, outer);
+                        i += 1;
+                        items.push(Sexp {
+                            kind: SexpKind::List(list),
+                            span: Span::new(file, at, i),
+                        });
+                        continue;
+                    }
+                    _ => {
+                        if let Some(end) = number_end(b, i) {
+                            i = end;
+                            SexpKind::Number(text[start..i].parse().unwrap_or(f64::NAN))
+                        } else if b[i] == b':' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Keyword(text[start + 1..i].to_string())
+                        } else if b[i] == b'?' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Variable(text[start + 1..i].to_string())
+                        } else if name_start(b[i]) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Symbol(text[start..i].to_string())
+                        } else {
+                            return Err(i);
+                        }
+                    }
+                };
+                items.push(Sexp {
+                    kind,
+                    span: Span::new(file, start, i),
+                });
+            }
+            match open.last() {
+                Some(_) => Err(b.len()),
+                None => Ok(items),
+            }
+        }
     }
 
+    /// The pest parser and the oracle build the same tree, or (brackets balanced, so that the
+    /// pre-pass lets the grammar run) stop at the same offset, from which the diagnostic is made.
     fn agree(text: &str) {
-        let scanned = scan(0, text).ok();
-        assert_eq!(
-            scanned,
-            by_grammar(text),
-            "scanner and grammar differ on {text:?}"
-        );
+        let (want, got) = (oracle::scan(0, text), tree(0, text));
+        if check_brackets(0, text).is_ok() {
+            assert_eq!(want, got, "pest parser and oracle differ on {text:?}");
+        } else {
+            assert_eq!(want.ok(), got.ok(), "pest parser and oracle differ on {text:?}");
+        }
     }
 
     #[test]
-    fn scanner_agrees_with_the_grammar_on_tricky_tokens() {
+    fn pest_parser_agrees_with_the_oracle_on_tricky_tokens() {
         for text in [
             "",
             " ",
@@ -436,7 +472,7 @@ mod tests {
     }
 
     #[test]
-    fn scanner_agrees_with_the_grammar_on_the_repository_files() {
+    fn pest_parser_agrees_with_the_oracle_on_the_repository_files() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut files = vec![];
         for dir in ["domains", "problems"] {
@@ -470,7 +506,7 @@ mod tests {
     }
 
     #[test]
-    fn scanner_agrees_with_the_grammar_on_random_inputs() {
+    fn pest_parser_agrees_with_the_oracle_on_random_inputs() {
         let alphabet: Vec<char> = "()  \n;:?-+.15eEaZ_x!=<#\t\r\u{feff}é\"".chars().collect();
         let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
         let mut accepted = 0;
@@ -483,7 +519,7 @@ mod tests {
                 .map(|k| alphabet[((x >> (k * 4 % 60)) as usize + k * 7) % alphabet.len()])
                 .collect();
             agree(&text);
-            accepted += usize::from(scan(0, &text).is_ok());
+            accepted += usize::from(tree(0, &text).is_ok());
         }
         // Both kinds of input are well represented.
         assert!(

@@ -484,12 +484,7 @@ fn has_long_lines(file: &SourceFile, labels: &[DrawLabel]) -> bool {
 }
 
 /// A compact snippet for labels on very long lines: a window of each labelled line.
-fn window_snippet(
-    out: &mut String,
-    file: &SourceFile,
-    text: &str,
-    labels: &[DrawLabel],
-) {
+fn window_snippet(out: &mut String, file: &SourceFile, text: &str, labels: &[DrawLabel]) {
     let starts = file.line_starts();
     let width = labels
         .iter()

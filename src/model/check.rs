@@ -5,6 +5,7 @@ use super::types::{builtin_id, Builtin, Ty, TypeTable};
 use super::*;
 use crate::builtins::{self, Slot};
 use crate::diagnostics::{codes, did_you_mean, plural, Diagnostic, Diagnostics, Label};
+use crate::model::lints;
 use crate::syntax::ast;
 use std::collections::{HashMap, HashSet};
 
@@ -444,9 +445,42 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
 }
 
 /// Checks a domain. Returns the model (if no errors) and every diagnostic (errors and lints).
+///
+/// The phases follow the order in which declarations can refer to each other: types, state
+/// variables (and their world bindings), contracts, samplers (which call contracts), actions
+/// (which call all of them); then the usage lints.
 pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
-    // Types first: `(:types a - b)` in any order.
+    let types = check_types(d, &mut diags);
+    // Names whose declaration was rejected (the error is reported once, at the declaration).
+    let mut rejected: HashSet<String> = HashSet::new();
+    let variables = check_variables(d, &types, &mut rejected, &mut diags);
+    let contracts = check_contracts(d, &types, &variables, &mut rejected, &mut diags);
+    let samplers = check_samplers(d, &types, &variables, &contracts, &mut rejected, &mut diags);
+    let actions = check_actions(
+        d, &types, &variables, &contracts, &samplers, rejected, &mut diags,
+    );
+    lints::usage_lints(d, &contracts, &variables, &mut diags);
+
+    if diags.has_errors() {
+        return (None, diags);
+    }
+    (
+        Some(Domain {
+            name: d.name.name.clone(),
+            name_span: d.name.span,
+            types,
+            variables,
+            contracts,
+            samplers,
+            actions,
+        }),
+        diags,
+    )
+}
+
+/// Types first: `(:types a - b)` in any order.
+fn check_types(d: &ast::Domain, diags: &mut Diagnostics) -> TypeTable {
     let mut types = TypeTable::default();
     let mut pending: Vec<&ast::TypeDecl> = d.types.iter().collect();
     for td in &pending {
@@ -507,13 +541,20 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             )),
         }
     }
+    types
+}
 
-    // Names whose declaration was rejected (the error is reported once, at the declaration).
-    let mut rejected: HashSet<String> = HashSet::new();
-
+/// State variables, then their `:world` bindings. A variable bound with the wrong signature is
+/// rejected: its uses, written for the signature the binding needs, would only repeat the error.
+fn check_variables(
+    d: &ast::Domain,
+    types: &TypeTable,
+    rejected: &mut HashSet<String>,
+    diags: &mut Diagnostics,
+) -> Vec<Variable> {
     let mut variables: Vec<Variable> = vec![];
     {
-        let mut ck = Checker::new(&types, &[], &[], &mut diags);
+        let mut ck = Checker::new(types, &[], &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for v in &d.variables {
             if let Some(first) = seen.get(v.name.name.as_str()) {
@@ -575,17 +616,24 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             });
         }
     }
-    // A variable bound with the wrong signature is rejected: its uses, written for the
-    // signature the binding needs, would only repeat the error.
-    for name in check_world_bindings(&types, &variables, d, &mut diags) {
+    for name in check_world_bindings(types, &variables, d, diags) {
         variables.retain(|v| v.name != name);
         rejected.insert(name);
     }
+    variables
+}
 
-    // Contracts.
+/// Contracts: each bound to a built-in provider whose signature its parameters fit.
+fn check_contracts(
+    d: &ast::Domain,
+    types: &TypeTable,
+    variables: &[Variable],
+    rejected: &mut HashSet<String>,
+    diags: &mut Diagnostics,
+) -> Vec<Contract> {
     let mut contracts: Vec<Contract> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &[], &mut diags);
+        let mut ck = Checker::new(types, variables, &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for c in &d.contracts {
             if let Some(first) = seen.get(c.name.name.as_str()) {
@@ -627,12 +675,23 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             });
         }
     }
+    contracts
+}
 
-    // Samplers.
+/// Samplers: each bound to a built-in provider, inputs and outputs fitting its signature, and
+/// certifying only facts the provider guarantees.
+fn check_samplers(
+    d: &ast::Domain,
+    types: &TypeTable,
+    variables: &[Variable],
+    contracts: &[Contract],
+    rejected: &mut HashSet<String>,
+    diags: &mut Diagnostics,
+) -> Vec<Sampler> {
     let mut samplers: Vec<Sampler> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
-        ck.rejected = std::mem::take(&mut rejected);
+        let mut ck = Checker::new(types, variables, contracts, diags);
+        ck.rejected = std::mem::take(rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for s in &d.samplers {
             if let Some(first) = seen.get(s.name.name.as_str()) {
@@ -693,112 +752,16 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 continue;
             }
             // Certified facts: each must be guaranteed by the provider.
-            let mut certified = vec![];
-            let mut all_checked = true;
-            let all: Vec<(String, Ty, Span)> =
-                inputs.iter().chain(outputs.iter()).cloned().collect();
-            for fact in &s.certified {
-                let scope = Scope {
-                    params: &all,
-                    objects: &[],
-                    what: "sampler",
-                };
-                let Some(CondAt {
-                    cond: Cond::Contract(ci, args),
-                    ..
-                }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope)
-                else {
-                    all_checked = false;
-                    continue;
-                };
-                let mut slots = vec![];
-                let mut ok = true;
-                for a in &args {
-                    match a {
-                        Term::Param(i) if *i < inputs.len() => slots.push(Slot::In(*i)),
-                        Term::Param(i) => slots.push(Slot::Out(*i - inputs.len())),
-                        _ => ok = false,
-                    }
-                }
-                let kind = contracts[ci].provider;
-                let guaranteed = ok
-                    && sig
-                        .certifies
-                        .iter()
-                        .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
-                if !guaranteed {
-                    all_checked = false;
-                    let offers: Vec<String> = sig
-                        .certifies
-                        .iter()
-                        .map(|(k, sl)| {
-                            let args: Vec<String> = sl
-                                .iter()
-                                .map(|x| match x {
-                                    Slot::In(i) => inputs
-                                        .get(*i)
-                                        .map(|p| format!("?{}", p.0))
-                                        .unwrap_or_default(),
-                                    Slot::Out(i) => outputs
-                                        .get(*i)
-                                        .map(|p| format!("?{}", p.0))
-                                        .unwrap_or_default(),
-                                })
-                                .collect();
-                            let provider = builtins::contract_sig(*k).name;
-                            match contracts.iter().find(|c| c.provider == *k) {
-                                Some(c) => format!("`({} {})`", c.name, args.join(" ")),
-                                None => format!(
-                                    "`(C {})` for a contract C bound to provider `{provider}`",
-                                    args.join(" ")
-                                ),
-                            }
-                        })
-                        .collect();
-                    ck.diags.push(
-                        Diagnostic::error(
-                            codes::BAD_CERTIFICATE,
-                            format!(
-                                "sampler provider `{}` does not guarantee `{}`",
-                                sig.name,
-                                fact_text(fact)
-                            ),
-                            Label::new(fact.span, "not certified by the provider"),
-                        )
-                        .with_secondary(Label::new(
-                            s.provider.span,
-                            format!("`{}` is chosen here", sig.name),
-                        ))
-                        .with_note(format!(
-                            "`{}` is bound to the `{}` contract provider",
-                            contracts[ci].name,
-                            builtins::contract_sig(kind).name
-                        ))
-                        .with_help(format!(
-                            "`{}` certifies only {}",
-                            sig.name,
-                            offers.join(", ")
-                        )),
-                    );
-                    continue;
-                }
-                certified.push(Certified {
-                    contract: ci,
-                    args: slots,
-                });
-            }
-            for (oi, (n, _, sp)) in outputs.iter().enumerate() {
-                // A fact that failed to check may have mentioned it: no warning then.
-                if all_checked && !certified.iter().any(|c| c.args.contains(&Slot::Out(oi))) {
-                    ck.diags.push(
-                        Diagnostic::warning(
-                            codes::UNCERTIFIED_OUTPUT,
-                            format!("output `?{n}` of sampler `{}` is not mentioned by any certified fact", s.name.name),
-                            Label::new(*sp, "uncertified output"),
-                        )
-                        .with_help("declare what the samples satisfy with `:certified (...)`, so that actions can rely on it without checking it"),
-                    );
-                }
+            let (certified, all_checked) =
+                check_certificates(&mut ck, s, sig, &inputs, &outputs, contracts);
+            // A fact that failed to check may have mentioned an output: no warning then.
+            if all_checked {
+                lints::uncertified_sampler_output::check(
+                    &s.name.name,
+                    &outputs,
+                    &certified,
+                    ck.diags,
+                );
             }
             samplers.push(Sampler {
                 name: s.name.name.clone(),
@@ -809,14 +772,25 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 span: s.name.span,
             });
         }
-        rejected = std::mem::take(&mut ck.rejected);
+        *rejected = std::mem::take(&mut ck.rejected);
     }
+    samplers
+}
 
-    // Actions.
+/// Actions, each checked by [`check_action`].
+fn check_actions(
+    d: &ast::Domain,
+    types: &TypeTable,
+    variables: &[Variable],
+    contracts: &[Contract],
+    samplers: &[Sampler],
+    rejected: HashSet<String>,
+    diags: &mut Diagnostics,
+) -> Vec<Action> {
     let mut actions: Vec<Action> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
-        ck.rejected = std::mem::take(&mut rejected);
+        let mut ck = Checker::new(types, variables, contracts, diags);
+        ck.rejected = rejected;
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for a in &d.actions {
             if let Some(first) = seen.get(a.name.name.as_str()) {
@@ -825,53 +799,118 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 continue;
             }
             seen.insert(&a.name.name, a.name.span);
-            if let Some(act) = check_action(&mut ck, a, &samplers) {
+            if let Some(act) = check_action(&mut ck, a, samplers) {
                 actions.push(act);
             }
         }
     }
+    actions
+}
 
-    // Usage lints, from the source rather than the checked model, so that an action rejected
-    // for an error does not make what it uses look unused.
-    let usage = Usage::of(d);
-    for s in &d.samplers {
-        if !usage.sampled.contains(s.name.name.as_str()) {
-            diags.push(Diagnostic::warning(
-                codes::UNUSED_SAMPLER,
-                format!("sampler `{}` is never used", s.name.name),
-                Label::new(s.name.span, "no action samples from it"),
-            ));
+/// The certified facts of a sampler, each of which its provider must guarantee; and whether
+/// every fact checked (a fact that failed may have mentioned an output).
+fn check_certificates(
+    ck: &mut Checker,
+    s: &ast::SamplerDecl,
+    sig: &builtins::SamplerSig,
+    inputs: &[(String, Ty, Span)],
+    outputs: &[(String, Ty, Span)],
+    contracts: &[Contract],
+) -> (Vec<Certified>, bool) {
+    let mut certified = vec![];
+    let mut all_checked = true;
+    let all: Vec<(String, Ty, Span)> = inputs.iter().chain(outputs.iter()).cloned().collect();
+    for fact in &s.certified {
+        let scope = Scope {
+            params: &all,
+            objects: &[],
+            what: "sampler",
+        };
+        let Some(CondAt {
+            cond: Cond::Contract(ci, args),
+            ..
+        }) = ck.condition(&ast::Condition::Call(fact.clone()), &scope)
+        else {
+            all_checked = false;
+            continue;
+        };
+        let mut slots = vec![];
+        let mut ok = true;
+        for a in &args {
+            match a {
+                Term::Param(i) if *i < inputs.len() => slots.push(Slot::In(*i)),
+                Term::Param(i) => slots.push(Slot::Out(*i - inputs.len())),
+                _ => ok = false,
+            }
         }
-    }
-    for c in &contracts {
-        // Goal tests (e.g. `in-region`) are used by problems, which a domain cannot see.
-        if !usage.called.contains(c.name.as_str())
-            && !crate::builtins::contract_sig(c.provider).goal_test
-        {
-            diags.push(Diagnostic::warning(
-                codes::UNUSED_CONTRACT,
-                format!("contract `{}` is never called", c.name),
-                Label::new(c.span, "no requirement or certified fact calls it"),
-            ));
+        let kind = contracts[ci].provider;
+        let guaranteed = ok
+            && sig
+                .certifies
+                .iter()
+                .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
+        if !guaranteed {
+            all_checked = false;
+            let offers: Vec<String> = sig
+                .certifies
+                .iter()
+                .map(|(k, sl)| {
+                    let args: Vec<String> = sl
+                        .iter()
+                        .map(|x| match x {
+                            Slot::In(i) => inputs
+                                .get(*i)
+                                .map(|p| format!("?{}", p.0))
+                                .unwrap_or_default(),
+                            Slot::Out(i) => outputs
+                                .get(*i)
+                                .map(|p| format!("?{}", p.0))
+                                .unwrap_or_default(),
+                        })
+                        .collect();
+                    let provider = builtins::contract_sig(*k).name;
+                    match contracts.iter().find(|c| c.provider == *k) {
+                        Some(c) => format!("`({} {})`", c.name, args.join(" ")),
+                        None => format!(
+                            "`(C {})` for a contract C bound to provider `{provider}`",
+                            args.join(" ")
+                        ),
+                    }
+                })
+                .collect();
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::BAD_CERTIFICATE,
+                    format!(
+                        "sampler provider `{}` does not guarantee `{}`",
+                        sig.name,
+                        fact_text(fact)
+                    ),
+                    Label::new(fact.span, "not certified by the provider"),
+                )
+                .with_secondary(Label::new(
+                    s.provider.span,
+                    format!("`{}` is chosen here", sig.name),
+                ))
+                .with_note(format!(
+                    "`{}` is bound to the `{}` contract provider",
+                    contracts[ci].name,
+                    builtins::contract_sig(kind).name
+                ))
+                .with_help(format!(
+                    "`{}` certifies only {}",
+                    sig.name,
+                    offers.join(", ")
+                )),
+            );
+            continue;
         }
+        certified.push(Certified {
+            contract: ci,
+            args: slots,
+        });
     }
-    variable_lints(&variables, &usage, &mut diags);
-
-    if diags.has_errors() {
-        return (None, diags);
-    }
-    (
-        Some(Domain {
-            name: d.name.name.clone(),
-            name_span: d.name.span,
-            types,
-            variables,
-            contracts,
-            samplers,
-            actions,
-        }),
-        diags,
-    )
+    (certified, all_checked)
 }
 
 /// `(name args...)` as written, for messages.
@@ -889,72 +928,6 @@ fn fact_text(c: &ast::Call) -> String {
     }
     out.push(')');
     out
-}
-
-/// Which names the actions and samplers of a domain use, as written.
-#[derive(Default)]
-struct Usage<'a> {
-    /// Contracts called in requirements or certified facts.
-    called: HashSet<&'a str>,
-    /// Samplers named in `:sample`.
-    sampled: HashSet<&'a str>,
-    /// State variables assigned by effects.
-    written: HashSet<&'a str>,
-    /// State variables read anywhere in an action (requirements, effect values and targets'
-    /// arguments, sampler arguments, costs).
-    read: HashSet<&'a str>,
-}
-
-impl<'a> Usage<'a> {
-    fn of(d: &'a ast::Domain) -> Usage<'a> {
-        let mut u = Usage::default();
-        for s in &d.samplers {
-            for f in &s.certified {
-                u.called.insert(&f.name.name);
-                u.reads_in_args(&f.args);
-            }
-        }
-        for a in &d.actions {
-            for b in &a.samples {
-                u.sampled.insert(&b.call.name.name);
-                u.reads_in_args(&b.call.args);
-            }
-            for c in &a.requirement {
-                match c {
-                    ast::Condition::Eq(x, y, _) | ast::Condition::Neq(x, y, _) => {
-                        u.reads(x);
-                        u.reads(y);
-                    }
-                    ast::Condition::Call(call) => {
-                        u.called.insert(&call.name.name);
-                        u.reads_in_args(&call.args);
-                    }
-                }
-            }
-            for e in &a.effects {
-                u.written.insert(&e.target.name.name);
-                u.reads_in_args(&e.target.args);
-                u.reads(&e.value);
-            }
-            if let Some(c) = &a.cost {
-                u.reads(c);
-            }
-        }
-        u
-    }
-
-    fn reads(&mut self, e: &'a ast::Expr) {
-        if let ast::Expr::Call(c) = e {
-            self.read.insert(&c.name.name);
-            self.reads_in_args(&c.args);
-        }
-    }
-
-    fn reads_in_args(&mut self, args: &'a [ast::Expr]) {
-        for a in args {
-            self.reads(a);
-        }
-    }
 }
 
 /// A declared signature must fit the provider's: same arity, each declared type within the
@@ -1102,6 +1075,8 @@ fn check_world_bindings(
     bad
 }
 
+/// Checks an action: its parameters, `:sample` bindings, requirement, effects and cost (each
+/// part goes on after an error, so one run reports them all), then its lints.
 fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> Option<Action> {
     let what = format!("action `{}`", a.name.name);
     let params = ck.params(&a.params, &what)?;
@@ -1112,10 +1087,52 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
         what: &what,
     };
     let mut ok = true;
-    // Samples.
+    let (samples, bound, failed) = check_samples(ck, a, &params, &scope, samplers, &mut ok);
+    let out_params = check_params(ck, a, &params, &bound, &failed, &mut ok);
+    // Requirement.
+    let mut requirement = vec![];
+    for c in &a.requirement {
+        match ck.condition(c, &scope) {
+            Some(c) => requirement.push(c),
+            None => ok = false,
+        }
+    }
+    let effects = check_effects(ck, a, &scope, &mut ok);
+    let cost = check_cost(ck, a, &scope, &mut ok);
+    lints::unconstrained_parameter::check(
+        &a.name.name,
+        &out_params,
+        &requirement,
+        &samples,
+        ck.diags,
+    );
+    if !ok {
+        return None;
+    }
+    Some(Action {
+        name: a.name.name.clone(),
+        params: out_params,
+        samples,
+        requirement,
+        effects,
+        cost,
+        span: a.name.span,
+    })
+}
+
+/// The `:sample` bindings; also which parameters they bind (and where) and which belong to
+/// bindings that failed to check (not reported as unsampled as well).
+#[allow(clippy::type_complexity)]
+fn check_samples(
+    ck: &mut Checker,
+    a: &ast::ActionDecl,
+    params: &[(String, Ty, Span)],
+    scope: &Scope,
+    samplers: &[Sampler],
+    ok: &mut bool,
+) -> (Vec<Sample>, HashMap<usize, Span>, HashSet<usize>) {
     let mut samples = vec![];
     let mut bound: HashMap<usize, Span> = HashMap::new();
-    // Parameters of bindings that failed to check: not reported as unsampled as well.
     let mut failed: HashSet<usize> = HashSet::new();
     for b in &a.samples {
         let outputs_of_b = b
@@ -1132,13 +1149,13 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 ));
             }
             failed.extend(outputs_of_b);
-            ok = false;
+            *ok = false;
             continue;
         };
         let s = &samplers[si];
-        let Some(args) = ck.args(&b.call, &s.inputs, "sampler", s.span, &scope) else {
+        let Some(args) = ck.args(&b.call, &s.inputs, "sampler", s.span, scope) else {
             failed.extend(outputs_of_b);
-            ok = false;
+            *ok = false;
             continue;
         };
         if b.outputs.len() != s.outputs.len() {
@@ -1161,7 +1178,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 .with_secondary(Label::new(s.span, format!("`{}` is declared here", s.name))),
             );
             failed.extend(outputs_of_b);
-            ok = false;
+            *ok = false;
             continue;
         }
         let mut outputs = vec![];
@@ -1171,7 +1188,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                     o,
                     params.iter().map(|(n, _, _)| n.as_str()),
                 ));
-                ok = false;
+                *ok = false;
                 continue;
             };
             if let Some(first) = bound.get(&pi) {
@@ -1183,7 +1200,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                     )
                     .with_secondary(Label::new(*first, "first sampled here")),
                 );
-                ok = false;
+                *ok = false;
                 continue;
             }
             if !ck.types.ty_within(oty, &params[pi].1) {
@@ -1201,7 +1218,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                         format!("`?{}` is {}", o.name, ck.types.display(&params[pi].1)),
                     ),
                 ));
-                ok = false;
+                *ok = false;
                 failed.insert(pi);
                 continue;
             }
@@ -1215,6 +1232,18 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             span: b.span,
         });
     }
+    (samples, bound, failed)
+}
+
+/// The parameters: continuous ones must be sampled, discrete ones must not.
+fn check_params(
+    ck: &mut Checker,
+    a: &ast::ActionDecl,
+    params: &[(String, Ty, Span)],
+    bound: &HashMap<usize, Span>,
+    failed: &HashSet<usize>,
+    ok: &mut bool,
+) -> Vec<ActionParam> {
     let mut out_params = vec![];
     for (i, (n, t, s)) in params.iter().enumerate() {
         let continuous = ck.types.is_continuous(t);
@@ -1232,7 +1261,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                     "bind it in `:sample`, e.g. `:sample ((?{n} (SAMPLER args...)))`"
                 )),
             );
-            ok = false;
+            *ok = false;
         }
         if !continuous && bound.contains_key(&i) {
             ck.diags.push(Diagnostic::error(
@@ -1240,7 +1269,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 format!("discrete parameter `?{n}` cannot be sampled"),
                 Label::new(*s, format!("`?{n}` is {}", ck.types.display(t))),
             ));
-            ok = false;
+            *ok = false;
         }
         out_params.push(ActionParam {
             name: n.clone(),
@@ -1249,20 +1278,21 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             span: *s,
         });
     }
-    // Requirement.
-    let mut requirement = vec![];
-    for c in &a.requirement {
-        match ck.condition(c, &scope) {
-            Some(c) => requirement.push(c),
-            None => ok = false,
-        }
-    }
-    // Effects.
+    out_params
+}
+
+/// The effects: each assigns a state variable a value of its type, at most once.
+fn check_effects(
+    ck: &mut Checker,
+    a: &ast::ActionDecl,
+    scope: &Scope,
+    ok: &mut bool,
+) -> Vec<Effect> {
     let mut effects: Vec<Effect> = vec![];
     for e in &a.effects {
         let Some(vi) = ck.variable(&e.target.name.name) else {
             if ck.rejected.contains(&e.target.name.name) {
-                ok = false;
+                *ok = false;
                 continue;
             }
             let mut d = unknown(
@@ -1284,19 +1314,19 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 );
             }
             ck.diags.push(d);
-            ok = false;
+            *ok = false;
             continue;
         };
         let variables = ck.variables;
         let var = &variables[vi];
         let vspan = var.span;
         let vty = var.value.clone();
-        let Some(args) = ck.args(&e.target, &var.signature, "state variable", vspan, &scope) else {
-            ok = false;
+        let Some(args) = ck.args(&e.target, &var.signature, "state variable", vspan, scope) else {
+            *ok = false;
             continue;
         };
-        let Some((value, ty)) = ck.term(&e.value, &scope) else {
-            ok = false;
+        let Some((value, ty)) = ck.term(&e.value, scope) else {
+            *ok = false;
             continue;
         };
         if !ck.types.ty_within(&ty, &vty) {
@@ -1316,7 +1346,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                     format!("`{}` is declared here", e.target.name.name),
                 )),
             );
-            ok = false;
+            *ok = false;
             continue;
         }
         if let Some(prev) = effects.iter().find(|x| x.var == vi && x.args == args) {
@@ -1328,7 +1358,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 )
                 .with_secondary(Label::new(prev.span, "first assigned here")),
             );
-            ok = false;
+            *ok = false;
             continue;
         }
         effects.push(Effect {
@@ -1338,8 +1368,13 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
             span: e.span,
         });
     }
-    let cost = match &a.cost {
-        Some(c) => match ck.term(c, &scope) {
+    effects
+}
+
+/// The `:cost`, a real number.
+fn check_cost(ck: &mut Checker, a: &ast::ActionDecl, scope: &Scope, ok: &mut bool) -> Option<Term> {
+    match &a.cost {
+        Some(c) => match ck.term(c, scope) {
             Some((t, ty)) if ck.types.ty_within(&ty, &Ty::of(Builtin::Real)) => Some(t),
             Some((_, ty)) => {
                 ck.diags.push(Diagnostic::error(
@@ -1350,75 +1385,14 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                     ),
                     Label::new(c.span(), "not a number"),
                 ));
-                ok = false;
+                *ok = false;
                 None
             }
             None => {
-                ok = false;
+                *ok = false;
                 None
             }
         },
         None => None,
-    };
-    // Lint: parameters never constrained.
-    let mut used_req = vec![false; params.len()];
-    for c in &requirement {
-        for t in c.cond.terms() {
-            t.visit_params(&mut |i| used_req[i] = true);
-        }
-    }
-    for s in &samples {
-        for t in &s.args {
-            t.visit_params(&mut |i| used_req[i] = true);
-        }
-    }
-    for (i, p) in out_params.iter().enumerate() {
-        if !p.continuous && !used_req[i] {
-            ck.diags.push(
-                Diagnostic::warning(
-                    codes::UNCONSTRAINED_PARAMETER,
-                    format!("parameter `?{}` of action `{}` is never constrained", p.name, a.name.name),
-                    Label::new(p.span, "no requirement or sampler mentions it"),
-                )
-                .with_help("the action is grounded for every object of this type; constrain the parameter in `:requirement`"),
-            );
-        }
-    }
-    if !ok {
-        return None;
-    }
-    Some(Action {
-        name: a.name.name.clone(),
-        params: out_params,
-        samples,
-        requirement,
-        effects,
-        cost,
-        span: a.name.span,
-    })
-}
-
-fn variable_lints(vars: &[Variable], usage: &Usage, diags: &mut Diagnostics) {
-    for v in vars {
-        if !usage.written.contains(v.name.as_str()) {
-            diags.push(
-                Diagnostic::warning(
-                    codes::NEVER_WRITTEN,
-                    format!("state variable `{}` is never written", v.name),
-                    Label::new(v.span, "no effect assigns it"),
-                )
-                .with_help(
-                    "a variable that never changes is part of the problem, not of the state",
-                ),
-            );
-        }
-        // World-bound variables are read by the geometry of every contract.
-        if !usage.read.contains(v.name.as_str()) && v.world.is_none() {
-            diags.push(Diagnostic::warning(
-                codes::NEVER_READ,
-                format!("state variable `{}` is never read", v.name),
-                Label::new(v.span, "no requirement or effect reads it"),
-            ));
-        }
     }
 }

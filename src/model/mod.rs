@@ -6,6 +6,7 @@
 //! collected first, then bodies are checked.
 
 pub mod check;
+pub mod lints;
 pub mod problem;
 pub mod types;
 pub mod world;

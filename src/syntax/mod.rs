@@ -10,4 +10,3 @@ pub mod sexp;
 pub mod span;
 
 pub use span::{FileId, SourceFile, SourceMap, Span};
-

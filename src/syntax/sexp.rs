@@ -114,9 +114,7 @@ fn tree(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
                         }
                         continue;
                     }
-                    Rule::number => {
-                        SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN))
-                    }
+                    Rule::number => SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN)),
                     Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
                     Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
                     Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
@@ -394,7 +392,11 @@ mod tests {
         if check_brackets(0, text).is_ok() {
             assert_eq!(want, got, "pest parser and oracle differ on {text:?}");
         } else {
-            assert_eq!(want.ok(), got.ok(), "pest parser and oracle differ on {text:?}");
+            assert_eq!(
+                want.ok(),
+                got.ok(),
+                "pest parser and oracle differ on {text:?}"
+            );
         }
     }
 

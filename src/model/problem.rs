@@ -1,7 +1,7 @@
 //! Checks a problem against its domain: the world, the initial state and the goal.
 
 use super::check::{Checker, Scope};
-use super::types::{builtin_id, Builtin, Ty};
+use super::types::{builtin_id, Builtin, Ty, TypeTable};
 use super::world::{Body, Region, Robot, Role, World};
 use super::*;
 use crate::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
@@ -52,31 +52,116 @@ fn attr<'a>(e: &'a ast::WorldEntry, key: &str) -> Option<&'a ast::Attr> {
     e.attrs.iter().find(|a| a.key.name == key)
 }
 
+/// Checks a problem against its domain. Returns the problem (if no errors) and every
+/// diagnostic.
+///
+/// The world is checked in passes: each entry's kind and name, then the bodies' attributes
+/// (and their support chains), the robot's, the regions'; the geometry only if all of that is
+/// valid. The initial state and the goal are checked even if the world has errors.
 pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Diagnostics) {
     let mut diags = Diagnostics::default();
-    if p.domain.name != domain.name {
-        diags.push(
-            Diagnostic::error(
-                codes::DOMAIN_MISMATCH,
-                format!(
-                    "problem `{}` is written for domain `{}`, but the domain given is `{}`",
-                    p.name.name, p.domain.name, domain.name
-                ),
-                Label::new(p.domain.span, format!("expects domain `{}`", p.domain.name)),
-            )
-            .with_secondary(Label::new(
-                domain.name_span,
-                format!("this domain is `{}`", domain.name),
-            )),
-        );
+    if let Some(d) = domain_mismatch(p, domain) {
+        diags.push(d);
         return (None, diags);
     }
     let types = &domain.types;
+    // Entries rejected in the first pass: references to them fail quietly, the entry having an
+    // error.
+    let (entries, rejected) = entry_kinds(p, types, &mut diags);
+    let Some(re) = the_robot(p, &entries, &mut diags) else {
+        return (None, diags);
+    };
+    let body_entries: Vec<&Entry> = entries
+        .iter()
+        .filter(|x| matches!(x.kind, EntryKind::Body(..)))
+        .collect();
+    let body_names = Names::new(
+        body_entries
+            .iter()
+            .map(|x| x.e.name.name.as_str())
+            .collect(),
+        &rejected,
+    );
+    let bodies = check_bodies(&body_entries, &body_names, &mut diags);
+    let robot = check_robot(re, &body_names, &bodies, &mut diags);
+    let regions = check_regions(&entries, &body_names, &mut diags);
+    // The world, if its entries are valid; the geometry is checked only then.
+    let world = match robot {
+        Some(robot) if !diags.has_errors() => {
+            let world = World {
+                robot,
+                bodies,
+                regions,
+            };
+            check_initial_geometry(&world, &mut diags);
+            Some(world)
+        }
+        _ => None,
+    };
+    let objects = problem_objects(re, &body_entries, &entries);
 
-    // Pass 1: kinds and names.
+    let mut ck = Checker::new(types, &domain.variables, &domain.contracts, &mut diags);
+    ck.rejected = rejected;
+    let scope = Scope {
+        params: &[],
+        objects: &objects,
+        what: "problem",
+    };
+    let init = check_init(&mut ck, p, domain, &scope);
+    let mut goal = vec![];
+    for g in &p.goal {
+        if let Some(c) = ck.condition(g, &scope) {
+            goal.push(c);
+        }
+    }
+    let Some(world) = world.filter(|_| !diags.has_errors()) else {
+        return (None, diags);
+    };
+    (
+        Some(Problem {
+            name: p.name.name.clone(),
+            name_span: p.name.span,
+            domain: p.domain.name.clone(),
+            world,
+            objects,
+            init,
+            goal,
+        }),
+        diags,
+    )
+}
+
+
+/// A problem written for another domain.
+fn domain_mismatch(p: &ast::Problem, domain: &Domain) -> Option<Diagnostic> {
+    if p.domain.name == domain.name {
+        return None;
+    }
+    Some(
+        Diagnostic::error(
+            codes::DOMAIN_MISMATCH,
+            format!(
+                "problem `{}` is written for domain `{}`, but the domain given is `{}`",
+                p.name.name, p.domain.name, domain.name
+            ),
+            Label::new(p.domain.span, format!("expects domain `{}`", p.domain.name)),
+        )
+        .with_secondary(Label::new(
+            domain.name_span,
+            format!("this domain is `{}`", domain.name),
+        )),
+    )
+}
+
+/// First pass over the world: each entry's kind and name. Returns the accepted entries and the
+/// names of the rejected ones.
+fn entry_kinds<'a>(
+    p: &'a ast::Problem,
+    types: &TypeTable,
+    diags: &mut Diagnostics,
+) -> (Vec<Entry<'a>>, HashSet<String>) {
     let mut entries: Vec<Entry> = vec![];
     let mut seen: HashMap<&str, Span> = HashMap::new();
-    // Entries rejected in pass 1: references to them fail quietly, the entry having an error.
     let mut rejected: HashSet<String> = HashSet::new();
     for e in &p.world {
         let kind = match e.kind.name.as_str() {
@@ -139,6 +224,15 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
         }
         entries.push(Entry { e, kind });
     }
+    (entries, rejected)
+}
+
+/// The one robot of the world.
+fn the_robot<'a>(
+    p: &ast::Problem,
+    entries: &[Entry<'a>],
+    diags: &mut Diagnostics,
+) -> Option<&'a ast::WorldEntry> {
     let robots: Vec<&Entry> = entries
         .iter()
         .filter(|x| x.kind == EntryKind::Robot)
@@ -149,7 +243,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             format!("the world of problem `{}` has no robot", p.name.name),
             "add `(robot NAME :on SUPPORT :pose (x y theta) :radius R ...)` to `:world`",
         ));
-        return (None, diags);
+        return None;
     }
     if robots.len() > 1 {
         diags.push(
@@ -160,23 +254,20 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             )
             .with_secondary(Label::new(robots[0].e.name.span, "first robot")),
         );
-        return (None, diags);
+        return None;
     }
-    let body_entries: Vec<&Entry> = entries
-        .iter()
-        .filter(|x| matches!(x.kind, EntryKind::Body(..)))
-        .collect();
-    let body_names = Names::new(
-        body_entries
-            .iter()
-            .map(|x| x.e.name.name.as_str())
-            .collect(),
-        &rejected,
-    );
+    Some(robots[0].e)
+}
 
-    // Pass 2: attributes.
+/// The bodies' attributes, then their support chains, which must end at a surface. Indices are
+/// those of `names`, also for bodies with errors.
+fn check_bodies(
+    body_entries: &[&Entry],
+    body_names: &Names,
+    diags: &mut Diagnostics,
+) -> Vec<Body> {
     let mut bodies: Vec<Body> = vec![];
-    for x in &body_entries {
+    for x in body_entries {
         let EntryKind::Body(role, ty) = x.kind else {
             continue;
         };
@@ -184,10 +275,10 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             Role::Surface => &["z", "pose", "polygon", "box", "disk"],
             _ => &["on", "z", "pose", "polygon", "box", "disk"],
         };
-        check_attr_keys(x.e, allowed, &mut diags);
-        let polygon = shape(x.e, &mut diags);
+        check_attr_keys(x.e, allowed, diags);
+        let polygon = shape(x.e, diags);
         let z = match attr(x.e, "z") {
-            Some(a) => number(a, &mut diags),
+            Some(a) => number(a, diags),
             None if role == Role::Surface => Some(0.0),
             None => {
                 diags.push(bad_world(
@@ -198,10 +289,10 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
                 None
             }
         };
-        let pose = pose_attr(x.e, &mut diags);
+        let pose = pose_attr(x.e, diags);
         let on = match (role, attr(x.e, "on")) {
             (Role::Surface, _) => Some(None),
-            (_, Some(a)) => support_ref(a, &body_names, &x.e.name, &mut diags).map(Some),
+            (_, Some(a)) => support_ref(a, body_names, &x.e.name, diags).map(Some),
             (_, None) => {
                 diags.push(bad_world(
                     x.e.name.span,
@@ -254,7 +345,16 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
         }
     }
 
-    let re = robots[0].e;
+    bodies
+}
+
+/// The robot's attributes.
+fn check_robot(
+    re: &ast::WorldEntry,
+    body_names: &Names,
+    bodies: &[Body],
+    diags: &mut Diagnostics,
+) -> Option<Robot> {
     check_attr_keys(
         re,
         &[
@@ -265,7 +365,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             "max-jump-distance",
             "holding",
         ],
-        &mut diags,
+        diags,
     );
     let req_num = |key: &str, diags: &mut Diagnostics| match attr(re, key) {
         Some(a) => number(a, diags),
@@ -278,9 +378,9 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             None
         }
     };
-    let radius = req_num("radius", &mut diags);
-    let mjh = req_num("max-jump-height", &mut diags);
-    let mjd = req_num("max-jump-distance", &mut diags);
+    let radius = req_num("radius", diags);
+    let mjh = req_num("max-jump-height", diags);
+    let mjd = req_num("max-jump-distance", diags);
     for (v, key) in [
         (radius, "radius"),
         (mjh, "max-jump-height"),
@@ -304,9 +404,9 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             }
         }
     }
-    let rpose = pose_attr(re, &mut diags);
+    let rpose = pose_attr(re, diags);
     let ron = match attr(re, "on") {
-        Some(a) => support_ref(a, &body_names, &re.name, &mut diags),
+        Some(a) => support_ref(a, body_names, &re.name, diags),
         None => {
             diags.push(bad_world(
                 re.name.span,
@@ -324,7 +424,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             value: ast::AttrValue::Name(n),
             ..
         }) if n.name == "none" => Some(None),
-        Some(a) => match support_ref(a, &body_names, &re.name, &mut diags) {
+        Some(a) => match support_ref(a, body_names, &re.name, diags) {
             Some(h) if bodies[h].role == Role::Movable => Some(Some(h)),
             Some(h) => {
                 diags.push(bad_world(
@@ -342,13 +442,27 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
         None => Some(None),
     };
 
+    Some(Robot {
+        name: re.name.name.clone(),
+        radius: radius?,
+        max_jump_height: mjh?,
+        max_jump_distance: mjd?,
+        pose: rpose?,
+        on: ron?,
+        holding: holding?,
+        span: re.span,
+    })
+}
+
+/// The regions' attributes.
+fn check_regions(entries: &[Entry], body_names: &Names, diags: &mut Diagnostics) -> Vec<Region> {
     let mut regions = vec![];
     for x in entries.iter().filter(|x| x.kind == EntryKind::Region) {
-        check_attr_keys(x.e, &["on", "pose", "polygon", "box", "disk"], &mut diags);
-        let polygon = shape(x.e, &mut diags);
-        let pose = pose_attr(x.e, &mut diags);
+        check_attr_keys(x.e, &["on", "pose", "polygon", "box", "disk"], diags);
+        let polygon = shape(x.e, diags);
+        let pose = pose_attr(x.e, diags);
         let on = match attr(x.e, "on") {
-            Some(a) => support_ref(a, &body_names, &x.e.name, &mut diags).map(Some),
+            Some(a) => support_ref(a, body_names, &x.e.name, diags).map(Some),
             None => Some(None),
         };
         if let (Some(poly), Some(pose), Some(on)) = (polygon, pose, on) {
@@ -360,37 +474,19 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
             });
         }
     }
-    // The world, if its entries are valid; the geometry is checked only then.
-    let world = match (radius, mjh, mjd, rpose, ron, holding) {
-        (Some(radius), Some(mjh), Some(mjd), Some(rpose), Some(ron), Some(holding))
-            if !diags.has_errors() =>
-        {
-            let robot = Robot {
-                name: re.name.name.clone(),
-                radius,
-                max_jump_height: mjh,
-                max_jump_distance: mjd,
-                pose: rpose,
-                on: ron,
-                holding,
-                span: re.span,
-            };
-            let world = World {
-                robot,
-                bodies,
-                regions,
-            };
-            check_initial_geometry(&world, &mut diags);
-            Some(world)
-        }
-        _ => None,
-    };
+    regions
+}
 
-    // Objects in World::objects order (the robot, the bodies, the regions), from the entries,
-    // so that the initial state and the goal are checked even if the world has errors.
+/// Objects in [`World::objects`] order (the robot, the bodies, the regions), from the entries,
+/// so that the initial state and the goal are checked even if the world has errors.
+fn problem_objects(
+    re: &ast::WorldEntry,
+    body_entries: &[&Entry],
+    entries: &[Entry],
+) -> Vec<(String, Ty, Span)> {
     let mut objects: Vec<(String, Ty, Span)> =
         vec![(re.name.name.clone(), Ty::of(Builtin::Robot), re.name.span)];
-    for x in &body_entries {
+    for x in body_entries {
         if let EntryKind::Body(_, ty) = x.kind {
             objects.push((x.e.name.name.clone(), Ty(vec![ty]), x.e.span));
         }
@@ -403,113 +499,89 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
         ));
     }
 
-    // Initial state and goal.
+    objects
+}
+
+/// The `:init` values: state variables not bound to the world, indexed by objects, each value
+/// of the variable's type.
+fn check_init(ck: &mut Checker, p: &ast::Problem, domain: &Domain, scope: &Scope) -> Vec<InitValue> {
     let mut init = vec![];
-    let mut goal = vec![];
-    {
-        let mut ck = Checker::new(types, &domain.variables, &domain.contracts, &mut diags);
-        ck.rejected = rejected;
-        let scope = Scope {
-            params: &[],
-            objects: &objects,
-            what: "problem",
-        };
-        for f in &p.init {
-            let before = ck.diags.count();
-            let Some((Term::Var(vi, args), _)) =
-                ck.term(&ast::Expr::Call(f.target.clone()), &scope)
-            else {
-                if ck.diags.count() == before {
-                    ck.diags.push(Diagnostic::error(
-                        codes::BAD_EFFECT,
-                        format!(
-                            "`{}` is not a state variable: `:init` sets state variables",
-                            f.target.name.name
-                        ),
-                        Label::new(f.target.name.span, "not a state variable"),
-                    ));
-                }
-                continue;
-            };
-            let var = &domain.variables[vi];
-            if var.world.is_some() {
-                ck.diags.push(
-                    Diagnostic::error(codes::BAD_WORLD, format!("`{}` is given by the world, not by `:init`", var.name), Label::new(f.span, "set by the world entries"))
-                        .with_help("set poses, supports and what the robot holds with `:pose`, `:on` and `:holding` in `:world`"),
-                );
-                continue;
-            }
-            let Some((value, vty)) = ck.term(&f.value, &scope) else {
-                continue;
-            };
-            if !ck.types.ty_within(&vty, &var.value) {
-                ck.diags.push(
-                    Diagnostic::error(
-                        codes::TYPE_MISMATCH,
-                        format!(
-                            "`{}` holds {}, but this value is {}",
-                            var.name,
-                            ck.types.display(&var.value),
-                            ck.types.display(&vty)
-                        ),
-                        Label::new(
-                            f.value.span(),
-                            format!("this is {}", ck.types.display(&vty)),
-                        ),
-                    )
-                    .with_secondary(Label::new(
-                        var.span,
-                        format!("`{}` is declared here", var.name),
-                    )),
-                );
-                continue;
-            }
-            let objs: Vec<ObjectId> = args
-                .iter()
-                .filter_map(|a| {
-                    if let Term::Object(o) = a {
-                        Some(*o)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            if objs.len() != args.len() {
+    for f in &p.init {
+        let before = ck.diags.count();
+        let Some((Term::Var(vi, args), _)) =
+            ck.term(&ast::Expr::Call(f.target.clone()), scope)
+        else {
+            if ck.diags.count() == before {
                 ck.diags.push(Diagnostic::error(
-                    codes::TYPE_MISMATCH,
-                    "state variables in `:init` are indexed by object names",
-                    Label::new(f.target.span, "expected object names"),
+                    codes::BAD_EFFECT,
+                    format!(
+                        "`{}` is not a state variable: `:init` sets state variables",
+                        f.target.name.name
+                    ),
+                    Label::new(f.target.name.span, "not a state variable"),
                 ));
-                continue;
             }
-            init.push(InitValue {
-                var: vi,
-                args: objs,
-                value,
-                span: f.span,
-            });
+            continue;
+        };
+        let var = &domain.variables[vi];
+        if var.world.is_some() {
+            ck.diags.push(
+                Diagnostic::error(codes::BAD_WORLD, format!("`{}` is given by the world, not by `:init`", var.name), Label::new(f.span, "set by the world entries"))
+                    .with_help("set poses, supports and what the robot holds with `:pose`, `:on` and `:holding` in `:world`"),
+            );
+            continue;
         }
-        for g in &p.goal {
-            if let Some(c) = ck.condition(g, &scope) {
-                goal.push(c);
-            }
+        let Some((value, vty)) = ck.term(&f.value, scope) else {
+            continue;
+        };
+        if !ck.types.ty_within(&vty, &var.value) {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!(
+                        "`{}` holds {}, but this value is {}",
+                        var.name,
+                        ck.types.display(&var.value),
+                        ck.types.display(&vty)
+                    ),
+                    Label::new(
+                        f.value.span(),
+                        format!("this is {}", ck.types.display(&vty)),
+                    ),
+                )
+                .with_secondary(Label::new(
+                    var.span,
+                    format!("`{}` is declared here", var.name),
+                )),
+            );
+            continue;
         }
+        let objs: Vec<ObjectId> = args
+            .iter()
+            .filter_map(|a| {
+                if let Term::Object(o) = a {
+                    Some(*o)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        if objs.len() != args.len() {
+            ck.diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                "state variables in `:init` are indexed by object names",
+                Label::new(f.target.span, "expected object names"),
+            ));
+            continue;
+        }
+        init.push(InitValue {
+            var: vi,
+            args: objs,
+            value,
+            span: f.span,
+        });
     }
-    let Some(world) = world.filter(|_| !diags.has_errors()) else {
-        return (None, diags);
-    };
-    (
-        Some(Problem {
-            name: p.name.name.clone(),
-            name_span: p.name.span,
-            domain: p.domain.name.clone(),
-            world,
-            objects,
-            init,
-            goal,
-        }),
-        diags,
-    )
+    init
 }
 
 fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostics) {

@@ -131,7 +131,6 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
     )
 }
 
-
 /// A problem written for another domain.
 fn domain_mismatch(p: &ast::Problem, domain: &Domain) -> Option<Diagnostic> {
     if p.domain.name == domain.name {
@@ -261,11 +260,7 @@ fn the_robot<'a>(
 
 /// The bodies' attributes, then their support chains, which must end at a surface. Indices are
 /// those of `names`, also for bodies with errors.
-fn check_bodies(
-    body_entries: &[&Entry],
-    body_names: &Names,
-    diags: &mut Diagnostics,
-) -> Vec<Body> {
+fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnostics) -> Vec<Body> {
     let mut bodies: Vec<Body> = vec![];
     for x in body_entries {
         let EntryKind::Body(role, ty) = x.kind else {
@@ -504,12 +499,16 @@ fn problem_objects(
 
 /// The `:init` values: state variables not bound to the world, indexed by objects, each value
 /// of the variable's type.
-fn check_init(ck: &mut Checker, p: &ast::Problem, domain: &Domain, scope: &Scope) -> Vec<InitValue> {
+fn check_init(
+    ck: &mut Checker,
+    p: &ast::Problem,
+    domain: &Domain,
+    scope: &Scope,
+) -> Vec<InitValue> {
     let mut init = vec![];
     for f in &p.init {
         let before = ck.diags.count();
-        let Some((Term::Var(vi, args), _)) =
-            ck.term(&ast::Expr::Call(f.target.clone()), scope)
+        let Some((Term::Var(vi, args), _)) = ck.term(&ast::Expr::Call(f.target.clone()), scope)
         else {
             if ck.diags.count() == before {
                 ck.diags.push(Diagnostic::error(

@@ -263,6 +263,25 @@ pub fn parse_axis(s: &str) -> Result<Axis, String> {
     Ok(Axis(v))
 }
 
+/// `--contracts` on the command line. The core's [`Mode`] has no clap derive; this is the
+/// command line's copy of it (until the binary owns all clap types).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ContractsArg {
+    /// Same connected component of the freespace (the paper's global reactive approach).
+    Global,
+    /// Collision-free straight-line sweep (the paper's local reactive baseline).
+    Local,
+}
+
+impl From<ContractsArg> for Mode {
+    fn from(a: ContractsArg) -> Mode {
+        match a {
+            ContractsArg::Global => Mode::Global,
+            ContractsArg::Local => Mode::Local,
+        }
+    }
+}
+
 /// Options shared by the sweeps.
 #[derive(Clone, Debug, clap::Args)]
 pub struct SweepArgs {
@@ -1308,7 +1327,13 @@ pub fn files_main(a: &FilesArgs) -> ExitCode {
     for p in &a.problems {
         let loaded = crate::driver::load(&a.domain, Some(p));
         match (loaded.has_errors(), loaded.domain, loaded.problem) {
-            (false, Some(d), Some(pr)) => insts.push(Instance::compile(d, pr)),
+            (false, Some(d), Some(pr)) => match crate::builtins::compile(d, pr) {
+                Ok(inst) => insts.push(inst),
+                Err(e) => {
+                    eprintln!("error: {e} (this is a bug in c3c)");
+                    return ExitCode::from(3);
+                }
+            },
             _ => {
                 let color = std::io::IsTerminal::is_terminal(&std::io::stderr());
                 eprint!(

@@ -144,7 +144,7 @@ pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
     let prob_ast = problem_path.and_then(|p| read_as(&mut sources, p, false, &mut diagnostics));
     let mut domain = None;
     if let Some(File::Domain(d)) = &dom_ast {
-        let (m, diags) = check_domain(d);
+        let (m, diags) = check_domain(d, &crate::builtins::catalogue());
         diagnostics.extend(diags.into_vec());
         domain = m;
     }
@@ -180,8 +180,8 @@ pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
 pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
     let mut out = vec![];
     let relax = Relaxation::new(inst);
-    let planner = Planner::new(inst, &Options::default());
-    let holds = planner.goal_holds(&inst.init);
+    let cx = crate::compile::ContractContext::new(&inst.problem.world, Options::default().mode);
+    let holds = inst.goal_holds(&cx, &inst.init);
     for (i, why) in relax.explain_unreachable(inst, &holds) {
         let g = &inst.goal()[i];
         out.push(Diagnostic::error(codes::UNREACHABLE_GOAL, why, Label::new(g.span, "this goal cannot be reached")).with_note("found by relaxed reachability: discrete requirements and effects, heights and fixed footprints; no plan can exist"));

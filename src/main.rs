@@ -1,5 +1,6 @@
 //! The `c3c` command line: argument parsing and output only; the work is in `c3c::driver`.
 
+use c3c::bench::ContractsArg;
 use c3c::compile::Instance;
 use c3c::contracts::Mode;
 use c3c::diagnostics::{render_human, render_json};
@@ -98,7 +99,7 @@ enum Command {
         problem: PathBuf,
         /// Contract provider for motion and pushing: global (freespace components) or local (straight-line sweeps).
         #[arg(long, value_enum, default_value = "global")]
-        contracts: Mode,
+        contracts: ContractsArg,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Planning time limit in seconds.
@@ -154,7 +155,7 @@ enum Command {
         seeds: u64,
         /// Contract modes to run (both by default).
         #[arg(long, value_enum)]
-        contracts: Option<Mode>,
+        contracts: Option<ContractsArg>,
         /// Time limit per run, in seconds.
         #[arg(long, default_value_t = 60.0)]
         timeout: f64,
@@ -204,7 +205,7 @@ enum Command {
         plan: Option<PathBuf>,
         /// The contracts' view: global draws the freespace components, local the sweeps of the walks (default: the plan's, else global).
         #[arg(long, value_enum)]
-        contracts: Option<Mode>,
+        contracts: Option<ContractsArg>,
         /// Draw the plan's final state: bodies at their final poses, the initial ones ghosted.
         #[arg(long = "final", requires = "plan")]
         final_state: bool,
@@ -249,7 +250,10 @@ fn load_instance(
         return Err(ExitCode::from(2));
     }
     match (loaded.domain.clone(), loaded.problem.clone()) {
-        (Some(d), Some(p)) => Ok(Instance::compile(d, p)),
+        (Some(d), Some(p)) => c3c::builtins::compile(d, p).map_err(|e| {
+            eprintln!("error: {e} (this is a bug in c3c)");
+            ExitCode::from(3)
+        }),
         _ => {
             report(&loaded);
             Err(ExitCode::from(2))
@@ -287,7 +291,7 @@ fn run(cli: Cli) -> ExitCode {
                 Err(code) => return code,
             };
             let opts = Options {
-                mode: contracts,
+                mode: contracts.into(),
                 seed,
                 timeout: Some(Duration::from_secs_f64(timeout)),
                 max_samples,
@@ -345,8 +349,13 @@ fn run(cli: Cli) -> ExitCode {
             let mut loaded = driver::load(&domain, problem.as_deref());
             if !loaded.has_errors() {
                 if let (Some(d), Some(p)) = (loaded.domain.clone(), loaded.problem.clone()) {
-                    let inst = Instance::compile(d, p);
-                    loaded.diagnostics.extend(driver::instance_lints(&inst));
+                    match c3c::builtins::compile(d, p) {
+                        Ok(inst) => loaded.diagnostics.extend(driver::instance_lints(&inst)),
+                        Err(e) => {
+                            eprintln!("error: {e} (this is a bug in c3c)");
+                            return ExitCode::from(3);
+                        }
+                    }
                 }
             }
             match format {
@@ -400,7 +409,7 @@ fn run(cli: Cli) -> ExitCode {
                 domain,
                 problems,
                 seeds,
-                contracts,
+                contracts: contracts.map(Mode::from),
                 timeout,
                 jobs,
                 csv,
@@ -510,7 +519,7 @@ fn run(cli: Cli) -> ExitCode {
                 }
             };
             let opts = c3c::render::RenderOptions {
-                contracts,
+                contracts: contracts.map(Mode::from),
                 final_state,
                 ..Default::default()
             };
@@ -556,7 +565,7 @@ struct RunArgs {
     domain: PathBuf,
     problem: PathBuf,
     #[arg(long, value_enum, default_value = "global")]
-    contracts: Mode,
+    contracts: ContractsArg,
     /// Unknown obstacles from a c3c-unknown/1 JSON file (`c3c gen hallway` writes one).
     #[arg(long, conflicts_with = "unknown_random")]
     unknown: Option<PathBuf>,
@@ -649,7 +658,7 @@ fn run_command(a: RunArgs) -> ExitCode {
         }
     };
     let opts = RunOptions {
-        mode: a.contracts,
+        mode: a.contracts.into(),
         seed: a.seed,
         plan_timeout: Duration::from_secs_f64(a.timeout),
         plan_max_samples: a.max_samples,
@@ -670,7 +679,7 @@ fn run_command(a: RunArgs) -> ExitCode {
     }
     if let Some(path) = &a.render {
         let ropts = c3c::render::RenderOptions {
-            contracts: Some(a.contracts),
+            contracts: Some(a.contracts.into()),
             overlay: Some(s.overlay.clone()),
             ..Default::default()
         };

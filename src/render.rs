@@ -20,7 +20,7 @@
 //! have, is an error, never a panic.
 
 use crate::compile::{Config, Instance};
-use crate::contracts::{Mode, Providers};
+use crate::contracts::{ContractContext, Mode};
 use crate::geometry::{Point, Polygon, Pose, SweepWorld};
 use crate::model::world::Role;
 use crate::model::{Cond, Term};
@@ -772,7 +772,7 @@ struct Scene<'a> {
     zmin: f64,
     zmax: f64,
     goal_objs: Vec<usize>,
-    providers: Providers<'a>,
+    providers: ContractContext<'a>,
     /// Body indices, lowest top first.
     order: Vec<usize>,
     overlay: Option<Overlay>,
@@ -885,7 +885,7 @@ impl<'a> Scene<'a> {
             zmin,
             zmax,
             goal_objs: goal_objects(inst),
-            providers: Providers::new(w, Mode::Global),
+            providers: ContractContext::new(w, Mode::Global),
             order,
             overlay: opts.overlay.clone(),
         }

@@ -191,7 +191,9 @@ pub fn solvable(problem: &str, timeout: std::time::Duration) -> bool {
     let (Some(dom), Some(prob)) = (loaded.domain, loaded.problem) else {
         return false;
     };
-    let inst = crate::compile::Instance::compile(dom, prob);
+    let Ok(inst) = crate::builtins::compile(dom, prob) else {
+        return false;
+    };
     let opts = crate::planning::Options {
         timeout: Some(timeout),
         ..Default::default()

@@ -2,19 +2,16 @@
 //! (certified and lazily checked conditions included) is checked again on the state before
 //! the step, every effect is recomputed, and the world invariants are checked on every state.
 
-use crate::compile::{Instance, State};
-use crate::contracts::{footprint, Mode};
+use crate::compile::{footprint, ContractContext, Instance, Mode, State};
 use crate::geometry;
 use crate::model::world::Role;
-use crate::planning::{Options, Planner, Step};
+use crate::planning::Step;
 
 /// Problems found by replaying `steps` from the initial state; empty if the plan is valid.
+/// The validator shares the semantics of conditions and effects with the planner
+/// ([`crate::compile::eval`]) but none of its state: it decides every contract afresh.
 pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String> {
-    let opts = Options {
-        mode,
-        ..Options::default()
-    };
-    let planner = Planner::new(inst, &opts);
+    let cx = ContractContext::new(&inst.problem.world, mode);
     let mut errors = vec![];
     let mut s: State = inst.init.clone();
     errors.extend(
@@ -31,14 +28,14 @@ pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String>
         let label = format!("step {} `{}`", i + 1, a.name);
         let cfg = inst.config(&s);
         for c in &a.requirement {
-            if !planner.holds(&c.cond, &step.params, &s, &cfg) {
+            if !inst.holds(&cx, &c.cond, &step.params, &s, &cfg) {
                 errors.push(format!(
                     "{label}: requirement `{}` does not hold",
                     inst.cond_text(&c.cond, &step.params)
                 ));
             }
         }
-        match planner.apply(ga.action, &step.params, &s) {
+        match inst.apply(ga.action, &step.params, &s) {
             Some(next) if next == step.state => s = next,
             Some(_) => {
                 errors.push(format!(
@@ -57,7 +54,7 @@ pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String>
                 .map(|e| format!("{label}: {e}")),
         );
     }
-    let holds = planner.goal_holds(&s);
+    let holds = inst.goal_holds(&cx, &s);
     for (g, ok) in inst.goal().iter().zip(holds) {
         if !ok {
             errors.push(format!(

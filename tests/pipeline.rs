@@ -22,7 +22,7 @@ fn compile(domain: &str, problem: &str) -> Instance {
         "{}",
         c3c::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)
     );
-    Instance::compile(loaded.domain.unwrap(), loaded.problem.unwrap())
+    c3c::builtins::compile(loaded.domain.unwrap(), loaded.problem.unwrap()).unwrap()
 }
 
 fn fastrand_name(a: &str, b: &str) -> u64 {

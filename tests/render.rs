@@ -65,10 +65,11 @@ fn read_json(p: &Path) -> Value {
 fn toy() -> Instance {
     let loaded = c3c::driver::load(Path::new(DOMAIN), Some(Path::new(TOY)));
     assert!(!loaded.has_errors());
-    Instance::compile(
+    c3c::builtins::compile(
         loaded.domain.expect("domain"),
         loaded.problem.expect("problem"),
     )
+    .expect("compiles")
 }
 
 /// Parses an SVG with usvg (the embedded font only), returning its size.

@@ -5,17 +5,32 @@
 //! grounded variables, grounded actions (discrete parameters fixed, continuous ones left to
 //! samplers), the initial state and the goal.
 
+pub mod context;
+pub mod eval;
+pub mod provider;
 pub mod relaxed;
+pub mod sampling;
 pub mod state;
 
-use crate::builtins::Function;
-use crate::contracts;
 use crate::geometry::Pose;
 use crate::model::problem::Problem;
+use crate::model::signature::Function;
 use crate::model::world::{ObjectKind, Role};
 use crate::model::{Action, Cond, CondAt, Domain, ObjectId, Term, VarId, WorldRole};
+pub use context::{footprint, ContractContext};
+pub use provider::{Contract, Mode, Registry, Sampler};
 pub use state::{State, Value};
 use std::collections::HashMap;
+use thiserror::Error;
+
+/// A domain that cannot be compiled with the given registry.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+pub enum CompileError {
+    #[error(
+        "the domain binds {kind} provider `{name}`, which the provider registry does not have"
+    )]
+    MissingProvider { kind: &'static str, name: String },
+}
 
 #[derive(Clone, Debug)]
 pub struct GroundVar {
@@ -57,6 +72,12 @@ pub struct Pruned {
 }
 
 pub struct Instance {
+    /// The providers the instance is decided with.
+    pub registry: Registry,
+    /// Per domain contract: its provider.
+    pub contract_of: Vec<&'static dyn Contract>,
+    /// Per domain sampler: its provider.
+    pub sampler_of: Vec<&'static dyn Sampler>,
     pub domain: Domain,
     pub problem: Problem,
     pub vars: Vec<GroundVar>,
@@ -87,7 +108,37 @@ fn product(choices: &[Vec<Value>]) -> Vec<Vec<Value>> {
 }
 
 impl Instance {
-    pub fn compile(domain: Domain, problem: Problem) -> Instance {
+    /// Grounds a checked domain and problem; the domain's providers are looked up in
+    /// `registry` by their signatures.
+    pub fn compile(
+        domain: Domain,
+        problem: Problem,
+        registry: Registry,
+    ) -> Result<Instance, CompileError> {
+        let contract_of = domain
+            .contracts
+            .iter()
+            .map(|c| {
+                registry
+                    .contract_for(c.sig)
+                    .ok_or_else(|| CompileError::MissingProvider {
+                        kind: "contract",
+                        name: c.sig.name.to_string(),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let sampler_of = domain
+            .samplers
+            .iter()
+            .map(|s| {
+                registry
+                    .sampler_for(s.sig)
+                    .ok_or_else(|| CompileError::MissingProvider {
+                        kind: "sampler",
+                        name: s.sig.name.to_string(),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let types = &domain.types;
         let objects_of = |ty: &crate::model::types::Ty| -> Vec<ObjectId> {
             (0..problem.objects.len())
@@ -157,6 +208,9 @@ impl Instance {
             };
         }
         let mut inst = Instance {
+            registry,
+            contract_of,
+            sampler_of,
             domain,
             problem,
             vars,
@@ -182,7 +236,7 @@ impl Instance {
             inst.init.0[g] = v;
         }
         inst.ground_actions();
-        inst
+        Ok(inst)
     }
 
     fn ground_actions(&mut self) {
@@ -280,9 +334,8 @@ impl Instance {
                 Cond::Contract(k, args) => {
                     let vals: Vec<Option<Value>> =
                         args.iter().map(|t| self.static_value(t, binding)).collect();
-                    let kind = self.domain.contracts[*k].provider;
                     if let Some(reason) =
-                        contracts::relaxed_impossible(kind, &vals, &self.problem.world)
+                        self.contract_of[*k].impossible(&vals, &self.problem.world)
                     {
                         return Err(format!(
                             "`{}` can never hold: {reason}",
@@ -455,12 +508,7 @@ impl Instance {
             }
             Term::Func(f, args) => {
                 let a: Vec<String> = args.iter().map(|x| self.term_text(x, binding)).collect();
-                let name = crate::builtins::FUNCTIONS
-                    .iter()
-                    .find(|s| s.func == *f)
-                    .map(|s| s.name)
-                    .unwrap_or("?");
-                format!("({name} {})", a.join(" "))
+                format!("({} {})", f.name(), a.join(" "))
             }
         }
     }

@@ -1,14 +1,17 @@
-//! Relaxed reachability over the discrete part of the instance: a domain-independent
-//! additive heuristic (h_add) for the search, and the compile-time proof that a goal is
+//! Relaxed reachability over the discrete part of the instance: the FF heuristic (a relaxed
+//! plan over h_add best supporters) for the search, and the compile-time proof that a goal is
 //! unreachable (with the reason).
 //!
 //! The relaxation keeps the discrete equalities of requirements and effects, drops every
 //! continuous quantity, and treats a contract as satisfiable unless its provider proves it
 //! impossible from static facts (heights, fixed footprints). A goal the relaxation cannot
-//! reach is unreachable by any plan.
+//! reach is unreachable by any plan. Providers take part only through the
+//! [`super::Contract`] trait: `impossible` (at grounding), `blockers` (per state, for
+//! requirements) and `goal_blockers` (per state, for goals).
 
+use super::context::{footprint, ContractContext};
 use super::{same, Instance, State, Value};
-use crate::model::{Cond, Term};
+use crate::model::{Cond, ContractId, Term};
 use std::collections::HashMap;
 
 /// One goal item: a discrete atom, or a contract test that actions can make true by writing
@@ -22,7 +25,7 @@ enum GoalItem {
 /// Two bodies and their poses (on a 1e-9 grid).
 type GapKey = (usize, usize, [i64; 3], [i64; 3]);
 /// A contract call whose relaxed check depends on the current placement of bodies.
-type GeometricCheck = (crate::builtins::ContractKind, Vec<Term>);
+type GeometricCheck = (ContractId, Vec<Term>);
 /// h_add cost of every atom and action (`None`: unreachable), and each atom's best supporter.
 type Costs = (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>);
 
@@ -40,8 +43,9 @@ pub struct Relaxation {
     /// Per grounded action: contract conditions whose relaxed check depends on where the
     /// robot and the movable bodies are (kind, arguments).
     geometric: Vec<Vec<GeometricCheck>>,
-    /// Goals `(in-region robot (pose robot) R)`: (goal index, region index).
-    region_goals: Vec<(usize, usize)>,
+    /// Goal contract calls whose provider has a goal relaxation: (goal index, contract,
+    /// arguments).
+    goal_checks: Vec<(usize, ContractId, Vec<Term>)>,
     /// Distances between footprints, per pair of bodies and their poses.
     gaps: std::cell::RefCell<HashMap<GapKey, f64>>,
 }
@@ -131,9 +135,8 @@ impl Relaxation {
             let mut geo = vec![];
             for ci in &ga.dynamic {
                 if let Cond::Contract(k, args) = &a.requirement[*ci].cond {
-                    let kind = inst.domain.contracts[*k].provider;
-                    if kind == crate::builtins::ContractKind::Jump {
-                        geo.push((kind, args.clone()));
+                    if inst.contract_of[*k].has_blockers() {
+                        geo.push((*k, args.clone()));
                     }
                 }
             }
@@ -167,28 +170,15 @@ impl Relaxation {
             });
             goal.push(item);
         }
-        let mut region_goals = vec![];
-        for (gi, c) in inst.goal().iter().enumerate() {
-            if let Cond::Contract(k, args) = &c.cond {
-                if inst.domain.contracts[*k].provider != crate::builtins::ContractKind::InRegion
-                    || args.len() != 3
-                {
-                    continue;
-                }
-                let robot = inst.static_value(&args[0], &[]) == Some(Value::Obj(0));
-                let reads_robot_pose = matches!(&args[1], Term::Var(v, a) if inst.domain.variables[*v].world == Some(crate::model::WorldRole::Pose) && a.first().and_then(|t| inst.static_value(t, &[])) == Some(Value::Obj(0)));
-                let region = inst
-                    .static_value(&args[2], &[])
-                    .and_then(|v| v.as_obj())
-                    .and_then(|o| match inst.problem.world.object_kind(o) {
-                        Some(crate::model::world::ObjectKind::Region(r)) => Some(r),
-                        _ => None,
-                    });
-                if let (true, true, Some(r)) = (robot, reads_robot_pose, region) {
-                    region_goals.push((gi, r));
-                }
-            }
-        }
+        let goal_checks = inst
+            .goal()
+            .iter()
+            .enumerate()
+            .filter_map(|(gi, c)| match &c.cond {
+                Cond::Contract(k, args) => Some((gi, *k, args.clone())),
+                _ => None,
+            })
+            .collect();
         Relaxation {
             atoms,
             atom_labels,
@@ -198,7 +188,7 @@ impl Relaxation {
             var_atoms,
             moved,
             geometric,
-            region_goals,
+            goal_checks,
             gaps: Default::default(),
         }
     }
@@ -213,7 +203,7 @@ impl Relaxation {
         &self,
         inst: &Instance,
         s: &State,
-        providers: Option<&crate::contracts::Providers>,
+        providers: Option<&ContractContext>,
     ) -> Vec<Vec<usize>> {
         let cfg = inst.config(s);
         let w = &inst.problem.world;
@@ -229,22 +219,18 @@ impl Relaxation {
             if let Some(g) = self.gaps.borrow().get(&k) {
                 return *g;
             }
-            let g = crate::geometry::polygon_distance(
-                &crate::contracts::footprint(w, &cfg, a),
-                &crate::contracts::footprint(w, &cfg, b),
-            );
+            let g =
+                crate::geometry::polygon_distance(&footprint(w, &cfg, a), &footprint(w, &cfg, b));
             self.gaps.borrow_mut().insert(k, g);
             g
         };
         let mut goal_extra = vec![vec![]; self.goal.len()];
-        if let Some(p) = providers {
-            for (gi, r) in &self.region_goals {
-                let region = &w.regions[*r];
-                if let Some(bodies) = p.region_blockers(&cfg, &region.polygon, region.on) {
-                    goal_extra[*gi] = bodies
-                        .iter()
-                        .filter_map(|b| self.moved[w.object_of_body(*b)])
-                        .collect();
+        if let Some(cx) = providers {
+            for (gi, k, terms) in &self.goal_checks {
+                let args: Option<Vec<Value>> = terms.iter().map(|t| inst.eval(t, &[], s)).collect();
+                let Some(args) = args else { continue };
+                if let Some(objects) = inst.contract_of[*k].goal_blockers(cx, &args, &cfg) {
+                    goal_extra[*gi] = objects.iter().filter_map(|o| self.moved[*o]).collect();
                 }
             }
         }
@@ -254,12 +240,10 @@ impl Relaxation {
             .zip(&inst.actions)
             .map(|(checks, ga)| {
                 let mut extra = vec![];
-                for (kind, terms) in checks {
+                for (k, terms) in checks {
                     let args: Vec<Option<Value>> =
                         terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
-                    if let Some(bodies) =
-                        crate::contracts::relaxed_blockers(*kind, &args, w, &cfg, &gap)
-                    {
+                    if let Some(bodies) = inst.contract_of[*k].blockers(&args, w, &cfg, &gap) {
                         extra.extend(bodies.iter().filter_map(|b| self.moved[*b]));
                     }
                 }

@@ -31,7 +31,7 @@ pub struct UnknownArgs {
     pub seeds: u64,
     /// Only this contract mode (both by default).
     #[arg(long, value_enum)]
-    pub contracts: Option<Mode>,
+    pub contracts: Option<crate::bench::ContractsArg>,
     /// Planning time limit per (re)plan, seconds.
     #[arg(long, default_value_t = 30.0)]
     pub timeout: f64,
@@ -276,7 +276,7 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
         eprintln!("error: cannot create `{}`: {e}", a.out.display());
         return ExitCode::from(2);
     }
-    let modes: Vec<Mode> = match a.contracts {
+    let modes: Vec<Mode> = match a.contracts.map(Mode::from) {
         Some(m) => vec![m],
         None => vec![Mode::Global, Mode::Local],
     };

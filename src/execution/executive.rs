@@ -38,7 +38,7 @@ use crate::compile::{Config, Instance, State, Value};
 use crate::contracts::{pair_disk, Mode};
 use crate::geometry::{normalize_angle, Freespace, Point, Polygon, Pose};
 use crate::model::world::Role;
-use crate::planning::{Options, Planner, Status};
+use crate::planning::{Options, Status};
 use crate::reactive::{point_inputs, Controller, ReactiveParams};
 use crate::syntax::ast::Problem as AstProblem;
 use serde::Serialize;
@@ -1189,14 +1189,8 @@ pub fn goal_reached<B: Backend>(inst: &Instance, b: &B, mode: Mode) -> bool {
     let planned = inst.config(&inst.init);
     let cfg = actual_config(inst, b, &planned);
     let state = state_of(inst, &inst.init, &cfg);
-    let opts = Options {
-        mode,
-        ..Options::default()
-    };
-    Planner::new(inst, &opts)
-        .goal_holds(&state)
-        .iter()
-        .all(|x| *x)
+    let cx = crate::compile::ContractContext::new(&inst.problem.world, mode);
+    inst.goal_holds(&cx, &state).iter().all(|x| *x)
 }
 
 /// Plans `inst`; replan `round` k > 0 uses planner seed `seed + k` (so a replan after a stall

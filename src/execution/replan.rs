@@ -45,7 +45,8 @@ pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
     let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
         return Err("expected a domain and a problem".into());
     };
-    let (domain, diags) = crate::model::check::check_domain(&dom_ast);
+    let (domain, diags) =
+        crate::model::check::check_domain(&dom_ast, &crate::builtins::catalogue());
     let Some(domain) = domain else {
         return Err(render(diags.items, &sources));
     };
@@ -53,7 +54,8 @@ pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
     let Some(problem) = problem else {
         return Err(render(diags.items, &sources));
     };
-    Ok((Instance::compile(domain, problem), prob_ast))
+    let inst = crate::builtins::compile(domain, problem).map_err(|e| e.to_string())?;
+    Ok((inst, prob_ast))
 }
 
 fn num(x: f64) -> String {

@@ -1,9 +1,9 @@
 //! Checks a domain AST into a [`Domain`], and resolves terms and conditions (shared with the
 //! problem checker).
 
+use super::signature::{self, Catalogue, Slot};
 use super::types::{builtin_id, Builtin, Ty, TypeTable};
 use super::*;
-use crate::builtins::{self, Slot};
 use crate::diagnostics::{codes, did_you_mean, plural, Diagnostic, Diagnostics, Label};
 use crate::syntax::ast;
 use std::collections::{HashMap, HashSet};
@@ -17,6 +17,8 @@ pub struct Scope<'a> {
 
 pub struct Checker<'d> {
     pub types: &'d TypeTable,
+    /// The providers declarations can be bound to.
+    pub catalogue: &'d Catalogue,
     pub variables: &'d [Variable],
     pub contracts: &'d [Contract],
     pub diags: &'d mut Diagnostics,
@@ -55,6 +57,7 @@ fn unknown(span: Span, kind: &str, name: &str, candidates: Vec<&str>) -> Diagnos
 impl<'d> Checker<'d> {
     pub fn new(
         types: &'d TypeTable,
+        catalogue: &'d Catalogue,
         variables: &'d [Variable],
         contracts: &'d [Contract],
         diags: &'d mut Diagnostics,
@@ -69,6 +72,7 @@ impl<'d> Checker<'d> {
         }
         Checker {
             types,
+            catalogue,
             variables,
             contracts,
             diags,
@@ -96,7 +100,7 @@ impl<'d> Checker<'d> {
                         n.span,
                         "type",
                         &n.name,
-                        self.types.names.iter().map(String::as_str).collect(),
+                        self.types.names().collect(),
                     ));
                     return None;
                 }
@@ -104,7 +108,18 @@ impl<'d> Checker<'d> {
         }
         out.sort_unstable();
         out.dedup();
-        Some(Ty(out))
+        let ty = Ty(out);
+        // Every member counts: `(either robot pose)` is neither an object nor a pose.
+        if let Some(why) = self.types.mixed_union(&ty) {
+            self.diags.push(
+                Diagnostic::error(codes::TYPE_MISMATCH, why, Label::new(t.span, "this union"))
+                    .with_help(
+                        "a union combines object types (and `none`); `pose` and `real` stand alone",
+                    ),
+            );
+            return None;
+        }
+        Some(ty)
     }
 
     pub fn params(&mut self, ps: &[ast::Param], what: &str) -> Option<Vec<(String, Ty, Span)>> {
@@ -183,7 +198,7 @@ impl<'d> Checker<'d> {
             let args = self.args(c, &v.signature, "state variable", v.span, scope)?;
             return Some((Term::Var(vi, args), v.value.clone()));
         }
-        if let Some(f) = builtins::function(&c.name.name) {
+        if let Some(f) = signature::function(&c.name.name) {
             let expected: Vec<(String, Ty)> = f
                 .params
                 .iter()
@@ -210,7 +225,7 @@ impl<'d> Checker<'d> {
             return None;
         }
         let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
-        cands.extend(builtins::FUNCTIONS.iter().map(|f| f.name));
+        cands.extend(signature::FUNCTIONS.iter().map(|f| f.name));
         self.diags.push(unknown(
             c.name.span,
             "state variable or function",
@@ -396,7 +411,7 @@ impl<'d> Checker<'d> {
                             &call.name.name,
                             self.contracts.iter().map(|k| k.name.as_str()).collect(),
                         );
-                        if d.help.is_none() && builtins::contract(&call.name.name).is_some() {
+                        if d.help.is_none() && self.catalogue.contract(&call.name.name).is_some() {
                             d = d.with_help(format!(
                                 "`{0}` is a contract provider: declare a contract bound to it, `(:contract NAME :parameters (...) :provider {0})`, and call that",
                                 call.name.name
@@ -444,14 +459,14 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
 }
 
 /// Checks a domain. Returns the model (if no errors) and every diagnostic (errors and lints).
-pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
+pub fn check_domain(d: &ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
     // Types first: `(:types a - b)` in any order.
     let mut types = TypeTable::default();
     let mut pending: Vec<&ast::TypeDecl> = d.types.iter().collect();
     for td in &pending {
         if let Some(existing) = types.lookup(&td.name.name) {
-            match types.spans[existing] {
+            match types.span(existing) {
                 Some(first) => diags.push(duplicate("type", &td.name.name, td.name.span, first)),
                 None => diags.push(Diagnostic::error(
                     codes::DUPLICATE,
@@ -469,10 +484,13 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     pending.retain(|td| {
         types
             .lookup(&td.name.name)
-            .is_some_and(|i| types.spans[i] == Some(td.name.span))
+            .is_some_and(|i| types.span(i) == Some(td.name.span))
     });
     for td in pending {
-        let id = types.lookup(&td.name.name).unwrap_or(0);
+        // Every pending name was added above.
+        let Some(id) = types.lookup(&td.name.name) else {
+            continue;
+        };
         if td.parent.names.len() != 1 {
             diags.push(Diagnostic::error(
                 codes::TYPE_MISMATCH,
@@ -498,13 +516,8 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                     ),
                 ))
             }
-            Some(p) => types.parent[id] = Some(p),
-            None => diags.push(unknown(
-                pn.span,
-                "type",
-                &pn.name,
-                types.names.iter().map(String::as_str).collect(),
-            )),
+            Some(p) => types.set_parent(id, p),
+            None => diags.push(unknown(pn.span, "type", &pn.name, types.names().collect())),
         }
     }
 
@@ -513,7 +526,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
 
     let mut variables: Vec<Variable> = vec![];
     {
-        let mut ck = Checker::new(&types, &[], &[], &mut diags);
+        let mut ck = Checker::new(&types, catalogue, &[], &[], &mut diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for v in &d.variables {
             if let Some(first) = seen.get(v.name.name.as_str()) {
@@ -536,7 +549,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 continue;
             };
             for (n, t, s) in &params {
-                if !ck.types.is_object_type(t.0[0]) {
+                if !ck.types.all_objects(t) {
                     ck.diags.push(Diagnostic::error(
                         codes::TYPE_MISMATCH,
                         format!(
@@ -585,7 +598,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Contracts.
     let mut contracts: Vec<Contract> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &[], &mut diags);
+        let mut ck = Checker::new(&types, catalogue, &variables, &[], &mut diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for c in &d.contracts {
             if let Some(first) = seen.get(c.name.name.as_str()) {
@@ -594,11 +607,11 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 continue;
             }
             seen.insert(&c.name.name, c.name.span);
-            let Some(sig) = builtins::contract(&c.provider.name) else {
+            let Some((provider, sig)) = catalogue.contract(&c.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &c.provider,
                     "contract",
-                    builtins::CONTRACTS.iter().map(|s| s.name).collect(),
+                    catalogue.contracts.iter().map(|s| s.name).collect(),
                 ));
                 rejected.insert(c.name.name.clone());
                 continue;
@@ -622,7 +635,8 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
             contracts.push(Contract {
                 name: c.name.name.clone(),
                 params: params.into_iter().map(|(n, t, _)| (n, t)).collect(),
-                provider: sig.kind,
+                provider,
+                sig,
                 span: c.name.span,
             });
         }
@@ -631,7 +645,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Samplers.
     let mut samplers: Vec<Sampler> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
+        let mut ck = Checker::new(&types, catalogue, &variables, &contracts, &mut diags);
         ck.rejected = std::mem::take(&mut rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for s in &d.samplers {
@@ -641,11 +655,11 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 continue;
             }
             seen.insert(&s.name.name, s.name.span);
-            let Some(sig) = builtins::sampler(&s.provider.name) else {
+            let Some((provider, sig)) = catalogue.sampler(&s.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &s.provider,
                     "sampler",
-                    builtins::SAMPLERS.iter().map(|s| s.name).collect(),
+                    catalogue.samplers.iter().map(|s| s.name).collect(),
                 ));
                 ck.rejected.insert(s.name.name.clone());
                 continue;
@@ -720,19 +734,20 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                         _ => ok = false,
                     }
                 }
-                let kind = contracts[ci].provider;
+                let kind = contracts[ci].sig;
                 let guaranteed = ok
                     && sig
                         .certifies
                         .iter()
-                        .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
+                        .any(|f| f.contract.name == kind.name && f.args == slots.as_slice());
                 if !guaranteed {
                     all_checked = false;
                     let offers: Vec<String> = sig
                         .certifies
                         .iter()
-                        .map(|(k, sl)| {
-                            let args: Vec<String> = sl
+                        .map(|f| {
+                            let args: Vec<String> = f
+                                .args
                                 .iter()
                                 .map(|x| match x {
                                     Slot::In(i) => inputs
@@ -745,8 +760,8 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                                         .unwrap_or_default(),
                                 })
                                 .collect();
-                            let provider = builtins::contract_sig(*k).name;
-                            match contracts.iter().find(|c| c.provider == *k) {
+                            let provider = f.contract.name;
+                            match contracts.iter().find(|c| c.sig.name == provider) {
                                 Some(c) => format!("`({} {})`", c.name, args.join(" ")),
                                 None => format!(
                                     "`(C {})` for a contract C bound to provider `{provider}`",
@@ -771,8 +786,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                         ))
                         .with_note(format!(
                             "`{}` is bound to the `{}` contract provider",
-                            contracts[ci].name,
-                            builtins::contract_sig(kind).name
+                            contracts[ci].name, kind.name
                         ))
                         .with_help(format!(
                             "`{}` certifies only {}",
@@ -804,7 +818,8 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
                 name: s.name.name.clone(),
                 inputs: inputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
                 outputs: outputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
-                provider: sig.kind,
+                provider,
+                sig,
                 certified,
                 span: s.name.span,
             });
@@ -815,7 +830,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     // Actions.
     let mut actions: Vec<Action> = vec![];
     {
-        let mut ck = Checker::new(&types, &variables, &contracts, &mut diags);
+        let mut ck = Checker::new(&types, catalogue, &variables, &contracts, &mut diags);
         ck.rejected = std::mem::take(&mut rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for a in &d.actions {
@@ -845,9 +860,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
     }
     for c in &contracts {
         // Goal tests (e.g. `in-region`) are used by problems, which a domain cannot see.
-        if !usage.called.contains(c.name.as_str())
-            && !crate::builtins::contract_sig(c.provider).goal_test
-        {
+        if !usage.called.contains(c.name.as_str()) && !c.sig.goal_test {
             diags.push(Diagnostic::warning(
                 codes::UNUSED_CONTRACT,
                 format!("contract `{}` is never called", c.name),
@@ -864,6 +877,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         Some(Domain {
             name: d.name.name.clone(),
             name_span: d.name.span,
+            catalogue: catalogue.clone(),
             types,
             variables,
             contracts,
@@ -962,7 +976,7 @@ impl<'a> Usage<'a> {
 fn signature_fits(
     ck: &mut Checker,
     params: &[(String, Ty, Span)],
-    expected: &[(&str, crate::builtins::ArgType)],
+    expected: &[(&str, signature::ArgType)],
     name: &ast::Ident,
     provider: &ast::Ident,
     kind: &str,
@@ -1271,7 +1285,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
                 &e.target.name.name,
                 ck.variables.iter().map(|v| v.name.as_str()).collect(),
             );
-            if builtins::function(&e.target.name.name).is_some()
+            if signature::function(&e.target.name.name).is_some()
                 || ck.contracts.iter().any(|c| c.name == e.target.name.name)
             {
                 d = Diagnostic::error(

@@ -7,12 +7,13 @@
 
 pub mod check;
 pub mod problem;
+pub mod signature;
 pub mod types;
 pub mod world;
 
-use crate::builtins::{ContractKind, Function, SamplerKind};
 use crate::geometry::Pose;
 use crate::syntax::Span;
+use signature::{Function, ProviderId, Slot};
 use types::{Ty, TypeTable};
 
 pub type VarId = usize;
@@ -59,7 +60,10 @@ pub struct Variable {
 pub struct Contract {
     pub name: String,
     pub params: Vec<(String, Ty)>,
-    pub provider: ContractKind,
+    /// The contract provider, an index into the catalogue the domain was checked with.
+    pub provider: ProviderId,
+    /// The provider's signature.
+    pub sig: &'static signature::ContractSig,
     pub span: Span,
 }
 
@@ -67,7 +71,7 @@ pub struct Contract {
 #[derive(Clone, Debug)]
 pub struct Certified {
     pub contract: ContractId,
-    pub args: Vec<crate::builtins::Slot>,
+    pub args: Vec<Slot>,
 }
 
 #[derive(Clone, Debug)]
@@ -75,7 +79,10 @@ pub struct Sampler {
     pub name: String,
     pub inputs: Vec<(String, Ty)>,
     pub outputs: Vec<(String, Ty)>,
-    pub provider: SamplerKind,
+    /// The sampler provider, an index into the catalogue the domain was checked with.
+    pub provider: ProviderId,
+    /// The provider's signature.
+    pub sig: &'static signature::SamplerSig,
     pub certified: Vec<Certified>,
     pub span: Span,
 }
@@ -185,6 +192,8 @@ pub struct Action {
 pub struct Domain {
     pub name: String,
     pub name_span: Span,
+    /// The providers the domain was checked against (its `provider` ids index it).
+    pub catalogue: signature::Catalogue,
     pub types: TypeTable,
     pub variables: Vec<Variable>,
     pub contracts: Vec<Contract>,

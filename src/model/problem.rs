@@ -100,7 +100,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
                 },
                 None => {
                     let mut cands = vec!["surface", "static", "movable", "robot", "region"];
-                    cands.extend(types.names.iter().map(String::as_str));
+                    cands.extend(types.names());
                     let mut d = Diagnostic::error(
                         codes::UNKNOWN_NAME,
                         format!("unknown world entry kind `{k}`"),
@@ -407,7 +407,13 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
     let mut init = vec![];
     let mut goal = vec![];
     {
-        let mut ck = Checker::new(types, &domain.variables, &domain.contracts, &mut diags);
+        let mut ck = Checker::new(
+            types,
+            &domain.catalogue,
+            &domain.variables,
+            &domain.contracts,
+            &mut diags,
+        );
         ck.rejected = rejected;
         let scope = Scope {
             params: &[],

@@ -30,16 +30,18 @@ pub const BUILTINS: &[(Builtin, &str, Option<Builtin>)] = &[
 
 pub type TypeId = usize;
 
-pub fn builtin_id(b: Builtin) -> TypeId {
-    BUILTINS.iter().position(|(x, _, _)| *x == b).unwrap_or(0)
+/// The id of a built-in type: the built-ins come first in every table, in the order of
+/// [`BUILTINS`], which is the order of the enum (checked by a test).
+pub const fn builtin_id(b: Builtin) -> TypeId {
+    b as TypeId
 }
 
+/// The types of a domain. Only [`TypeTable::add`] adds names, so the name index is complete.
 #[derive(Clone, Debug)]
 pub struct TypeTable {
-    pub names: Vec<String>,
-    pub parent: Vec<Option<TypeId>>,
-    pub spans: Vec<Option<Span>>,
-    /// Name to id, for the names added through [`TypeTable::add`].
+    names: Vec<String>,
+    parent: Vec<Option<TypeId>>,
+    spans: Vec<Option<Span>>,
     index: std::collections::HashMap<String, TypeId>,
 }
 
@@ -53,10 +55,19 @@ impl Default for TypeTable {
         };
         for (_, name, parent) in BUILTINS {
             let id = t.add(name, None);
-            t.parent[id] = parent.map(builtin_id);
+            t.parent[id] = parent.map(|p| builtin_id(p));
         }
         t
     }
+}
+
+/// The kinds of value a type can hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ValueClass {
+    Object,
+    None,
+    Pose,
+    Real,
 }
 
 /// A union of types (`(either movable none)`); never empty once checked.
@@ -84,11 +95,27 @@ impl TypeTable {
     }
 
     pub fn lookup(&self, name: &str) -> Option<TypeId> {
-        if self.index.len() == self.names.len() {
-            self.index.get(name).copied()
-        } else {
-            // Names were pushed directly: fall back to a scan.
-            self.names.iter().position(|n| n == name)
+        self.index.get(name).copied()
+    }
+
+    /// Every type name, in id order (for did-you-mean suggestions).
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.names.iter().map(String::as_str)
+    }
+
+    pub fn name(&self, t: TypeId) -> Option<&str> {
+        self.names.get(t).map(String::as_str)
+    }
+
+    /// Where a user type was declared (`None` for built-ins and unknown ids).
+    pub fn span(&self, t: TypeId) -> Option<Span> {
+        self.spans.get(t).copied().flatten()
+    }
+
+    /// Sets the parent of a type (the caller has checked that this makes no cycle).
+    pub fn set_parent(&mut self, t: TypeId, parent: TypeId) {
+        if let Some(p) = self.parent.get_mut(t) {
+            *p = Some(parent);
         }
     }
 
@@ -152,6 +179,37 @@ impl TypeTable {
         )
     }
 
+    /// What kind of value a type holds, by its built-in root.
+    pub fn value_class(&self, t: TypeId) -> ValueClass {
+        match self.root(t) {
+            Builtin::Pose => ValueClass::Pose,
+            Builtin::Real => ValueClass::Real,
+            Builtin::None => ValueClass::None,
+            _ => ValueClass::Object,
+        }
+    }
+
+    /// Why a union cannot hold its members together, if it cannot: objects combine with
+    /// other objects and `none`; `pose` and `real` combine with nothing else.
+    pub fn mixed_union(&self, ty: &Ty) -> Option<String> {
+        let classes: Vec<ValueClass> = ty.0.iter().map(|t| self.value_class(*t)).collect();
+        let has = |c: ValueClass| classes.contains(&c);
+        let continuous = has(ValueClass::Pose) || has(ValueClass::Real);
+        let mixed = (has(ValueClass::Pose) && has(ValueClass::Real))
+            || (continuous && (has(ValueClass::Object) || has(ValueClass::None)));
+        mixed.then(|| {
+            format!(
+                "`{}` mixes continuous values with other kinds of values",
+                self.display(ty)
+            )
+        })
+    }
+
+    /// Whether every member of a union is an object type.
+    pub fn all_objects(&self, ty: &Ty) -> bool {
+        ty.0.iter().all(|t| self.is_object_type(*t))
+    }
+
     /// Whether a type holds continuous values (poses, reals): such parameters are sampled.
     pub fn is_continuous(&self, ty: &Ty) -> bool {
         ty.0.iter()
@@ -168,5 +226,31 @@ impl TypeTable {
         } else {
             format!("(either {})", names.join(" "))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_ids_follow_the_table() {
+        for (i, (b, name, _)) in BUILTINS.iter().enumerate() {
+            assert_eq!(builtin_id(*b), i, "{name}");
+        }
+        let t = TypeTable::default();
+        assert_eq!(t.lookup("movable"), Some(builtin_id(Builtin::Movable)));
+    }
+
+    #[test]
+    fn mixed_unions_are_found() {
+        let t = TypeTable::default();
+        let mixed = Ty::from_builtins(&[Builtin::Robot, Builtin::Pose]);
+        assert!(t.mixed_union(&mixed).is_some());
+        let fine = Ty::from_builtins(&[Builtin::Movable, Builtin::None]);
+        assert!(t.mixed_union(&fine).is_none());
+        assert!(t
+            .mixed_union(&Ty::from_builtins(&[Builtin::Pose, Builtin::Real]))
+            .is_some());
     }
 }

@@ -76,6 +76,10 @@ impl World {
     pub fn object_of_body(&self, b: usize) -> usize {
         1 + b
     }
+    /// The object id of region `r` (objects are the robot, the bodies, then the regions).
+    pub fn object_of_region(&self, r: usize) -> usize {
+        1 + self.bodies.len() + r
+    }
     pub fn object_kind(&self, o: usize) -> Option<ObjectKind> {
         if o == 0 {
             Some(ObjectKind::Robot)

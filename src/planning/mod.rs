@@ -8,21 +8,22 @@
 //!   search goes on.
 //! * When the graph is exhausted without a plan, every sampler key gets twice as many samples
 //!   and the search restarts (contract caches are kept): probabilistic completeness.
-//! * The heuristic is the relaxed h_add of [`crate::compile::relaxed`].
+//! * The heuristic is behind the [`Heuristic`] trait; the default is FF over the relaxation of
+//!   [`crate::compile::relaxed`] ([`heuristic::Ff`]).
 
-use crate::builtins::{self, ContractKind, Cost};
+pub mod heuristic;
+
+pub use crate::compile::eval::DISTANCE_WEIGHT;
 use crate::compile::relaxed::Relaxation;
-use crate::compile::{Instance, State, Value};
-use crate::contracts::{Mode, Providers};
+use crate::compile::sampling::Samplers;
+use crate::compile::{ContractContext, Instance, Mode, State, Value};
+use crate::model::signature::{Cost, Slot};
 use crate::model::{Cond, Term};
-use crate::samplers::Samplers;
+pub use heuristic::{Ff, Heuristic};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::time::{Duration, Instant};
-
-/// Weight of the distance the robot travels in the default action cost (1 per action).
-pub const DISTANCE_WEIGHT: f64 = 0.1;
 
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -83,8 +84,8 @@ pub struct Stats {
     pub rounds: u32,
     pub samples_per_key: usize,
     pub plan_cost: f64,
-    pub contracts: crate::contracts::ContractStats,
-    pub samplers: std::collections::BTreeMap<String, crate::samplers::SamplerCount>,
+    pub contracts: crate::compile::context::ContractStats,
+    pub samplers: std::collections::BTreeMap<String, crate::compile::sampling::SamplerCount>,
 }
 
 #[derive(Clone, Debug)]
@@ -144,21 +145,26 @@ struct ActionInfo {
     continuous: Vec<bool>,
 }
 
-pub struct Planner<'i> {
+/// A successor: (grounded action, parameters, cost, next state).
+type Successor = (usize, Vec<Value>, f64, State);
+
+pub struct Planner<'i, H: Heuristic = Ff<'i>> {
     pub inst: &'i Instance,
-    pub providers: Providers<'i>,
+    pub providers: ContractContext<'i>,
     pub samplers: Samplers<'i>,
-    relax: Relaxation,
+    heuristic: H,
     info: Vec<ActionInfo>,
-    h_cache: HashMap<HeuristicKey, Option<f64>>,
 }
 
-/// What the heuristic of a state depends on: its discrete part, which goals hold, and the
-/// geometric relaxed preconditions.
-type HeuristicKey = (Vec<i64>, Vec<bool>, Vec<(usize, Vec<usize>)>);
-
 impl<'i> Planner<'i> {
+    /// A planner with the default heuristic ([`Ff`]).
     pub fn new(inst: &'i Instance, opts: &Options) -> Planner<'i> {
+        Planner::with_heuristic(inst, opts, Ff::new(inst))
+    }
+}
+
+impl<'i, H: Heuristic> Planner<'i, H> {
+    pub fn with_heuristic(inst: &'i Instance, opts: &Options, heuristic: H) -> Planner<'i, H> {
         let info = inst
             .domain
             .actions
@@ -174,7 +180,7 @@ impl<'i> Planner<'i> {
                         // In global mode a motion check is a point location in the freespace
                         // decomposition, computed once per configuration: cheap, so it is
                         // checked eagerly. Straight-line sweeps (local mode) stay lazy.
-                        let sig = builtins::contract_sig(inst.domain.contracts[*k].provider);
+                        let sig = inst.domain.contracts[*k].sig;
                         exp = sig.cost == Cost::Expensive
                             && !(sig.mode_dependent && opts.mode == Mode::Global);
                         for s in &a.samples {
@@ -183,8 +189,8 @@ impl<'i> Planner<'i> {
                                     continue;
                                 }
                                 let matches = f.args.iter().zip(args).all(|(slot, t)| match slot {
-                                    builtins::Slot::In(i) => s.args.get(*i) == Some(t),
-                                    builtins::Slot::Out(j) => {
+                                    Slot::In(i) => s.args.get(*i) == Some(t),
+                                    Slot::Out(j) => {
                                         s.outputs.get(*j).map(|p| Term::Param(*p)).as_ref()
                                             == Some(t)
                                     }
@@ -210,75 +216,34 @@ impl<'i> Planner<'i> {
             .collect();
         Planner {
             inst,
-            providers: Providers::new(&inst.problem.world, opts.mode),
+            providers: ContractContext::new(&inst.problem.world, opts.mode),
             samplers: {
-                let mut s = Samplers::new(&inst.problem.world, opts.seed);
+                let mut s = Samplers::new(&inst.problem.world, inst.registry, opts.seed);
                 s.set_limit(opts.max_samples);
                 s
             },
-            relax: Relaxation::new(inst),
+            heuristic,
             info,
-            h_cache: HashMap::new(),
         }
     }
 
     /// Whether condition `c` holds in state `s` under `env`.
     pub fn holds(&self, c: &Cond, env: &[Value], s: &State, cfg: &crate::compile::Config) -> bool {
-        match c {
-            Cond::Eq(a, b) | Cond::Neq(a, b) => {
-                let eq = matches!(c, Cond::Eq(..));
-                match (self.inst.eval(a, env, s), self.inst.eval(b, env, s)) {
-                    (Some(x), Some(y)) => crate::compile::same(&x, &y) == eq,
-                    _ => false,
-                }
-            }
-            Cond::Contract(k, args) => {
-                let vals: Option<Vec<Value>> =
-                    args.iter().map(|t| self.inst.eval(t, env, s)).collect();
-                match vals {
-                    Some(v) => {
-                        self.providers
-                            .check(self.inst.domain.contracts[*k].provider, &v, cfg)
-                    }
-                    None => false,
-                }
-            }
-        }
+        self.inst.holds(&self.providers, c, env, s, cfg)
     }
 
     pub fn goal_holds(&self, s: &State) -> Vec<bool> {
-        let cfg = self.inst.config(s);
-        self.inst
-            .goal()
-            .iter()
-            .map(|g| self.holds(&g.cond, &[], s, &cfg))
-            .collect()
+        self.inst.goal_holds(&self.providers, s)
     }
 
     fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
-        // The freespace view of a region goal (which movable bodies are in the way) is the
-        // global contract's knowledge: the local baseline plans without it.
-        let view = (self.providers.mode == Mode::Global).then_some(&self.providers);
-        let extra = self.relax.geometric_pre(self.inst, s, view);
-        // Most entries are empty: the key keeps only the others.
-        let sparse: Vec<(usize, Vec<usize>)> = extra
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| !e.is_empty())
-            .map(|(i, e)| (i, e.clone()))
-            .collect();
-        let key = (s.discrete_key(), goal.to_vec(), sparse);
-        if let Some(h) = self.h_cache.get(&key) {
-            return *h;
-        }
-        let h = self.relax.h(s, goal, &extra);
-        self.h_cache.insert(key, h);
-        h
+        self.heuristic.estimate(&self.providers, s, goal)
     }
 
     /// Successors of a state: (action, params, cost, next state). Cheap conditions are checked;
     /// expensive ones are left for [`Planner::edge_ok`].
-    fn successors(&self, s: &State, n: usize) -> Vec<(usize, Vec<Value>, f64, State)> {
+    /// An action whose cost has no value is an error of the domain, not a cost of 1.
+    fn successors(&self, s: &State, n: usize) -> Result<Vec<Successor>, String> {
         let inst = self.inst;
         let cfg = inst.config(s);
         let mut out = vec![];
@@ -305,24 +270,25 @@ impl<'i> Planner<'i> {
             let mut envs: Vec<Vec<Value>> = vec![ga.binding.clone()];
             for smp in &a.samples {
                 let sampler = &inst.domain.samplers[smp.sampler];
+                let provider = inst.sampler_of[smp.sampler];
                 let mut next = vec![];
                 for env in &envs {
                     let inputs: Option<Vec<Value>> =
                         smp.args.iter().map(|t| inst.eval(t, env, s)).collect();
                     let Some(inputs) = inputs else { continue };
-                    let poses = self.samplers.sample(
-                        smp.sampler,
+                    let samples = self.samplers.sample(
                         &sampler.name,
-                        sampler.provider,
+                        provider,
                         &inputs,
                         &cfg,
                         n,
                         &self.providers,
                     );
-                    for p in poses {
+                    for sample in samples {
+                        // Every output goes to its parameter (the checker matched the counts).
                         let mut e = env.clone();
-                        if let Some(&out_param) = smp.outputs.first() {
-                            e[out_param] = Value::Pose(p);
+                        for (out_param, v) in smp.outputs.iter().zip(sample) {
+                            e[*out_param] = v;
                         }
                         next.push(e);
                     }
@@ -339,44 +305,16 @@ impl<'i> Planner<'i> {
                 if !ok {
                     continue;
                 }
-                let Some(next) = self.apply(ga.action, &env, s) else {
+                let Some(next) = inst.apply(ga.action, &env, s) else {
                     continue;
                 };
-                let cost = self.cost(ga.action, &env, s, &next);
+                let cost = inst
+                    .step_cost(ga.action, &env, s, &next)
+                    .map_err(|e| e.to_string())?;
                 out.push((gi, env, cost, next));
             }
         }
-        out
-    }
-
-    /// The state after applying action `a` with parameters `env` in `s` (effects are
-    /// simultaneous: every value is computed in `s`).
-    pub fn apply(&self, a: usize, env: &[Value], s: &State) -> Option<State> {
-        let inst = self.inst;
-        let mut next = s.clone();
-        for e in &inst.domain.actions[a].effects {
-            let objs: Option<Vec<usize>> = e
-                .args
-                .iter()
-                .map(|t| inst.eval(t, env, s).and_then(|v| v.as_obj()))
-                .collect();
-            let g = *inst.var_index.get(&(e.var, objs?))?;
-            next.0[g] = inst.eval(&e.value, env, s)?;
-        }
-        Some(next)
-    }
-
-    fn cost(&self, a: usize, env: &[Value], s: &State, next: &State) -> f64 {
-        let inst = self.inst;
-        if let Some(c) = &inst.domain.actions[a].cost {
-            return inst
-                .eval(c, env, s)
-                .and_then(|v| v.as_real())
-                .unwrap_or(1.0)
-                .max(0.0);
-        }
-        let (before, after) = (inst.config(s), inst.config(next));
-        1.0 + DISTANCE_WEIGHT * before.robot.distance_xy(&after.robot)
+        Ok(out)
     }
 
     /// The expensive requirement conditions of an edge, checked on its source state.
@@ -397,7 +335,7 @@ impl<'i> Planner<'i> {
         let init = self.inst.init.clone();
         let goal0 = self.goal_holds(&init);
         if self.h(&init, &goal0).is_none() {
-            let why = self.relax.explain_unreachable(self.inst, &goal0);
+            let why = Relaxation::new(self.inst).explain_unreachable(self.inst, &goal0);
             let reason = why
                 .into_iter()
                 .map(|(_, s)| s)
@@ -517,7 +455,7 @@ impl<'i> Planner<'i> {
                         h.map_or("unreachable".to_string(), |h| format!("{h}"))
                     );
                 }
-                for (action, params, cost, next) in self.successors(&state, n) {
+                for (action, params, cost, next) in self.successors(&state, n)? {
                     stats.generated += 1;
                     if closed.contains_key(&next) {
                         continue;
@@ -598,13 +536,5 @@ impl<'i> Planner<'i> {
         }
         steps.reverse();
         steps
-    }
-
-    /// The contract kind of a condition, if it is a contract call.
-    pub fn contract_kind(&self, c: &Cond) -> Option<ContractKind> {
-        match c {
-            Cond::Contract(k, _) => Some(self.inst.domain.contracts[*k].provider),
-            _ => None,
-        }
     }
 }

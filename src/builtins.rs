@@ -57,9 +57,9 @@ fn params_text(types: &TypeTable, params: &[(&str, crate::model::signature::ArgT
         .join(" ")
 }
 
-/// The provider tables of `docs/language.md` section 9 (between its marker comments),
-/// generated from the signatures.
-pub fn providers_markdown() -> String {
+/// The table of contract providers in `docs/language.md` section 9.1, generated from the
+/// signatures.
+pub fn contracts_markdown() -> String {
     let types = TypeTable::default();
     let mut out = String::new();
     out.push_str("| Provider | Signature | Cost | Mode-dependent | Goal test | Decides |\n");
@@ -76,7 +76,14 @@ pub fn providers_markdown() -> String {
             s.doc
         ));
     }
-    out.push_str("\n<!-- samplers -->\n\n");
+    out
+}
+
+/// The table of sampler providers in `docs/language.md` section 9.2, generated from the
+/// signatures.
+pub fn samplers_markdown() -> String {
+    let types = TypeTable::default();
+    let mut out = String::new();
     out.push_str("| Provider | Inputs → outputs | Certifies (the only `:certified` forms accepted) | How it samples |\n");
     out.push_str("|---|---|---|---|\n");
     for smp in REGISTRY.samplers {
@@ -115,6 +122,14 @@ pub fn providers_markdown() -> String {
     out
 }
 
+/// The generated blocks of `docs/language.md`: (marker name, text).
+pub fn generated_docs() -> Vec<(&'static str, String)> {
+    vec![
+        ("contract-providers", contracts_markdown()),
+        ("sampler-providers", samplers_markdown()),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,25 +158,32 @@ mod tests {
         }
     }
 
-    /// `docs/language.md` section 9 is the generated text; `UPDATE_DOCS=1` rewrites it.
+    /// `docs/language.md` section 9 holds the generated tables; `UPDATE_DOCS=1` rewrites them.
     #[test]
     fn language_doc_provider_tables_are_current() {
-        const BEGIN: &str =
-            "<!-- BEGIN GENERATED: providers (cargo test builtins; UPDATE_DOCS=1 rewrites) -->\n";
-        const END: &str = "<!-- END GENERATED: providers -->";
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/language.md");
-        let text = std::fs::read_to_string(path).expect("docs/language.md is readable");
-        let (Some(b), Some(e)) = (text.find(BEGIN), text.find(END)) else {
-            panic!("docs/language.md lacks the generated-provider markers");
-        };
-        let current = &text[b + BEGIN.len()..e];
-        let generated = format!("\n{}\n", providers_markdown());
-        if current != generated {
+        let mut text = std::fs::read_to_string(path).expect("docs/language.md is readable");
+        let mut stale = vec![];
+        for (name, generated) in generated_docs() {
+            let begin = format!("<!-- BEGIN GENERATED {name}: UPDATE_DOCS=1 cargo test --lib builtins -->\n");
+            let end = format!("<!-- END GENERATED {name} -->");
+            let (Some(b), Some(e)) = (text.find(&begin), text.find(&end)) else {
+                panic!("docs/language.md lacks the markers of `{name}`");
+            };
+            let body = format!("\n{generated}\n");
+            if text[b + begin.len()..e] != body {
+                stale.push(name);
+                text = format!("{}{}{}", &text[..b + begin.len()], body, &text[e..]);
+            }
+        }
+        if !stale.is_empty() {
             if std::env::var_os("UPDATE_DOCS").is_some() {
-                let new = format!("{}{}{}", &text[..b + BEGIN.len()], generated, &text[e..]);
-                std::fs::write(path, new).expect("docs/language.md is writable");
+                std::fs::write(path, text).expect("docs/language.md is writable");
             } else {
-                panic!("docs/language.md section 9 is out of date: run `UPDATE_DOCS=1 cargo test --lib builtins`");
+                panic!(
+                    "docs/language.md is out of date ({}): run `UPDATE_DOCS=1 cargo test --lib builtins`",
+                    stale.join(", ")
+                );
             }
         }
     }

@@ -165,7 +165,9 @@ mod tests {
         let mut text = std::fs::read_to_string(path).expect("docs/language.md is readable");
         let mut stale = vec![];
         for (name, generated) in generated_docs() {
-            let begin = format!("<!-- BEGIN GENERATED {name}: UPDATE_DOCS=1 cargo test --lib builtins -->\n");
+            let begin = format!(
+                "<!-- BEGIN GENERATED {name}: UPDATE_DOCS=1 cargo test --lib builtins -->\n"
+            );
             let end = format!("<!-- END GENERATED {name} -->");
             let (Some(b), Some(e)) = (text.find(&begin), text.find(&end)) else {
                 panic!("docs/language.md lacks the markers of `{name}`");

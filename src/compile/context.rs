@@ -30,6 +30,8 @@ pub struct ContractStats {
 }
 
 type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
+/// A per-state relaxation's answer, per (provider, what the answer depends on).
+type Memo = HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>;
 
 /// A pose on the 1e-9 grid the caches key on.
 pub fn pose_key(p: &Pose) -> [i64; 3] {
@@ -49,7 +51,7 @@ pub struct ContractContext<'w> {
     pub mode: Mode,
     freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
     sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
-    memo: RefCell<HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>>,
+    memo: RefCell<Memo>,
     pub stats: RefCell<ContractStats>,
 }
 

@@ -55,7 +55,7 @@ impl Default for TypeTable {
         };
         for (_, name, parent) in BUILTINS {
             let id = t.add(name, None);
-            t.parent[id] = parent.map(|p| builtin_id(p));
+            t.parent[id] = parent.map(builtin_id);
         }
         t
     }

@@ -2,9 +2,8 @@
 //! in a state. Everything the execution layer takes from the planning pipeline passes here, so
 //! the pipeline can sit in a crate below execution behind these two functions.
 
-use crate::compile::{Instance, State};
-use crate::contracts::Mode;
-use crate::planning::{Options, Planner};
+use crate::compile::{ContractContext, Instance, Mode, State};
+use crate::planning::Options;
 pub use crate::planning::{Outcome, Status};
 use std::time::Duration;
 
@@ -43,12 +42,6 @@ pub fn plan(inst: &Instance, request: &PlanRequest) -> Planned {
 
 /// Whether every goal condition of `inst` holds in `state` (contracts decided in `mode`).
 pub fn goal_holds(inst: &Instance, state: &State, mode: Mode) -> bool {
-    let opts = Options {
-        mode,
-        ..Options::default()
-    };
-    Planner::new(inst, &opts)
-        .goal_holds(state)
-        .iter()
-        .all(|x| *x)
+    let cx = ContractContext::new(&inst.problem.world, mode);
+    inst.goal_holds(&cx, state).iter().all(|x| *x)
 }

@@ -1,9 +1,9 @@
 //! Checks a domain AST into a [`Domain`], and resolves terms and conditions (shared with the
 //! problem checker).
 
+use super::signature::{self, Catalogue, Slot};
 use super::types::{builtin_id, Builtin, Ty, TypeTable};
 use super::*;
-use crate::builtins::{self, Slot};
 use crate::diagnostics::{codes, did_you_mean, plural, Diagnostic, Diagnostics, Label};
 use crate::model::lints;
 use crate::syntax::ast;
@@ -18,6 +18,8 @@ pub struct Scope<'a> {
 
 pub struct Checker<'d> {
     pub types: &'d TypeTable,
+    /// The providers declarations can be bound to.
+    pub catalogue: &'d Catalogue,
     pub variables: &'d [Variable],
     pub contracts: &'d [Contract],
     pub diags: &'d mut Diagnostics,
@@ -56,6 +58,7 @@ fn unknown(span: Span, kind: &str, name: &str, candidates: Vec<&str>) -> Diagnos
 impl<'d> Checker<'d> {
     pub fn new(
         types: &'d TypeTable,
+        catalogue: &'d Catalogue,
         variables: &'d [Variable],
         contracts: &'d [Contract],
         diags: &'d mut Diagnostics,
@@ -70,6 +73,7 @@ impl<'d> Checker<'d> {
         }
         Checker {
             types,
+            catalogue,
             variables,
             contracts,
             diags,
@@ -97,7 +101,7 @@ impl<'d> Checker<'d> {
                         n.span,
                         "type",
                         &n.name,
-                        self.types.names.iter().map(String::as_str).collect(),
+                        self.types.names().collect(),
                     ));
                     return None;
                 }
@@ -105,7 +109,18 @@ impl<'d> Checker<'d> {
         }
         out.sort_unstable();
         out.dedup();
-        Some(Ty(out))
+        let ty = Ty(out);
+        // Every member counts: `(either robot pose)` is neither an object nor a pose.
+        if let Some(why) = self.types.mixed_union(&ty) {
+            self.diags.push(
+                Diagnostic::error(codes::TYPE_MISMATCH, why, Label::new(t.span, "this union"))
+                    .with_help(
+                        "a union combines object types (and `none`); `pose` and `real` stand alone",
+                    ),
+            );
+            return None;
+        }
+        Some(ty)
     }
 
     pub fn params(&mut self, ps: &[ast::Param], what: &str) -> Option<Vec<(String, Ty, Span)>> {
@@ -184,7 +199,7 @@ impl<'d> Checker<'d> {
             let args = self.args(c, &v.signature, "state variable", v.span, scope)?;
             return Some((Term::Var(vi, args), v.value.clone()));
         }
-        if let Some(f) = builtins::function(&c.name.name) {
+        if let Some(f) = signature::function(&c.name.name) {
             let expected: Vec<(String, Ty)> = f
                 .params
                 .iter()
@@ -211,7 +226,7 @@ impl<'d> Checker<'d> {
             return None;
         }
         let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
-        cands.extend(builtins::FUNCTIONS.iter().map(|f| f.name));
+        cands.extend(signature::FUNCTIONS.iter().map(|f| f.name));
         self.diags.push(unknown(
             c.name.span,
             "state variable or function",
@@ -397,7 +412,7 @@ impl<'d> Checker<'d> {
                             &call.name.name,
                             self.contracts.iter().map(|k| k.name.as_str()).collect(),
                         );
-                        if d.help.is_none() && builtins::contract(&call.name.name).is_some() {
+                        if d.help.is_none() && self.catalogue.contract(&call.name.name).is_some() {
                             d = d.with_help(format!(
                                 "`{0}` is a contract provider: declare a contract bound to it, `(:contract NAME :parameters (...) :provider {0})`, and call that",
                                 call.name.name
@@ -449,16 +464,18 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
 /// The phases follow the order in which declarations can refer to each other: types, state
 /// variables (and their world bindings), contracts, samplers (which call contracts), actions
 /// (which call all of them); then the usage lints.
-pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
+pub fn check_domain(d: &ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let types = check_types(d, &mut diags);
     // Names whose declaration was rejected (the error is reported once, at the declaration).
     let mut rejected: HashSet<String> = HashSet::new();
-    let variables = check_variables(d, &types, &mut rejected, &mut diags);
-    let contracts = check_contracts(d, &types, &variables, &mut rejected, &mut diags);
-    let samplers = check_samplers(d, &types, &variables, &contracts, &mut rejected, &mut diags);
+    let variables = check_variables(d, &types, catalogue, &mut rejected, &mut diags);
+    let contracts = check_contracts(d, &types, catalogue, &variables, &mut rejected, &mut diags);
+    let samplers = check_samplers(
+        d, &types, catalogue, &variables, &contracts, &mut rejected, &mut diags,
+    );
     let actions = check_actions(
-        d, &types, &variables, &contracts, &samplers, rejected, &mut diags,
+        d, &types, catalogue, &variables, &contracts, &samplers, rejected, &mut diags,
     );
     lints::usage_lints(d, &contracts, &variables, &mut diags);
 
@@ -469,6 +486,7 @@ pub fn check_domain(d: &ast::Domain) -> (Option<Domain>, Diagnostics) {
         Some(Domain {
             name: d.name.name.clone(),
             name_span: d.name.span,
+            catalogue: catalogue.clone(),
             types,
             variables,
             contracts,
@@ -485,7 +503,7 @@ fn check_types(d: &ast::Domain, diags: &mut Diagnostics) -> TypeTable {
     let mut pending: Vec<&ast::TypeDecl> = d.types.iter().collect();
     for td in &pending {
         if let Some(existing) = types.lookup(&td.name.name) {
-            match types.spans[existing] {
+            match types.span(existing) {
                 Some(first) => diags.push(duplicate("type", &td.name.name, td.name.span, first)),
                 None => diags.push(Diagnostic::error(
                     codes::DUPLICATE,
@@ -503,10 +521,13 @@ fn check_types(d: &ast::Domain, diags: &mut Diagnostics) -> TypeTable {
     pending.retain(|td| {
         types
             .lookup(&td.name.name)
-            .is_some_and(|i| types.spans[i] == Some(td.name.span))
+            .is_some_and(|i| types.span(i) == Some(td.name.span))
     });
     for td in pending {
-        let id = types.lookup(&td.name.name).unwrap_or(0);
+        // Every pending name was added above.
+        let Some(id) = types.lookup(&td.name.name) else {
+            continue;
+        };
         if td.parent.names.len() != 1 {
             diags.push(Diagnostic::error(
                 codes::TYPE_MISMATCH,
@@ -532,13 +553,8 @@ fn check_types(d: &ast::Domain, diags: &mut Diagnostics) -> TypeTable {
                     ),
                 ))
             }
-            Some(p) => types.parent[id] = Some(p),
-            None => diags.push(unknown(
-                pn.span,
-                "type",
-                &pn.name,
-                types.names.iter().map(String::as_str).collect(),
-            )),
+            Some(p) => types.set_parent(id, p),
+            None => diags.push(unknown(pn.span, "type", &pn.name, types.names().collect())),
         }
     }
     types
@@ -549,12 +565,13 @@ fn check_types(d: &ast::Domain, diags: &mut Diagnostics) -> TypeTable {
 fn check_variables(
     d: &ast::Domain,
     types: &TypeTable,
+    catalogue: &Catalogue,
     rejected: &mut HashSet<String>,
     diags: &mut Diagnostics,
 ) -> Vec<Variable> {
     let mut variables: Vec<Variable> = vec![];
     {
-        let mut ck = Checker::new(types, &[], &[], diags);
+        let mut ck = Checker::new(types, catalogue, &[], &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for v in &d.variables {
             if let Some(first) = seen.get(v.name.name.as_str()) {
@@ -577,7 +594,7 @@ fn check_variables(
                 continue;
             };
             for (n, t, s) in &params {
-                if !ck.types.is_object_type(t.0[0]) {
+                if !ck.types.all_objects(t) {
                     ck.diags.push(Diagnostic::error(
                         codes::TYPE_MISMATCH,
                         format!(
@@ -627,13 +644,14 @@ fn check_variables(
 fn check_contracts(
     d: &ast::Domain,
     types: &TypeTable,
+    catalogue: &Catalogue,
     variables: &[Variable],
     rejected: &mut HashSet<String>,
     diags: &mut Diagnostics,
 ) -> Vec<Contract> {
     let mut contracts: Vec<Contract> = vec![];
     {
-        let mut ck = Checker::new(types, variables, &[], diags);
+        let mut ck = Checker::new(types, catalogue, variables, &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for c in &d.contracts {
             if let Some(first) = seen.get(c.name.name.as_str()) {
@@ -642,11 +660,11 @@ fn check_contracts(
                 continue;
             }
             seen.insert(&c.name.name, c.name.span);
-            let Some(sig) = builtins::contract(&c.provider.name) else {
+            let Some((provider, sig)) = catalogue.contract(&c.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &c.provider,
                     "contract",
-                    builtins::CONTRACTS.iter().map(|s| s.name).collect(),
+                    catalogue.contracts.iter().map(|s| s.name).collect(),
                 ));
                 rejected.insert(c.name.name.clone());
                 continue;
@@ -670,7 +688,8 @@ fn check_contracts(
             contracts.push(Contract {
                 name: c.name.name.clone(),
                 params: params.into_iter().map(|(n, t, _)| (n, t)).collect(),
-                provider: sig.kind,
+                provider,
+                sig,
                 span: c.name.span,
             });
         }
@@ -683,6 +702,7 @@ fn check_contracts(
 fn check_samplers(
     d: &ast::Domain,
     types: &TypeTable,
+    catalogue: &Catalogue,
     variables: &[Variable],
     contracts: &[Contract],
     rejected: &mut HashSet<String>,
@@ -690,7 +710,7 @@ fn check_samplers(
 ) -> Vec<Sampler> {
     let mut samplers: Vec<Sampler> = vec![];
     {
-        let mut ck = Checker::new(types, variables, contracts, diags);
+        let mut ck = Checker::new(types, catalogue, variables, contracts, diags);
         ck.rejected = std::mem::take(rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for s in &d.samplers {
@@ -700,11 +720,11 @@ fn check_samplers(
                 continue;
             }
             seen.insert(&s.name.name, s.name.span);
-            let Some(sig) = builtins::sampler(&s.provider.name) else {
+            let Some((provider, sig)) = catalogue.sampler(&s.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &s.provider,
                     "sampler",
-                    builtins::SAMPLERS.iter().map(|s| s.name).collect(),
+                    catalogue.samplers.iter().map(|s| s.name).collect(),
                 ));
                 ck.rejected.insert(s.name.name.clone());
                 continue;
@@ -767,7 +787,8 @@ fn check_samplers(
                 name: s.name.name.clone(),
                 inputs: inputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
                 outputs: outputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
-                provider: sig.kind,
+                provider,
+                sig,
                 certified,
                 span: s.name.span,
             });
@@ -781,6 +802,7 @@ fn check_samplers(
 fn check_actions(
     d: &ast::Domain,
     types: &TypeTable,
+    catalogue: &Catalogue,
     variables: &[Variable],
     contracts: &[Contract],
     samplers: &[Sampler],
@@ -789,7 +811,7 @@ fn check_actions(
 ) -> Vec<Action> {
     let mut actions: Vec<Action> = vec![];
     {
-        let mut ck = Checker::new(types, variables, contracts, diags);
+        let mut ck = Checker::new(types, catalogue, variables, contracts, diags);
         ck.rejected = rejected;
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for a in &d.actions {
@@ -812,7 +834,7 @@ fn check_actions(
 fn check_certificates(
     ck: &mut Checker,
     s: &ast::SamplerDecl,
-    sig: &builtins::SamplerSig,
+    sig: &signature::SamplerSig,
     inputs: &[(String, Ty, Span)],
     outputs: &[(String, Ty, Span)],
     contracts: &[Contract],
@@ -843,19 +865,20 @@ fn check_certificates(
                 _ => ok = false,
             }
         }
-        let kind = contracts[ci].provider;
+        let kind = contracts[ci].sig;
         let guaranteed = ok
             && sig
                 .certifies
                 .iter()
-                .any(|(k, sl)| *k == kind && *sl == slots.as_slice());
+                .any(|f| f.contract.name == kind.name && f.args == slots.as_slice());
         if !guaranteed {
             all_checked = false;
             let offers: Vec<String> = sig
                 .certifies
                 .iter()
-                .map(|(k, sl)| {
-                    let args: Vec<String> = sl
+                .map(|f| {
+                    let args: Vec<String> = f
+                        .args
                         .iter()
                         .map(|x| match x {
                             Slot::In(i) => inputs
@@ -868,8 +891,8 @@ fn check_certificates(
                                 .unwrap_or_default(),
                         })
                         .collect();
-                    let provider = builtins::contract_sig(*k).name;
-                    match contracts.iter().find(|c| c.provider == *k) {
+                    let provider = f.contract.name;
+                    match contracts.iter().find(|c| c.sig.name == provider) {
                         Some(c) => format!("`({} {})`", c.name, args.join(" ")),
                         None => format!(
                             "`(C {})` for a contract C bound to provider `{provider}`",
@@ -894,8 +917,7 @@ fn check_certificates(
                 ))
                 .with_note(format!(
                     "`{}` is bound to the `{}` contract provider",
-                    contracts[ci].name,
-                    builtins::contract_sig(kind).name
+                    contracts[ci].name, kind.name
                 ))
                 .with_help(format!(
                     "`{}` certifies only {}",
@@ -935,7 +957,7 @@ fn fact_text(c: &ast::Call) -> String {
 fn signature_fits(
     ck: &mut Checker,
     params: &[(String, Ty, Span)],
-    expected: &[(&str, crate::builtins::ArgType)],
+    expected: &[(&str, signature::ArgType)],
     name: &ast::Ident,
     provider: &ast::Ident,
     kind: &str,
@@ -1301,7 +1323,7 @@ fn check_effects(
                 &e.target.name.name,
                 ck.variables.iter().map(|v| v.name.as_str()).collect(),
             );
-            if builtins::function(&e.target.name.name).is_some()
+            if signature::function(&e.target.name.name).is_some()
                 || ck.contracts.iter().any(|c| c.name == e.target.name.name)
             {
                 d = Diagnostic::error(

@@ -39,7 +39,7 @@ use style::*;
 
 use crate::compile::steps::{classify_step, moved_bodies, StepKind};
 use crate::compile::{Config, Instance};
-use crate::contracts::{Mode, Providers};
+use crate::compile::{ContractContext, Mode};
 use crate::geometry::{Point, Polygon, Pose, SweepWorld};
 use crate::model::world::Role;
 use crate::model::{Cond, Term};

@@ -25,7 +25,7 @@ pub(super) struct Scene<'a> {
     pub(super) zmin: f64,
     pub(super) zmax: f64,
     pub(super) goal_objs: Vec<usize>,
-    pub(super) providers: Providers<'a>,
+    pub(super) providers: ContractContext<'a>,
     /// Body indices, lowest top first.
     pub(super) order: Vec<usize>,
     pub(super) overlay: Option<Overlay>,
@@ -142,7 +142,7 @@ impl<'a> Scene<'a> {
             zmin,
             zmax,
             goal_objs: goal_objects(inst),
-            providers: Providers::new(w, Mode::Global),
+            providers: ContractContext::new(w, Mode::Global),
             order,
             overlay: opts.overlay.clone(),
         }

@@ -1,6 +1,6 @@
 //! W0001 `uncertified-sampler-output`: one lint rule (see [`super`] for how rules are declared and run).
 
-use crate::builtins::Slot;
+use crate::model::signature::Slot;
 use crate::diagnostics::{codes, Diagnostic, Diagnostics, Label};
 use crate::model::types::Ty;
 use crate::model::Certified;

@@ -24,7 +24,7 @@ declare_lint! {
 pub fn check(c: &Contract, usage: &Usage, diags: &mut Diagnostics) {
     // Goal tests (e.g. `in-region`) are used by problems, which a domain cannot see.
     if !usage.called.contains(c.name.as_str())
-        && !crate::builtins::contract_sig(c.provider).goal_test
+        && !c.sig.goal_test
     {
         diags.push(Diagnostic::warning(
             RULE.code,

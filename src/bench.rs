@@ -14,33 +14,29 @@
 //! solved, the local mode plans [`DEFAULT_RETRIES`] more times with other planner seeds under
 //! the same limit; the success rate per obstacle count is successes / attempts over those
 //! retries (CSV rows with `protocol` = `retry`).
+//!
+//! Library code: sweeps, statistics, tables and figures return values or errors; the `c3c`
+//! binary parses the arguments, prints and chooses the exit code.
 
 use crate::compile::Instance;
 use crate::contracts::Mode;
-use crate::diagnostics::render_human;
+use crate::formats::bench as format;
 use crate::planning::{Options, Status};
 use crate::plots::{self, Figure, Scale, Series};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use serde::Serialize;
-use serde_json::{json, Value as Json};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 /// Local-mode retries per world the global mode solved (the paper's 10).
 pub const DEFAULT_RETRIES: usize = 10;
 /// Retry `k` (1, 2, ...) of world seed `s` plans with planner seed `RETRY_SEED_STRIDE * k + s`.
 pub const RETRY_SEED_STRIDE: u64 = 1_000_000;
-/// The `format` of `summary.json` and of `--json` output.
-pub const FORMAT: &str = "c3c-bench/1";
-
 /// The columns of `runs.csv`, in order.
 pub const CSV_HEADER: &str = "scenario,problem,obstacles,doorways,objects,seed,draw,planner_seed,mode,protocol,status,planning_time_s,node_expansions,time_per_expansion_s,samples,plan_length,plan_cost,valid";
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Scenario {
     Known,
     Doorways,
@@ -58,8 +54,7 @@ impl Scenario {
 }
 
 /// Why a run was made.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Protocol {
     /// One run per world, seed and mode: the runs behind the medians.
     Main,
@@ -90,15 +85,11 @@ pub fn status_name(s: Status) -> &'static str {
 }
 
 /// Where a run sits in a sweep: the scenario's parameters (or the problem, for files).
-#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Point {
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub doorways: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub objects: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub obstacles: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub problem: Option<String>,
 }
 
@@ -122,7 +113,7 @@ impl Point {
 }
 
 /// One planning run: one row of `runs.csv`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Run {
     pub scenario: Scenario,
     pub problem: String,
@@ -210,19 +201,20 @@ fn measure(
 
 /// Reads, checks and compiles a generated problem for the shipped Minitaur domain.
 pub fn compile_generated(name: &str, text: &str) -> Result<Instance, String> {
-    let src = crate::execution::replan::Source {
-        domain_name: "domains/minitaur.c3".into(),
-        domain_text: crate::MINITAUR_DOMAIN.into(),
-        problem_name: format!("{name}.c3"),
-        problem_text: text.into(),
-    };
-    crate::execution::replan::compile(&src)
-        .map(|(inst, _)| inst)
-        .map_err(|e| format!("generated problem `{name}` does not compile (a bug in c3c):\n{e}"))
+    let loaded = crate::driver::load_text(
+        ("domains/minitaur.c3", crate::MINITAUR_DOMAIN),
+        Some((&format!("{name}.c3"), text)),
+    );
+    loaded.instance().ok_or_else(|| {
+        format!(
+            "generated problem `{name}` does not compile (a bug in c3c):\n{}",
+            crate::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)
+        )
+    })
 }
 
 // ---------------------------------------------------------------------------------------------
-// Command line
+// Configuration
 
 /// Values of a sweep axis: a comma-separated list (`0,5,10`) or an inclusive range (`0..7`).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -263,127 +255,43 @@ pub fn parse_axis(s: &str) -> Result<Axis, String> {
     Ok(Axis(v))
 }
 
-/// Options shared by the sweeps.
-#[derive(Clone, Debug, clap::Args)]
-pub struct SweepArgs {
-    /// Worlds per point: seeds 0..N (world and planner seed) [default: 20; --quick: 3 for known, 2 for doorways]
-    #[arg(long, value_name = "N")]
+/// What is asked of a sweep before the defaults are applied (`None`: the default, which
+/// depends on `quick`).
+#[derive(Clone, Debug, Default)]
+pub struct SweepRequest {
+    /// Worlds per point: seeds 0..N (default 20; quick: 3 for known, 2 for doorways).
     pub seeds: Option<u64>,
-    /// Time limit per run, in seconds [default: 60; --quick: 5]
-    #[arg(long, value_name = "S")]
+    /// Time limit per run, s (default 60; quick: 5).
     pub timeout: Option<f64>,
-    /// A small configuration that finishes in about a minute on 2 cores (a subset of the axis, few seeds, a short limit); explicit options still win.
-    #[arg(long)]
+    /// A small configuration that finishes in about a minute on 2 cores.
     pub quick: bool,
-    /// Output directory [default: bench-out/SCENARIO, or bench-out/SCENARIO-quick with --quick]
-    #[arg(long, value_name = "DIR")]
+    /// Output directory (default `bench-out/SCENARIO`, or `bench-out/SCENARIO-quick`).
     pub out: Option<PathBuf>,
-    /// Parallel runs [default: all cores]
-    #[arg(long, value_name = "N")]
+    /// Parallel runs (default: all cores).
     pub jobs: Option<usize>,
-    /// No progress bar (it is also hidden when standard error is not a terminal).
-    #[arg(short, long)]
+    /// No progress bar.
     pub quiet: bool,
 }
 
-pub const SWEEP_HELP: &str = "\
-Outputs (in --out DIR):
-  runs.csv       one row per run: scenario, problem, obstacles, doorways, objects, seed, draw,
-                 planner_seed, mode, protocol (main | retry | redraw), status, planning_time_s,
-                 node_expansions, time_per_expansion_s, samples, plan_length, plan_cost, valid
-  summary.json   c3c-bench/1: configuration, medians and 5th/95th percentiles per point and
-                 mode over the solved main runs, the local mode's success rate (known)
-  *.png, *.svg   the figures
-  worlds/        every generated problem, to replay a run with `c3c plan`
-
-Exit codes:
-  0  the sweep ran (unsolved runs are data, not errors)
-  2  usage or output error
-  3  internal error: a plan failed re-validation, or a bug in c3c";
-
-/// `c3c bench known` and `c3c bench doorways`.
-#[derive(Clone, Debug, clap::Subcommand)]
-pub enum Sweep {
-    /// The known-environment experiment (paper, section 5.A): move a block among 0-20 random obstacles.
-    ///
-    /// Every (obstacle count, seed) world is planned in both contract modes. World `n`, `s` is
-    /// the first draw of `c3c gen known --obstacles n --seed s` that the global mode solves
-    /// within the time limit (planner seed `s`; draws it does not solve are `redraw` rows).
-    /// For every world the global mode solved, the local mode plans --retries more times with
-    /// planner seeds 1000000 * k + s: the local success rate is successes / attempts over those.
-    ///
-    /// Figures: known-time-per-expansion, known-expansions, known-planning-time (median and
-    /// 5th-95th percentile band per mode, over solved runs) and known-success-rate.
-    #[command(after_help = SWEEP_HELP)]
-    Known(KnownArgs),
-    /// The doorways experiment (paper, section 5.B): 1, 3 or 5 doorways, 0-7 movable objects.
-    ///
-    /// Every (doorways, objects, seed) world (`c3c gen doorways --doorways d --objects o --seed
-    /// s`) is planned in both contract modes with planner seed s.
-    ///
-    /// Figure: doorways-planning-time (median planning time over solved runs, one line per
-    /// doorway count and mode).
-    #[command(after_help = SWEEP_HELP)]
-    Doorways(DoorwaysArgs),
-    /// The unknown-environment scenario executed on the simulated Minitaur (paper, section 6.B):
-    /// seeded runs in both contract modes over the cases of Fig. 6 (no unknown obstacles, a few
-    /// the hallway survives, a row that blocks it); collisions, goal-reached rate, replans.
-    Unknown(crate::execution::bench::UnknownArgs),
-    /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
-    /// 20 familiar obstacles and sensed unknown ones.
-    Reactive(crate::execution::bench::ReactiveArgs),
-}
-
-#[derive(Clone, Debug, clap::Args)]
-pub struct KnownArgs {
-    /// Obstacle counts: a list or an inclusive range such as 0..20 [default: 0,5,10,15,20; --quick: 0,10,20]
-    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
-    pub obstacles: Option<Axis>,
-    /// Local-mode runs with other planner seeds on every world the global mode solved.
-    #[arg(long, default_value_t = DEFAULT_RETRIES, value_name = "N")]
-    pub retries: usize,
-    /// Draws of a world at most, until the global mode solves one.
-    #[arg(long, default_value_t = 20, value_name = "N")]
-    pub tries: u32,
-    #[command(flatten)]
-    pub common: SweepArgs,
-}
-
-#[derive(Clone, Debug, clap::Args)]
-pub struct DoorwaysArgs {
-    /// Doorway counts, among 1, 3 and 5 [default: 1,3,5]
-    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
-    pub doorways: Option<Axis>,
-    /// Movable-object counts, 0 to 7: a list or an inclusive range [default: 0..7; --quick: 0,1,3,5]
-    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
-    pub objects: Option<Axis>,
-    #[command(flatten)]
-    pub common: SweepArgs,
-}
-
 /// A resolved sweep configuration (quick defaults applied, values checked).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Config {
     pub scenario: Scenario,
     pub quick: bool,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub obstacles: Option<Vec<usize>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub doorways: Option<Vec<usize>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub objects: Option<Vec<usize>>,
     pub seeds: u64,
     pub timeout_s: f64,
     pub retries: usize,
     pub tries: u32,
+    /// Worker threads (0: one per core).
     pub jobs: usize,
-    #[serde(skip)]
     pub out: PathBuf,
-    #[serde(skip)]
     pub quiet: bool,
 }
 
-fn check_common(c: &SweepArgs, seeds: u64, timeout: f64) -> Result<(u64, f64), String> {
+fn check_common(c: &SweepRequest, seeds: u64, timeout: f64) -> Result<(u64, f64), String> {
     let seeds = c.seeds.unwrap_or(seeds);
     let timeout = c.timeout.unwrap_or(timeout);
     if seeds == 0 {
@@ -398,89 +306,83 @@ fn check_common(c: &SweepArgs, seeds: u64, timeout: f64) -> Result<(u64, f64), S
     Ok((seeds, timeout))
 }
 
-impl Sweep {
-    /// Applies the defaults (full or --quick) and checks the values.
-    pub fn config(&self) -> Result<Config, String> {
-        match self {
-            Sweep::Known(a) => {
-                let q = a.common.quick;
-                let (seeds, timeout) = check_common(
-                    &a.common,
-                    if q { 3 } else { 20 },
-                    if q { 5.0 } else { 60.0 },
-                )?;
-                let obstacles = match &a.obstacles {
-                    Some(Axis(v)) => v.clone(),
-                    None if q => vec![0, 10, 20],
-                    None => vec![0, 5, 10, 15, 20],
-                };
-                if let Some(n) = obstacles.iter().find(|n| **n > 200) {
-                    return Err(format!("--obstacles takes 0 to 200, not {n}"));
-                }
-                if a.tries == 0 {
-                    return Err("--tries must be at least 1".into());
-                }
-                Ok(Config {
-                    scenario: Scenario::Known,
-                    quick: q,
-                    obstacles: Some(obstacles),
-                    doorways: None,
-                    objects: None,
-                    seeds,
-                    timeout_s: timeout,
-                    retries: a.retries,
-                    tries: a.tries,
-                    jobs: a.common.jobs.unwrap_or(0),
-                    out: out_dir(&a.common, "known"),
-                    quiet: a.common.quiet,
-                })
-            }
-            Sweep::Doorways(a) => {
-                let q = a.common.quick;
-                let (seeds, timeout) = check_common(
-                    &a.common,
-                    if q { 2 } else { 20 },
-                    if q { 5.0 } else { 60.0 },
-                )?;
-                let doorways = a
-                    .doorways
-                    .as_ref()
-                    .map(|d| d.0.clone())
-                    .unwrap_or(vec![1, 3, 5]);
-                if let Some(d) = doorways.iter().find(|d| ![1, 3, 5].contains(*d)) {
-                    return Err(format!("--doorways takes 1, 3 or 5, not {d}"));
-                }
-                let objects = match &a.objects {
-                    Some(Axis(v)) => v.clone(),
-                    None if q => vec![0, 1, 3, 5],
-                    None => (0..=7).collect(),
-                };
-                if let Some(o) = objects.iter().find(|o| **o > 7) {
-                    return Err(format!("--objects takes 0 to 7, not {o}"));
-                }
-                Ok(Config {
-                    scenario: Scenario::Doorways,
-                    quick: q,
-                    obstacles: None,
-                    doorways: Some(doorways),
-                    objects: Some(objects),
-                    seeds,
-                    timeout_s: timeout,
-                    retries: 0,
-                    tries: 1,
-                    jobs: a.common.jobs.unwrap_or(0),
-                    out: out_dir(&a.common, "doorways"),
-                    quiet: a.common.quiet,
-                })
-            }
-            Sweep::Unknown(_) | Sweep::Reactive(_) => {
-                Err("`c3c bench unknown` and `c3c bench reactive` are not planning sweeps".into())
-            }
-        }
+/// The known-environment sweep: obstacle counts (`None`: the default axis), local-mode
+/// retries, draws per world at most; defaults applied and values checked.
+pub fn known_config(
+    obstacles: Option<&Axis>,
+    retries: usize,
+    tries: u32,
+    common: &SweepRequest,
+) -> Result<Config, String> {
+    let q = common.quick;
+    let (seeds, timeout) =
+        check_common(common, if q { 3 } else { 20 }, if q { 5.0 } else { 60.0 })?;
+    let obstacles = match obstacles {
+        Some(Axis(v)) => v.clone(),
+        None if q => vec![0, 10, 20],
+        None => vec![0, 5, 10, 15, 20],
+    };
+    if let Some(n) = obstacles.iter().find(|n| **n > 200) {
+        return Err(format!("--obstacles takes 0 to 200, not {n}"));
     }
+    if tries == 0 {
+        return Err("--tries must be at least 1".into());
+    }
+    Ok(Config {
+        scenario: Scenario::Known,
+        quick: q,
+        obstacles: Some(obstacles),
+        doorways: None,
+        objects: None,
+        seeds,
+        timeout_s: timeout,
+        retries,
+        tries,
+        jobs: common.jobs.unwrap_or(0),
+        out: out_dir(common, "known"),
+        quiet: common.quiet,
+    })
 }
 
-fn out_dir(c: &SweepArgs, scenario: &str) -> PathBuf {
+/// The doorways sweep: doorway and object counts (`None`: the default axes); defaults applied
+/// and values checked.
+pub fn doorways_config(
+    doorways: Option<&Axis>,
+    objects: Option<&Axis>,
+    common: &SweepRequest,
+) -> Result<Config, String> {
+    let q = common.quick;
+    let (seeds, timeout) =
+        check_common(common, if q { 2 } else { 20 }, if q { 5.0 } else { 60.0 })?;
+    let doorways = doorways.map(|d| d.0.clone()).unwrap_or(vec![1, 3, 5]);
+    if let Some(d) = doorways.iter().find(|d| ![1, 3, 5].contains(*d)) {
+        return Err(format!("--doorways takes 1, 3 or 5, not {d}"));
+    }
+    let objects = match objects {
+        Some(Axis(v)) => v.clone(),
+        None if q => vec![0, 1, 3, 5],
+        None => (0..=7).collect(),
+    };
+    if let Some(o) = objects.iter().find(|o| **o > 7) {
+        return Err(format!("--objects takes 0 to 7, not {o}"));
+    }
+    Ok(Config {
+        scenario: Scenario::Doorways,
+        quick: q,
+        obstacles: None,
+        doorways: Some(doorways),
+        objects: Some(objects),
+        seeds,
+        timeout_s: timeout,
+        retries: 0,
+        tries: 1,
+        jobs: common.jobs.unwrap_or(0),
+        out: out_dir(common, "doorways"),
+        quiet: common.quiet,
+    })
+}
+
+fn out_dir(c: &SweepRequest, scenario: &str) -> PathBuf {
     c.out.clone().unwrap_or_else(|| {
         PathBuf::from("bench-out").join(if c.quick {
             format!("{scenario}-quick")
@@ -687,7 +589,7 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
 }
 
 /// Median and 5th / 95th percentiles (NaN, written `null` in JSON, when there is no value).
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug)]
 pub struct Stat {
     pub median: f64,
     pub p5: f64,
@@ -705,9 +607,8 @@ impl Stat {
 }
 
 /// Statistics of one (point, mode) over its solved main runs.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Summary {
-    #[serde(flatten)]
     pub point: Point,
     pub mode: Mode,
     pub runs: usize,
@@ -768,7 +669,7 @@ pub fn summarize(runs: &[Run]) -> Vec<Summary> {
 
 /// The local mode's success rate at one obstacle count (retries on worlds the global mode
 /// solved), with a 95 % Wilson score interval.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct SuccessRate {
     pub obstacles: usize,
     /// Worlds at this obstacle count.
@@ -1153,8 +1054,28 @@ fn write_file(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
 }
 
-/// Runs a sweep and writes its outputs; returns the runs and the files written.
-pub fn run_sweep(cfg: &Config) -> Result<(Vec<Run>, Vec<PathBuf>), String> {
+/// What a sweep did: its runs and statistics, and the files it wrote.
+#[derive(Clone, Debug)]
+pub struct SweepOutcome {
+    pub runs: Vec<Run>,
+    pub summary: Vec<Summary>,
+    /// Known environment only.
+    pub success_rates: Vec<SuccessRate>,
+    /// Worker threads used.
+    pub jobs: usize,
+    pub wall_time_s: f64,
+    pub written: Vec<PathBuf>,
+}
+
+impl SweepOutcome {
+    /// Runs whose plan failed re-validation (a bug in c3c).
+    pub fn invalid_plans(&self) -> usize {
+        self.runs.iter().filter(|r| !r.valid).count()
+    }
+}
+
+/// Runs a sweep and writes its outputs (`runs.csv`, `summary.json`, the figures, the worlds).
+pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
     let worlds = cfg.out.join("worlds");
     std::fs::create_dir_all(&worlds)
         .map_err(|e| format!("cannot create `{}`: {e}", worlds.display()))?;
@@ -1191,165 +1112,197 @@ pub fn run_sweep(cfg: &Config) -> Result<(Vec<Run>, Vec<PathBuf>), String> {
             figure_files.push(p);
         }
     }
-    let count = |p: Protocol| runs.iter().filter(|r| r.protocol == p).count();
-    let mut config = serde_json::to_value(cfg).unwrap_or(Json::Null);
-    if let Some(c) = config.as_object_mut() {
-        c.insert("jobs".into(), json!(jobs));
-    }
-    let mut doc = json!({
-        "format": FORMAT,
-        "scenario": cfg.scenario.name(),
-        "c3c_version": env!("CARGO_PKG_VERSION"),
-        "config": config,
-        "wall_time_s": wall,
-        "runs": runs.len(),
-        "rows": {
-            "main": count(Protocol::Main),
-            "retry": count(Protocol::Retry),
-            "redraw": count(Protocol::Redraw),
-        },
-        "invalid_plans": runs.iter().filter(|r| !r.valid).count(),
-        "summary": sums,
-        "files": {
-            "csv": "runs.csv",
-            "worlds": "worlds/",
-            "figures": figure_files
-                .iter()
-                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-                .collect::<Vec<_>>(),
-        },
-    });
-    if cfg.scenario == Scenario::Known {
-        doc["config"]["retry_planner_seed"] = json!(format!(
-            "{RETRY_SEED_STRIDE} * k + seed, k = 1..={}",
-            cfg.retries
-        ));
-        doc["success_rate"] = json!(rates);
-    }
+    let mut outcome = SweepOutcome {
+        runs,
+        summary: sums,
+        success_rates: rates,
+        jobs,
+        wall_time_s: wall,
+        written: vec![],
+    };
+    let figure_names: Vec<String> = figure_files
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    let doc = sweep_document(cfg, &outcome, figure_names);
     let json_path = cfg.out.join("summary.json");
-    write_file(&json_path, &format!("{doc:#}\n"))?;
+    write_file(&json_path, &json_text(&doc)?)?;
     written.push(json_path);
     written.extend(figure_files);
+    outcome.written = written;
+    Ok(outcome)
+}
 
-    print!("{}", summary_table(&sums));
-    if cfg.scenario == Scenario::Known {
-        print!("\n{}", success_table(&rates));
+/// A document as pretty JSON with a final newline.
+pub fn json_text<T: serde::Serialize>(doc: &T) -> Result<String, String> {
+    serde_json::to_string_pretty(doc)
+        .map(|t| t + "\n")
+        .map_err(|e| format!("cannot write JSON: {e}"))
+}
+
+/// A number for JSON: `None` (written `null`) when it is not finite.
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn stat_doc(s: &Stat) -> format::Stat {
+    format::Stat {
+        median: finite(s.median),
+        p5: finite(s.p5),
+        p95: finite(s.p95),
     }
-    println!(
-        "\n{} runs on {jobs} thread(s) in {wall:.1} s; wrote {} files in {}",
-        runs.len(),
-        written.len(),
+}
+
+fn scenario_doc(s: Scenario) -> format::Scenario {
+    match s {
+        Scenario::Known => format::Scenario::Known,
+        Scenario::Doorways => format::Scenario::Doorways,
+        Scenario::Files => format::Scenario::Files,
+    }
+}
+
+fn summary_doc(s: &Summary) -> format::Summary {
+    format::Summary {
+        doorways: s.point.doorways,
+        mode: crate::driver::contracts_doc(s.mode),
+        node_expansions: stat_doc(&s.node_expansions),
+        objects: s.point.objects,
+        obstacles: s.point.obstacles,
+        plan_cost: stat_doc(&s.plan_cost),
+        plan_length: stat_doc(&s.plan_length),
+        planning_time_s: stat_doc(&s.planning_time_s),
+        problem: s.point.problem.clone(),
+        runs: s.runs,
+        samples: stat_doc(&s.samples),
+        solved: s.solved,
+        time_per_expansion_s: stat_doc(&s.time_per_expansion_s),
+    }
+}
+
+fn success_rate_doc(r: &SuccessRate) -> format::SuccessRate {
+    format::SuccessRate {
+        attempts: r.attempts,
+        obstacles: r.obstacles,
+        rate: finite(r.rate),
+        redraws: r.redraws,
+        successes: r.successes,
+        wilson_high: finite(r.wilson_high),
+        wilson_low: finite(r.wilson_low),
+        worlds: r.worlds,
+        worlds_solved_by_global: r.worlds_solved_by_global,
+    }
+}
+
+/// The `c3c-bench/1` summary of a sweep.
+pub fn sweep_document(cfg: &Config, outcome: &SweepOutcome, figures: Vec<String>) -> format::Bench {
+    let runs = &outcome.runs;
+    let count = |p: Protocol| runs.iter().filter(|r| r.protocol == p).count();
+    let known = cfg.scenario == Scenario::Known;
+    format::Bench::Sweep(Box::new(format::SweepSummary {
+        c3c_version: env!("CARGO_PKG_VERSION").into(),
+        config: format::SweepConfig {
+            doorways: cfg.doorways.clone(),
+            jobs: outcome.jobs,
+            objects: cfg.objects.clone(),
+            obstacles: cfg.obstacles.clone(),
+            quick: cfg.quick,
+            retries: cfg.retries,
+            retry_planner_seed: known
+                .then(|| format!("{RETRY_SEED_STRIDE} * k + seed, k = 1..={}", cfg.retries)),
+            scenario: scenario_doc(cfg.scenario),
+            seeds: cfg.seeds,
+            timeout_s: cfg.timeout_s,
+            tries: cfg.tries,
+        },
+        files: format::SweepFiles {
+            csv: "runs.csv".into(),
+            figures,
+            worlds: "worlds/".into(),
+        },
+        format: <format::Bench as crate::formats::Format>::FORMAT.into(),
+        invalid_plans: outcome.invalid_plans(),
+        rows: format::Rows {
+            main: count(Protocol::Main),
+            redraw: count(Protocol::Redraw),
+            retry: count(Protocol::Retry),
+        },
+        runs: runs.len(),
+        scenario: scenario_doc(cfg.scenario),
+        success_rate: known.then(|| outcome.success_rates.iter().map(success_rate_doc).collect()),
+        summary: outcome.summary.iter().map(summary_doc).collect(),
+        wall_time_s: outcome.wall_time_s,
+    }))
+}
+
+/// What the sweep prints: the summary table (and the success rates), then what it wrote.
+pub fn sweep_report(cfg: &Config, outcome: &SweepOutcome) -> String {
+    let mut out = summary_table(&outcome.summary);
+    if cfg.scenario == Scenario::Known {
+        out.push('\n');
+        out.push_str(&success_table(&outcome.success_rates));
+    }
+    let _ = writeln!(
+        out,
+        "\n{} runs on {} thread(s) in {:.1} s; wrote {} files in {}",
+        outcome.runs.len(),
+        outcome.jobs,
+        outcome.wall_time_s,
+        outcome.written.len(),
         cfg.out.display()
     );
-    Ok((runs, written))
+    out
 }
 
-/// `c3c bench known|doorways`: the whole command, exit code included.
-pub fn sweep_main(sweep: &Sweep) -> ExitCode {
-    match sweep {
-        Sweep::Unknown(a) => return crate::execution::bench::unknown_main(a),
-        Sweep::Reactive(a) => return crate::execution::bench::reactive_main(a),
-        _ => {}
-    }
-    let cfg = match sweep.config() {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    match run_sweep(&cfg) {
-        Ok((runs, _)) => {
-            if runs.iter().any(|r| !r.valid) {
-                eprintln!(
-                    "error: a plan failed re-validation (a bug in c3c; see `valid` in runs.csv)"
-                );
-                return ExitCode::from(3);
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-/// The form `c3c bench DOMAIN PROBLEM...`.
+/// The form `c3c bench DOMAIN PROBLEM...`, once the problems are compiled.
 #[derive(Clone, Debug)]
-pub struct FilesArgs {
-    pub domain: PathBuf,
-    pub problems: Vec<PathBuf>,
+pub struct FilesConfig {
     pub seeds: u64,
     /// One mode, or both.
     pub contracts: Option<Mode>,
+    /// Time limit per run, s.
     pub timeout: f64,
+    /// Parallel runs (default: all cores).
     pub jobs: Option<usize>,
-    pub csv: Option<PathBuf>,
-    pub json: Option<PathBuf>,
     pub quiet: bool,
 }
 
-/// `c3c bench DOMAIN PROBLEM...`: the whole command, exit code included.
-pub fn files_main(a: &FilesArgs) -> ExitCode {
-    if !(a.timeout.is_finite() && a.timeout > 0.0 && a.timeout < 1e7) {
-        eprintln!("error: --timeout must be a positive number of seconds");
-        return ExitCode::from(2);
+impl FilesConfig {
+    /// Checks the values.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.timeout.is_finite() && self.timeout > 0.0 && self.timeout < 1e7) {
+            return Err("--timeout must be a positive number of seconds".into());
+        }
+        if self.seeds == 0 || self.jobs == Some(0) {
+            return Err("--seeds and --jobs must be at least 1".into());
+        }
+        Ok(())
     }
-    if a.seeds == 0 || a.jobs == Some(0) {
-        eprintln!("error: --seeds and --jobs must be at least 1");
-        return ExitCode::from(2);
-    }
-    let modes: Vec<Mode> = match a.contracts {
+}
+
+/// Plans every (problem, mode, seed) of `insts` in parallel.
+pub fn files_bench(insts: &[Instance], cfg: &FilesConfig) -> Result<Vec<Run>, String> {
+    cfg.check()?;
+    let modes: Vec<Mode> = match cfg.contracts {
         Some(m) => vec![m],
         None => vec![Mode::Global, Mode::Local],
     };
-    let mut insts = vec![];
-    for p in &a.problems {
-        let loaded = crate::driver::load(&a.domain, Some(p));
-        match (loaded.has_errors(), loaded.domain, loaded.problem) {
-            (false, Some(d), Some(pr)) => insts.push(Instance::compile(d, pr)),
-            _ => {
-                let color = std::io::IsTerminal::is_terminal(&std::io::stderr());
-                eprint!(
-                    "{}",
-                    render_human(&loaded.diagnostics, &loaded.sources, color)
-                );
-                return ExitCode::from(2);
-            }
-        }
-    }
-    let pool = match worker_pool(a.jobs.unwrap_or(0)) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let pb = progress(0, "bench", a.quiet);
-    let timeout = Duration::from_secs_f64(a.timeout);
-    let runs = pool.install(|| files_runs(&insts, &modes, a.seeds, timeout, &pb));
+    let pool = worker_pool(cfg.jobs.unwrap_or(0))?;
+    let pb = progress(0, "bench", cfg.quiet);
+    let timeout = Duration::from_secs_f64(cfg.timeout);
+    let runs = pool.install(|| files_runs(insts, &modes, cfg.seeds, timeout, &pb));
     pb.finish_and_clear();
-    let sums = summarize(&runs);
-    print!("{}", summary_table(&sums));
-    if let Some(path) = &a.csv {
-        if let Err(e) = write_file(path, &csv(&runs)) {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    }
-    if let Some(path) = &a.json {
-        let doc = json!({"format": FORMAT, "scenario": "files", "seeds": a.seeds, "timeout_s": a.timeout, "summary": sums});
-        if let Err(e) = write_file(path, &format!("{doc:#}\n")) {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    }
-    if runs.iter().any(|r| !r.valid) {
-        eprintln!("error: a plan failed re-validation");
-        return ExitCode::from(3);
-    }
-    ExitCode::SUCCESS
+    Ok(runs)
+}
+
+/// The `c3c-bench/1` summary of `c3c bench DOMAIN PROBLEM...`.
+pub fn files_document(cfg: &FilesConfig, sums: &[Summary]) -> format::Bench {
+    format::Bench::Files(format::FilesSummary {
+        format: <format::Bench as crate::formats::Format>::FORMAT.into(),
+        scenario: format::Scenario::Files,
+        seeds: cfg.seeds,
+        summary: sums.iter().map(summary_doc).collect(),
+        timeout_s: cfg.timeout,
+    })
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! One diagnostic type for every phase (syntax, checking, compilation, lints), rendered as
 //! rustc-style text through miette or as JSON for editors and CI.
 
+use crate::formats::diagnostics as format;
 use crate::syntax::{SourceMap, Span};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -639,64 +640,45 @@ pub fn plural(n: usize, word: &str) -> String {
     }
 }
 
-#[derive(Serialize)]
-struct JsonLabel {
-    file: String,
-    line: usize,
-    column: usize,
-    end_line: usize,
-    end_column: usize,
-    message: String,
-}
-
-#[derive(Serialize)]
-struct JsonDiagnostic {
-    code: &'static str,
-    name: &'static str,
-    severity: Severity,
-    message: String,
-    location: Option<JsonLabel>,
-    related: Vec<JsonLabel>,
-    help: Option<String>,
-    notes: Vec<String>,
-}
-
-fn json_label(l: &Label, sources: &SourceMap) -> JsonLabel {
+fn json_label(l: &Label, sources: &SourceMap) -> format::Label {
     let (line, column) = sources.line_col(l.span.file, l.span.start);
     let (end_line, end_column) = sources.line_col(l.span.file, l.span.end);
-    JsonLabel {
+    format::Label {
+        column,
+        end_column,
+        end_line,
         file: sources
             .file(l.span.file)
             .map(|f| f.name.clone())
             .unwrap_or_default(),
         line,
-        column,
-        end_line,
-        end_column,
         message: l.message.clone(),
     }
 }
 
-/// Renders diagnostics as the `c3c-diagnostics/1` JSON document (see `docs/formats.md`).
-pub fn render_json(diags: &[Diagnostic], sources: &SourceMap) -> serde_json::Value {
-    let items: Vec<JsonDiagnostic> = diags
+/// The `c3c-diagnostics/1` document of `diags` (see `docs/formats.md`).
+pub fn render_json(diags: &[Diagnostic], sources: &SourceMap) -> format::Diagnostics {
+    let diagnostics = diags
         .iter()
-        .map(|d| JsonDiagnostic {
-            code: d.code.code,
-            name: d.code.name,
-            severity: d.severity,
-            message: d.message.clone(),
-            location: d.primary.as_ref().map(|l| json_label(l, sources)),
-            related: d.secondary.iter().map(|l| json_label(l, sources)).collect(),
+        .map(|d| format::Diagnostic {
+            code: d.code.code.into(),
             help: d.help.clone(),
+            location: d.primary.as_ref().map(|l| json_label(l, sources)),
+            message: d.message.clone(),
+            name: d.code.name.into(),
             notes: d.notes.clone(),
+            related: d.secondary.iter().map(|l| json_label(l, sources)).collect(),
+            severity: match d.severity {
+                Severity::Warning => format::Severity::Warning,
+                Severity::Error => format::Severity::Error,
+            },
         })
         .collect();
     let (errors, warnings) = counts(diags);
-    serde_json::json!({
-        "format": "c3c-diagnostics/1",
-        "errors": errors,
-        "warnings": warnings,
-        "diagnostics": items,
-    })
+    format::Diagnostics {
+        diagnostics,
+        errors,
+        format: <format::Diagnostics as crate::formats::Format>::FORMAT.into(),
+        warnings,
+    }
 }

@@ -1,18 +1,23 @@
-//! Ties the phases together: load files, read, check, compile, lint, plan, and print results.
-//! The command line (`main.rs`) only parses arguments and calls into here.
+//! The pipeline, from source text to a re-validated plan: read and check a domain and a
+//! problem held in a [`SourceMap`], compile, lint the instance, plan, re-validate; and the plan
+//! as a `c3c-plan/1` document or as text.
+//!
+//! Invariant: no file IO here. The caller (the `c3c` binary, a generator, a test) puts the
+//! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
 
 use crate::compile::relaxed::Relaxation;
 use crate::compile::{Instance, State, Value};
+use crate::contracts::Mode;
 use crate::diagnostics::{codes, Diagnostic, Label};
+use crate::formats::plan as format;
 use crate::model::problem::{check_problem, Problem};
-use crate::model::world::{ObjectKind, Role};
+use crate::model::world::Role;
 use crate::model::{check::check_domain, Domain};
-use crate::planning::{Options, Outcome, Planner, Status};
+use crate::planning::{Options, Outcome, Planner, Stats, Status};
 use crate::syntax::ast::File;
-use crate::syntax::{reader, SourceMap, Span};
-use serde_json::{json, Map, Value as Json};
+use crate::syntax::{reader, FileId, SourceMap};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// Everything known after loading and checking a domain and (optionally) a problem.
 pub struct Loaded {
@@ -26,84 +31,39 @@ impl Loaded {
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(|d| d.is_error())
     }
-}
 
-/// Largest input file accepted (bytes).
-pub const MAX_FILE_SIZE: u64 = 256 * 1024 * 1024;
-
-fn read_source(sources: &mut SourceMap, path: &Path) -> Result<usize, Box<Diagnostic>> {
-    let name = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| {
-        Box::new(Diagnostic::global(
-            codes::IO,
-            format!("cannot read `{name}`: {e}"),
-        ))
-    })?;
-    if meta.is_dir() {
-        return Err(Box::new(Diagnostic::global(
-            codes::IO,
-            format!("`{name}` is a directory, not a .c3 file"),
-        )));
-    }
-    if meta.len() > MAX_FILE_SIZE {
-        return Err(Box::new(Diagnostic::global(
-            codes::IO,
-            format!(
-                "`{name}` is {} bytes, more than the {MAX_FILE_SIZE} bytes c3c reads",
-                meta.len()
-            ),
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(|e| {
-        Box::new(Diagnostic::global(
-            codes::IO,
-            format!("cannot read `{name}`: {e}"),
-        ))
-    })?;
-    match String::from_utf8(bytes) {
-        Ok(text) => Ok(sources.add(name, text)),
-        Err(e) => {
-            // Keep a lossy copy of the text so that the diagnostic can show where the bad byte is
-            // (the prefix before it is valid UTF-8, so its offset is the same in the copy).
-            let at = e.utf8_error().valid_up_to();
-            let bytes = e.into_bytes();
-            let byte = bytes.get(at).copied().unwrap_or(0);
-            let text = String::from_utf8_lossy(&bytes).into_owned();
-            let id = sources.add(name.clone(), text);
-            let end = sources.files[id].text[at..]
-                .chars()
-                .next()
-                .map(|c| at + c.len_utf8())
-                .unwrap_or(at);
-            Err(Box::new(
-                Diagnostic::error(
-                    codes::IO,
-                    format!(
-                        "`{name}` is not UTF-8 text: invalid byte 0x{byte:02x} at byte offset {at}"
-                    ),
-                    Label::new(Span::new(id, at, end), "not UTF-8"),
-                )
-                .with_help("a .c3 file is plain text; is this a binary file?"),
-            ))
+    /// The compiled instance, when the domain and the problem were read and checked without
+    /// errors.
+    pub fn instance(&self) -> Option<Instance> {
+        if self.has_errors() {
+            return None;
+        }
+        match (&self.domain, &self.problem) {
+            (Some(d), Some(p)) => Some(Instance::compile(d.clone(), p.clone())),
+            _ => None,
         }
     }
 }
 
+/// A source given to [`load`]: its file in the source map, or the diagnostic saying why it
+/// could not be read.
+pub type Input = Result<FileId, Box<Diagnostic>>;
+
 fn read_as(
-    sources: &mut SourceMap,
-    path: &Path,
+    sources: &SourceMap,
+    input: Input,
     want_domain: bool,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<File> {
-    let id = match read_source(sources, path) {
+    let id = match input {
         Ok(id) => id,
         Err(d) => {
             diags.push(*d);
             return None;
         }
     };
-    let text = sources.files[id].text.clone();
-    match reader::read_file(id, &text) {
+    let file = sources.file(id)?;
+    match reader::read_file(id, &file.text) {
         Ok(f) => {
             let is_domain = matches!(f, File::Domain(_));
             if is_domain != want_domain {
@@ -117,7 +77,7 @@ fn read_as(
                         format!(
                             "expected {}, but `{}` defines {found}",
                             if want_domain { "a domain" } else { "a problem" },
-                            sources.files[id].name
+                            file.name
                         ),
                         Label::new(span, format!("{found} is defined here")),
                     )
@@ -136,12 +96,11 @@ fn read_as(
     }
 }
 
-/// Reads and checks a domain and, if given, a problem.
-pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
-    let mut sources = SourceMap::default();
+/// Reads and checks a domain and, if given, a problem, both held in `sources`.
+pub fn load(sources: SourceMap, domain: Input, problem: Option<Input>) -> Loaded {
     let mut diagnostics = vec![];
-    let dom_ast = read_as(&mut sources, domain_path, true, &mut diagnostics);
-    let prob_ast = problem_path.and_then(|p| read_as(&mut sources, p, false, &mut diagnostics));
+    let dom_ast = read_as(&sources, domain, true, &mut diagnostics);
+    let prob_ast = problem.and_then(|p| read_as(&sources, p, false, &mut diagnostics));
     let mut domain = None;
     if let Some(File::Domain(d)) = &dom_ast {
         let (m, diags) = check_domain(d);
@@ -173,6 +132,14 @@ pub fn load(domain_path: &Path, problem_path: Option<&Path>) -> Loaded {
         domain,
         problem,
     }
+}
+
+/// [`load`] of texts given with their names (`(name, text)`).
+pub fn load_text(domain: (&str, &str), problem: Option<(&str, &str)>) -> Loaded {
+    let mut sources = SourceMap::default();
+    let d = sources.add(domain.0, domain.1);
+    let p = problem.map(|(name, text)| sources.add(name, text));
+    load(sources, Ok(d), p.map(Ok))
 }
 
 /// Lints that need the compiled instance: goals the relaxation cannot reach and actions that
@@ -224,44 +191,55 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
 
 // ------------------------------------------------------------------------------- output
 
-fn pose_json(p: &crate::geometry::Pose) -> Json {
-    // On the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
+/// A pose on the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
+fn pose_doc(p: &crate::geometry::Pose) -> crate::formats::world::Pose {
     let r = |x: f64| (x * 1e9).round() / 1e9;
-    json!([r(p.x), r(p.y), r(p.theta)])
+    [r(p.x), r(p.y), r(p.theta)]
 }
 
-fn value_json(inst: &Instance, v: &Value) -> Json {
+fn value_doc(inst: &Instance, v: &Value) -> Option<format::Value> {
     match v {
-        Value::Unset | Value::None => Json::Null,
-        Value::Obj(o) => json!(inst.problem.objects[*o].0),
-        Value::Pose(p) => pose_json(p),
-        Value::Real(r) => json!(r),
+        Value::Unset | Value::None => None,
+        Value::Obj(o) => Some(format::Value::Object(inst.problem.objects[*o].0.clone())),
+        Value::Pose(p) => Some(format::Value::Pose(pose_doc(p))),
+        Value::Real(r) => Some(format::Value::Real(*r)),
     }
 }
 
-/// A state as `{"robot": {...}, "bodies": {...}, "variables": {...}}`.
-pub fn state_json(inst: &Instance, s: &State) -> Json {
+/// A state of `inst` as written in plans.
+pub fn state_doc(inst: &Instance, s: &State) -> format::State {
     let w = &inst.problem.world;
     let cfg = inst.config(s);
-    let mut bodies = Map::new();
+    let mut bodies = BTreeMap::new();
     for (b, body) in w.bodies.iter().enumerate() {
         if body.role == Role::Movable {
-            bodies.insert(body.name.clone(), json!({"pose": pose_json(&cfg.poses[b]), "on": cfg.on[b].map(|x| w.bodies[x].name.clone())}));
+            bodies.insert(
+                body.name.clone(),
+                format::BodyState {
+                    on: cfg.on[b].map(|x| w.bodies[x].name.clone()),
+                    pose: pose_doc(&cfg.poses[b]),
+                },
+            );
         }
     }
-    let mut vars = Map::new();
+    let mut variables = BTreeMap::new();
     for (g, gv) in inst.vars.iter().enumerate() {
         if inst.domain.variables[gv.var].world.is_none() {
-            vars.insert(gv.label.clone(), value_json(inst, &s.0[g]));
+            variables.insert(gv.label.clone(), value_doc(inst, &s.0[g]));
         }
     }
-    json!({
-        "robot": {"pose": pose_json(&cfg.robot), "on": w.bodies[cfg.robot_on].name, "holding": cfg.holding.map(|h| w.bodies[h].name.clone())},
-        "bodies": bodies,
-        "variables": vars,
-    })
+    format::State {
+        bodies,
+        robot: format::RobotState {
+            holding: cfg.holding.map(|h| w.bodies[h].name.clone()),
+            on: w.bodies[cfg.robot_on].name.clone(),
+            pose: pose_doc(&cfg.robot),
+        },
+        variables,
+    }
 }
 
+/// A planning run, for writing it.
 pub struct PlanRun<'a> {
     pub inst: &'a Instance,
     pub opts: &'a Options,
@@ -269,39 +247,109 @@ pub struct PlanRun<'a> {
     pub validation: &'a [String],
 }
 
-pub fn plan_json(run: &PlanRun) -> Json {
+/// The contract mode as written in the formats.
+pub fn contracts_doc(mode: Mode) -> format::Contracts {
+    match mode {
+        Mode::Global => format::Contracts::Global,
+        Mode::Local => format::Contracts::Local,
+    }
+}
+
+fn status_doc(status: Status) -> format::Status {
+    match status {
+        Status::Solved => format::Status::Solved,
+        Status::Unsolved => format::Status::Unsolved,
+        Status::Infeasible => format::Status::Infeasible,
+    }
+}
+
+fn stats_doc(s: &Stats, plan_length: usize) -> format::Stats {
+    let c = &s.contracts;
+    format::Stats {
+        contracts: format::ContractStats {
+            freespace_cache_hits: c.freespace_cache_hits,
+            freespace_computations: c.freespace_computations,
+            per_provider: c
+                .per_provider
+                .iter()
+                .map(|(k, n)| {
+                    let count = format::Count {
+                        calls: n.calls,
+                        successes: n.successes,
+                    };
+                    (k.clone(), count)
+                })
+                .collect(),
+            sweep_worlds: c.sweep_worlds,
+        },
+        generated: s.generated,
+        lazy_rejections: s.lazy_rejections,
+        node_expansions: s.node_expansions,
+        plan_cost: s.plan_cost,
+        plan_length,
+        planning_time_s: s.planning_time_s,
+        rounds: s.rounds,
+        samples: s.samples,
+        samples_per_key: s.samples_per_key,
+        samplers: s
+            .samplers
+            .iter()
+            .map(|(k, n)| {
+                let count = format::SamplerCount {
+                    calls: n.calls,
+                    drawn: n.drawn,
+                    returned: n.returned,
+                    successes: n.successes,
+                };
+                (k.clone(), count)
+            })
+            .collect(),
+        time_per_expansion_s: s.time_per_expansion_s,
+    }
+}
+
+/// The run as a `c3c-plan/1` document.
+pub fn plan_document(run: &PlanRun) -> format::Plan {
     let inst = run.inst;
-    let steps: Vec<Json> = run
+    let steps = run
         .outcome
         .steps
         .iter()
         .map(|st| {
             let ga = &inst.actions[st.action];
             let a = &inst.domain.actions[ga.action];
-            let mut args = Map::new();
-            for (p, v) in a.params.iter().zip(&st.params) {
-                args.insert(p.name.clone(), value_json(inst, v));
+            format::Step {
+                action: a.name.clone(),
+                args: a
+                    .params
+                    .iter()
+                    .zip(&st.params)
+                    .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
+                    .collect(),
+                cost: st.cost,
+                state: state_doc(inst, &st.state),
             }
-            json!({"action": a.name, "args": args, "cost": st.cost, "state": state_json(inst, &st.state)})
         })
         .collect();
-    let mut stats = serde_json::to_value(&run.outcome.stats).unwrap_or(Json::Null);
-    if let Some(m) = stats.as_object_mut() {
-        m.insert("plan_length".into(), json!(run.outcome.steps.len()));
+    format::Plan {
+        contracts: contracts_doc(run.opts.mode),
+        domain: inst.domain.name.clone(),
+        format: <format::Plan as crate::formats::Format>::FORMAT.into(),
+        initial: state_doc(inst, &inst.init),
+        problem: inst.problem.name.clone(),
+        reason: run.outcome.reason.clone(),
+        seed: run.opts.seed,
+        stats: stats_doc(&run.outcome.stats, run.outcome.steps.len()),
+        status: status_doc(run.outcome.status),
+        steps,
+        validated: run.outcome.status == Status::Solved && run.validation.is_empty(),
     }
-    json!({
-        "format": "c3c-plan/1",
-        "status": run.outcome.status,
-        "reason": run.outcome.reason,
-        "domain": inst.domain.name,
-        "problem": inst.problem.name,
-        "contracts": run.opts.mode.name(),
-        "seed": run.opts.seed,
-        "validated": run.outcome.status == Status::Solved && run.validation.is_empty(),
-        "stats": stats,
-        "initial": state_json(inst, &inst.init),
-        "steps": steps,
-    })
+}
+
+/// [`plan_document`] as a JSON value (for documents that embed plans).
+pub fn plan_json(run: &PlanRun) -> serde_json::Value {
+    // Serializing cannot fail: every map of the document has string keys.
+    serde_json::to_value(plan_document(run)).expect("a c3c-plan/1 document serializes")
 }
 
 fn fmt_value(inst: &Instance, v: &Value) -> String {
@@ -412,24 +460,4 @@ pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
         }
     }
     (outcome, errors)
-}
-
-/// The world of a problem, as `c3c-world/1`.
-pub fn world_json(p: &Problem) -> Json {
-    p.world.to_json(&p.name)
-}
-
-/// Names of objects by kind, for messages.
-pub fn object_kind_name(inst: &Instance, o: usize) -> &'static str {
-    match inst.problem.world.object_kind(o) {
-        Some(ObjectKind::Robot) => "robot",
-        Some(ObjectKind::Body(_)) => "body",
-        Some(ObjectKind::Region(_)) => "region",
-        None => "?",
-    }
-}
-
-/// A span-less placeholder for diagnostics about whole runs.
-pub fn no_span() -> Span {
-    Span::default()
 }

@@ -13,6 +13,7 @@ pub mod contracts;
 pub mod diagnostics;
 pub mod driver;
 pub mod execution;
+pub mod formats;
 pub mod geometry;
 pub mod model;
 pub mod planning;

@@ -176,41 +176,61 @@ pub fn known_attempt(obstacles: usize, seed: u64, attempt: u32) -> String {
     out.goal("(in-region block (pose block) goal-area)")
 }
 
-/// Whether the global planner solves a generated problem within `timeout`.
-pub fn solvable(problem: &str, timeout: std::time::Duration) -> bool {
-    let dir = std::env::temp_dir().join(format!("c3c-gen-{}", std::process::id()));
-    if std::fs::create_dir_all(&dir).is_err() {
-        return false;
-    }
-    let (d, p) = (dir.join("minitaur.c3"), dir.join("problem.c3"));
-    if std::fs::write(&d, crate::MINITAUR_DOMAIN).is_err() || std::fs::write(&p, problem).is_err() {
-        return false;
-    }
-    let loaded = crate::driver::load(&d, Some(&p));
-    let _ = std::fs::remove_dir_all(&dir);
-    let (Some(dom), Some(prob)) = (loaded.domain, loaded.problem) else {
-        return false;
+/// Why [`known_feasible`] returned no world.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenError {
+    #[error("no feasible world with {obstacles} obstacles for seed {seed} in {tries} draws")]
+    NoFeasibleWorld {
+        obstacles: usize,
+        seed: u64,
+        tries: u32,
+    },
+    /// A generated problem did not compile, or its plan failed re-validation.
+    #[error("{0} (this is a bug in c3c)")]
+    Internal(String),
+}
+
+/// Whether the global planner solves a generated problem within `timeout`; an error when the
+/// problem does not compile or the plan found fails re-validation (both bugs of c3c).
+pub fn solvable(problem: &str, timeout: std::time::Duration) -> Result<bool, GenError> {
+    let loaded = crate::driver::load_text(
+        ("domains/minitaur.c3", crate::MINITAUR_DOMAIN),
+        Some(("generated.c3", problem)),
+    );
+    let Some(inst) = loaded.instance() else {
+        return Err(GenError::Internal(format!(
+            "a generated problem does not compile:\n{}",
+            crate::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)
+        )));
     };
-    let inst = crate::compile::Instance::compile(dom, prob);
     let opts = crate::planning::Options {
         timeout: Some(timeout),
         ..Default::default()
     };
-    crate::driver::plan(&inst, &opts).0.status == crate::planning::Status::Solved
+    let (outcome, errors) = crate::driver::plan(&inst, &opts);
+    if !errors.is_empty() {
+        return Err(GenError::Internal(format!(
+            "the plan of a generated problem failed re-validation: {}",
+            errors.join("; ")
+        )));
+    }
+    Ok(outcome.status == crate::planning::Status::Solved)
 }
 
 /// A known-environment world that the global contract solves: redrawn until it is (at most
 /// `tries` draws). Returns the text and the number of draws.
-pub fn known_feasible(obstacles: usize, seed: u64, tries: u32) -> Result<(String, u32), String> {
+pub fn known_feasible(obstacles: usize, seed: u64, tries: u32) -> Result<(String, u32), GenError> {
     for attempt in 0..tries {
         let text = known_attempt(obstacles, seed, attempt);
-        if solvable(&text, std::time::Duration::from_secs(20)) {
+        if solvable(&text, std::time::Duration::from_secs(20))? {
             return Ok((text, attempt + 1));
         }
     }
-    Err(format!(
-        "no feasible world with {obstacles} obstacles for seed {seed} in {tries} draws"
-    ))
+    Err(GenError::NoFeasibleWorld {
+        obstacles,
+        seed,
+        tries,
+    })
 }
 
 /// The doorways scenario: walls with 1, 3 or 5 doorways and `objects` movable boxes at seven

@@ -7,29 +7,13 @@ use c3c::planning::{Options, Status};
 use std::path::Path;
 
 fn compile(domain: &str, problem: &str) -> Instance {
-    let dir = std::env::temp_dir().join(format!(
-        "c3c-pipeline-{}-{}",
-        std::process::id(),
-        fastrand_name(domain, problem)
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (d, p) = (dir.join("domain.c3"), dir.join("problem.c3"));
-    std::fs::write(&d, domain).unwrap();
-    std::fs::write(&p, problem).unwrap();
-    let loaded = c3c::driver::load(&d, Some(&p));
+    let loaded = c3c::driver::load_text(("domain.c3", domain), Some(("problem.c3", problem)));
     assert!(
         !loaded.has_errors(),
         "{}",
         c3c::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)
     );
     Instance::compile(loaded.domain.unwrap(), loaded.problem.unwrap())
-}
-
-fn fastrand_name(a: &str, b: &str) -> u64 {
-    use std::hash::{Hash, Hasher};
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    (a, b).hash(&mut h);
-    h.finish()
 }
 
 fn shipped(name: &str) -> String {
@@ -208,11 +192,10 @@ fn a_variable_read_only_by_the_goal_is_read() {
         "(:goal (= (on minitaur) goal))",
         "(:goal (= (last-released minitaur) cart))",
     );
-    let dir = std::env::temp_dir().join(format!("c3c-goal-read-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (d, p) = (dir.join("domain.c3"), dir.join("problem.c3"));
-    std::fs::write(&d, &domain).unwrap();
-    std::fs::write(&p, &problem).unwrap();
+    let (d, p) = (
+        ("domain.c3", domain.as_str()),
+        ("problem.c3", problem.as_str()),
+    );
     let never_read = |l: &c3c::driver::Loaded| {
         l.diagnostics
             .iter()
@@ -220,11 +203,11 @@ fn a_variable_read_only_by_the_goal_is_read() {
             .count()
     };
     assert_eq!(
-        never_read(&c3c::driver::load(&d, None)),
+        never_read(&c3c::driver::load_text(d, None)),
         1,
         "without a problem, nothing reads it"
     );
-    let with_problem = c3c::driver::load(&d, Some(&p));
+    let with_problem = c3c::driver::load_text(d, Some(p));
     assert!(!with_problem.has_errors());
     assert_eq!(never_read(&with_problem), 0, "the goal reads it");
 }

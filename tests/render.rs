@@ -63,7 +63,8 @@ fn read_json(p: &Path) -> Value {
 }
 
 fn toy() -> Instance {
-    let loaded = c3c::driver::load(Path::new(DOMAIN), Some(Path::new(TOY)));
+    let text = |p: &str| std::fs::read_to_string(p).expect("readable");
+    let loaded = c3c::driver::load_text((DOMAIN, &text(DOMAIN)), Some((TOY, &text(TOY))));
     assert!(!loaded.has_errors());
     Instance::compile(
         loaded.domain.expect("domain"),

@@ -24,39 +24,29 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-#[derive(Clone, Debug, clap::Args)]
+#[derive(Clone, Debug)]
 pub struct UnknownArgs {
     /// Runs per mode: seeds 0..N; seed s runs case s mod 3 (none, sparse, blocked).
-    #[arg(long, default_value_t = 102, value_name = "N")]
     pub seeds: u64,
     /// Only this contract mode (both by default).
-    #[arg(long, value_enum)]
     pub contracts: Option<Mode>,
     /// Planning time limit per (re)plan, seconds.
-    #[arg(long, default_value_t = 30.0)]
     pub timeout: f64,
     /// Parallel runs [default: all cores].
-    #[arg(long)]
     pub jobs: Option<usize>,
     /// Output directory: runs.csv and summary.json.
-    #[arg(long, default_value = "bench-out/unknown")]
     pub out: PathBuf,
-    #[arg(short, long)]
     pub quiet: bool,
 }
 
-#[derive(Clone, Debug, clap::Args)]
+#[derive(Clone, Debug)]
 pub struct ReactiveArgs {
     /// Control steps to time.
-    #[arg(long, default_value_t = 20000)]
     pub steps: usize,
     /// Familiar obstacles (boxes) in a 15 m x 15 m world.
-    #[arg(long, default_value_t = 20)]
     pub obstacles: usize,
     /// Sensed unknown cylinders near the robot's way.
-    #[arg(long, default_value_t = 5)]
     pub unknown: usize,
-    #[arg(long, default_value_t = 0)]
     pub seed: u64,
 }
 

@@ -218,7 +218,7 @@ pub fn random(world: &World, n: usize, seed: u64) -> Vec<Cylinder> {
 pub const HALLWAY: (Point, Point) = ([12.1, 3.5], [15.0, 11.0]);
 
 /// The cases of the paper's Fig. 6.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HallwayCase {
     /// No unknown obstacles.

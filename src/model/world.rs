@@ -2,6 +2,7 @@
 //! their own frame) with an SE(2) pose, the height z of their top and the support they stand
 //! on; the robot is a disk with jump limits.
 
+use crate::formats::world as format;
 use crate::geometry::{Polygon, Pose};
 use crate::syntax::Span;
 use serde::Serialize;
@@ -99,48 +100,48 @@ impl World {
         self.bodies.iter().position(|b| b.name == name)
     }
 
-    /// The `c3c-world/1` JSON document (see `docs/formats.md`).
-    pub fn to_json(&self, problem: &str) -> serde_json::Value {
-        let bodies: Vec<serde_json::Value> = self
-            .bodies
-            .iter()
-            .map(|b| {
-                serde_json::json!({
-                    "name": b.name,
-                    "role": b.role,
-                    "z": b.z,
-                    "on": b.on.map(|s| self.bodies[s].name.clone()),
-                    "pose": [b.pose.x, b.pose.y, b.pose.theta],
-                    "polygon": b.polygon.points,
-                })
-            })
-            .collect();
-        let regions: Vec<serde_json::Value> = self
-            .regions
-            .iter()
-            .map(|r| {
-                serde_json::json!({
-                    "name": r.name,
-                    "on": r.on.map(|s| self.bodies[s].name.clone()),
-                    "polygon": r.polygon.points,
-                })
-            })
-            .collect();
+    /// The `c3c-world/1` document of the world of problem `problem` (see `docs/formats.md`).
+    pub fn to_document(&self, problem: &str) -> format::World {
+        let name_of = |b: usize| self.bodies[b].name.clone();
+        let pose = |p: &crate::geometry::Pose| [p.x, p.y, p.theta];
         let r = &self.robot;
-        serde_json::json!({
-            "format": "c3c-world/1",
-            "problem": problem,
-            "robot": {
-                "name": r.name,
-                "radius": r.radius,
-                "max_jump_height": r.max_jump_height,
-                "max_jump_distance": r.max_jump_distance,
-                "pose": [r.pose.x, r.pose.y, r.pose.theta],
-                "on": self.bodies[r.on].name,
-                "holding": r.holding.map(|h| self.bodies[h].name.clone()),
+        format::World {
+            bodies: self
+                .bodies
+                .iter()
+                .map(|b| format::Body {
+                    name: b.name.clone(),
+                    on: b.on.map(name_of),
+                    polygon: b.polygon.points.clone(),
+                    pose: pose(&b.pose),
+                    role: match b.role {
+                        Role::Surface => format::Role::Surface,
+                        Role::Static => format::Role::Static,
+                        Role::Movable => format::Role::Movable,
+                    },
+                    z: b.z,
+                })
+                .collect(),
+            format: <format::World as crate::formats::Format>::FORMAT.into(),
+            problem: problem.into(),
+            regions: self
+                .regions
+                .iter()
+                .map(|g| format::Region {
+                    name: g.name.clone(),
+                    on: g.on.map(name_of),
+                    polygon: g.polygon.points.clone(),
+                })
+                .collect(),
+            robot: format::Robot {
+                holding: r.holding.map(name_of),
+                max_jump_distance: r.max_jump_distance,
+                max_jump_height: r.max_jump_height,
+                name: r.name.clone(),
+                on: name_of(r.on),
+                pose: pose(&r.pose),
+                radius: r.radius,
             },
-            "bodies": bodies,
-            "regions": regions,
-        })
+        }
     }
 }

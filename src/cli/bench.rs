@@ -1,0 +1,307 @@
+//! `c3c bench`: the paper's sweeps (`known`, `doorways`), the executed scenario (`unknown`),
+//! reactive timing (`reactive`), and planning statistics of problem files.
+
+use super::{internal_error, json_text, load_files, report, usage_error, Contracts};
+use c3c::bench::{self as lib, parse_axis, Axis, FilesConfig, SweepRequest};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// `c3c bench`: a sweep, or the form `c3c bench DOMAIN PROBLEM...`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    sweep: Option<Sweep>,
+    /// The domain, for the form `c3c bench DOMAIN PROBLEM...`.
+    #[arg(required = true)]
+    domain: Option<PathBuf>,
+    /// The problems, for the form `c3c bench DOMAIN PROBLEM...`.
+    #[arg(required = true)]
+    problems: Vec<PathBuf>,
+    /// Seeds 0..N.
+    #[arg(long, default_value_t = 20)]
+    seeds: u64,
+    /// Contract modes to run (both by default).
+    #[arg(long, value_enum)]
+    contracts: Option<Contracts>,
+    /// Time limit per run, in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    timeout: f64,
+    /// Parallel runs (all cores by default).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Write one CSV row per run to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the summary as JSON to this file.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// No progress bar (it is also hidden when standard error is not a terminal).
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// Options shared by the sweeps.
+#[derive(Clone, Debug, clap::Args)]
+pub struct SweepArgs {
+    /// Worlds per point: seeds 0..N (world and planner seed) [default: 20; --quick: 3 for known, 2 for doorways]
+    #[arg(long, value_name = "N")]
+    pub seeds: Option<u64>,
+    /// Time limit per run, in seconds [default: 60; --quick: 5]
+    #[arg(long, value_name = "S")]
+    pub timeout: Option<f64>,
+    /// A small configuration that finishes in about a minute on 2 cores (a subset of the axis, few seeds, a short limit); explicit options still win.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory [default: bench-out/SCENARIO, or bench-out/SCENARIO-quick with --quick]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Parallel runs [default: all cores]
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// No progress bar (it is also hidden when standard error is not a terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+impl From<&SweepArgs> for SweepRequest {
+    fn from(a: &SweepArgs) -> Self {
+        SweepRequest {
+            seeds: a.seeds,
+            timeout: a.timeout,
+            quick: a.quick,
+            out: a.out.clone(),
+            jobs: a.jobs,
+            quiet: a.quiet,
+        }
+    }
+}
+
+pub const SWEEP_HELP: &str = "\
+Outputs (in --out DIR):
+  runs.csv       one row per run: scenario, problem, obstacles, doorways, objects, seed, draw,
+                 planner_seed, mode, protocol (main | retry | redraw), status, planning_time_s,
+                 node_expansions, time_per_expansion_s, samples, plan_length, plan_cost, valid
+  summary.json   c3c-bench/1: configuration, medians and 5th/95th percentiles per point and
+                 mode over the solved main runs, the local mode's success rate (known)
+  *.png, *.svg   the figures
+  worlds/        every generated problem, to replay a run with `c3c plan`
+
+Exit codes:
+  0  the sweep ran (unsolved runs are data, not errors)
+  2  usage or output error
+  3  internal error: a plan failed re-validation, or a bug in c3c";
+
+/// `c3c bench known`, `doorways`, `unknown` and `reactive`.
+#[derive(Clone, Debug, clap::Subcommand)]
+pub enum Sweep {
+    /// The known-environment experiment (paper, section 5.A): move a block among 0-20 random obstacles.
+    ///
+    /// Every (obstacle count, seed) world is planned in both contract modes. World `n`, `s` is
+    /// the first draw of `c3c gen known --obstacles n --seed s` that the global mode solves
+    /// within the time limit (planner seed `s`; draws it does not solve are `redraw` rows).
+    /// For every world the global mode solved, the local mode plans --retries more times with
+    /// planner seeds 1000000 * k + s: the local success rate is successes / attempts over those.
+    ///
+    /// Figures: known-time-per-expansion, known-expansions, known-planning-time (median and
+    /// 5th-95th percentile band per mode, over solved runs) and known-success-rate.
+    #[command(after_help = SWEEP_HELP)]
+    Known(KnownArgs),
+    /// The doorways experiment (paper, section 5.B): 1, 3 or 5 doorways, 0-7 movable objects.
+    ///
+    /// Every (doorways, objects, seed) world (`c3c gen doorways --doorways d --objects o --seed
+    /// s`) is planned in both contract modes with planner seed s.
+    ///
+    /// Figure: doorways-planning-time (median planning time over solved runs, one line per
+    /// doorway count and mode).
+    #[command(after_help = SWEEP_HELP)]
+    Doorways(DoorwaysArgs),
+    /// The unknown-environment scenario executed on the simulated Minitaur (paper, section 6.B):
+    /// seeded runs in both contract modes over the cases of Fig. 6 (no unknown obstacles, a few
+    /// the hallway survives, a row that blocks it); collisions, goal-reached rate, replans.
+    Unknown(UnknownArgs),
+    /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
+    /// 20 familiar obstacles and sensed unknown ones.
+    Reactive(ReactiveArgs),
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct KnownArgs {
+    /// Obstacle counts: a list or an inclusive range such as 0..20 [default: 0,5,10,15,20; --quick: 0,10,20]
+    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
+    pub obstacles: Option<Axis>,
+    /// Local-mode runs with other planner seeds on every world the global mode solved.
+    #[arg(long, default_value_t = lib::DEFAULT_RETRIES, value_name = "N")]
+    pub retries: usize,
+    /// Draws of a world at most, until the global mode solves one.
+    #[arg(long, default_value_t = 20, value_name = "N")]
+    pub tries: u32,
+    #[command(flatten)]
+    pub common: SweepArgs,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct DoorwaysArgs {
+    /// Doorway counts, among 1, 3 and 5 [default: 1,3,5]
+    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
+    pub doorways: Option<Axis>,
+    /// Movable-object counts, 0 to 7: a list or an inclusive range [default: 0..7; --quick: 0,1,3,5]
+    #[arg(long, value_name = "LIST", value_parser = parse_axis)]
+    pub objects: Option<Axis>,
+    #[command(flatten)]
+    pub common: SweepArgs,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct UnknownArgs {
+    /// Runs per mode: seeds 0..N; seed s runs case s mod 3 (none, sparse, blocked).
+    #[arg(long, default_value_t = 102, value_name = "N")]
+    pub seeds: u64,
+    /// Only this contract mode (both by default).
+    #[arg(long, value_enum)]
+    pub contracts: Option<Contracts>,
+    /// Planning time limit per (re)plan, seconds.
+    #[arg(long, default_value_t = 30.0)]
+    pub timeout: f64,
+    /// Parallel runs [default: all cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output directory: runs.csv and summary.json.
+    #[arg(long, default_value = "bench-out/unknown")]
+    pub out: PathBuf,
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct ReactiveArgs {
+    /// Control steps to time.
+    #[arg(long, default_value_t = 20000)]
+    pub steps: usize,
+    /// Familiar obstacles (boxes) in a 15 m x 15 m world.
+    #[arg(long, default_value_t = 20)]
+    pub obstacles: usize,
+    /// Sensed unknown cylinders near the robot's way.
+    #[arg(long, default_value_t = 5)]
+    pub unknown: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    if let Some(sweep) = a.sweep {
+        return sweep_command(sweep);
+    }
+    let Some(domain) = a.domain else {
+        eprintln!(
+            "error: expected `c3c bench known|doorways ...` or `c3c bench DOMAIN PROBLEM...`"
+        );
+        return usage_error();
+    };
+    let cfg = FilesConfig {
+        seeds: a.seeds,
+        contracts: a.contracts.map(Into::into),
+        timeout: a.timeout,
+        jobs: a.jobs,
+        quiet: a.quiet,
+    };
+    if let Err(e) = cfg.check() {
+        eprintln!("error: {e}");
+        return usage_error();
+    }
+    let mut insts = vec![];
+    for p in &a.problems {
+        let loaded = load_files(&domain, Some(p));
+        match loaded.instance() {
+            Some(inst) => insts.push(inst),
+            None => {
+                report(&loaded);
+                return usage_error();
+            }
+        }
+    }
+    let runs = match lib::files_bench(&insts, &cfg) {
+        Ok(runs) => runs,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return usage_error();
+        }
+    };
+    let sums = lib::summarize(&runs);
+    print!("{}", lib::summary_table(&sums));
+    if let Some(path) = &a.csv {
+        if let Err(e) = std::fs::write(path, lib::csv(&runs)) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return usage_error();
+        }
+    }
+    if let Some(path) = &a.json {
+        let text = match json_text(&lib::files_document(&cfg, &sums)) {
+            Ok(t) => t,
+            Err(code) => return code,
+        };
+        if let Err(e) = std::fs::write(path, text) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return usage_error();
+        }
+    }
+    if runs.iter().any(|r| !r.valid) {
+        eprintln!("error: a plan failed re-validation");
+        return internal_error();
+    }
+    ExitCode::SUCCESS
+}
+
+fn sweep_command(sweep: Sweep) -> ExitCode {
+    let cfg = match &sweep {
+        Sweep::Known(a) => lib::known_config(
+            a.obstacles.as_ref(),
+            a.retries,
+            a.tries,
+            &(&a.common).into(),
+        ),
+        Sweep::Doorways(a) => {
+            lib::doorways_config(a.doorways.as_ref(), a.objects.as_ref(), &(&a.common).into())
+        }
+        Sweep::Unknown(a) => {
+            return c3c::execution::bench::unknown_main(&c3c::execution::bench::UnknownArgs {
+                seeds: a.seeds,
+                contracts: a.contracts.map(Into::into),
+                timeout: a.timeout,
+                jobs: a.jobs,
+                out: a.out.clone(),
+                quiet: a.quiet,
+            })
+        }
+        Sweep::Reactive(a) => {
+            return c3c::execution::bench::reactive_main(&c3c::execution::bench::ReactiveArgs {
+                steps: a.steps,
+                obstacles: a.obstacles,
+                unknown: a.unknown,
+                seed: a.seed,
+            })
+        }
+    };
+    let cfg = match cfg {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return usage_error();
+        }
+    };
+    match lib::run_sweep(&cfg) {
+        Ok(outcome) => {
+            print!("{}", lib::sweep_report(&cfg, &outcome));
+            if outcome.invalid_plans() > 0 {
+                eprintln!(
+                    "error: a plan failed re-validation (a bug in c3c; see `valid` in runs.csv)"
+                );
+                return internal_error();
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            usage_error()
+        }
+    }
+}

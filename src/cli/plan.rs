@@ -1,0 +1,107 @@
+//! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
+
+use super::{internal_error, json_text, load_instance, usage_error, write_output, Contracts};
+use c3c::driver;
+use c3c::planning::{Options, Status};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+#[derive(Clone, Copy, clap::ValueEnum, PartialEq)]
+pub enum PlanFormat {
+    Text,
+    Json,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    domain: PathBuf,
+    problem: PathBuf,
+    /// Contract provider for motion and pushing: global (freespace components) or local (straight-line sweeps).
+    #[arg(long, value_enum, default_value = "global")]
+    contracts: Contracts,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Planning time limit in seconds.
+    #[arg(long, default_value_t = 60.0)]
+    timeout: f64,
+    /// Stop after drawing this many samples in all.
+    #[arg(long)]
+    max_samples: Option<u64>,
+    /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
+    #[arg(long, default_value_t = 16)]
+    initial_samples: usize,
+    /// Print every node expansion to standard error.
+    #[arg(long)]
+    trace: bool,
+    /// Heuristic weight w in f = g + w h.
+    #[arg(long, default_value_t = 2.0)]
+    weight: f64,
+    #[arg(long, value_enum, default_value = "text")]
+    format: PlanFormat,
+    /// Write the plan to this file instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    let timeout_ok = a.timeout.is_finite() && a.timeout > 0.0;
+    let weight_ok = a.weight.is_finite() && a.weight >= 0.0;
+    if !timeout_ok || !weight_ok || a.initial_samples == 0 {
+        eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
+        return usage_error();
+    }
+    let inst = match load_instance(&a.domain, &a.problem) {
+        Ok(inst) => inst,
+        Err(code) => return code,
+    };
+    let opts = Options {
+        mode: a.contracts.into(),
+        seed: a.seed,
+        timeout: Some(Duration::from_secs_f64(a.timeout)),
+        max_samples: a.max_samples,
+        initial_samples: a.initial_samples,
+        weight: a.weight,
+        trace: a.trace,
+        ..Options::default()
+    };
+    let (outcome, validation) = driver::plan(&inst, &opts);
+    let run = driver::PlanRun {
+        inst: &inst,
+        opts: &opts,
+        outcome: &outcome,
+        validation: &validation,
+    };
+    let text = match a.format {
+        PlanFormat::Text => driver::plan_text(&run),
+        PlanFormat::Json => match json_text(&driver::plan_document(&run)) {
+            Ok(t) => t,
+            Err(code) => return code,
+        },
+    };
+    if let Err(code) = write_output(a.output.as_deref(), &text) {
+        return code;
+    }
+    if !validation.is_empty() {
+        // The plan found failed re-validation: written as unsolved, and a bug in c3c.
+        eprintln!(
+            "error: internal error: the plan found failed re-validation (this is a bug in c3c): {}",
+            validation.join("; ")
+        );
+        return internal_error();
+    }
+    if outcome.status == Status::Solved {
+        return ExitCode::SUCCESS;
+    }
+    if a.output.is_some() || a.format == PlanFormat::Json {
+        eprintln!(
+            "{}: {}",
+            match outcome.status {
+                Status::Infeasible => "infeasible",
+                _ => "unsolved",
+            },
+            outcome.reason.clone().unwrap_or_default()
+        );
+    }
+    ExitCode::from(1)
+}

@@ -1347,6 +1347,89 @@ mod tests {
         assert_eq!(csv_field("plain"), "plain");
     }
 
+    fn run(mode: Mode, protocol: Protocol, status: Status, expansions: u64) -> Run {
+        Run {
+            scenario: Scenario::Known,
+            problem: "known-3-0".into(),
+            obstacles: Some(3),
+            doorways: None,
+            objects: None,
+            seed: 0,
+            draw: Some(1),
+            planner_seed: 0,
+            mode,
+            protocol,
+            status,
+            planning_time_s: 0.5,
+            node_expansions: expansions,
+            time_per_expansion_s: 0.5 / expansions as f64,
+            samples: 100,
+            plan_length: 4,
+            plan_cost: 5.25,
+            valid: true,
+        }
+    }
+
+    /// The summary of a sweep reads back as itself, missing statistics (`null`) included, and
+    /// is written with sorted keys.
+    #[test]
+    fn bench_documents_read_back() {
+        let runs = vec![
+            run(Mode::Global, Protocol::Main, Status::Solved, 10),
+            run(Mode::Local, Protocol::Main, Status::Unsolved, 7),
+            run(Mode::Local, Protocol::Retry, Status::Solved, 9),
+        ];
+        let cfg = Config {
+            scenario: Scenario::Known,
+            quick: true,
+            obstacles: Some(vec![3]),
+            doorways: None,
+            objects: None,
+            seeds: 1,
+            timeout_s: 5.0,
+            retries: 1,
+            tries: 1,
+            jobs: 1,
+            out: PathBuf::from("out"),
+            quiet: true,
+        };
+        let outcome = SweepOutcome {
+            summary: summarize(&runs),
+            success_rates: success_rates(&runs),
+            runs,
+            jobs: 1,
+            wall_time_s: 1.5,
+            written: vec![],
+        };
+        let docs = [
+            sweep_document(&cfg, &outcome, vec!["known-expansions.svg".into()]),
+            files_document(
+                &FilesConfig {
+                    seeds: 1,
+                    contracts: None,
+                    timeout: 5.0,
+                    jobs: None,
+                    quiet: true,
+                },
+                &outcome.summary,
+            ),
+        ];
+        for doc in docs {
+            let text = json_text(&doc).unwrap_or_default();
+            let value: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+            assert_eq!(
+                text,
+                format!("{value:#}\n"),
+                "fields not in alphabetical order"
+            );
+            let back: format::Bench = serde_json::from_str(&text).expect("reads back");
+            assert_eq!(back, doc);
+        }
+        let local = &outcome.summary[1];
+        assert_eq!(local.mode, Mode::Local);
+        assert!(summary_doc(local).node_expansions.median.is_none());
+    }
+
     #[test]
     fn generated_problems_compile() {
         assert!(compile_generated("k", &crate::scenarios::known_environment(3, 0)).is_ok());

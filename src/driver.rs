@@ -461,3 +461,84 @@ pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
     }
     (outcome, errors)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::de::DeserializeOwned;
+    use serde::Serialize;
+
+    fn toy() -> Loaded {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/toy.c3");
+        let text = std::fs::read_to_string(path).expect("problems/toy.c3 is readable");
+        load_text(
+            ("domains/minitaur.c3", crate::MINITAUR_DOMAIN),
+            Some(("problems/toy.c3", &text)),
+        )
+    }
+
+    /// A document reads back as itself, and it is written with sorted keys (as the formats
+    /// always were): declaration order is alphabetical order.
+    fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(doc: &T) {
+        let text = serde_json::to_string_pretty(doc).expect("serializes");
+        let back: T = serde_json::from_str(&text).expect("reads back");
+        assert_eq!(&back, doc);
+        let sorted = serde_json::to_value(doc).expect("to a value");
+        assert_eq!(
+            text,
+            format!("{sorted:#}"),
+            "fields not in alphabetical order"
+        );
+    }
+
+    #[test]
+    fn plan_world_and_diagnostics_documents_read_back() {
+        let loaded = toy();
+        let inst = loaded.instance().expect("toy compiles");
+        let opts = Options {
+            max_samples: Some(20_000),
+            ..Options::default()
+        };
+        let (outcome, validation) = plan(&inst, &opts);
+        assert_eq!(outcome.status, Status::Solved);
+        let doc = plan_document(&PlanRun {
+            inst: &inst,
+            opts: &opts,
+            outcome: &outcome,
+            validation: &validation,
+        });
+        assert!(doc.validated && !doc.steps.is_empty());
+        round_trip(&doc);
+        let problem = loaded.problem.as_ref().expect("toy is checked");
+        round_trip(&problem.world.to_document(&problem.name));
+
+        let broken = load_text(("d.c3", "(define (domain d) (:types x - nothing))"), None);
+        let diags = crate::diagnostics::render_json(&broken.diagnostics, &broken.sources);
+        assert!(diags.errors > 0 && diags.diagnostics[0].location.is_some());
+        round_trip(&diags);
+    }
+
+    #[test]
+    fn a_document_of_another_format_is_refused() {
+        let loaded = toy();
+        let problem = loaded.problem.as_ref().expect("toy is checked");
+        let mut world =
+            serde_json::to_value(problem.world.to_document(&problem.name)).expect("to a value");
+        world["format"] = "c3c-plan/1".into();
+        let err =
+            serde_json::from_value::<crate::formats::world::World>(world).expect_err("refused");
+        assert!(err.to_string().contains("not `c3c-world/1`"), "{err}");
+    }
+
+    #[test]
+    fn files_are_read_by_the_caller() {
+        let mut sources = SourceMap::default();
+        let d = sources.add("d.c3", crate::MINITAUR_DOMAIN);
+        let unreadable = Box::new(Diagnostic::global(codes::IO, "cannot read `p.c3`"));
+        let loaded = load(sources, Ok(d), Some(Err(unreadable)));
+        assert!(loaded.domain.is_some() && loaded.problem.is_none());
+        assert_eq!(loaded.diagnostics.len(), 1);
+        assert_eq!(loaded.diagnostics[0].code, codes::IO);
+        assert!(loaded.instance().is_none());
+    }
+}

@@ -131,12 +131,12 @@ pub struct Stats {
     pub planning_time_s: f64,
     /// Search rounds (samples per key double between rounds).
     pub rounds: u32,
+    /// Per domain sampler name.
+    pub samplers: BTreeMap<String, SamplerCount>,
     /// Candidate poses drawn by all samplers.
     pub samples: u64,
     /// Samples per sampler key in the last round.
     pub samples_per_key: usize,
-    /// Per domain sampler name.
-    pub samplers: BTreeMap<String, SamplerCount>,
     /// `planning_time_s / node_expansions` (0 without expansions).
     pub time_per_expansion_s: f64,
 }

@@ -88,14 +88,6 @@ impl World {
             None
         }
     }
-    pub fn object_name(&self, o: usize) -> &str {
-        match self.object_kind(o) {
-            Some(ObjectKind::Robot) => &self.robot.name,
-            Some(ObjectKind::Body(b)) => &self.bodies[b].name,
-            Some(ObjectKind::Region(r)) => &self.regions[r].name,
-            None => "?",
-        }
-    }
     pub fn body_index(&self, name: &str) -> Option<usize> {
         self.bodies.iter().position(|b| b.name == name)
     }

@@ -4,7 +4,9 @@
 //! [`compile`] (grounded instance) → [`planning`] (lazy weighted A* over sampled parameters) →
 //! [`validate`] (replay before printing) → [`execution`] (a simulated Minitaur runs the plan with
 //! the [`reactive`] layer, senses unknown obstacles and replans). [`geometry`], [`contracts`] and
-//! [`samplers`] are their own layers; [`driver`] ties the phases together for the command line.
+//! [`samplers`] are their own layers; [`driver`] is the pipeline from source text to a
+//! re-validated plan, and [`formats`] holds the serde types of the JSON documents. The core
+//! does no file IO: the `c3c` binary reads the files.
 
 pub mod bench;
 pub mod builtins;

@@ -31,7 +31,6 @@ pub enum Scenario {
 
 /// `summary.json` of `c3c bench known|doorways`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct SweepSummary {
     /// The version of c3c that ran the sweep.
     pub c3c_version: String,
@@ -59,7 +58,6 @@ pub struct SweepSummary {
 
 /// The `--json` summary of `c3c bench DOMAIN PROBLEM...`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct FilesSummary {
     /// Always `"c3c-bench/1"`.
     #[serde(deserialize_with = "super::check_format::<_, Bench>")]
@@ -76,7 +74,6 @@ pub struct FilesSummary {
 
 /// The resolved configuration of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct SweepConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub doorways: Option<Vec<usize>>,
@@ -100,7 +97,6 @@ pub struct SweepConfig {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct SweepFiles {
     /// `runs.csv`.
     pub csv: String,
@@ -111,7 +107,6 @@ pub struct SweepFiles {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Rows {
     pub main: usize,
     pub redraw: usize,
@@ -120,7 +115,6 @@ pub struct Rows {
 
 /// Median and 5th / 95th percentiles; `null` without values.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Stat {
     pub median: Option<f64>,
     pub p5: Option<f64>,
@@ -130,7 +124,6 @@ pub struct Stat {
 /// Statistics of one (point, mode) over its solved `main` runs. The point is given by the
 /// fields of its scenario: `obstacles`, `doorways` and `objects`, or `problem`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Summary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub doorways: Option<usize>,
@@ -155,7 +148,6 @@ pub struct Summary {
 
 /// The local mode's success rate at one obstacle count, with a 95 % Wilson score interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct SuccessRate {
     /// Local-mode retries.
     pub attempts: usize,

@@ -5,7 +5,6 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Diagnostics {
     /// Every diagnostic, in the order found.
     pub diagnostics: Vec<Diagnostic>,
@@ -31,7 +30,6 @@ pub enum Severity {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Diagnostic {
     /// The stable code, `E0100` or `W0001` (see `docs/lints.md`).
     pub code: String,
@@ -49,7 +47,6 @@ pub struct Diagnostic {
 
 /// A labelled range of a source file; lines and columns count from 1, columns in characters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Label {
     pub column: usize,
     pub end_column: usize,

@@ -8,7 +8,6 @@ use std::collections::BTreeMap;
 
 /// A planning outcome: status, the plan's steps with the state after each, and statistics.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// The contract mode of `motion` and `carry`.
     pub contracts: Contracts,
@@ -70,7 +69,6 @@ pub enum Value {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Step {
     /// The action's name.
     pub action: String,
@@ -83,7 +81,6 @@ pub struct Step {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct State {
     /// One entry per movable body, keyed by name.
     pub bodies: BTreeMap<String, BodyState>,
@@ -93,7 +90,6 @@ pub struct State {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct BodyState {
     /// The body it stands on.
     pub on: Option<String>,
@@ -102,7 +98,6 @@ pub struct BodyState {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct RobotState {
     /// The movable body it holds.
     pub holding: Option<String>,
@@ -114,7 +109,6 @@ pub struct RobotState {
 
 /// Search statistics.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Stats {
     pub contracts: ContractStats,
     /// Successors generated.
@@ -142,7 +136,6 @@ pub struct Stats {
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct ContractStats {
     /// Freespace lookups served from the cache.
     pub freespace_cache_hits: u64,
@@ -155,14 +148,12 @@ pub struct ContractStats {
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Count {
     pub calls: u64,
     pub successes: u64,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct SamplerCount {
     /// Times the search asked the sampler for samples.
     pub calls: u64,

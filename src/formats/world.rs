@@ -12,7 +12,6 @@ pub type Pose = [f64; 3];
 /// The world of a problem: the robot, the bodies and the regions, in the world frame except
 /// for polygons (body and region frames).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct World {
     /// Every body, in declaration order.
     pub bodies: Vec<Body>,
@@ -44,7 +43,6 @@ pub enum Role {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Body {
     pub name: String,
     /// Its support (`null` for surfaces).
@@ -59,7 +57,6 @@ pub struct Body {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Region {
     pub name: String,
     /// The body given with `:on` (`null` without).
@@ -69,7 +66,6 @@ pub struct Region {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct Robot {
     /// The movable body it holds at the start.
     pub holding: Option<String>,

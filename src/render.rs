@@ -21,7 +21,8 @@
 
 use crate::compile::{Config, Instance};
 use crate::contracts::{Mode, Providers};
-use crate::geometry::{Point, Polygon, Pose, SweepWorld};
+use crate::geometry::hull::convex_hull;
+use crate::geometry::{Point, Polygon, Pose, SweepWorld, Vec2};
 use crate::model::world::Role;
 use crate::model::{Cond, Term};
 use serde_json::Value as Json;
@@ -292,20 +293,12 @@ fn read_plan_view(inst: &Instance, plan: &Json) -> Result<PlanView, String> {
 
 // ------------------------------------------------------------------------------ routes
 
-fn cross(o: Point, a: Point, b: Point) -> f64 {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
-
 /// The point halfway along a polyline.
 fn halfway(pts: &[Point]) -> Point {
-    let total: f64 = pts.windows(2).map(|w| dist(w[0], w[1])).sum();
+    let total: f64 = pts.windows(2).map(|w| w[0].dist(w[1])).sum();
     let mut left = total / 2.0;
     for w in pts.windows(2) {
-        let l = dist(w[0], w[1]);
+        let l = w[0].dist(w[1]);
         if l >= left && l > 0.0 {
             let t = left / l;
             return [
@@ -364,33 +357,6 @@ fn poly_path(points: &[Point]) -> String {
     let mut d = String::new();
     ring_path(points, &mut d);
     d.trim_end().to_string()
-}
-
-/// Convex hull (Andrew's monotone chain), counter-clockwise.
-fn hull(mut pts: Vec<Point>) -> Vec<Point> {
-    pts.retain(|p| p[0].is_finite() && p[1].is_finite());
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let mut h: Vec<Point> = vec![];
-    for pass in 0..2 {
-        let start = h.len();
-        let it: Box<dyn Iterator<Item = &Point>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in it {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], p) <= 0.0 {
-                h.pop();
-            }
-            h.push(p);
-        }
-        h.pop();
-    }
-    h
 }
 
 /// Interpolated colour of a height: light sand (lowest) to slate blue (highest).
@@ -1172,7 +1138,7 @@ impl<'a> Scene<'a> {
                     let mut all = p0.points.clone();
                     all.extend(p1.points.iter().copied());
                     swept.append(
-                        path(poly_path(&hull(all)))
+                        path(poly_path(&convex_hull(&all)))
                             .set("fill", C_PUSH)
                             .set("fill-opacity", 0.1)
                             .set("stroke", C_PUSH)
@@ -1197,7 +1163,7 @@ impl<'a> Scene<'a> {
                 }
             }
             let (a, b) = (s.before.robot.xy(), s.after.robot.xy());
-            let len = dist(a, b);
+            let len = a.dist(b);
             // Walks (alone or to grasp or after a release) in the walk colour.
             let line = match kind {
                 Kind::Grasp | Kind::Release => Kind::Move,

@@ -36,7 +36,8 @@ use super::unknown::Cylinder;
 use super::{Backend, Behaviour, Detection, Transition};
 use crate::compile::{Config, Instance, State, Value};
 use crate::contracts::{pair_disk, Mode};
-use crate::geometry::{normalize_angle, Freespace, Point, Polygon, Pose};
+use crate::geometry::predicates::point_segment_distance;
+use crate::geometry::{normalize_angle, Freespace, Point, Polygon, Pose, Vec2};
 use crate::model::world::Role;
 use crate::planning::{Options, Planner, Status};
 use crate::reactive::{point_inputs, Controller, ReactiveParams};
@@ -171,20 +172,6 @@ struct Exec<'a, B: Backend> {
     since_sense: usize,
 }
 
-fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
-
-fn seg_point_distance(p: Point, a: Point, b: Point) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    dist(p, [a[0] + t * d[0], a[1] + t * d[1]])
-}
 
 /// What a step asks of the robot.
 #[derive(Clone, Debug)]
@@ -377,7 +364,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         segments.iter().all(|(a, b, r)| {
             disks
                 .iter()
-                .all(|(c, rc)| seg_point_distance(*c, *a, *b) >= rc + r)
+                .all(|(c, rc)| point_segment_distance(*c, *a, *b) >= rc + r)
         })
     }
 
@@ -407,7 +394,7 @@ impl<'a, B: Backend> Exec<'a, B> {
     ) -> Result<(), Stop> {
         let s0 = self.b.state();
         let a = s0.pose.xy();
-        let len = dist(a, to);
+        let len = a.dist(to);
         if len < 0.002 {
             return Ok(());
         }
@@ -424,7 +411,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             let along = rel[0] * u[0] + rel[1] * u[1];
             let ct = u[0] * rel[1] - u[1] * rel[0];
             let remaining = len - along;
-            if dist(p.xy(), to) < 0.002 || remaining < 1e-4 {
+            if p.xy().dist(to) < 0.002 || remaining < 1e-4 {
                 return Ok(());
             }
             if s.time - start > limit || !self.time_left() {
@@ -460,11 +447,11 @@ impl<'a, B: Backend> Exec<'a, B> {
     ) -> Result<(), Stop> {
         let start = self.b.state().time;
         let c0 = self.b.state().pose.apply(offset);
-        let limit = 30.0 + 4.0 * dist(c0, to) / 0.25;
+        let limit = 30.0 + 4.0 * c0.dist(to) / 0.25;
         loop {
             let s = self.b.state();
             let c = s.pose.apply(offset);
-            let d = dist(c, to);
+            let d = c.dist(to);
             if d < 0.002 {
                 return Ok(());
             }
@@ -511,7 +498,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             // Off the plan's line (after a Dismount's back-off, or a push that turned the robot):
             // go straight from here if the map says it is clear, else back to the plan's start
             // if both legs are clear, else the local contract is broken.
-            let off_line = planned_from.is_some_and(|p0| dist(from, p0.xy()) > 0.002);
+            let off_line = planned_from.is_some_and(|p0| from.dist(p0.xy()) > 0.002);
             if off_line && !self.straight_clear(inst, support, None, r, from, to) {
                 let rejoin = planned_from.map(|p| p.xy()).filter(|p0| {
                     self.straight_clear(inst, support, None, r, from, *p0)
@@ -594,11 +581,11 @@ impl<'a, B: Backend> Exec<'a, B> {
                 Some(o) => self.straight_push(o, to, check, what)?,
                 None => self.straight_walk(to, check, what)?,
             }
-        } else if dist(here, to) > self.opts.tolerance {
+        } else if here.dist(to) > self.opts.tolerance {
             // Too far to count as arrived: plan again from here.
             return Err(Stop::Replan(format!(
                 "{who} stopped {:.2} m short of its target ({:.2}, {:.2})",
-                dist(here, to),
+                here.dist(to),
                 to[0],
                 to[1]
             )));
@@ -652,7 +639,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                         "reactive-start",
                         format!(
                             "stepping {:.3} m to where the reactive layer can start",
-                            dist(here, q)
+                            here.dist(q)
                         ),
                     );
                     match offset {
@@ -828,8 +815,8 @@ impl<'a, B: Backend> Exec<'a, B> {
         let geodesic = |c: Point| -> f64 {
             let route = free.as_ref().and_then(|f| route_in(f, c, goal));
             match route {
-                Some(r) => r.windows(2).map(|w| dist(w[0], w[1])).sum(),
-                None => dist(c, goal),
+                Some(r) => r.windows(2).map(|w| w[0].dist(w[1])).sum(),
+                None => c.dist(goal),
             }
         };
         let mut best = f64::INFINITY;
@@ -838,7 +825,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         loop {
             let s = self.b.state();
             let c = point(&s.pose);
-            let d = dist(c, goal);
+            let d = c.dist(goal);
             if d < tol.max(0.01) {
                 return Ok(true);
             }
@@ -874,7 +861,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             let clear = ctl.is_free(np)
                 && unknown
                     .iter()
-                    .all(|(uc, ur)| dist(np, *uc) >= ur + ctl.radius());
+                    .all(|(uc, ur)| np.dist(*uc) >= ur + ctl.radius());
             if !clear {
                 self.filtered += 1;
                 v = 0.0;
@@ -1009,7 +996,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 let here = s.pose.xy();
                 let reach = 0.35;
                 let pre = if self.opts.mode == Mode::Local {
-                    let d = dist(here, c.xy());
+                    let d = here.dist(c.xy());
                     if d <= reach {
                         None
                     } else {
@@ -1086,7 +1073,7 @@ fn route_in(f: &Freespace, a: Point, b: Point) -> Option<Vec<Point>> {
         }
         match comp.closest_point(&geo::Point::new(p[0], p[1])) {
             Closest::Intersection(q) | Closest::SinglePoint(q)
-                if dist(p, [q.x(), q.y()]) <= within =>
+                if p.dist([q.x(), q.y()]) <= within =>
             {
                 Some([q.x(), q.y()])
             }

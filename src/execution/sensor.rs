@@ -19,8 +19,8 @@
 //! that hits nothing reads exactly `range` (as a real LIDAR reports "no return").
 //! [`RangeSensor::scan_exact`] is the noise-free version.
 
-use crate::geometry::polygon::{cross, dot, finite, sub};
-use crate::geometry::Point;
+use crate::geometry::predicates::point_in_ring;
+use crate::geometry::{Point, Vec2};
 use rand::RngExt;
 use std::f64::consts::TAU;
 
@@ -66,16 +66,16 @@ pub struct Scan {
 /// `origin` is inside or on the disk, `None` when the ray misses it or the input is not valid
 /// (non-finite values, negative radius, zero direction).
 pub fn ray_disk(origin: Point, dir: Point, c: Point, r: f64) -> Option<f64> {
-    if !(finite(origin) && finite(dir) && finite(c) && r.is_finite() && r >= 0.0) {
+    if !(origin.is_finite() && dir.is_finite() && c.is_finite() && r.is_finite() && r >= 0.0) {
         return None;
     }
-    let w = sub(c, origin);
-    let c0 = dot(w, w) - r * r;
+    let w = c.sub(origin);
+    let c0 = w.dot(w) - r * r;
     if c0 <= 0.0 {
         return Some(0.0);
     }
-    let a = dot(dir, dir);
-    let b = dot(dir, w);
+    let a = dir.dot(dir);
+    let b = dir.dot(w);
     if a.is_nan() || a <= 0.0 || b <= 0.0 {
         return None;
     }
@@ -88,42 +88,20 @@ pub fn ray_disk(origin: Point, dir: Point, c: Point, r: f64) -> Option<f64> {
     t.is_finite().then_some(t)
 }
 
-/// Whether `q` is inside or on the simple polygon `poly` (even-odd rule; boundary included).
-fn point_in_polygon(q: Point, poly: &[Point]) -> bool {
-    let m = poly.len();
-    let mut inside = false;
-    for i in 0..m {
-        let (a, b) = (poly[i], poly[(i + 1) % m]);
-        let e = sub(b, a);
-        let aq = sub(q, a);
-        // On the edge.
-        if cross(e, aq) == 0.0 && dot(aq, e) >= 0.0 && dot(aq, e) <= dot(e, e) {
-            return true;
-        }
-        if (a[1] > q[1]) != (b[1] > q[1]) {
-            let xi = a[0] + (q[1] - a[1]) / (b[1] - a[1]) * e[0];
-            if q[0] < xi {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
 /// Nearest intersection parameter of the ray with the polygon's edges (origin outside).
 fn ray_edges(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
     let m = poly.len();
     let mut best: Option<f64> = None;
     for i in 0..m {
         let (a, b) = (poly[i], poly[(i + 1) % m]);
-        let e = sub(b, a);
-        let den = cross(dir, e);
+        let e = b.sub(a);
+        let den = dir.cross(e);
         if den == 0.0 {
             continue; // parallel: a collinear edge is met at its neighbours' endpoints
         }
-        let ao = sub(a, origin);
-        let t = cross(ao, e) / den;
-        let s = cross(ao, dir) / den;
+        let ao = a.sub(origin);
+        let t = ao.cross(e) / den;
+        let s = ao.cross(dir) / den;
         if t >= 0.0 && (0.0..=1.0).contains(&s) && best.is_none_or(|bt| t < bt) {
             best = Some(t);
         }
@@ -137,13 +115,13 @@ fn ray_edges(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
 /// ray misses it or the input is not valid (fewer than three vertices, non-finite values,
 /// zero direction).
 pub fn ray_polygon(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
-    if poly.len() < 3 || !(finite(origin) && finite(dir)) || !poly.iter().all(|&v| finite(v)) {
+    if poly.len() < 3 || !(origin.is_finite() && dir.is_finite()) || !poly.iter().all(|&v| v.is_finite()) {
         return None;
     }
-    if point_in_polygon(origin, poly) {
+    if point_in_ring(origin, poly) {
         return Some(0.0);
     }
-    if dot(dir, dir) <= 0.0 {
+    if dir.dot(dir) <= 0.0 {
         return None;
     }
     ray_edges(origin, dir, poly)
@@ -152,9 +130,9 @@ pub fn ray_polygon(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
 /// A shape's bounding disk, or `None` if the shape is not valid.
 fn bounding_disk(shape: &Shape) -> Option<(Point, f64)> {
     match shape {
-        Shape::Disk(c, r) => (finite(*c) && r.is_finite() && *r >= 0.0).then_some((*c, *r)),
+        Shape::Disk(c, r) => ((*c).is_finite() && r.is_finite() && *r >= 0.0).then_some((*c, *r)),
         Shape::Polygon(poly) => {
-            if poly.len() < 3 || !poly.iter().all(|&v| finite(v)) {
+            if poly.len() < 3 || !poly.iter().all(|&v| v.is_finite()) {
                 return None;
             }
             let (mut lo, mut hi) = (poly[0], poly[0]);
@@ -165,7 +143,7 @@ fn bounding_disk(shape: &Shape) -> Option<(Point, f64)> {
             let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
             let r2 = poly
                 .iter()
-                .map(|&v| dot(sub(v, c), sub(v, c)))
+                .map(|&v| v.sub(c).dot(v.sub(c)))
                 .fold(0.0, f64::max);
             // A hair larger, so that rounding never lets a vertex poke out.
             Some((c, r2.sqrt() * (1.0 + 1e-12) + 1e-12))
@@ -216,7 +194,7 @@ impl RangeSensor {
         out.ranges.resize(n, range);
         out.hits.clear();
         out.hits.resize(n, None);
-        if n == 0 || !finite(origin) {
+        if n == 0 || !origin.is_finite() {
             return;
         }
         let step = TAU / n as f64;
@@ -225,15 +203,15 @@ impl RangeSensor {
             let Some((bc, br)) = bounding_disk(shape) else {
                 continue;
             };
-            let w = sub(bc, origin);
-            let d = dot(w, w).sqrt();
+            let w = bc.sub(origin);
+            let d = w.dot(w).sqrt();
             if d - br > range {
                 continue;
             }
             // Origin inside: every ray reads 0.
             let inside = match shape {
-                Shape::Disk(c, r) => dot(sub(*c, origin), sub(*c, origin)) <= r * r,
-                Shape::Polygon(poly) => point_in_polygon(origin, poly),
+                Shape::Disk(c, r) => (*c).sub(origin).dot((*c).sub(origin)) <= r * r,
+                Shape::Polygon(poly) => point_in_ring(origin, poly),
             };
             let mut u = [1.0, 0.0];
             for k in 0..n {

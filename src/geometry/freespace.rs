@@ -5,14 +5,47 @@
 //! `free = support − ⋃ stadium(edge, r') − ⋃ (piece ⊕ disk(r'))`, where the stadiums around the
 //! support's edges erode it by `r'` (`{x ∈ S : d(x, ∂S) ≥ r'}`), the obstacles are split into
 //! convex pieces whose Minkowski sums with the disk are built with circumscribed corners (see
-//! [`grow_convex`]), and `r' = r + margin` with a margin that covers the coordinate snapping of
-//! the boolean operations (about `extent · 2⁻²⁹`). This is exact along straight edges and
-//! overshoots by at most 0.5% of `r` at rounded corners, so it is tighter than buffering with
+//! [`grow_convex`]), and `r' = r + margin + 2e-8 · extent`: the spec's margin plus a term that
+//! covers the coordinate snapping of the boolean operations (about `extent · 2⁻²⁹`). This is
+//! exact along straight edges and overshoots by at most `r (1 / cos(step / 2) - 1)` at rounded
+//! corners (0.5% of `r` for the contracts' step of π/16), so it is tighter than buffering with
 //! `r / cos(step)`.
+//!
+//! A [`FreespaceSpec`] names the three numbers (robot radius, margin, arc step). The `motion`
+//! and `carry` contracts use [`FreespaceSpec::contract`]; the reactive controller is built from
+//! a component of the same freespace.
 
-use super::convex::{convex_pieces, grow_convex};
-use super::polygon::{clip_half_plane, Point, Polygon};
+use super::clip::clip_half_plane;
+use super::decompose::convex_pieces;
+use super::offset::{grow_convex, FREESPACE_ARC_STEP};
+use super::polygon::{Point, Polygon};
 use geo::{Area, BooleanOps, BoundingRect, Distance, Euclidean};
+
+/// What a freespace is computed for: a disk of `radius`, grown by `margin` (plus the snapping
+/// term of the module documentation), its corners approximated in steps of `arc_step` radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreespaceSpec {
+    /// Radius of the robot's disk (or of the disk circumscribing robot and held object).
+    pub radius: f64,
+    /// Added to the radius, in metres.
+    pub margin: f64,
+    /// Largest angle one straight piece of a circumscribed corner arc spans.
+    pub arc_step: f64,
+}
+
+impl FreespaceSpec {
+    /// Margin of the contracts: covers rounding of the offsets.
+    pub const CONTRACT_MARGIN: f64 = 1e-9;
+
+    /// The spec of the `motion` and `carry` contracts for a disk of `radius`.
+    pub fn contract(radius: f64) -> FreespaceSpec {
+        FreespaceSpec {
+            radius,
+            margin: FreespaceSpec::CONTRACT_MARGIN,
+            arc_step: FREESPACE_ARC_STEP,
+        }
+    }
+}
 
 /// Components with less area than this are dropped (numerical crumbs; dropping is conservative).
 const MIN_COMPONENT_AREA: f64 = 1e-10;
@@ -23,7 +56,7 @@ const MIN_COMPONENT_AREA: f64 = 1e-10;
 /// inside the support and clear of every obstacle.
 #[derive(Clone, Debug)]
 pub struct Freespace {
-    radius: f64,
+    spec: FreespaceSpec,
     components: Vec<geo::Polygon<f64>>,
     /// Bounding box `(min, max)` of each component, for fast rejection.
     bboxes: Vec<(Point, Point)>,
@@ -34,10 +67,14 @@ fn intersects_box(lo: Point, hi: Point, olo: Point, ohi: Point) -> bool {
 }
 
 impl Freespace {
-    /// An empty freespace (no components).
+    /// An empty freespace (no components) for the contract spec of `radius`.
     pub fn empty(radius: f64) -> Freespace {
+        Freespace::empty_for(FreespaceSpec::contract(radius))
+    }
+
+    fn empty_for(spec: FreespaceSpec) -> Freespace {
         Freespace {
-            radius,
+            spec,
             components: vec![],
             bboxes: vec![],
         }
@@ -51,18 +88,27 @@ impl Freespace {
     /// the support are ignored; a zero radius gives the support minus the obstacles (shrunk by the
     /// numerical margin).
     pub fn compute(support: &Polygon, radius: f64, obstacles: &[Polygon]) -> Freespace {
-        if !(radius.is_finite() && radius >= 0.0) {
-            return Freespace::empty(radius);
+        Freespace::with_spec(&FreespaceSpec::contract(radius), support, obstacles)
+    }
+
+    /// Computes the freespace of `spec` on `support` among `obstacles` (see [`Freespace::compute`]
+    /// for degenerate input; a negative or non-finite margin also gives no components).
+    pub fn with_spec(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> Freespace {
+        let spec = *spec;
+        let radius = spec.radius;
+        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0)
+        {
+            return Freespace::empty_for(spec);
         }
         let Ok(support) = Polygon::new(support.points.clone()) else {
-            return Freespace::empty(radius);
+            return Freespace::empty_for(spec);
         };
         let (lo, hi) = support.bounding_box();
         // Every cutter is clipped to the support's box padded by `pad`, so all coordinates the
         // boolean operations see lie within `extent` and snap to a grid of about
         // `extent * 2^-30`; the margin is some 20 grid cells.
         let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * radius + 0.01;
-        let grown = radius + 1e-9 + 2e-8 * extent;
+        let grown = radius + spec.margin + 2e-8 * extent;
         let pad = 2.0 * grown + 1e-3;
         let (glo, ghi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
         let clip_box = [glo, [ghi[0], glo[1]], ghi, [glo[0], ghi[1]]];
@@ -78,7 +124,7 @@ impl Freespace {
             .map(|i| {
                 let seg = [support.points[i], support.points[(i + 1) % n]];
                 Polygon {
-                    points: grow_convex(&seg, grown),
+                    points: grow_convex(&seg, grown, spec.arc_step),
                 }
                 .to_geo()
             })
@@ -95,7 +141,7 @@ impl Freespace {
             }
             for piece in convex_pieces(obstacle) {
                 let g = Polygon {
-                    points: clip(grow_convex(&piece, grown)),
+                    points: clip(grow_convex(&piece, grown, spec.arc_step)),
                 };
                 if g.points.len() >= 3 && g.area() > 0.0 {
                     cutters.push(g.to_geo());
@@ -117,7 +163,7 @@ impl Freespace {
             })
             .collect();
         Freespace {
-            radius,
+            spec,
             components,
             bboxes,
         }
@@ -125,7 +171,12 @@ impl Freespace {
 
     /// The radius this freespace was computed for.
     pub fn radius(&self) -> f64 {
-        self.radius
+        self.spec.radius
+    }
+
+    /// The spec this freespace was computed for.
+    pub fn spec(&self) -> &FreespaceSpec {
+        &self.spec
     }
 
     /// The connected components (geo polygons, possibly with holes).
@@ -552,7 +603,7 @@ mod tests {
                         let stand_in = match Polygon::new(o.points.clone()) {
                             Ok(v) => v,
                             Err(_) => Polygon {
-                                points: crate::geometry::convex::convex_hull(&o.points),
+                                points: crate::geometry::hull::convex_hull(&o.points),
                             },
                         };
                         let d = stand_in.distance_to_point(p);

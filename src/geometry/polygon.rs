@@ -7,13 +7,16 @@
 //!
 //! So touching is always allowed, and numerical noise below the tolerance never flips a result.
 
-use super::convex::convex_hull;
+use super::clip::clip_half_plane;
+use super::hull::convex_hull;
 use super::pose::Pose;
-use geo::kernels::{Kernel, Orientation, RobustKernel};
+use super::predicates::{
+    locate_in_ring, orient, point_segment_distance, ring_edges, segment_segment_distance,
+    signed_area, Location, Orientation,
+};
+pub use super::vector::Point;
+use super::vector::{bounding_box, Vec2};
 use geo::{Area, BooleanOps, Buffer};
-
-/// A point in the plane, `[x, y]`.
-pub type Point = [f64; 2];
 
 /// Tolerance of all predicates: touching is allowed, penetration (or protrusion) deeper than
 /// this is not.
@@ -42,6 +45,14 @@ pub enum PolygonError {
     OutOfRange {
         /// Index of the offending vertex.
         index: usize,
+    },
+    /// More than [`MAX_VERTICES`] vertices.
+    #[error("a polygon may have at most {max} vertices, got {count}")]
+    TooManyVertices {
+        /// Number of vertices given.
+        count: usize,
+        /// [`MAX_VERTICES`].
+        max: usize,
     },
     /// Fewer than 3 distinct vertices.
     #[error("a polygon needs at least 3 vertices, got {count}")]
@@ -85,122 +96,93 @@ pub struct Polygon {
     pub points: Vec<Point>,
 }
 
-// ---------------------------------------------------------------------------------------------
-// Small vector helpers and exact predicates (crate-internal).
+/// Most vertices a polygon may have ([`Polygon::new`] rejects more): validation is
+/// `O(n log n + k)` for `k` pairs of edges whose boxes overlap, and every consumer (the boolean
+/// operations, the decompositions, the diffeomorphism) grows at least linearly with `n`.
+pub const MAX_VERTICES: usize = 100_000;
 
-#[inline]
-pub(crate) fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1]]
-}
-#[inline]
-pub(crate) fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-#[inline]
-pub(crate) fn cross(a: Point, b: Point) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-#[inline]
-pub(crate) fn dist(a: Point, b: Point) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-#[inline]
-pub(crate) fn finite(p: Point) -> bool {
-    p[0].is_finite() && p[1].is_finite()
-}
-
-fn coord(p: Point) -> geo::Coord<f64> {
-    geo::Coord { x: p[0], y: p[1] }
-}
-
-/// Exact orientation of the triangle `(p, q, r)`.
-pub(crate) fn orient(p: Point, q: Point, r: Point) -> Orientation {
-    RobustKernel::orient2d(coord(p), coord(q), coord(r))
+/// The first pair `(i, j)`, `i < j` in lexicographic order, of vertices closer than
+/// [`VERTEX_EPS`]: a sweep over the vertices sorted by `x` (only pairs within `VERTEX_EPS` in
+/// `x` are compared).
+fn repeated_vertex(points: &[Point]) -> Option<(usize, usize)> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a][0].total_cmp(&points[b][0]));
+    let window = 2.0 * VERTEX_EPS;
+    let mut best: Option<(usize, usize)> = None;
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if points[j][0] - points[i][0] > window {
+                break;
+            }
+            if points[i].dist(points[j]) <= VERTEX_EPS {
+                let pair = (i.min(j), i.max(j));
+                best = Some(best.map_or(pair, |b| b.min(pair)));
+            }
+        }
+    }
+    best
 }
 
-/// `p` lies on the closed segment `a..b` (exact for collinearity).
-fn on_segment(p: Point, a: Point, b: Point) -> bool {
-    orient(a, b, p) == Orientation::Collinear
-        && p[0] >= a[0].min(b[0])
-        && p[0] <= a[0].max(b[0])
-        && p[1] >= a[1].min(b[1])
-        && p[1] <= a[1].max(b[1])
-}
-
-/// The closed segments `a..b` and `c..d` share at least one point (exact predicate).
-pub(crate) fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
-    let o1 = orient(a, b, c);
-    let o2 = orient(a, b, d);
-    let o3 = orient(c, d, a);
-    let o4 = orient(c, d, b);
-    let proper = o1 != o2
-        && o3 != o4
-        && o1 != Orientation::Collinear
-        && o2 != Orientation::Collinear
-        && o3 != Orientation::Collinear
-        && o4 != Orientation::Collinear;
-    proper
-        || on_segment(c, a, b)
-        || on_segment(d, a, b)
-        || on_segment(a, c, d)
-        || on_segment(b, c, d)
-}
-
-/// Distance from `p` to the closed segment `a..b`.
-pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let ab = sub(b, a);
-    let len2 = dot(ab, ab);
-    let t = if len2 > 0.0 {
-        (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0)
+/// Whether edges `i < j` of the ring intersect in a way a simple polygon forbids: adjacent
+/// edges that fold back onto each other, or non-adjacent edges closer than [`VERTEX_EPS`].
+fn edges_clash(points: &[Point], i: usize, j: usize) -> bool {
+    let n = points.len();
+    let edge = |i: usize| (points[i], points[(i + 1) % n]);
+    let (a, b) = edge(i);
+    let (c, d) = edge(j);
+    if j == i + 1 || (i == 0 && j == n - 1) {
+        // Adjacent edges share a vertex `v`; they overlap iff they fold back onto each
+        // other (collinear, with the far ends on the same side of `v`).
+        let (p, v, q) = if j == i + 1 { (a, b, d) } else { (b, a, c) };
+        orient(p, v, q) == Orientation::Collinear && p.sub(v).dot(q.sub(v)) > 0.0
     } else {
-        0.0
-    };
-    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
-}
-
-/// Distance between the closed segments `a..b` and `c..d` (0 if they intersect).
-pub(crate) fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
-    if segments_intersect(a, b, c, d) {
-        return 0.0;
+        segment_segment_distance(a, b, c, d) <= VERTEX_EPS
     }
-    point_segment_distance(a, c, d)
-        .min(point_segment_distance(b, c, d))
-        .min(point_segment_distance(c, a, b))
-        .min(point_segment_distance(d, a, b))
 }
 
-/// Signed (shoelace) area of a ring: positive for counter-clockwise.
-pub(crate) fn signed_area(points: &[Point]) -> f64 {
+/// The first pair of clashing edges (see [`edges_clash`]) in lexicographic order. Broad phase:
+/// a sweep over the edges' bounding boxes (grown by twice [`VERTEX_EPS`]) sorted by their lower
+/// `x`; only pairs whose boxes overlap reach the exact test.
+fn self_intersection(points: &[Point]) -> Option<(usize, usize)> {
     let n = points.len();
-    if n < 3 {
-        return 0.0;
+    let pad = 2.0 * VERTEX_EPS;
+    let boxes: Vec<(Point, Point)> = (0..n)
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            (
+                [a[0].min(b[0]) - pad, a[1].min(b[1]) - pad],
+                [a[0].max(b[0]) + pad, a[1].max(b[1]) + pad],
+            )
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| boxes[a].0[0].total_cmp(&boxes[b].0[0]));
+    let mut active: Vec<usize> = Vec::new();
+    let mut best: Option<(usize, usize)> = None;
+    for &e in &order {
+        let (lo, hi) = boxes[e];
+        active.retain(|&o| boxes[o].1[0] >= lo[0]);
+        for &o in &active {
+            let (olo, ohi) = boxes[o];
+            if olo[1] > hi[1] || lo[1] > ohi[1] {
+                continue;
+            }
+            let pair = (e.min(o), e.max(o));
+            if best.is_some_and(|b| b <= pair) {
+                continue;
+            }
+            if edges_clash(points, pair.0, pair.1) {
+                best = Some(pair);
+            }
+        }
+        active.push(e);
     }
-    // Relative to the first vertex, to limit cancellation far from the origin.
-    let o = points[0];
-    let mut s = 0.0;
-    for i in 1..n - 1 {
-        s += cross(sub(points[i], o), sub(points[i + 1], o));
-    }
-    0.5 * s
-}
-
-/// Edges of a ring as `(start, end)` pairs, cyclically.
-pub(crate) fn ring_edges(points: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
-    let n = points.len();
-    (0..n).map(move |i| (points[i], points[(i + 1) % n]))
+    best
 }
 
 fn validation_error(points: &[Point]) -> Option<PolygonError> {
-    let n = points.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            if dist(points[i], points[j]) <= VERTEX_EPS {
-                return Some(PolygonError::RepeatedVertex {
-                    first: i,
-                    second: j,
-                });
-            }
-        }
+    if let Some((first, second)) = repeated_vertex(points) {
+        return Some(PolygonError::RepeatedVertex { first, second });
     }
     // Collinear (or nearly) rings: report the degeneracy, not the folds it implies.
     let hull_area = signed_area(&convex_hull(points));
@@ -209,26 +191,8 @@ fn validation_error(points: &[Point]) -> Option<PolygonError> {
             area: signed_area(points).abs(),
         });
     }
-    let edge = |i: usize| (points[i], points[(i + 1) % n]);
-    for i in 0..n {
-        for j in i + 1..n {
-            let (a, b) = edge(i);
-            let (c, d) = edge(j);
-            let bad = if j == i + 1 || (i == 0 && j == n - 1) {
-                // Adjacent edges share a vertex `v`; they overlap iff they fold back onto each
-                // other (collinear, with the far ends on the same side of `v`).
-                let (p, v, q) = if j == i + 1 { (a, b, d) } else { (b, a, c) };
-                orient(p, v, q) == Orientation::Collinear && dot(sub(p, v), sub(q, v)) > 0.0
-            } else {
-                segment_segment_distance(a, b, c, d) <= VERTEX_EPS
-            };
-            if bad {
-                return Some(PolygonError::SelfIntersecting {
-                    edge_a: i,
-                    edge_b: j,
-                });
-            }
-        }
+    if let Some((edge_a, edge_b)) = self_intersection(points) {
+        return Some(PolygonError::SelfIntersecting { edge_a, edge_b });
     }
     let area = signed_area(points).abs();
     if area < MIN_AREA {
@@ -247,16 +211,28 @@ impl Polygon {
     /// vertices in the middle of a straight edge are allowed and kept.
     pub fn new(points: Vec<Point>) -> Result<Polygon, PolygonError> {
         let mut points = points;
+        if points.len() > MAX_VERTICES + 1 {
+            return Err(PolygonError::TooManyVertices {
+                count: points.len(),
+                max: MAX_VERTICES,
+            });
+        }
         for (index, p) in points.iter().enumerate() {
-            if !finite(*p) {
+            if !p.is_finite() {
                 return Err(PolygonError::NonFinite { index });
             }
             if p[0].abs() > MAX_COORD || p[1].abs() > MAX_COORD {
                 return Err(PolygonError::OutOfRange { index });
             }
         }
-        if points.len() >= 2 && dist(points[0], points[points.len() - 1]) <= VERTEX_EPS {
+        if points.len() >= 2 && points[0].dist(points[points.len() - 1]) <= VERTEX_EPS {
             points.pop();
+        }
+        if points.len() > MAX_VERTICES {
+            return Err(PolygonError::TooManyVertices {
+                count: points.len(),
+                max: MAX_VERTICES,
+            });
         }
         if points.len() < 3 {
             return Err(PolygonError::TooFewVertices {
@@ -324,8 +300,8 @@ impl Polygon {
         let o = self.points[0];
         let (mut cx, mut cy) = (0.0, 0.0);
         for (p, q) in ring_edges(&self.points) {
-            let (p, q) = (sub(p, o), sub(q, o));
-            let w = cross(p, q);
+            let (p, q) = (p.sub(o), q.sub(o));
+            let w = p.cross(q);
             cx += (p[0] + q[0]) * w;
             cy += (p[1] + q[1]) * w;
         }
@@ -343,26 +319,15 @@ impl Polygon {
             let p = self.points[(i + n - 1) % n];
             let v = self.points[i];
             let q = self.points[(i + 1) % n];
-            let (e1, e2) = (sub(v, p), sub(q, v));
-            let scale = dot(e1, e1).sqrt() * dot(e2, e2).sqrt();
-            sign * cross(e1, e2) >= -1e-12 * scale
+            let (e1, e2) = (v.sub(p), q.sub(v));
+            let scale = e1.dot(e1).sqrt() * e2.dot(e2).sqrt();
+            sign * e1.cross(e2) >= -1e-12 * scale
         })
     }
 
     /// Axis-aligned bounding box `(min, max)`; `([0, 0], [0, 0])` for an empty ring.
     pub fn bounding_box(&self) -> (Point, Point) {
-        if self.points.is_empty() {
-            return ([0.0, 0.0], [0.0, 0.0]);
-        }
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for p in &self.points {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        (lo, hi)
+        bounding_box(&self.points)
     }
 
     /// Radius of the smallest disk centred at `center` that contains the polygon (its farthest
@@ -370,29 +335,14 @@ impl Polygon {
     pub fn circumradius_about(&self, center: Point) -> f64 {
         self.points
             .iter()
-            .map(|p| dist(*p, center))
+            .map(|p| p.dist(center))
             .fold(0.0, f64::max)
     }
 
-    /// Point-in-polygon test for the closed polygon (boundary points count), exact.
+    /// Point-in-polygon test for the closed polygon (boundary points count), exact; see
+    /// [`super::predicates`] for the boundary rule.
     pub fn contains_point(&self, p: Point) -> bool {
-        if !finite(p) || self.points.len() < 3 {
-            return false;
-        }
-        let mut winding = 0i64;
-        for (a, b) in ring_edges(&self.points) {
-            if on_segment(p, a, b) {
-                return true;
-            }
-            if a[1] <= p[1] {
-                if b[1] > p[1] && orient(a, b, p) == Orientation::CounterClockwise {
-                    winding += 1;
-                }
-            } else if b[1] <= p[1] && orient(a, b, p) == Orientation::Clockwise {
-                winding -= 1;
-            }
-        }
-        winding != 0
+        locate_in_ring(p, &self.points) != Location::Outside
     }
 
     /// Distance from `p` to the boundary ring (inside or outside); infinite for an empty ring.
@@ -424,7 +374,11 @@ impl Polygon {
 
     /// The polygon as a `geo` polygon (closed ring, no holes).
     pub fn to_geo(&self) -> geo::Polygon<f64> {
-        let ring: Vec<geo::Coord<f64>> = self.points.iter().map(|p| coord(*p)).collect();
+        let ring: Vec<geo::Coord<f64>> = self
+            .points
+            .iter()
+            .map(|p| geo::Coord { x: p[0], y: p[1] })
+            .collect();
         geo::Polygon::new(geo::LineString::new(ring), vec![])
     }
 }
@@ -476,40 +430,10 @@ pub fn polygon_inside_polygon(inner: &Polygon, outer: &Polygon) -> bool {
 /// The ring if it passes [`Polygon::new`]; otherwise the convex hull of its finite, in-range
 /// points (a superset, the conservative stand-in for an obstacle), or `None` if that hull is
 /// degenerate.
-pub(crate) fn valid_or_hull(p: &Polygon) -> Option<Polygon> {
+pub fn valid_or_hull(p: &Polygon) -> Option<Polygon> {
     Polygon::new(p.points.clone())
         .or_else(|_| Polygon::new(convex_hull(&p.points)))
         .ok()
-}
-
-/// Clips a convex CCW polygon to the half-plane left of the directed line `a -> b`, shifted
-/// inwards (to the left) by `shift`.
-pub(crate) fn clip_half_plane(poly: &[Point], a: Point, b: Point, shift: f64) -> Vec<Point> {
-    let d = sub(b, a);
-    let len = dot(d, d).sqrt();
-    if poly.is_empty() || len == 0.0 {
-        return poly.to_vec();
-    }
-    // side(p) >= 0 means kept.
-    clip_convex_by(poly, |p| cross(d, sub(p, a)) / len - shift)
-}
-
-/// Clips a convex ring to `{p : side(p) >= 0}`, for an affine `side`.
-pub(crate) fn clip_convex_by(poly: &[Point], side: impl Fn(Point) -> f64) -> Vec<Point> {
-    let mut out = Vec::with_capacity(poly.len() + 1);
-    for i in 0..poly.len() {
-        let p = poly[i];
-        let q = poly[(i + 1) % poly.len()];
-        let (sp, sq) = (side(p), side(q));
-        if sp >= 0.0 {
-            out.push(p);
-        }
-        if (sp >= 0.0) != (sq >= 0.0) {
-            let t = sp / (sp - sq);
-            out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
-        }
-    }
-    out
 }
 
 /// True iff the interiors of `a` and `b` overlap by more than the tolerance: their intersection

@@ -1,8 +1,9 @@
 //! The local contract: is a straight move of a disk-shaped robot collision-free? A disk swept
 //! along a segment is exactly a capsule; the checks use parry2d-f64.
 
-use super::convex::convex_pieces;
-use super::polygon::{disk_inside_polygon, finite, Point, Polygon, TOUCH_TOL};
+use super::decompose::convex_pieces;
+use super::polygon::{disk_inside_polygon, Point, Polygon, TOUCH_TOL};
+use super::vector::Vec2;
 use parry2d_f64::math::{Pose as ParryPose, Vector};
 use parry2d_f64::query::intersection_test;
 use parry2d_f64::shape::{Ball, Capsule, ConvexPolygon, Polyline, Segment};
@@ -117,7 +118,7 @@ impl SweepWorld {
     /// boundary then counts as contact (conservative). Non-finite input or a negative radius
     /// gives `false`.
     pub fn capsule_free(&self, a: Point, b: Point, radius: f64) -> bool {
-        if !(finite(a) && finite(b) && radius.is_finite() && radius >= 0.0) {
+        if !(a.is_finite() && b.is_finite() && radius.is_finite() && radius >= 0.0) {
             return false;
         }
         let Some(support) = &self.support else {
@@ -156,7 +157,7 @@ impl SweepWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::polygon::{ring_edges, segment_segment_distance};
+    use crate::geometry::predicates::{ring_edges, segment_segment_distance};
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
         Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()

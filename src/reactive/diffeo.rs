@@ -109,9 +109,9 @@
 //!   `|Dh|` of 1e3 to 1e4 within a few millimetres of their far ends and of the concave corners
 //!   where arms meet: the pulled-back speed `v̂ / |Dh e|` is then tiny and the robot crawls.
 
-use crate::geometry::convex::convex_pieces;
-use crate::geometry::polygon::{cross, dist, dot, segments_intersect, signed_area, sub};
-use crate::geometry::{Point, Polygon};
+use crate::geometry::decompose::convex_pieces;
+use crate::geometry::predicates::{segments_intersect, signed_area};
+use crate::geometry::{Point, Polygon, Vec2};
 use geo::BooleanOps;
 use nalgebra::Matrix2;
 
@@ -351,13 +351,13 @@ impl HalfPlane {
 
     /// The half-plane left of the directed line `a -> b`.
     fn left_of(a: Point, b: Point) -> Option<HalfPlane> {
-        let d = sub(b, a);
-        let len = norm(d);
+        let d = b.sub(a);
+        let len = d.norm();
         if len.is_nan() || len <= 0.0 || len.is_infinite() {
             return None;
         }
         let n = [-d[1] / len, d[0] / len];
-        Some(HalfPlane { n, o: dot(n, a) })
+        Some(HalfPlane { n, o: n.dot(a) })
     }
 }
 
@@ -468,14 +468,14 @@ impl Node {
         if beta.is_nan() || beta >= prm.eps {
             return None;
         }
-        let d = sub(x, self.center);
-        let r = norm(d);
+        let d = x.sub(self.center);
+        let r = d.norm();
         if r.is_nan() || r <= prm.tiny {
             return None;
         }
         let (nu, dnu) = match self.deform {
             Deform::Edge { n, d0 } => {
-                let nd = dot(n, d);
+                let nd = n.dot(d);
                 if nd.is_nan() || nd <= prm.tiny {
                     return None;
                 }
@@ -540,15 +540,6 @@ impl Node {
 
 // ---------------------------------------------------------------------------------------------
 // Construction: inputs.
-
-fn norm(a: Point) -> f64 {
-    a[0].hypot(a[1])
-}
-
-fn unit(a: Point) -> Point {
-    let l = norm(a);
-    [a[0] / l, a[1] / l]
-}
 
 fn bbox(points: &[Point]) -> (Point, Point) {
     let mut lo = [f64::INFINITY; 2];
@@ -615,8 +606,8 @@ fn drop_straight(points: &[Point]) -> Vec<Point> {
     (0..n)
         .filter(|&i| {
             let (a, v, b) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
-            let (e1, e2) = (sub(v, a), sub(b, v));
-            cross(e1, e2).abs() > 1e-12 * norm(e1) * norm(e2) || dot(e1, e2) < 0.0
+            let (e1, e2) = (v.sub(a), b.sub(v));
+            e1.cross(e2).abs() > 1e-12 * e1.norm() * e2.norm() || e1.dot(e2) < 0.0
         })
         .map(|i| points[i])
         .collect()
@@ -629,7 +620,7 @@ fn check_workspace(ws: &[Point]) -> Result<Vec<Point>, DiffeoError> {
     let convex = n >= 3
         && (0..n).all(|i| {
             let (a, v, b) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
-            cross(sub(v, a), sub(b, v)) > 0.0
+            v.sub(a).cross(b.sub(v)) > 0.0
         });
     if !convex {
         return Err(DiffeoError::BadWorkspace(
@@ -642,7 +633,7 @@ fn check_workspace(ws: &[Point]) -> Result<Vec<Point>, DiffeoError> {
 fn edge_planes(poly: &[Point], min_len: f64) -> Vec<HalfPlane> {
     let n = poly.len();
     (0..n)
-        .filter(|&i| dist(poly[i], poly[(i + 1) % n]) > min_len)
+        .filter(|&i| poly[i].dist(poly[(i + 1) % n]) > min_len)
         .filter_map(|i| HalfPlane::left_of(poly[i], poly[(i + 1) % n]))
         .collect()
 }
@@ -657,14 +648,14 @@ fn to_geo(points: &[Point]) -> geo::Polygon<f64> {
 /// Splits a ring at repeated vertices (a ring pinched at a point) into simple rings.
 fn split_pinches(ring: Vec<Point>, eps: f64, out: &mut Vec<Vec<Point>>) {
     let mut ring = ring;
-    ring.dedup_by(|a, b| dist(*a, *b) <= eps);
-    while ring.len() >= 2 && dist(ring[0], ring[ring.len() - 1]) <= eps {
+    ring.dedup_by(|a, b| (*a).dist(*b) <= eps);
+    while ring.len() >= 2 && ring[0].dist(ring[ring.len() - 1]) <= eps {
         ring.pop();
     }
     let n = ring.len();
     for i in 0..n {
         for j in i + 2..n {
-            if dist(ring[i], ring[j]) <= eps {
+            if ring[i].dist(ring[j]) <= eps {
                 let a = ring[i..j].to_vec();
                 let b = ring[j..].iter().chain(ring[..i].iter()).copied().collect();
                 split_pinches(a, eps, out);
@@ -758,11 +749,11 @@ fn simplify_outward(ring: &[Point], tol: f64) -> Vec<Point> {
                 pts[(i + 1) % n],
                 pts[(i + 2) % n],
             );
-            let turn_v = cross(sub(v, a), sub(b, v));
+            let turn_v = v.sub(a).cross(b.sub(v));
             let (step, area, key) = if turn_v <= 0.0 {
-                let ab = sub(b, a);
-                let len = norm(ab);
-                if len <= 0.0 || cross(ab, sub(v, a)).abs() / len > tol {
+                let ab = b.sub(a);
+                let len = ab.norm();
+                if len <= 0.0 || ab.cross(v.sub(a)).abs() / len > tol {
                     continue;
                 }
                 let far = [0.25, 0.5, 0.75].iter().any(|&t| {
@@ -774,23 +765,23 @@ fn simplify_outward(ring: &[Point], tol: f64) -> Vec<Point> {
                 }
                 (Step::Remove(i), -0.5 * turn_v, (v, v))
             } else {
-                if cross(sub(b, v), sub(c, b)) <= 0.0 {
+                if b.sub(v).cross(c.sub(b)) <= 0.0 {
                     continue;
                 }
-                let (d1, d2) = (sub(v, a), sub(b, c));
-                let den = cross(d1, d2);
+                let (d1, d2) = (v.sub(a), b.sub(c));
+                let den = d1.cross(d2);
                 if den.abs() < 1e-300 {
                     continue;
                 }
-                let r = sub(b, v);
-                let s = cross(r, d2) / den;
-                let t = -cross(d1, r) / den;
+                let r = b.sub(v);
+                let s = r.cross(d2) / den;
+                let t = -d1.cross(r) / den;
                 if s.is_nan() || t.is_nan() || s < 0.0 || t < 0.0 {
                     continue;
                 }
                 let x = [v[0] + s * d1[0], v[1] + s * d1[1]];
-                let len = norm(r);
-                let height = cross(r, sub(x, v)).abs() / len;
+                let len = r.norm();
+                let height = r.cross(x.sub(v)).abs() / len;
                 if height.is_nan() || height > tol || original.distance_to_point(x) > tol {
                     continue;
                 }
@@ -843,7 +834,7 @@ fn ring_is_simple(pts: &[Point]) -> bool {
     }
     for i in 0..n {
         let (a, b) = (pts[i], pts[(i + 1) % n]);
-        if dist(a, b) == 0.0 {
+        if a.dist(b) == 0.0 {
             return false;
         }
         for j in i + 2..n {
@@ -858,7 +849,7 @@ fn ring_is_simple(pts: &[Point]) -> bool {
     // adjacent edges folding back onto each other
     (0..n).all(|i| {
         let (a, v, b) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
-        cross(sub(v, a), sub(b, v)) != 0.0 || dot(sub(v, a), sub(b, v)) > 0.0
+        v.sub(a).cross(b.sub(v)) != 0.0 || v.sub(a).dot(b.sub(v)) > 0.0
     })
 }
 
@@ -875,7 +866,7 @@ fn snap_to_walls(ring: &[Point], wplanes: &[HalfPlane], tol: f64) -> Vec<Point> 
                     [v[0] - s * h.n[0], v[1] - s * h.n[1]]
                 }
                 [h, g, ..] => {
-                    let det = cross(h.n, g.n);
+                    let det = h.n.cross(g.n);
                     if det.abs() < 1e-12 {
                         v
                     } else {
@@ -902,8 +893,8 @@ fn drop_spikes(ring: Vec<Point>, eps: f64) -> Vec<Point> {
         }
         let spike = (0..n).find(|&i| {
             let (a, v, b) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
-            let (e1, e2) = (sub(v, a), sub(b, v));
-            cross(e1, e2).abs() <= 1e-12 * norm(e1) * norm(e2) && dot(e1, e2) < 0.0
+            let (e1, e2) = (v.sub(a), b.sub(v));
+            e1.cross(e2).abs() <= 1e-12 * e1.norm() * e2.norm() && e1.dot(e2) < 0.0
         });
         match spike {
             Some(i) => {
@@ -963,7 +954,7 @@ struct SubPolygon {
 
 /// Angle from `u` counter-clockwise to `w`, in `[0, 2π)`.
 fn ccw_angle(u: Point, w: Point) -> f64 {
-    let a = cross(u, w).atan2(dot(u, w));
+    let a = u.cross(w).atan2(u.dot(w));
     if a < 0.0 {
         a + std::f64::consts::TAU
     } else {
@@ -973,12 +964,12 @@ fn ccw_angle(u: Point, w: Point) -> f64 {
 
 /// Interior angle at `v` of a counter-clockwise ring `... a v b ...`.
 fn interior_angle(a: Point, v: Point, b: Point) -> f64 {
-    ccw_angle(sub(b, v), sub(a, v))
+    ccw_angle(b.sub(v), a.sub(v))
 }
 
 fn is_reflex(a: Point, v: Point, b: Point) -> bool {
-    let (e1, e2) = (sub(v, a), sub(b, v));
-    cross(e1, e2) < -1e-9 * norm(e1) * norm(e2)
+    let (e1, e2) = (v.sub(a), b.sub(v));
+    e1.cross(e2) < -1e-9 * e1.norm() * e2.norm()
 }
 
 /// Where a cut from a reflex vertex ends.
@@ -1084,22 +1075,22 @@ impl SubPolygon {
                 continue;
             }
             let (p, q) = (self.pts[k], self.at(k + 1));
-            let e = sub(q, p);
-            let den = cross(d, e);
-            if den.abs() <= 1e-12 * norm(e) {
+            let e = q.sub(p);
+            let den = d.cross(e);
+            if den.abs() <= 1e-12 * e.norm() {
                 continue;
             }
-            let t = cross(sub(p, v), e) / den;
-            let s = cross(sub(p, v), d) / den;
+            let t = p.sub(v).cross(e) / den;
+            let s = p.sub(v).cross(d) / den;
             if t > snap && (-1e-12..=1.0 + 1e-12).contains(&s) && best.is_none_or(|b| t < b.0) {
                 best = Some((t, k, s));
             }
         }
         let (t, k, _) = best?;
         let h = [v[0] + t * d[0], v[1] + t * d[1]];
-        if dist(h, self.pts[k]) <= snap {
+        if h.dist(self.pts[k]) <= snap {
             Some(CutEnd::Vertex(k))
-        } else if dist(h, self.at(k + 1)) <= snap {
+        } else if h.dist(self.at(k + 1)) <= snap {
             Some(CutEnd::Vertex((k + 1) % n))
         } else if self.kinds[k].cut() {
             None // (a T-junction on a cut would break the shared-edge tree)
@@ -1127,13 +1118,13 @@ impl SubPolygon {
             }
             CutEnd::Edge(k, h) => (h, self.pts[k], self.at(k + 1), [k, k]),
         };
-        let len = dist(v, t);
+        let len = v.dist(t);
         if len.is_nan() || len <= 0.0 {
             return None;
         }
         // angles at `from` and at the far end, on side 0 (from forward to the end) and side 1
         let alpha = interior_angle(a, v, b);
-        let on_side0 = ccw_angle(sub(b, v), sub(t, v));
+        let on_side0 = ccw_angle(b.sub(v), t.sub(v));
         let at_v = [on_side0, alpha - on_side0];
         let at_t = [interior_angle(tp, t, v), interior_angle(v, t, tn)];
         let tol = 1e-7;
@@ -1216,7 +1207,7 @@ impl SubPolygon {
             };
         for i in (0..n).filter(|&i| self.reflex(i)) {
             let (a, v, b) = (self.at(i + n - 1), self.pts[i], self.at(i + 1));
-            let mut ends: Vec<CutEnd> = [unit(sub(v, a)), unit(sub(v, b))]
+            let mut ends: Vec<CutEnd> = [v.sub(a).unit(), v.sub(b).unit()]
                 .iter()
                 .filter_map(|d| self.ray_hit(i, *d, snap))
                 .collect();
@@ -1448,7 +1439,7 @@ fn plan_tree(
                 let (a, b) = (pi[ki], pi[(ki + 1) % pi.len()]);
                 for kj in 0..pj.len() {
                     let (c, d) = (pj[kj], pj[(kj + 1) % pj.len()]);
-                    if dist(a, d) <= tol_v && dist(b, c) <= tol_v {
+                    if a.dist(d) <= tol_v && b.dist(c) <= tol_v {
                         adj[i].push((j, ki));
                         adj[j].push((i, kj));
                     }
@@ -1458,7 +1449,7 @@ fn plan_tree(
     }
     let edge_len = |i: usize, k: usize| {
         let p = &pieces[i].points;
-        dist(p[k], p[(k + 1) % p.len()])
+        p[k].dist(p[(k + 1) % p.len()])
     };
     let on_wall = |p: Point| wplanes.iter().any(|h| h.value(p).abs() <= tol_wall);
     let quality = |i: usize, k: usize| purge_quality(&pieces[i].points, k, &on_wall);
@@ -1678,7 +1669,7 @@ fn boundary_plan(
 fn ray_exit(o: Point, u: Point, planes: &[HalfPlane]) -> f64 {
     let mut t = f64::INFINITY;
     for h in planes {
-        let rate = dot(h.n, u);
+        let rate = h.n.dot(u);
         if rate < -1e-12 {
             t = t.min(h.value(o).max(0.0) / -rate);
         }
@@ -1703,15 +1694,15 @@ fn segment_inside_length(a: Point, b: Point, poly: &[Point]) -> f64 {
             }
         }
     }
-    (t1 - t0).max(0.0) * dist(a, b)
+    (t1 - t0).max(0.0) * a.dist(b)
 }
 
 fn line_intersection(a: Point, da: Point, b: Point, db: Point) -> Option<Point> {
-    let den = cross(da, db);
-    if den.abs() < 1e-12 * norm(da) * norm(db) {
+    let den = da.cross(db);
+    if den.abs() < 1e-12 * da.norm() * db.norm() {
         return None;
     }
-    let s = cross(sub(b, a), db) / den;
+    let s = b.sub(a).cross(db) / den;
     Some([a[0] + s * da[0], a[1] + s * da[1]])
 }
 
@@ -1728,14 +1719,14 @@ fn augmented(piece: &[Point], k: usize, c: Point) -> Vec<Point> {
 /// so the result is convex and within `r` of `piece`.
 fn grow_inscribed(piece: &[Point], r: f64) -> Vec<Point> {
     let mut poly = piece.to_vec();
-    poly.dedup_by(|a, b| dist(*a, *b) == 0.0);
-    while poly.len() >= 2 && dist(poly[0], poly[poly.len() - 1]) == 0.0 {
+    poly.dedup_by(|a, b| (*a).dist(*b) == 0.0);
+    while poly.len() >= 2 && poly[0].dist(poly[poly.len() - 1]) == 0.0 {
         poly.pop();
     }
     let n = poly.len();
     let normals: Vec<Point> = (0..n)
         .map(|i| {
-            let d = unit(sub(poly[(i + 1) % n], poly[i]));
+            let d = poly[(i + 1) % n].sub(poly[i]).unit();
             [d[1], -d[0]]
         })
         .collect();
@@ -1743,7 +1734,7 @@ fn grow_inscribed(piece: &[Point], r: f64) -> Vec<Point> {
     for i in 0..n {
         let v = poly[i];
         let (np, nn) = (normals[(i + n - 1) % n], normals[i]);
-        let theta = cross(np, nn).atan2(dot(np, nn)).max(0.0);
+        let theta = np.cross(nn).atan2(np.dot(nn)).max(0.0);
         let k = (theta / std::f64::consts::FRAC_PI_4).ceil().max(1.0) as usize;
         let a0 = np[1].atan2(np[0]);
         for j in 0..=k {
@@ -1755,8 +1746,8 @@ fn grow_inscribed(piece: &[Point], r: f64) -> Vec<Point> {
 }
 
 fn dedup_ring(mut ring: Vec<Point>, eps: f64) -> Vec<Point> {
-    ring.dedup_by(|a, b| dist(*a, *b) <= eps);
-    while ring.len() >= 2 && dist(ring[0], ring[ring.len() - 1]) <= eps {
+    ring.dedup_by(|a, b| (*a).dist(*b) <= eps);
+    while ring.len() >= 2 && ring[0].dist(ring[ring.len() - 1]) <= eps {
         ring.pop();
     }
     ring
@@ -1764,7 +1755,7 @@ fn dedup_ring(mut ring: Vec<Point>, eps: f64) -> Vec<Point> {
 
 /// Clips a convex ring to a half-plane.
 fn clip(poly: &[Point], h: &HalfPlane) -> Vec<Point> {
-    crate::geometry::polygon::clip_convex_by(poly, |p| h.value(p))
+    crate::geometry::clip::clip_convex_by(poly, |p| h.value(p))
 }
 
 /// A half-plane containing the convex ring `s` and no interior point of the convex ring `q`,
@@ -1776,9 +1767,9 @@ fn separating_plane(s: &[Point], q: &[Point], tol: f64) -> Option<HalfPlane> {
     let gap_of = |u: Point| {
         let ms = s
             .iter()
-            .map(|p| dot(u, *p))
+            .map(|p| u.dot(*p))
             .fold(f64::NEG_INFINITY, f64::max);
-        let mq = q.iter().map(|p| dot(u, *p)).fold(f64::INFINITY, f64::min);
+        let mq = q.iter().map(|p| u.dot(*p)).fold(f64::INFINITY, f64::min);
         (mq - ms, ms)
     };
     // outward edge normals of s, inward edge normals of q
@@ -1786,8 +1777,8 @@ fn separating_plane(s: &[Point], q: &[Point], tol: f64) -> Option<HalfPlane> {
     for (ring, sign) in [(s, 1.0), (q, -1.0)] {
         let n = ring.len();
         for i in 0..n {
-            let d = sub(ring[(i + 1) % n], ring[i]);
-            let len = norm(d);
+            let d = ring[(i + 1) % n].sub(ring[i]);
+            let len = d.norm();
             if len > 0.0 {
                 let u = [sign * d[1] / len, -sign * d[0] / len];
                 cands.push((u, gap_of(u).0));
@@ -1804,9 +1795,9 @@ fn separating_plane(s: &[Point], q: &[Point], tol: f64) -> Option<HalfPlane> {
         .iter()
         .fold([0.0, 0.0], |acc, u| [acc[0] + u[0], acc[1] + u[1]]);
     let mut u = ubest;
-    if near.len() > 1 && norm(sum) > 1e-9 {
-        let mean = unit(sum);
-        let angle = |v: &Point| cross(mean, *v).atan2(dot(mean, *v));
+    if near.len() > 1 && sum.norm() > 1e-9 {
+        let mean = sum.unit();
+        let angle = |v: &Point| mean.cross(*v).atan2(mean.dot(*v));
         let lo = near.iter().map(angle).fold(f64::INFINITY, f64::min);
         let hi = near.iter().map(angle).fold(f64::NEG_INFINITY, f64::max);
         let (sn, cs) = (0.5 * (lo + hi)).sin_cos();
@@ -1839,13 +1830,13 @@ fn build_node(
     // deformation, conv(piece ∪ {c}) and the two sides of the cone at c
     let edge_setup = |k: usize, c: Point| {
         let (v0, v1) = (piece[k], piece[(k + 1) % n]);
-        let nin = unit([-(v1[1] - v0[1]), v1[0] - v0[0]]);
+        let nin = [-(v1[1] - v0[1]), v1[0] - v0[0]].unit();
         let aug = augmented(piece, k, c);
         let cone = [HalfPlane::left_of(v0, c), HalfPlane::left_of(c, v1)];
         (
             Deform::Edge {
                 n: nin,
-                d0: dot(nin, sub(v0, c)),
+                d0: nin.dot(v0.sub(c)),
             },
             aug,
             cone,
@@ -1856,7 +1847,7 @@ fn build_node(
         let nin = [-(v1[1] - v0[1]), v1[0] - v0[0]];
         *piece
             .iter()
-            .max_by(|a, b| dot(nin, sub(**a, v0)).total_cmp(&dot(nin, sub(**b, v0))))
+            .max_by(|a, b| nin.dot((**a).sub(v0)).total_cmp(&nin.dot((**b).sub(v0))))
             .unwrap_or(&v0)
     };
     // (centre, deformation, aug polygon, cone sides, sides of W the collar may cross, sides of W
@@ -1866,11 +1857,11 @@ fn build_node(
         Role::Child { parent, edge: k } => {
             let (v0, v1) = (piece[k], piece[(k + 1) % n]);
             let m = [0.5 * (v0[0] + v1[0]), 0.5 * (v0[1] + v1[1])];
-            let u = unit(sub(m, far_from(k)));
+            let u = m.sub(far_from(k)).unit();
             let mut planes = tree.pieces[parent].planes.clone();
             planes.extend(planes_of(k + n - 1));
             planes.extend(planes_of(k + 1));
-            let t = (0.5 * ray_exit(m, u, &planes)).min(0.5 * dist(v0, v1));
+            let t = (0.5 * ray_exit(m, u, &planes)).min(0.5 * v0.dist(v1));
             let c = [m[0] + t * u[0], m[1] + t * u[1]];
             let (deform, aug, cone) = edge_setup(k, c);
             (c, deform, aug, cone.to_vec(), Vec::new(), Vec::new())
@@ -1882,7 +1873,7 @@ fn build_node(
         } => {
             let (v0, v1) = (piece[k], piece[(k + 1) % n]);
             let m = [0.5 * (v0[0] + v1[0]), 0.5 * (v0[1] + v1[1])];
-            let nin = unit([-(v1[1] - v0[1]), v1[0] - v0[0]]);
+            let nin = [-(v1[1] - v0[1]), v1[0] - v0[0]].unit();
             let walls = &tree.walls[pi];
             let wall_prev = walls[(k + n - 1) % n].filter(|&s| s != side);
             let wall_next = walls[(k + 1) % n].filter(|&s| s != side);
@@ -1896,7 +1887,7 @@ fn build_node(
             let planes_from = |o: Point| {
                 let mut planes = vec![HalfPlane {
                     n: [-nin[0], -nin[1]],
-                    o: -dot(nin, v0),
+                    o: -nin.dot(v0),
                 }];
                 planes.extend(planes_of(k + n - 1));
                 planes.extend(planes_of(k + 1));
@@ -1910,8 +1901,8 @@ fn build_node(
                 planes
             };
             let corner = if force[0] && force[1] {
-                line_intersection(v0, sub(v0, vp), v1, sub(v1, vn))
-                    .filter(|x| dot(nin, sub(*x, v0)) < -tol_on && dist(*x, m) <= 4.0 * scale)
+                line_intersection(v0, v0.sub(vp), v1, v1.sub(vn))
+                    .filter(|x| nin.dot((*x).sub(v0)) < -tol_on && (*x).dist(m) <= 4.0 * scale)
             } else {
                 None
             };
@@ -1922,13 +1913,13 @@ fn build_node(
                     // with a piece, or the one before)
                     let use_prev = force[0] && (!force[1] || blocked[0] || !blocked[1]);
                     let (o, u) = if use_prev {
-                        (v0, unit(sub(v0, vp)))
+                        (v0, v0.sub(vp).unit())
                     } else if force[1] {
-                        (v1, unit(sub(v1, vn)))
+                        (v1, v1.sub(vn).unit())
                     } else {
-                        (m, unit(sub(m, far_from(k))))
+                        (m, m.sub(far_from(k)).unit())
                     };
-                    let t = (0.5 * ray_exit(o, u, &planes_from(o))).min(0.5 * dist(v0, v1));
+                    let t = (0.5 * ray_exit(o, u, &planes_from(o))).min(0.5 * v0.dist(v1));
                     [o[0] + t * u[0], o[1] + t * u[1]]
                 }
             };
@@ -1937,8 +1928,8 @@ fn build_node(
             // this keeps the switch smooth along that side.
             let (deform, aug, mut cone) = edge_setup(k, c);
             let on_line = |a: Point, b: Point| {
-                let d = unit(sub(b, a));
-                cross(d, sub(c, a)).abs() <= tol_on
+                let d = b.sub(a).unit();
+                d.cross(c.sub(a)).abs() <= tol_on
             };
             let mut skip = vec![side];
             if wall_prev.is_some() && on_line(vp, v0) {
@@ -2164,7 +2155,7 @@ mod tests {
                 }
                 free += 1;
                 let (h, j) = d.map_jacobian(x);
-                if dist(h, x) > 1e-12 {
+                if h.dist(x) > 1e-12 {
                     moved += 1;
                 }
                 let dt = det(&j);
@@ -2205,7 +2196,7 @@ mod tests {
                 if distance_to_obstacles(&obs, x) > collar {
                     far += 1;
                     let (h, j) = d.map_jacobian(x);
-                    assert!(dist(h, x) <= 1e-12, "{name}: moved {x:?} to {h:?}");
+                    assert!(h.dist(x) <= 1e-12, "{name}: moved {x:?} to {h:?}");
                     assert!((j - Matrix2::identity()).norm() <= 1e-12, "{name} {x:?}");
                 }
             }
@@ -2221,7 +2212,7 @@ mod tests {
         let disks = &d.model().disks;
         assert_eq!(disks.len(), 1);
         let (c, rho) = disks[0];
-        assert!(dist(c, [7.5, 7.0]) < 1e-12, "{c:?}");
+        assert!(c.dist([7.5, 7.0]) < 1e-12, "{c:?}");
         assert!((rho - params.disk_ratio * 1.0).abs() < 1e-12, "{rho}");
         for k in 0..400 {
             let t = k as f64 / 400.0;
@@ -2232,7 +2223,7 @@ mod tests {
                 _ => [6.0, 8.0 - 2.0 * t],
             };
             let h = d.map(x);
-            assert!((dist(h, c) - rho).abs() < 1e-9, "{x:?} -> {h:?}");
+            assert!((h.dist(c) - rho).abs() < 1e-9, "{x:?} -> {h:?}");
         }
         // several obstacles: one disk each, inside its obstacle
         let obs = random_boxes(20, 3);
@@ -2264,7 +2255,7 @@ mod tests {
                     "{name}: {x:?} -> {h:?} leaves W"
                 );
                 for (c, rho) in &model.disks {
-                    assert!(dist(h, *c) > rho - 1e-9, "{name}: {x:?} -> {h:?} in a disk");
+                    assert!(h.dist(*c) > rho - 1e-9, "{name}: {x:?} -> {h:?} in a disk");
                 }
             }
         }
@@ -2328,13 +2319,13 @@ mod tests {
         if outside || rfun(&n.collar, y, &prm.ex).0 <= 0.0 {
             return Some(y);
         }
-        let d = sub(y, n.center);
-        let ty = norm(d);
+        let d = y.sub(n.center);
+        let ty = d.norm();
         let u = [d[0] / ty, d[1] / ty];
         let texit = ray_exit(n.center, u, &n.collar);
         let f = |t: f64| {
             let x = [n.center[0] + t * u[0], n.center[1] + t * u[1]];
-            n.apply(x, prm).map_or(t, |(h, _)| dot(sub(h, n.center), u))
+            n.apply(x, prm).map_or(t, |(h, _)| h.sub(n.center).dot(u))
         };
         if f(ty) > ty + 1e-12 {
             return None;
@@ -2367,7 +2358,7 @@ mod tests {
                 let y = [y[0] + 0.0123, y[1] + 0.0371];
                 let model_free = y[0] < 15.0
                     && y[1] < 15.0
-                    && d.model().disks.iter().all(|(c, r)| dist(y, *c) > *r);
+                    && d.model().disks.iter().all(|(c, r)| y.dist(*c) > *r);
                 if !model_free || d.map(y) == y && d.is_free(y) {
                     continue; // (points outside every collar are their own preimage)
                 }
@@ -2383,7 +2374,7 @@ mod tests {
                     "{name}: the preimage {x:?} of {y:?} is not free"
                 );
                 let back = d.map(x);
-                assert!(dist(back, y) < 1e-6, "{name}: {y:?} -> {x:?} -> {back:?}");
+                assert!(back.dist(y) < 1e-6, "{name}: {y:?} -> {x:?} -> {back:?}");
             }
             assert!(checked > 100, "{name}: {checked}");
         }
@@ -2469,7 +2460,7 @@ mod tests {
     #[test]
     fn simplification_never_shrinks() {
         // a grown box (arcs at the corners) and a shallow notch
-        let grown = crate::geometry::convex::grow_convex(&rect(5.0, 5.0, 7.0, 6.0), 0.3);
+        let grown = crate::geometry::offset::grow_convex(&rect(5.0, 5.0, 7.0, 6.0), 0.3, crate::geometry::offset::FREESPACE_ARC_STEP);
         let p = Polygon::new(grown).unwrap();
         let s = simplify_outward(&p.points, 0.02);
         assert!(
@@ -2564,7 +2555,7 @@ mod tests {
         let dt = 0.01;
         let (mut stops, mut entered) = (0, 0);
         for step in 0..max_steps {
-            if dist(x, goal) < 0.1 {
+            if x.dist(goal) < 0.1 {
                 return Drive {
                     arrived: true,
                     steps: step,

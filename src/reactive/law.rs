@@ -54,8 +54,8 @@
 //! convex sphere worlds", IJRR 2019 (WAFR 2016); the pipeline of
 //! `/work/shared/reference/reactive-layer.md`.
 
-use crate::geometry::polygon::{cross, dot, finite, sub};
-use crate::geometry::Point;
+use crate::geometry::clip::clip_convex_into;
+use crate::geometry::{Point, Vec2};
 use std::f64::consts::TAU;
 
 /// Parameters of the law and of the range sensor it reads.
@@ -122,16 +122,6 @@ impl Scratch {
     }
 }
 
-#[inline]
-fn add(a: Point, b: Point) -> Point {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-#[inline]
-fn scale(a: Point, s: f64) -> Point {
-    [a[0] * s, a[1] * s]
-}
-
 /// Unit direction of ray `k` of `n`: angle `2πk/n` in the world frame.
 pub fn ray_direction(k: usize, n: usize) -> Point {
     let (s, c) = (TAU * k as f64 / n as f64).sin_cos();
@@ -142,7 +132,7 @@ pub fn ray_direction(k: usize, n: usize) -> Point {
 fn signed_area2(poly: &[Point]) -> f64 {
     let m = poly.len();
     (0..m)
-        .map(|i| cross(poly[i], poly[(i + 1) % m]))
+        .map(|i| poly[i].cross(poly[(i + 1) % m]))
         .sum::<f64>()
 }
 
@@ -190,12 +180,12 @@ pub fn model_ranges(
     if n == 0 {
         return;
     }
-    if !finite(x) {
+    if !x.is_finite() {
         out.iter_mut().for_each(|r| *r = 0.0);
         return;
     }
     let m = boundary.len();
-    if m >= 3 && boundary.iter().all(|&v| finite(v)) {
+    if m >= 3 && boundary.iter().all(|&v| v.is_finite()) {
         let orient = if signed_area2(boundary) >= 0.0 {
             1.0
         } else {
@@ -204,7 +194,7 @@ pub fn model_ranges(
         // x strictly inside every edge's half-plane?
         let inside = (0..m).all(|i| {
             let (a, b) = (boundary[i], boundary[(i + 1) % m]);
-            a == b || orient * cross(sub(b, a), sub(x, a)) > 0.0
+            a == b || orient * b.sub(a).cross(x.sub(a)) > 0.0
         });
         if !inside {
             out.iter_mut().for_each(|r| *r = 0.0);
@@ -212,15 +202,15 @@ pub fn model_ranges(
         }
         for i in 0..m {
             let (a, b) = (boundary[i], boundary[(i + 1) % m]);
-            let e = scale(sub(b, a), orient);
-            let len = dot(e, e).sqrt();
+            let e = b.sub(a).scale(orient);
+            let len = e.dot(e).sqrt();
             if len == 0.0 {
                 continue;
             }
             let nrm = [e[1] / len, -e[0] / len]; // outward unit normal
-            let s = dot(sub(a, x), nrm); // > 0: distance from x to the edge's line
+            let s = a.sub(x).dot(nrm); // > 0: distance from x to the edge's line
             let (mut lo, mut hi) = {
-                let (pa, pb) = (sub(a, x), sub(b, x));
+                let (pa, pb) = (a.sub(x), b.sub(x));
                 (pa[1].atan2(pa[0]), pb[1].atan2(pb[0]))
             };
             if orient < 0.0 {
@@ -230,7 +220,7 @@ pub fn model_ranges(
                 hi += TAU;
             }
             for_rays_in_window(n, lo, hi, |k, u| {
-                let den = dot(u, nrm);
+                let den = u.dot(nrm);
                 if den > 0.0 {
                     let t = s / den;
                     if t < out[k] {
@@ -241,11 +231,11 @@ pub fn model_ranges(
         }
     }
     for &(c, rho) in disks {
-        if !(finite(c) && rho.is_finite() && rho >= 0.0) {
+        if !(c.is_finite() && rho.is_finite() && rho >= 0.0) {
             continue;
         }
-        let w = sub(c, x);
-        let d2 = dot(w, w);
+        let w = c.sub(x);
+        let d2 = w.dot(w);
         let d = d2.sqrt();
         if d - rho > range {
             continue;
@@ -258,7 +248,7 @@ pub fn model_ranges(
         let phi = w[1].atan2(w[0]);
         let alpha = (rho / d).asin();
         for_rays_in_window(n, phi - alpha, phi + alpha, |k, u| {
-            let b = dot(u, w);
+            let b = u.dot(w);
             if b <= 0.0 {
                 return;
             }
@@ -274,27 +264,9 @@ pub fn model_ranges(
     }
 }
 
-/// Clips polygon `src` by the half-plane `p·u <= h` (Sutherland–Hodgman) into `dst`.
+/// Clips polygon `src` by the half-plane `p·u <= h` into `dst`.
 fn clip_halfplane(src: &[Point], u: Point, h: f64, dst: &mut Vec<Point>) {
-    dst.clear();
-    let Some(&last) = src.last() else {
-        return;
-    };
-    let mut a = last;
-    let mut da = dot(a, u) - h;
-    for &b in src {
-        let db = dot(b, u) - h;
-        if db <= 0.0 {
-            if da > 0.0 {
-                dst.push(add(a, scale(sub(b, a), da / (da - db))));
-            }
-            dst.push(b);
-        } else if da <= 0.0 {
-            dst.push(add(a, scale(sub(b, a), da / (da - db))));
-        }
-        a = b;
-        da = db;
-    }
+    clip_convex_into(src, |p| h - p.dot(u), dst);
 }
 
 /// Convex hull (CCW) of a polygon that is star-shaped around the origin, the origin in its
@@ -309,14 +281,14 @@ fn hull_of_star(pts: &[Point], eps: f64, out: &mut Vec<Point>) {
     let mut start = 0;
     let mut best = -1.0;
     for (i, &p) in pts.iter().enumerate() {
-        let d = dot(p, p);
+        let d = p.dot(p);
         if d > best {
             best = d;
             start = i;
         }
     }
     let eps2 = eps * eps;
-    let close = |a: Point, b: Point| dot(sub(a, b), sub(a, b)) <= eps2;
+    let close = |a: Point, b: Point| a.sub(b).dot(a.sub(b)) <= eps2;
     for i in 0..m {
         let p = pts[(start + i) % m];
         if out.last().is_some_and(|&t| close(t, p)) {
@@ -324,7 +296,7 @@ fn hull_of_star(pts: &[Point], eps: f64, out: &mut Vec<Point>) {
         }
         while out.len() >= 2 {
             let l = out.len();
-            if cross(sub(out[l - 1], out[l - 2]), sub(p, out[l - 1])) <= 0.0 {
+            if out[l - 1].sub(out[l - 2]).cross(p.sub(out[l - 1])) <= 0.0 {
                 out.pop();
             } else {
                 break;
@@ -339,10 +311,10 @@ fn hull_of_star(pts: &[Point], eps: f64, out: &mut Vec<Point>) {
             break;
         }
         if close(out[l - 1], out[0])
-            || cross(sub(out[l - 1], out[l - 2]), sub(out[0], out[l - 1])) <= 0.0
+            || out[l - 1].sub(out[l - 2]).cross(out[0].sub(out[l - 1])) <= 0.0
         {
             out.pop();
-        } else if cross(sub(out[0], out[l - 1]), sub(out[1], out[0])) <= 0.0 {
+        } else if out[0].sub(out[l - 1]).cross(out[1].sub(out[0])) <= 0.0 {
             out.remove(1);
         } else {
             break;
@@ -372,15 +344,15 @@ const SMOOTH_TURN_STRICT: f64 = 0.01;
 /// it looks flat); a short chord followed by a long one almost in line (a jump from a surface
 /// seen at grazing incidence to an object behind it) does not, unless it is in line to 1%.
 fn smooth_turn(p0: Point, p1: Point, p2: Point) -> bool {
-    let (a, b) = (sub(p1, p0), sub(p2, p1));
-    let r2 = [dot(p0, p0), dot(p1, p1), dot(p2, p2)];
+    let (a, b) = (p1.sub(p0), p2.sub(p1));
+    let r2 = [p0.dot(p0), p1.dot(p1), p2.dot(p2)];
     let (lo, hi) = (r2[0].min(r2[1]).min(r2[2]), r2[0].max(r2[1]).max(r2[2]));
     let tau = if hi > 4.0 * lo {
         SMOOTH_TURN_STRICT
     } else {
         SMOOTH_TURN
     };
-    dot(a, b) > 0.0 && cross(a, b).abs() <= tau * dot(a, a).min(dot(b, b))
+    a.dot(b) > 0.0 && a.cross(b).abs() <= tau * a.dot(a).min(b.dot(b))
 }
 
 /// Whether the test points `pa`, `pb` of a sector lie beyond one of `cuts` (the same one for
@@ -392,7 +364,7 @@ fn sector_covered(cuts: &[(Point, f64)], last: &mut usize, pa: Point, pb: Point)
         let j = (*last + i) % count;
         let (u, h) = cuts[j];
         let t = EXPLAINED * h;
-        if dot(pa, u) >= t && dot(pb, u) >= t {
+        if pa.dot(u) >= t && pb.dot(u) >= t {
             *last = j;
             return true;
         }
@@ -446,7 +418,7 @@ pub fn local_freespace_with(
 ) {
     out.clear();
     let n = ranges.len();
-    if n < 3 || !finite(x) {
+    if n < 3 || !x.is_finite() {
         out.push(x);
         return;
     }
@@ -495,7 +467,7 @@ pub fn local_freespace_with(
         }
     }
     let minima = s.cuts.len();
-    let point = |k: usize| scale(s.dirs[k], read(k));
+    let point = |k: usize| s.dirs[k].scale(read(k));
     // The surface of each minimum: the rays reached from it through smooth turns.
     s.label.clear();
     s.label.resize(n, NONE);
@@ -567,7 +539,7 @@ pub fn local_freespace_with(
             // A jump from an unknown surface: the unseen part of the sector lies beyond the
             // nearer reading, and the sector's corners there must be beyond a cut.
             let (ua, ub) = (s.dirs[k], s.dirs[k1]);
-            sector_covered(&s.cuts[..minima], &mut last, scale(ua, m), scale(ub, m))
+            sector_covered(&s.cuts[..minima], &mut last, ua.scale(m), ub.scale(m))
         };
         if !covered {
             // The sector beyond the nearer reading: q·u_mid >= m cos(Δ/2).
@@ -589,11 +561,11 @@ pub fn local_freespace_with(
     let tol = 1e-9 * b;
     let conv = &s.conv;
     s.cuts
-        .retain(|&(u, h)| conv.iter().any(|&v| dot(v, u) - h > -tol));
+        .retain(|&(u, h)| conv.iter().any(|&v| v.dot(u) - h > -tol));
     // The star polygon of the halved readings, clipped.
     s.star.clear();
     for k in 0..n {
-        s.star.push(scale(s.dirs[k], 0.5 * read(k)));
+        s.star.push(s.dirs[k].scale(0.5 * read(k)));
     }
     for &(u, h) in &s.cuts {
         clip_halfplane(&s.star, u, h, &mut s.star_tmp);
@@ -606,19 +578,19 @@ pub fn local_freespace_with(
         return;
     }
     for v in out.iter_mut() {
-        *v = add(*v, x);
+        *v = (*v).add(x);
     }
 }
 
 /// Closest point on segment `[a, b]` to `q`.
 fn closest_on_segment(q: Point, a: Point, b: Point) -> Point {
-    let e = sub(b, a);
-    let l2 = dot(e, e);
+    let e = b.sub(a);
+    let l2 = e.dot(e);
     if l2 == 0.0 {
         return a;
     }
-    let t = (dot(sub(q, a), e) / l2).clamp(0.0, 1.0);
-    add(a, scale(e, t))
+    let t = (q.sub(a).dot(e) / l2).clamp(0.0, 1.0);
+    a.add(e.scale(t))
 }
 
 /// The closest point of the convex polygon `poly` (either orientation) to `q`: `q` itself
@@ -635,7 +607,7 @@ pub fn project_onto_convex(q: Point, poly: &[Point]) -> Point {
     let orient = if signed_area2(poly) >= 0.0 { 1.0 } else { -1.0 };
     let inside = (0..m).all(|i| {
         let (a, b) = (poly[i], poly[(i + 1) % m]);
-        orient * cross(sub(b, a), sub(q, a)) >= 0.0
+        orient * b.sub(a).cross(q.sub(a)) >= 0.0
     });
     if inside {
         return q;
@@ -644,7 +616,7 @@ pub fn project_onto_convex(q: Point, poly: &[Point]) -> Point {
     let mut best_d = f64::INFINITY;
     for i in 0..m {
         let c = closest_on_segment(q, poly[i], poly[(i + 1) % m]);
-        let d = dot(sub(c, q), sub(c, q));
+        let d = c.sub(q).dot(c.sub(q));
         if d < best_d {
             best_d = d;
             best = c;
@@ -659,7 +631,7 @@ pub fn project_onto_convex(q: Point, poly: &[Point]) -> Point {
 /// three vertices.
 pub fn project_onto_ray_in(x: Point, dir: Point, q: Point, poly: &[Point]) -> Point {
     let m = poly.len();
-    let d2 = dot(dir, dir);
+    let d2 = dir.dot(dir);
     if m < 3 || d2.is_nan() || d2 <= 0.0 {
         return x;
     }
@@ -667,10 +639,10 @@ pub fn project_onto_ray_in(x: Point, dir: Point, q: Point, poly: &[Point]) -> Po
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
     for i in 0..m {
         let (a, b) = (poly[i], poly[(i + 1) % m]);
-        let e = scale(sub(b, a), orient);
+        let e = b.sub(a).scale(orient);
         let nrm = [-e[1], e[0]]; // inward normal
-        let num = dot(sub(x, a), nrm); // constraint: num + t·den >= 0
-        let den = dot(dir, nrm);
+        let num = x.sub(a).dot(nrm); // constraint: num + t·den >= 0
+        let den = dir.dot(nrm);
         if den > 0.0 {
             lo = lo.max(-num / den);
         } else if den < 0.0 {
@@ -682,8 +654,8 @@ pub fn project_onto_ray_in(x: Point, dir: Point, q: Point, poly: &[Point]) -> Po
     if lo.is_nan() || hi.is_nan() || lo > hi {
         return x;
     }
-    let t = (dot(sub(q, x), dir) / d2).max(lo).min(hi);
-    add(x, scale(dir, t))
+    let t = (q.sub(x).dot(dir) / d2).max(lo).min(hi);
+    x.add(dir.scale(t))
 }
 
 /// Virtual unicycle inputs `(v̂, ŵ)` toward `goal` from position `x` and heading `psi`, given
@@ -705,10 +677,10 @@ pub fn unicycle_command(
     let g_lin = project_onto_ray_in(x, e, goal, &lf);
     let g_ang = project_onto_convex(goal, &lf);
     scratch.lf = lf;
-    let v = (p.k_v * dot(sub(g_lin, x), e)).max(0.0); // NaN → 0
-    let dg = sub(g_ang, x);
-    let w = if dot(dg, dg) > 1e-24 {
-        p.k_w * cross(e, dg).atan2(dot(dg, e))
+    let v = (p.k_v * g_lin.sub(x).dot(e)).max(0.0); // NaN → 0
+    let dg = g_ang.sub(x);
+    let w = if dg.dot(dg) > 1e-24 {
+        p.k_w * e.cross(dg).atan2(dg.dot(e))
     } else {
         0.0
     };
@@ -728,8 +700,8 @@ pub fn holonomic_command(
     local_freespace_with(x, ranges, p, scratch, &mut lf);
     let g = project_onto_convex(goal, &lf);
     scratch.lf = lf;
-    let v = scale(sub(g, x), p.k_v);
-    if finite(v) {
+    let v = g.sub(x).scale(p.k_v);
+    if v.is_finite() {
         v
     } else {
         [0.0, 0.0]
@@ -763,7 +735,7 @@ mod tests {
             ];
             if disks
                 .iter()
-                .all(|&(c2, r2)| dot(sub(c, c2), sub(c, c2)).sqrt() > r + r2 + gap)
+                .all(|&(c2, r2)| c.sub(c2).dot(c.sub(c2)).sqrt() > r + r2 + gap)
             {
                 disks.push((c, r));
             }
@@ -775,7 +747,7 @@ mod tests {
     fn clearance(q: Point, disks: &[(Point, f64)]) -> f64 {
         let mut c = q[0].min(SIDE - q[0]).min(q[1]).min(SIDE - q[1]);
         for &(d, r) in disks {
-            c = c.min(dot(sub(q, d), sub(q, d)).sqrt() - r);
+            c = c.min(q.sub(d).dot(q.sub(d)).sqrt() - r);
         }
         c
     }
@@ -793,8 +765,8 @@ mod tests {
         let m = poly.len();
         (0..m).all(|i| {
             let (a, b) = (poly[i], poly[(i + 1) % m]);
-            let e = sub(b, a);
-            cross(e, sub(q, a)) >= -tol * dot(e, e).sqrt()
+            let e = b.sub(a);
+            e.cross(q.sub(a)) >= -tol * e.dot(e).sqrt()
         })
     }
 
@@ -803,7 +775,7 @@ mod tests {
         m >= 3
             && (0..m).all(|i| {
                 let (a, b, c) = (poly[i], poly[(i + 1) % m], poly[(i + 2) % m]);
-                cross(sub(b, a), sub(c, b)) > -1e-12
+                b.sub(a).cross(c.sub(b)) > -1e-12
             })
             && signed_area2(poly) > 0.0
     }
@@ -820,21 +792,21 @@ mod tests {
         let m = boundary.len();
         for i in 0..m {
             let (a, b) = (boundary[i], boundary[(i + 1) % m]);
-            let e = sub(b, a);
-            let den = cross(u, e);
+            let e = b.sub(a);
+            let den = u.cross(e);
             if den.abs() < 1e-15 {
                 continue;
             }
-            let t = cross(sub(a, x), e) / den;
-            let s = cross(sub(a, x), u) / den;
+            let t = a.sub(x).cross(e) / den;
+            let s = a.sub(x).cross(u) / den;
             if t >= 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
                 best = best.min(t);
             }
         }
         for &(c, r) in disks {
-            let w = sub(c, x);
-            let b = dot(u, w);
-            let disc = b * b - (dot(w, w) - r * r);
+            let w = c.sub(x);
+            let b = u.dot(w);
+            let disc = b * b - (w.dot(w) - r * r);
             if b > 0.0 && disc >= 0.0 {
                 best = best.min(b - disc.sqrt());
             }
@@ -908,7 +880,7 @@ mod tests {
         for i in 0..m {
             for j in 1..10 {
                 let t = j as f64 / 10.0;
-                samples.push(add(lf[i], scale(sub(lf[(i + 1) % m], lf[i]), t)));
+                samples.push(lf[i].add(lf[(i + 1) % m].sub(lf[i]).scale(t)));
             }
         }
         for _ in 0..200 {
@@ -919,17 +891,14 @@ mod tests {
             } else {
                 (a, b)
             };
-            samples.push(add(
-                x,
-                add(scale(sub(lf[i], x), a), scale(sub(lf[j], x), b)),
-            ));
+            samples.push(x.add(lf[i].sub(x).scale(a).add(lf[j].sub(x).scale(b))));
         }
         for q in samples {
             assert!(
                 clearance(q, disks) > -1e-9,
                 "LF point {q:?} in collision (x = {x:?})"
             );
-            assert!(dot(sub(q, x), sub(q, x)).sqrt() <= 0.5 * p.range + 1e-9);
+            assert!(q.sub(x).dot(q.sub(x)).sqrt() <= 0.5 * p.range + 1e-9);
         }
     }
 
@@ -957,7 +926,7 @@ mod tests {
                 let t = SIDE * rng.random::<f64>();
                 let q = match trial % 3 {
                     0 => free_point(&mut rng, &disks, 1e-3),
-                    1 => add(c, scale([a.cos(), a.sin()], r + d)),
+                    1 => c.add([a.cos(), a.sin()].scale(r + d)),
                     _ => [[d, t], [SIDE - d, t], [t, d], [t, SIDE - d]][trial % 4],
                 };
                 if clearance(q, &disks) > 0.0 {
@@ -1014,7 +983,7 @@ mod tests {
             let m = lf.len();
             for i in 0..m {
                 for j in 0..=200 {
-                    let q = add(lf[i], scale(sub(lf[(i + 1) % m], lf[i]), j as f64 / 200.0));
+                    let q = lf[i].add(lf[(i + 1) % m].sub(lf[i]).scale(j as f64 / 200.0));
                     assert!(clearance(q, disks) > -1e-9, "{q:?} in collision");
                 }
             }
@@ -1032,12 +1001,12 @@ mod tests {
         for d in [1e-2, 1e-4, 1e-6, 1e-9] {
             for a in [0.0f64, 0.3, 1.0] {
                 let n = [a.cos(), a.sin()];
-                let x = sub(c, scale(n, rho + d));
+                let x = c.sub(n.scale(rho + d));
                 model_ranges(x, &square(), &[(c, rho)], &p, &mut ranges);
                 local_freespace(x, &ranges, &p, &mut lf);
                 let t = [-n[1], n[0]];
                 let (lo, hi) = lf.iter().fold((0.0f64, 0.0f64), |(lo, hi), &v| {
-                    let s = dot(sub(v, x), t);
+                    let s = v.sub(x).dot(t);
                     (lo.min(s), hi.max(s))
                 });
                 let want = 0.5 * (d * rho / 8.0).sqrt();
@@ -1057,7 +1026,7 @@ mod tests {
         let x = [5.0, 5.0];
         for d in [1e-4, 0.01, 0.3, 1.0] {
             let r = 0.8;
-            let c = add(x, scale([half.cos(), half.sin()], d + r));
+            let c = x.add([half.cos(), half.sin()].scale(d + r));
             let disks = [(c, r)];
             model_ranges(x, &square(), &disks, &p, &mut ranges);
             local_freespace(x, &ranges, &p, &mut lf);
@@ -1068,7 +1037,7 @@ mod tests {
         local_freespace(x, &open, &p, &mut lf);
         assert!(is_convex_ccw(&lf));
         for &v in &lf {
-            assert!((dot(sub(v, x), sub(v, x)).sqrt() - 1.5).abs() < 1e-9);
+            assert!((v.sub(x).dot(v.sub(x)).sqrt() - 1.5).abs() < 1e-9);
         }
         // A zero or NaN reading: LF is the point x, and the commands are zero.
         let mut touching = vec![2.0; 360];
@@ -1140,14 +1109,11 @@ mod tests {
             let m = ccw.len();
             for i in 0..m {
                 for j in 0..=400 {
-                    let s = add(
-                        ccw[i],
-                        scale(sub(ccw[(i + 1) % m], ccw[i]), j as f64 / 400.0),
-                    );
-                    best = best.min(dot(sub(s, q), sub(s, q)).sqrt());
+                    let s = ccw[i].add(ccw[(i + 1) % m].sub(ccw[i]).scale(j as f64 / 400.0));
+                    best = best.min(s.sub(q).dot(s.sub(q)).sqrt());
                 }
             }
-            let got = dot(sub(pr, q), sub(pr, q)).sqrt();
+            let got = pr.sub(q).dot(pr.sub(q)).sqrt();
             assert!(inside_convex(pr, &ccw, 1e-9));
             assert!(got <= best + 1e-9 && got >= best - 0.02, "{got} vs {best}");
             // Projection onto the ray inside the polygon: brute force over t.
@@ -1160,10 +1126,7 @@ mod tests {
                 } else {
                     (a, b)
                 };
-                add(
-                    ccw[0],
-                    add(scale(sub(ccw[1], ccw[0]), a), scale(sub(ccw[2], ccw[0]), b)),
-                )
+                ccw[0].add(ccw[1].sub(ccw[0]).scale(a).add(ccw[2].sub(ccw[0]).scale(b)))
             };
             let th = TAU * rng.random::<f64>();
             let dir = [th.cos(), th.sin()];
@@ -1174,9 +1137,9 @@ mod tests {
             let pg = project_onto_ray_in(x, dir, g, &poly);
             let mut best: Option<(f64, Point)> = None;
             for j in 0..=20_000 {
-                let s = add(x, scale(dir, j as f64 * 1e-3));
+                let s = x.add(dir.scale(j as f64 * 1e-3));
                 if inside_convex(s, &ccw, 0.0) {
-                    let d = dot(sub(s, g), sub(s, g)).sqrt();
+                    let d = s.sub(g).dot(s.sub(g)).sqrt();
                     if best.is_none_or(|(bd, _)| d < bd) {
                         best = Some((d, s));
                     }
@@ -1185,9 +1148,9 @@ mod tests {
             match best {
                 None => assert!(pg == x || inside_convex(pg, &ccw, 1e-9)),
                 Some((bd, _)) => {
-                    let d = dot(sub(pg, g), sub(pg, g)).sqrt();
+                    let d = pg.sub(g).dot(pg.sub(g)).sqrt();
                     assert!(inside_convex(pg, &ccw, 1e-9), "{pg:?} outside");
-                    assert!(cross(dir, sub(pg, x)).abs() < 1e-9 && dot(dir, sub(pg, x)) >= -1e-12);
+                    assert!(dir.cross(pg.sub(x)).abs() < 1e-9 && dir.dot(pg.sub(x)) >= -1e-12);
                     assert!(d <= bd + 1e-9 && d >= bd - 2e-3, "{d} vs {bd}");
                     checked += 1;
                 }
@@ -1267,7 +1230,7 @@ mod tests {
         let (mut x, mut psi) = (start, psi0);
         let mut min_clear = f64::INFINITY;
         for step in 0..MAX_STEPS {
-            if dot(sub(x, goal), sub(x, goal)).sqrt() < 0.05 {
+            if x.sub(goal).dot(x.sub(goal)).sqrt() < 0.05 {
                 return Run {
                     reached: true,
                     steps: step,
@@ -1278,7 +1241,7 @@ mod tests {
             let (v, w) = unicycle_command(x, psi, goal, &ranges, &p, &mut scratch);
             let s = 1.0f64.min(V_MAX / v.abs()).min(W_MAX / w.abs());
             let (v, w) = (v * s, w * s);
-            x = add(x, scale([psi.cos(), psi.sin()], v * DT));
+            x = x.add([psi.cos(), psi.sin()].scale(v * DT));
             psi += w * DT;
             min_clear = min_clear.min(clearance(x, disks));
             if min_clear <= -1e-9 {
@@ -1304,7 +1267,7 @@ mod tests {
         let mut x = start;
         let mut min_clear = f64::INFINITY;
         for step in 0..MAX_STEPS {
-            if dot(sub(x, goal), sub(x, goal)).sqrt() < 0.05 {
+            if x.sub(goal).dot(x.sub(goal)).sqrt() < 0.05 {
                 return Run {
                     reached: true,
                     steps: step,
@@ -1313,9 +1276,9 @@ mod tests {
             }
             model_ranges(x, &boundary, disks, &p, &mut ranges);
             let u = holonomic_command(x, goal, &ranges, &p, &mut scratch);
-            let speed = dot(u, u).sqrt();
+            let speed = u.dot(u).sqrt();
             let s = if speed > V_MAX { V_MAX / speed } else { 1.0 };
-            x = add(x, scale(u, s * DT));
+            x = x.add(u.scale(s * DT));
             min_clear = min_clear.min(clearance(x, disks));
             if min_clear <= -1e-9 {
                 return Run {
@@ -1345,7 +1308,7 @@ mod tests {
                 let start = free_point(&mut rng, &disks, 0.1);
                 let goal = loop {
                     let g = free_point(&mut rng, &disks, 0.1);
-                    if dot(sub(g, start), sub(g, start)).sqrt() >= 2.0 {
+                    if g.sub(start).dot(g.sub(start)).sqrt() >= 2.0 {
                         break g;
                     }
                 };
@@ -1391,9 +1354,9 @@ mod tests {
         let mut runs = (Vec::new(), Vec::new());
         for (disks, _, _, goal) in scenarios(555, 80) {
             let (c, r) = disks[0];
-            let back = sub(c, goal);
-            let back = scale(back, 1.0 / dot(back, back).sqrt());
-            let start = add(c, scale(back, r + 1.0));
+            let back = c.sub(goal);
+            let back = back.scale(1.0 / back.dot(back).sqrt());
+            let start = c.add(back.scale(r + 1.0));
             if clearance(start, &disks) < 0.1 || runs.0.len() == 30 {
                 continue;
             }

@@ -26,23 +26,24 @@
 pub mod diffeo;
 pub mod law;
 
-use crate::geometry::convex::{convex_hull, convex_pieces};
-use crate::geometry::{normalize_angle, Point, Polygon};
+use crate::geometry::clip::shrink_convex;
+use crate::geometry::hull::convex_hull;
+use crate::geometry::{normalize_angle, Freespace, FreespaceSpec, Point, Polygon};
 use diffeo::{Diffeo, DiffeoParams};
 use law::{LawParams, Scratch};
 use nalgebra::{Matrix2, Vector2};
 
+/// How far from its freespace component the controlled point may start, in metres.
+pub const START_REACH: f64 = 0.3;
+
 /// Step of the central difference of `Dh` along the heading, in metres.
 pub const FD_STEP: f64 = 1e-5;
 
-/// Largest angle a corner of a grown obstacle is cut into (circumscribed, so the grown polygon
-/// contains the exact Minkowski sum; the excess is `r (1 / cos(step / 2) - 1)`, 3.5% of `r`).
-pub const CORNER_STEP: f64 = std::f64::consts::PI / 6.0;
-
 #[derive(Clone, Debug)]
 pub struct ReactiveParams {
-    /// Added to the controlled disk's radius when familiar obstacles are grown.
-    pub margin: f64,
+    /// The certified freespace component is eroded by this much before the diffeomorphism is
+    /// built on it, in metres.
+    pub clearance: f64,
     pub diffeo: DiffeoParams,
     pub law: LawParams,
 }
@@ -51,64 +52,11 @@ impl Default for ReactiveParams {
     fn default() -> Self {
         ReactiveParams {
             // 2 cm to spare: the discretised loop and the safety filter then never graze.
-            margin: 0.02,
+            clearance: 0.02,
             diffeo: DiffeoParams::default(),
             law: LawParams::default(),
         }
     }
-}
-
-/// A convex CCW polygon containing `piece ⊕ disk(r)`: every edge moved out by `r`, corners cut
-/// into arcs of at most [`CORNER_STEP`] with circumscribed segments.
-pub fn grow_piece(piece: &[Point], r: f64) -> Vec<Point> {
-    let n = piece.len();
-    if n < 3 || r <= 0.0 {
-        return piece.to_vec();
-    }
-    let mut out = Vec::with_capacity(n * 4);
-    for i in 0..n {
-        let prev = piece[(i + n - 1) % n];
-        let cur = piece[i];
-        let next = piece[(i + 1) % n];
-        let normal = |a: Point, b: Point| {
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l = (dx * dx + dy * dy).sqrt().max(1e-300);
-            [dy / l, -dx / l]
-        };
-        let n0 = normal(prev, cur);
-        let n1 = normal(cur, next);
-        let a0 = n0[1].atan2(n0[0]);
-        let mut turn = normalize_angle(n1[1].atan2(n1[0]) - a0);
-        if turn < 0.0 {
-            turn = 0.0; // collinear or reflex (not convex): no arc
-        }
-        let k = ((turn / CORNER_STEP).ceil() as usize).max(1);
-        let step = turn / k as f64;
-        // Vertices of the circumscribed arc: tangent lines at angles a0 + j step, j = 0..k,
-        // intersect at radius r / cos(step / 2).
-        let rr = r / (step / 2.0).cos();
-        out.push([cur[0] + r * n0[0], cur[1] + r * n0[1]]);
-        for j in 0..k {
-            let a = a0 + (j as f64 + 0.5) * step;
-            out.push([cur[0] + rr * a.cos(), cur[1] + rr * a.sin()]);
-        }
-        out.push([cur[0] + r * n1[0], cur[1] + r * n1[1]]);
-    }
-    convex_hull(&out)
-}
-
-/// The convex hull of `support` shrunk by `r` (intersection of the edge half-planes moved in).
-fn shrink_convex(poly: &[Point], r: f64) -> Vec<Point> {
-    let mut out = poly.to_vec();
-    let n = poly.len();
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        out = crate::geometry::polygon::clip_half_plane(&out, a, b, r);
-        if out.len() < 3 {
-            return vec![];
-        }
-    }
-    out
 }
 
 /// A valid polygon from a closed geo ring (`None` for slivers).
@@ -138,10 +86,9 @@ fn mat(j: &Matrix2<f64>, v: Point) -> Point {
 impl Controller {
     /// The controller of a disk of `radius` on `support` among the familiar `obstacles` (world
     /// footprints), for the freespace component that contains `start` (or the nearest one
-    /// within 0.3 m). The workspace is the support's convex hull shrunk by the radius; what the
-    /// hull adds to a non-convex support becomes obstacles. The diffeomorphism is built for the
-    /// component alone: its holes, and what separates it from the rest of the workspace (merged
-    /// into the boundary), are its obstacles.
+    /// within 0.3 m). The freespace is the contracts' own ([`FreespaceSpec::contract`]), so the
+    /// controller drives in the component the `motion` and `carry` contracts certified; see
+    /// [`Controller::from_component`].
     pub fn new(
         support: &Polygon,
         obstacles: &[Polygon],
@@ -149,57 +96,63 @@ impl Controller {
         start: Point,
         p: &ReactiveParams,
     ) -> Result<Controller, String> {
-        use geo::{BooleanOps, Distance, Euclidean};
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(format!(
+                "the controlled radius must be positive, not {radius}"
+            ));
+        }
+        let spec = FreespaceSpec::contract(radius);
+        let free = Freespace::with_spec(&spec, support, obstacles);
+        let component = free
+            .component_of(start, START_REACH)
+            .and_then(|i| free.components().get(i))
+            .ok_or_else(|| "the start is in no freespace component".to_string())?;
+        Controller::from_component(support, component, &spec, start, p)
+    }
+
+    /// The controller for one certified freespace `component` of `spec` on `support`. The
+    /// workspace is the support's convex hull shrunk by the spec's radius and margin (it
+    /// contains the component); the component is eroded by [`ReactiveParams::clearance`] (the
+    /// part nearest `start`, within 0.3 m, is kept), and the diffeomorphism is built for it
+    /// alone: its holes, and what separates it from the rest of the workspace (merged into the
+    /// boundary), are its obstacles.
+    pub fn from_component(
+        support: &Polygon,
+        component: &geo::Polygon<f64>,
+        spec: &FreespaceSpec,
+        start: Point,
+        p: &ReactiveParams,
+    ) -> Result<Controller, String> {
+        use geo::{BooleanOps, Buffer, Distance, Euclidean};
+        let radius = spec.radius;
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!(
                 "the controlled radius must be positive, not {radius}"
             ));
         }
         let hull = convex_hull(&support.points);
-        let grow = radius + p.margin.max(0.0);
-        let workspace = shrink_convex(&hull, grow);
+        let workspace = shrink_convex(&hull, radius + spec.margin.max(0.0));
         if workspace.len() < 3 {
             return Err("the support is too small for the robot".into());
-        }
-        let mut grown: Vec<Vec<Point>> = vec![];
-        for o in obstacles {
-            for piece in convex_pieces(o) {
-                if piece.len() >= 3 {
-                    grown.push(grow_piece(&piece, grow));
-                }
-            }
-        }
-        // Parts of the hull that are not support: obstacles too.
-        if let Ok(h) = Polygon::new(hull.clone()) {
-            if (h.area() - support.area()).abs() > 1e-9 {
-                let pockets = h.to_geo().difference(&support.to_geo());
-                for pk in pockets.0 {
-                    if let Some(pp) = ring_polygon(pk.exterior()) {
-                        for piece in convex_pieces(&pp) {
-                            if piece.len() >= 3 {
-                                grown.push(grow_piece(&piece, grow));
-                            }
-                        }
-                    }
-                }
-            }
         }
         let w = Polygon::new(workspace.clone())
             .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
             .to_geo();
-        let grown_geo: Vec<geo::Polygon<f64>> = grown
-            .iter()
-            .filter_map(|g| Polygon::new(g.clone()).ok())
-            .map(|g| g.to_geo())
-            .collect();
-        let blocked = geo::unary_union(&grown_geo);
-        let free = w.difference(&blocked);
+        let clearance = p.clearance.max(0.0);
+        let eroded = if clearance > 0.0 {
+            component.buffer(-clearance)
+        } else {
+            geo::MultiPolygon(vec![component.clone()])
+        };
+        // Clipped to the workspace: the component lies in it up to the boolean operations'
+        // snapping.
+        let eroded = w.intersection(&eroded);
         let at = geo::Point::new(start[0], start[1]);
-        let component = free
+        let component = eroded
             .0
             .iter()
             .map(|c| (c, Euclidean.distance(c, &at)))
-            .filter(|(_, d)| *d <= 0.3)
+            .filter(|(_, d)| *d <= START_REACH)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(c, _)| c)
             .ok_or_else(|| "the start is in no freespace component".to_string())?;
@@ -348,29 +301,6 @@ pub fn point_inputs(psi: f64, offset: Point, u: Point) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn grown_pieces_contain_the_minkowski_sum() {
-        let sq = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        let g = grow_piece(&sq, 0.3);
-        let poly = Polygon::new(g).expect("valid");
-        // Points at distance 0.3 from the square are inside (or on) the grown polygon.
-        for k in 0..720 {
-            let a = k as f64 * std::f64::consts::TAU / 720.0;
-            for c in &sq {
-                let p = [c[0] + 0.3 * a.cos(), c[1] + 0.3 * a.sin()];
-                assert!(poly.contains_point(p) || poly.boundary_distance(p) < 1e-9);
-            }
-        }
-        // ... and it is tight: no vertex is farther than r / cos(step / 2) from the square.
-        let rr = 0.3 / (CORNER_STEP / 2.0).cos() + 1e-12;
-        for v in &poly.points {
-            let d = Polygon::new(sq.clone())
-                .expect("valid")
-                .distance_to_point(*v);
-            assert!(d <= rr, "{d}");
-        }
-    }
 
     /// A 10 x 8 world: boxes, an L-shaped obstacle and a wall from the boundary.
     fn test_world() -> (Polygon, Vec<Polygon>) {

@@ -172,7 +172,6 @@ struct Exec<'a, B: Backend> {
     since_sense: usize,
 }
 
-
 /// What a step asks of the robot.
 #[derive(Clone, Debug)]
 enum Plan {

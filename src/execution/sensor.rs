@@ -115,7 +115,10 @@ fn ray_edges(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
 /// ray misses it or the input is not valid (fewer than three vertices, non-finite values,
 /// zero direction).
 pub fn ray_polygon(origin: Point, dir: Point, poly: &[Point]) -> Option<f64> {
-    if poly.len() < 3 || !(origin.is_finite() && dir.is_finite()) || !poly.iter().all(|&v| v.is_finite()) {
+    if poly.len() < 3
+        || !(origin.is_finite() && dir.is_finite())
+        || !poly.iter().all(|&v| v.is_finite())
+    {
         return None;
     }
     if point_in_ring(origin, poly) {

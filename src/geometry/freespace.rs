@@ -45,6 +45,14 @@ impl FreespaceSpec {
             arc_step: FREESPACE_ARC_STEP,
         }
     }
+
+    /// The radius the obstacles and the support's edges are grown by on a support whose
+    /// bounding box is `(lo, hi)`: `radius + margin + 2e-8 · extent` (see the module
+    /// documentation).
+    pub fn grown_radius(&self, lo: Point, hi: Point) -> f64 {
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * self.radius + 0.01;
+        self.radius + self.margin + 2e-8 * extent
+    }
 }
 
 /// Components with less area than this are dropped (numerical crumbs; dropping is conservative).
@@ -96,8 +104,7 @@ impl Freespace {
     pub fn with_spec(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> Freespace {
         let spec = *spec;
         let radius = spec.radius;
-        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0)
-        {
+        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0) {
             return Freespace::empty_for(spec);
         }
         let Ok(support) = Polygon::new(support.points.clone()) else {
@@ -107,8 +114,7 @@ impl Freespace {
         // Every cutter is clipped to the support's box padded by `pad`, so all coordinates the
         // boolean operations see lie within `extent` and snap to a grid of about
         // `extent * 2^-30`; the margin is some 20 grid cells.
-        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * radius + 0.01;
-        let grown = radius + spec.margin + 2e-8 * extent;
+        let grown = spec.grown_radius(lo, hi);
         let pad = 2.0 * grown + 1e-3;
         let (glo, ghi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
         let clip_box = [glo, [ghi[0], glo[1]], ghi, [glo[0], ghi[1]]];
@@ -613,23 +619,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    /// Timing of one computation on a 10x10 support with 20 random 0.5x0.5 obstacles.
-    /// Run with `cargo test --release -- --ignored --nocapture freespace_timing`.
-    #[test]
-    #[ignore]
-    fn freespace_timing() {
-        let worlds: Vec<_> = (1..=50u64).map(|s| random_world(s * 104_729, 20)).collect();
-        let start = std::time::Instant::now();
-        let mut comps = 0;
-        for (support, obstacles) in &worlds {
-            comps += Freespace::compute(support, 0.3, obstacles).len();
-        }
-        let per = start.elapsed().as_secs_f64() / worlds.len() as f64;
-        println!(
-            "Freespace::compute: {:.3} ms per world ({comps} components in total)",
-            per * 1e3
-        );
     }
 }

@@ -23,12 +23,14 @@
 pub mod clip;
 pub mod decompose;
 pub mod freespace;
+pub mod halfplane;
 pub mod hull;
 pub mod offset;
 pub mod polygon;
 pub mod pose;
 pub mod predicates;
 pub mod route;
+pub mod simplify;
 pub mod sweep;
 pub mod vector;
 

@@ -140,7 +140,8 @@ pub fn point_in_ring(p: Point, ring: &[Point]) -> bool {
 /// `p` lies in the closed geo polygon: in its exterior ring and in no hole's interior (a point
 /// on a hole's boundary is in the polygon).
 pub fn point_in_geo_polygon(p: Point, poly: &geo::Polygon<f64>) -> bool {
-    let ring = |ls: &geo::LineString<f64>| -> Vec<Point> { ls.coords().map(|c| [c.x, c.y]).collect() };
+    let ring =
+        |ls: &geo::LineString<f64>| -> Vec<Point> { ls.coords().map(|c| [c.x, c.y]).collect() };
     point_in_ring(p, &ring(poly.exterior()))
         && poly
             .interiors()
@@ -186,7 +187,10 @@ mod tests {
         for seed in 0..20 {
             let ring = star(5 + seed as usize, seed);
             for _ in 0..400 {
-                let p = [10.0 * rng.random::<f64>() - 5.0, 10.0 * rng.random::<f64>() - 5.0];
+                let p = [
+                    10.0 * rng.random::<f64>() - 5.0,
+                    10.0 * rng.random::<f64>() - 5.0,
+                ];
                 let d = ring_edges(&ring)
                     .map(|(a, b)| point_segment_distance(p, a, b))
                     .fold(f64::INFINITY, f64::min);
@@ -217,7 +221,12 @@ mod tests {
         assert_eq!(locate_in_ring([1.5, 0.5], &tri), Location::Boundary);
         let hole = geo::Polygon::new(
             geo::LineString::from(vec![(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)]),
-            vec![geo::LineString::from(vec![(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)])],
+            vec![geo::LineString::from(vec![
+                (1.0, 1.0),
+                (2.0, 1.0),
+                (2.0, 2.0),
+                (1.0, 2.0),
+            ])],
         );
         assert!(point_in_geo_polygon([0.5, 0.5], &hole));
         assert!(!point_in_geo_polygon([1.5, 1.5], &hole));

@@ -84,9 +84,7 @@ fn ring(ls: &geo::LineString<f64>, ccw: bool) -> Vec<Point> {
     if r.len() > 1 && r.first() == r.last() {
         r.pop();
     }
-    let area: f64 = (0..r.len())
-        .map(|i| r[i].cross(r[(i + 1) % r.len()]))
-        .sum();
+    let area: f64 = (0..r.len()).map(|i| r[i].cross(r[(i + 1) % r.len()])).sum();
     if (area > 0.0) != ccw {
         r.reverse();
     }
@@ -165,13 +163,7 @@ pub fn shortest_route(comp: &geo::Polygon<f64>, a: Point, b: Point) -> Option<Ve
             }
         }
     }
-    let (_, path) = petgraph::algo::astar(
-        &g,
-        na,
-        |n| n == nb,
-        |e| *e.weight(),
-        |n| g[n].dist(b),
-    )?;
+    let (_, path) = petgraph::algo::astar(&g, na, |n| n == nb, |e| *e.weight(), |n| g[n].dist(b))?;
     Some(path.into_iter().map(|n| g[n]).collect())
 }
 

@@ -305,30 +305,6 @@ mod tests {
         assert!(w.capsule_free([1.0, 8.0 - 0.1], [3.0, 8.0 - 0.1], 0.1));
     }
 
-    /// Run with `cargo test --release -- --ignored --nocapture capsule_timing`.
-    #[test]
-    #[ignore]
-    fn capsule_timing() {
-        let support = rect(0.0, 0.0, 10.0, 10.0);
-        let obstacles: Vec<Polygon> = (0..20)
-            .map(|i| {
-                let (x, y) = ((i * 37 % 19) as f64 * 0.5, (i * 53 % 17) as f64 * 0.55);
-                rect(x, y, x + 0.5, y + 0.5)
-            })
-            .collect();
-        let w = SweepWorld::new(&support, &obstacles);
-        let start = std::time::Instant::now();
-        let mut free = 0;
-        for i in 0..100_000 {
-            let t = i as f64 * 0.001;
-            let a = [5.0 + 4.0 * t.cos(), 5.0 + 4.0 * t.sin()];
-            let b = [5.0 + 4.0 * (1.7 * t).sin(), 5.0 + 4.0 * (2.3 * t).cos()];
-            free += w.capsule_free(a, b, 0.3) as usize;
-        }
-        let total = start.elapsed().as_secs_f64();
-        println!("100000 capsule_free: {:.1} ms ({free} free)", total * 1e3);
-    }
-
     #[test]
     fn agrees_with_exact_distances() {
         let support = rect(0.0, 0.0, 10.0, 10.0);

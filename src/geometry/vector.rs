@@ -86,7 +86,10 @@ impl Vec2 for Point {
     }
     #[inline]
     fn lerp(self, o: Point, t: f64) -> Point {
-        [self[0] + t * (o[0] - self[0]), self[1] + t * (o[1] - self[1])]
+        [
+            self[0] + t * (o[0] - self[0]),
+            self[1] + t * (o[1] - self[1]),
+        ]
     }
     #[inline]
     fn is_finite(self) -> bool {

@@ -1,11 +1,30 @@
 //! Timings of the geometry kernel (they moved here from ignored tests that only printed):
-//! `cargo bench --bench geometry`.
+//! `cargo bench --bench geometry`. A plain program (`harness = false`): each case runs a few
+//! times and the median is printed.
 
 use c3c::geometry::route::shortest_route;
 use c3c::geometry::{Freespace, Polygon, SweepWorld};
 
 fn main() {
-    divan::main();
+    freespace_50_worlds();
+    capsule_free_100k();
+    for n in [1_000, 10_000, 100_000] {
+        validate_star(n);
+    }
+    route_across_60_boxes();
+}
+
+/// Runs `f` 5 times and prints the median wall time.
+fn time<T>(name: &str, mut f: impl FnMut() -> T) {
+    let mut ms: Vec<f64> = (0..5)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            std::hint::black_box(f());
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    println!("{name:<28} {:>10.3} ms", ms[2]);
 }
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
@@ -33,10 +52,9 @@ fn random_world(seed: u64, count: usize) -> (Polygon, Vec<Polygon>) {
 }
 
 /// `Freespace::compute` on 50 worlds of 20 boxes (radius 0.3).
-#[divan::bench]
-fn freespace_50_worlds(bencher: divan::Bencher) {
+fn freespace_50_worlds() {
     let worlds: Vec<_> = (1..=50u64).map(|s| random_world(s * 104_729, 20)).collect();
-    bencher.bench(|| {
+    time("freespace, 50 worlds", || {
         worlds
             .iter()
             .map(|(support, obstacles)| Freespace::compute(support, 0.3, obstacles).len())
@@ -45,8 +63,7 @@ fn freespace_50_worlds(bencher: divan::Bencher) {
 }
 
 /// 100,000 `SweepWorld::capsule_free` tests among 20 boxes.
-#[divan::bench]
-fn capsule_free_100k(bencher: divan::Bencher) {
+fn capsule_free_100k() {
     let support = rect(0.0, 0.0, 10.0, 10.0);
     let obstacles: Vec<Polygon> = (0..20)
         .map(|i| {
@@ -55,7 +72,7 @@ fn capsule_free_100k(bencher: divan::Bencher) {
         })
         .collect();
     let w = SweepWorld::new(&support, &obstacles);
-    bencher.bench(|| {
+    time("capsule_free x 100,000", || {
         (0..100_000)
             .filter(|i| {
                 let t = *i as f64 * 0.001;
@@ -69,8 +86,7 @@ fn capsule_free_100k(bencher: divan::Bencher) {
 
 /// `Polygon::new` on a star-shaped ring of `n` vertices (the broad phase keeps it near
 /// `n log n`).
-#[divan::bench(args = [1_000, 10_000, 100_000])]
-fn validate_star(bencher: divan::Bencher, n: usize) {
+fn validate_star(n: usize) {
     let ring: Vec<[f64; 2]> = (0..n)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / n as f64;
@@ -78,17 +94,20 @@ fn validate_star(bencher: divan::Bencher, n: usize) {
             [r * a.cos(), r * a.sin()]
         })
         .collect();
-    bencher.bench(|| Polygon::new(ring.clone()).is_ok());
+    time(&format!("Polygon::new, {n} vertices"), || {
+        Polygon::new(ring.clone()).is_ok()
+    });
 }
 
 /// A shortest route across the freespace of a world of 60 boxes.
-#[divan::bench]
-fn route_across_60_boxes(bencher: divan::Bencher) {
+fn route_across_60_boxes() {
     let (support, obstacles) = random_world(12_345, 60);
     let free = Freespace::compute(&support, 0.2, &obstacles);
     let (a, b) = ([0.3, 0.3], [9.7, 9.7]);
     let comp = free
         .component_of(a, 1e-6)
         .and_then(|i| free.components().get(i).cloned());
-    bencher.bench(|| comp.as_ref().and_then(|c| shortest_route(c, a, b)));
+    time("shortest route, 60 boxes", || {
+        comp.as_ref().and_then(|c| shortest_route(c, a, b))
+    });
 }

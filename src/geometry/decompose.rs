@@ -105,7 +105,7 @@ pub const GOOD_PURGE: f64 = 0.5;
 
 /// Kind of an edge of a sub-polygon while an obstacle is cut into convex pieces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EdgeKind {
+enum EdgeKind {
     /// The obstacle's boundary, off `∂W`.
     Free,
     /// The obstacle's boundary on `∂W`: the pieces holding it are merged into the boundary.
@@ -117,20 +117,20 @@ pub enum EdgeKind {
 }
 
 impl EdgeKind {
-    pub fn anchor(self) -> bool {
+    fn anchor(self) -> bool {
         matches!(self, EdgeKind::Wall | EdgeKind::Root)
     }
 
-    pub fn cut(self) -> bool {
+    fn cut(self) -> bool {
         matches!(self, EdgeKind::Cut | EdgeKind::Root)
     }
 }
 
 #[derive(Clone, Debug)]
-pub struct SubPolygon {
-    pub pts: Vec<Point>,
+struct SubPolygon {
+    pts: Vec<Point>,
     /// `kinds[i]` is the kind of the edge `pts[i] pts[i + 1]`.
-    pub kinds: Vec<EdgeKind>,
+    kinds: Vec<EdgeKind>,
 }
 
 /// Angle from `u` counter-clockwise to `w`, in `[0, 2π)`.
@@ -155,39 +155,39 @@ pub fn is_reflex(a: Point, v: Point, b: Point) -> bool {
 
 /// Where a cut from a reflex vertex ends.
 #[derive(Clone, Copy, Debug)]
-pub enum CutEnd {
+enum CutEnd {
     Vertex(usize),
     /// Inside edge `k`, at the point.
     Edge(usize, Point),
 }
 
 #[derive(Clone, Copy, Debug)]
-pub struct CutChoice {
-    pub from: usize,
-    pub to: CutEnd,
-    pub len: f64,
-    pub quality: f64,
+struct CutChoice {
+    from: usize,
+    to: CutEnd,
+    len: f64,
+    quality: f64,
     /// Which side hangs from the other (`Some(0)`: the side from `from` forward), if any.
-    pub child: Option<usize>,
+    child: Option<usize>,
 }
 
 impl SubPolygon {
-    pub fn len(&self) -> usize {
+    fn len(&self) -> usize {
         self.pts.len()
     }
 
-    pub fn at(&self, i: usize) -> Point {
+    fn at(&self, i: usize) -> Point {
         self.pts[i % self.len()]
     }
 
-    pub fn reflex(&self, i: usize) -> bool {
+    fn reflex(&self, i: usize) -> bool {
         let n = self.len();
         is_reflex(self.at(i + n - 1), self.at(i), self.at(i + 1))
     }
 
     /// The two sides of the cut `from -> to`: vertex rings (counter-clockwise) with edge kinds,
     /// the cut being the last edge of each (kind `Cut` for now).
-    pub fn split(&self, from: usize, to: CutEnd) -> [SubPolygon; 2] {
+    fn split(&self, from: usize, to: CutEnd) -> [SubPolygon; 2] {
         let n = self.len();
         let walk = |a: usize, b: usize| -> Vec<usize> {
             let mut v = vec![a % n];
@@ -247,7 +247,7 @@ impl SubPolygon {
     }
 
     /// First crossing of the ray from vertex `i` along `d` with an edge not at `i`.
-    pub fn ray_hit(&self, i: usize, d: Point, snap: f64) -> Option<CutEnd> {
+    fn ray_hit(&self, i: usize, d: Point, snap: f64) -> Option<CutEnd> {
         let n = self.len();
         let v = self.pts[i];
         let mut best: Option<(f64, usize, f64)> = None;
@@ -282,12 +282,7 @@ impl SubPolygon {
 
     /// The cut `from -> to` if it is valid (inside, resolving the reflex vertex `from`, no
     /// slivers), with its length, quality and the side that hangs from the other.
-    pub fn judge(
-        &self,
-        from: usize,
-        to: CutEnd,
-        on_wall: &dyn Fn(Point) -> bool,
-    ) -> Option<CutChoice> {
+    fn judge(&self, from: usize, to: CutEnd, on_wall: &dyn Fn(Point) -> bool) -> Option<CutChoice> {
         let n = self.len();
         let (a, v, b) = (self.at(from + n - 1), self.pts[from], self.at(from + 1));
         let (t, tp, tn, skip) = match to {
@@ -380,7 +375,7 @@ impl SubPolygon {
 
     /// The best cut from a reflex vertex: among those that leave well-conditioned purges the
     /// shortest, else the best conditioned.
-    pub fn best_cut(&self, on_wall: &dyn Fn(Point) -> bool, snap: f64) -> Option<CutChoice> {
+    fn best_cut(&self, on_wall: &dyn Fn(Point) -> bool, snap: f64) -> Option<CutChoice> {
         let n = self.len();
         let mut best: Option<CutChoice> = None;
         let better =

@@ -43,8 +43,8 @@ pub const FD_STEP: f64 = 1e-5;
 
 #[derive(Clone, Debug)]
 pub struct ReactiveParams {
-    /// The certified freespace component is eroded by this much before the diffeomorphism is
-    /// built on it, in metres.
+    /// Added to the controlled radius when familiar obstacles are grown ([`Controller::new`]), or
+    /// the certified component is eroded by ([`Controller::from_component`]), in metres.
     pub clearance: f64,
     pub diffeo: DiffeoParams,
     pub law: LawParams,

@@ -1,11 +1,11 @@
 //! The reactive layer: a vector-field controller whose guarantees are the global contracts
 //! (see `docs/reactive.md`).
 //!
-//! * [`diffeo`]: the diffeomorphism `h` from a certified freespace component of a support onto
+//! * [`diffeo`]: the diffeomorphism `h` from a freespace component of a support onto
 //!   a convex model world of disks.
 //! * [`law`]: the sensor-based law of Arslan & Koditschek in the model world.
-//! * [`controller`]: one control step ([`Controller`]), built from the component the `motion`
-//!   or `carry` contract certified.
+//! * [`controller`]: one control step ([`Controller`]), built for the freespace component the
+//!   robot starts in (see `docs/reactive.md` for which freespace).
 
 pub mod controller;
 pub mod diffeo;

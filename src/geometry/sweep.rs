@@ -1,8 +1,9 @@
 //! The local contract: is a straight move of a disk-shaped robot collision-free? A disk swept
 //! along a segment is exactly a capsule; the checks use parry2d-f64.
 
-use super::convex::convex_pieces;
-use super::polygon::{disk_inside_polygon, finite, Point, Polygon, TOUCH_TOL};
+use super::decompose::convex_pieces;
+use super::polygon::{disk_inside_polygon, Point, Polygon, TOUCH_TOL};
+use super::vector::Vec2;
 use parry2d_f64::math::{Pose as ParryPose, Vector};
 use parry2d_f64::query::intersection_test;
 use parry2d_f64::shape::{Ball, Capsule, ConvexPolygon, Polyline, Segment};
@@ -117,7 +118,7 @@ impl SweepWorld {
     /// boundary then counts as contact (conservative). Non-finite input or a negative radius
     /// gives `false`.
     pub fn capsule_free(&self, a: Point, b: Point, radius: f64) -> bool {
-        if !(finite(a) && finite(b) && radius.is_finite() && radius >= 0.0) {
+        if !(a.is_finite() && b.is_finite() && radius.is_finite() && radius >= 0.0) {
             return false;
         }
         let Some(support) = &self.support else {
@@ -156,7 +157,7 @@ impl SweepWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::polygon::{ring_edges, segment_segment_distance};
+    use crate::geometry::predicates::{ring_edges, segment_segment_distance};
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
         Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()
@@ -302,30 +303,6 @@ mod tests {
         assert!(!w.capsule_free([1.0, 8.0], [3.0, 8.0], 0.1));
         assert!(!w.capsule_free([7.0, 2.0], [9.0, 2.0], 0.1));
         assert!(w.capsule_free([1.0, 8.0 - 0.1], [3.0, 8.0 - 0.1], 0.1));
-    }
-
-    /// Run with `cargo test --release -- --ignored --nocapture capsule_timing`.
-    #[test]
-    #[ignore]
-    fn capsule_timing() {
-        let support = rect(0.0, 0.0, 10.0, 10.0);
-        let obstacles: Vec<Polygon> = (0..20)
-            .map(|i| {
-                let (x, y) = ((i * 37 % 19) as f64 * 0.5, (i * 53 % 17) as f64 * 0.55);
-                rect(x, y, x + 0.5, y + 0.5)
-            })
-            .collect();
-        let w = SweepWorld::new(&support, &obstacles);
-        let start = std::time::Instant::now();
-        let mut free = 0;
-        for i in 0..100_000 {
-            let t = i as f64 * 0.001;
-            let a = [5.0 + 4.0 * t.cos(), 5.0 + 4.0 * t.sin()];
-            let b = [5.0 + 4.0 * (1.7 * t).sin(), 5.0 + 4.0 * (2.3 * t).cos()];
-            free += w.capsule_free(a, b, 0.3) as usize;
-        }
-        let total = start.elapsed().as_secs_f64();
-        println!("100000 capsule_free: {:.1} ms ({free} free)", total * 1e3);
     }
 
     #[test]

@@ -2,8 +2,9 @@
 
 use super::*;
 
+/// Distance between two points (the kernel's).
 pub(super) fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    crate::geometry::Vec2::dist(a, b)
 }
 
 /// The point halfway along a polyline.

@@ -2,7 +2,8 @@
 //! the plan, the run overlay, the robot, labels).
 
 use super::*;
-use crate::geometry::convex::convex_hull;
+use crate::geometry::hull::convex_hull;
+use crate::geometry::Vec2;
 
 /// Label sizes, page pixels.
 pub(super) const LABEL_SIZE: f64 = 12.0;
@@ -454,7 +455,7 @@ impl<'a> Scene<'a> {
                 }
             }
             let (a, b) = (s.before.robot.xy(), s.after.robot.xy());
-            let len = dist(a, b);
+            let len = a.dist(b);
             // Walks (alone or to grasp or after a release) in the walk colour.
             let line = match kind {
                 Kind::Grasp | Kind::Release => Kind::Move,

@@ -134,20 +134,12 @@ struct Exec<'a, B: Backend> {
     since_sense: usize,
 }
 
+/// Distance between two points (the kernel's, under the name the executive's code uses).
 fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    crate::geometry::Vec2::dist(a, b)
 }
 
-fn seg_point_distance(p: Point, a: Point, b: Point) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    dist(p, [a[0] + t * d[0], a[1] + t * d[1]])
-}
+use crate::geometry::predicates::point_segment_distance as seg_point_distance;
 
 impl<'a, B: Backend> Exec<'a, B> {
     fn event(&mut self, kind: &str, detail: impl Into<String>) {

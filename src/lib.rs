@@ -1,32 +1,22 @@
 //! c3c: a compiler and planner for C3 (continuous constraint contract) domains.
 //!
-//! The pipeline: [`syntax`] (text → AST) → [`model`] (checked, typed domain and problem) →
-//! [`compile`] (grounded instance) → [`planning`] (lazy weighted A* over sampled parameters) →
-//! [`validate`] (replay before printing) → [`execution`] (a simulated Minitaur runs the plan with
-//! the [`reactive`] layer, senses unknown obstacles and replans). [`geometry`], [`contracts`] and
-//! [`samplers`] are their own layers; [`driver`] is the pipeline from source text to a
-//! re-validated plan, and [`formats`] holds the serde types of the JSON documents. The core
-//! does no file IO: the `c3c` binary reads the files.
+//! The work is done by the workspace's crates, one per phase of the pipeline (see
+//! `ARCHITECTURE.md`); this library re-exports each under its pipeline name, for the `c3c`
+//! binary, the integration tests and embedders: [`syntax`] (text to AST, with [`diagnostics`])
+//! -> [`model`] (checked domain and problem) -> [`compile`] (the grounded task) ->
+//! [`builtins`], [`contracts`], [`samplers`] (the providers) -> [`planning`], [`validate`],
+//! [`driver`] (search, validation, the pipeline) -> [`reactive`] and [`execution`] -> the tools
+//! ([`scenarios`], [`render`], [`plots`], [`bench`], [`bench_exec`]). [`geometry`] and [`formats`]
+//! are the bottom layers.
 
-pub mod bench;
-pub mod bench_exec;
-pub mod builtins;
-pub mod compile;
-pub mod contracts;
-pub mod diagnostics;
-pub mod driver;
-pub mod execution;
-pub mod formats;
-pub mod geometry;
-pub mod model;
-pub mod planning;
-pub mod plots;
-pub mod reactive;
-pub mod render;
-pub mod samplers;
-pub mod scenarios;
-pub mod syntax;
-pub mod validate;
-
-/// The shipped Minitaur domain, for generators and tests that need it without a file.
-pub const MINITAUR_DOMAIN: &str = include_str!("../domains/minitaur.c3");
+pub use c3c_execution as execution;
+pub use c3c_formats as formats;
+pub use c3c_geometry as geometry;
+pub use c3c_model as model;
+pub use c3c_providers::{builtins, contracts, samplers};
+pub use c3c_reactive as reactive;
+pub use c3c_search::{driver, planning, validate};
+pub use c3c_syntax as syntax;
+pub use c3c_syntax::diagnostics;
+pub use c3c_task as compile;
+pub use c3c_tools::{bench, bench_exec, plots, render, scenarios, MINITAUR_DOMAIN};

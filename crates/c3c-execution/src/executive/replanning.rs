@@ -1,0 +1,224 @@
+//! The replanning loop: plan, execute the plan step by step, and when a step stops for a
+//! replan, write the world as it is now (everything sensed included) as a new problem, compile
+//! it and plan again.
+
+use super::monitor::later_segments;
+use super::{Exec, PlanRecord, Run, RunOptions, RunOutcome, Stop};
+use crate::deliberation;
+use crate::replan::{self, Source};
+use crate::unknown::Cylinder;
+use crate::Backend;
+use c3c_model::world::Role;
+use c3c_syntax::ast::Problem as AstProblem;
+use c3c_task::config_ext::{state_of, step_text};
+use c3c_task::{Config, Instance};
+
+/// The actual configuration in `inst`'s terms, from the backend.
+fn actual_config<B: Backend>(inst: &Instance, b: &B, planned: &Config) -> Config {
+    let s = b.state();
+    let w = &inst.problem.world;
+    let mut cfg = planned.clone();
+    cfg.robot = s.pose;
+    cfg.robot_on = s.support;
+    cfg.holding = s.holding;
+    for (i, body) in w.bodies.iter().enumerate() {
+        if body.role == Role::Movable && i < cfg.poses.len() {
+            cfg.poses[i] = b.body_pose(i);
+        }
+    }
+    cfg
+}
+
+/// Plans `src` and executes the plan on `backend`, replanning when contracts break.
+/// `original` is the compiled original problem (its goal decides success).
+pub fn execute<B: Backend>(
+    src: &Source,
+    original: &Instance,
+    original_ast: &AstProblem,
+    backend: &mut B,
+    unknown_count: usize,
+    opts: &RunOptions,
+) -> Run {
+    let mut ex = Exec {
+        b: backend,
+        opts,
+        events: vec![],
+        sensed: vec![],
+        in_world: 0,
+        fresh: false,
+        steps: 0,
+        ctl_time: 0.0,
+        ctl_max: 0.0,
+        contract_breaks: 0,
+        filtered: 0,
+        fallbacks: 0,
+        since_sense: 0,
+    };
+    let mut plans: Vec<PlanRecord> = vec![];
+    let mut replans = 0;
+    let mut failure: Option<String> = None;
+    let mut steps_executed = 0;
+    let mut planning_time = 0.0;
+
+    // The current problem: (instance, AST, text). The first is the original.
+    let mut owned: Option<(Instance, AstProblem, String)> = None;
+    let mut reason = "initial plan".to_string();
+    ex.perceive(true);
+    'plans: loop {
+        let (inst, _ast, _text): (&Instance, &AstProblem, &str) = match &owned {
+            Some((i, a, t)) => (i, a, t.as_str()),
+            None => (original, original_ast, src.problem_text.as_str()),
+        };
+        // Replan k > 0 uses planner seed `seed + k` (so a replan after a stall does not draw
+        // the same samples again; still deterministic).
+        let planned = deliberation::plan(
+            inst,
+            &deliberation::PlanRequest {
+                mode: opts.mode,
+                seed: opts.seed.wrapping_add(replans as u64),
+                timeout: opts.plan_timeout,
+                max_samples: opts.plan_max_samples,
+            },
+        );
+        let (outcome, json) = (planned.outcome, planned.document);
+        planning_time += outcome.stats.planning_time_s;
+        plans.push(PlanRecord {
+            time: ex.b.state().time,
+            reason: reason.clone(),
+            planning_time_s: outcome.stats.planning_time_s,
+            node_expansions: outcome.stats.node_expansions,
+            steps: outcome.steps.len(),
+            plan: json,
+            problem: owned.as_ref().map(|(_, _, t)| t.clone()),
+        });
+        if outcome.status != deliberation::Status::Solved {
+            let why = outcome.reason.clone().unwrap_or_else(|| "no plan".into());
+            ex.event("plan-failed", why.clone());
+            failure = Some(format!(
+                "the deliberative layer found no plan ({reason}): {why}"
+            ));
+            break;
+        }
+        ex.event(
+            "plan",
+            format!(
+                "{} steps, {} expansions ({reason})",
+                outcome.steps.len(),
+                outcome.stats.node_expansions,
+            ),
+        );
+        let mut configs = vec![inst.config(&inst.init)];
+        configs.extend(outcome.steps.iter().map(|s| inst.config(&s.state)));
+        let mut states = vec![inst.init.clone()];
+        states.extend(outcome.steps.iter().map(|s| s.state.clone()));
+        for k in 0..outcome.steps.len() {
+            let ga = &inst.actions[outcome.steps[k].action];
+            let label = inst.domain.actions[ga.action].name.clone();
+            ex.event(
+                "step",
+                format!(
+                    "{} {}",
+                    k + 1,
+                    step_text(inst, &label, &outcome.steps[k].params)
+                ),
+            );
+            let rest = later_segments(inst, &configs, k + 1, configs[k + 1].robot_on);
+            match ex.run_step(inst, &configs[k], &configs[k + 1], &rest) {
+                Ok(()) => steps_executed += 1,
+                Err(Stop::Fail(e)) => {
+                    ex.event("failed", e.clone());
+                    failure = Some(e);
+                    break 'plans;
+                }
+                Err(Stop::Replan(why)) => {
+                    if replans >= opts.max_replans {
+                        failure = Some(format!(
+                            "{why}; the replanning budget ({}) is spent",
+                            opts.max_replans
+                        ));
+                        ex.event("failed", failure.clone().unwrap_or_default());
+                        break 'plans;
+                    }
+                    replans += 1;
+                    ex.event("replan", why.clone());
+                    // The new problem: the world as it is now, with everything sensed.
+                    let (text, ast) = match &owned {
+                        Some((_, a, t)) => (t.clone(), a.clone()),
+                        None => (src.problem_text.clone(), original_ast.clone()),
+                    };
+                    let cfg = actual_config(inst, &*ex.b, &configs[k]);
+                    let state = state_of(inst, &states[k], &cfg);
+                    let new: Vec<Cylinder> = ex.sensed[ex.in_world..]
+                        .iter()
+                        .map(|(_, c)| c.clone())
+                        .collect();
+                    let current = replan::Current {
+                        text: &text,
+                        ast: &ast,
+                        inst,
+                    };
+                    let new_text =
+                        replan::problem_text(&current, &state, &cfg, &new, opts.grow, replans);
+                    let new_src = Source {
+                        domain_name: src.domain_name.clone(),
+                        domain_text: src.domain_text.clone(),
+                        problem_name: format!("{} (replan {replans})", src.problem_name),
+                        problem_text: new_text.clone(),
+                    };
+                    match replan::compile(&new_src) {
+                        Ok((i, a)) => {
+                            ex.in_world = ex.sensed.len();
+                            owned = Some((i, a, new_text));
+                            reason = why;
+                            continue 'plans;
+                        }
+                        Err(e) => {
+                            let msg = format!("the replanning problem does not compile: {e}");
+                            ex.event("failed", msg.clone());
+                            failure = Some(msg);
+                            break 'plans;
+                        }
+                    }
+                }
+            }
+        }
+        break;
+    }
+    let reached = failure.is_none() && {
+        let cfg = actual_config(original, &*ex.b, &original.config(&original.init));
+        let state = state_of(original, &original.init, &cfg);
+        deliberation::goal_holds(original, &state, opts.mode)
+    };
+    if failure.is_none() && !reached {
+        failure =
+            Some("the plan was executed but the goal does not hold in the actual state".into());
+    }
+    let s = ex.b.state();
+    let outcome = RunOutcome {
+        reached_goal: reached,
+        replans,
+        contract_breaks: ex.contract_breaks,
+        sim_time_s: s.time,
+        steps_executed,
+        planning_time_s: planning_time,
+        unknown_obstacles: unknown_count,
+        sensed_obstacles: ex.sensed.len(),
+        control_steps: ex.steps,
+        control_step_mean_us: if ex.steps > 0 {
+            ex.ctl_time / ex.steps as f64 * 1e6
+        } else {
+            0.0
+        },
+        control_step_max_us: ex.ctl_max * 1e6,
+        safety_stops: ex.filtered,
+        route_fallbacks: ex.fallbacks,
+        failure,
+        ..RunOutcome::default()
+    };
+    Run {
+        plans,
+        events: ex.events,
+        sensed: ex.sensed.into_iter().map(|(_, c)| c).collect(),
+        outcome,
+    }
+}

@@ -1,0 +1,140 @@
+//! Straight motions: the local contracts' turn-then-drive walks, straight pushes of the pair's
+//! disk centre, and the final approach that settles a reactive motion on its target.
+
+use super::{dist, Exec, Stop};
+use crate::{Backend, Behaviour};
+use c3c_geometry::{normalize_angle, Point};
+use c3c_reactive::point_inputs;
+use c3c_task::Instance;
+
+impl<'a, B: Backend> Exec<'a, B> {
+    /// Drives the robot straight to `to`: turns in place onto the line, then follows it (steering
+    /// back onto it), to within the profile's `straight_done` (2 mm). Commands are deadbeat (what one control period can do);
+    /// the gait layer saturates them.
+    pub(super) fn straight_walk(
+        &mut self,
+        to: Point,
+        monitor: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        let pf = self.b.profile().clone();
+        let walk_v = self.b.limits().walk_v;
+        let s0 = self.b.state();
+        let a = s0.pose.xy();
+        let len = dist(a, to);
+        if len < pf.straight_done {
+            return Ok(());
+        }
+        let u = [(to[0] - a[0]) / len, (to[1] - a[1]) / len];
+        let th_line = u[1].atan2(u[0]);
+        let dt = self.b.period();
+        let start = s0.time;
+        let limit = pf.straight_timeout_s + pf.straight_timeout_factor * len / walk_v;
+        let mut aligned = false;
+        loop {
+            let s = self.b.state();
+            let p = s.pose;
+            let rel = [p.x - a[0], p.y - a[1]];
+            let along = rel[0] * u[0] + rel[1] * u[1];
+            let ct = u[0] * rel[1] - u[1] * rel[0];
+            let remaining = len - along;
+            if dist(p.xy(), to) < pf.straight_done || remaining < 1e-4 {
+                return Ok(());
+            }
+            if s.time - start > limit || !self.time_left() {
+                return Err(Stop::Replan(format!(
+                    "the walk to ({:.2}, {:.2}) made no progress",
+                    to[0], to[1]
+                )));
+            }
+            let th_des = th_line - (ct / pf.line_gain).atan();
+            let err = normalize_angle(th_des - p.theta);
+            if err.abs() < 1e-9 {
+                aligned = true;
+            }
+            let (v, w) = if !aligned || err.abs() > pf.align_tolerance {
+                aligned = false;
+                (0.0, err / dt)
+            } else {
+                (remaining / dt, err / dt)
+            };
+            self.b.command(Behaviour::Walk, v, w);
+            self.perceive(false);
+            self.monitor(monitor, what)?;
+        }
+    }
+
+    /// Moves a point rigid with the robot (at `offset` in its frame) straight to `to`.
+    pub(super) fn straight_push(
+        &mut self,
+        offset: Point,
+        to: Point,
+        monitor: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        let pf = self.b.profile().clone();
+        let push_v = self.b.limits().push_v;
+        let start = self.b.state().time;
+        let c0 = self.b.state().pose.apply(offset);
+        let limit = pf.straight_timeout_s + pf.straight_timeout_factor * dist(c0, to) / push_v;
+        loop {
+            let s = self.b.state();
+            let c = s.pose.apply(offset);
+            let d = dist(c, to);
+            if d < pf.straight_done {
+                return Ok(());
+            }
+            if s.time - start > limit || !self.time_left() {
+                return Err(Stop::Replan("the push made no progress".into()));
+            }
+            let k = pf.push_gain;
+            let u = [k * (to[0] - c[0]), k * (to[1] - c[1])];
+            let (v, w) = point_inputs(s.pose.theta, offset, u);
+            self.b.command(Behaviour::PushWalk, v, w);
+            self.perceive(false);
+            self.monitor(monitor, what)?;
+        }
+    }
+
+    /// The last few centimetres of a walk (`offset` None) or push (the pair's disk centre):
+    /// straight to `to` if the map says the way is clear; else, farther than the tolerance, a
+    /// replan from here; else done where it stands.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn settle(
+        &mut self,
+        inst: &Instance,
+        support: usize,
+        except: Option<usize>,
+        radius: f64,
+        offset: Option<Point>,
+        to: Point,
+        check: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        let pose = self.b.state().pose;
+        let (here, who) = match offset {
+            Some(o) => (pose.apply(o), "the pushed pair"),
+            None => (pose.xy(), "the robot"),
+        };
+        if self.straight_clear(inst, support, except, radius, here, to) {
+            match offset {
+                Some(o) => self.straight_push(o, to, check, what)?,
+                None => self.straight_walk(to, check, what)?,
+            }
+        } else if dist(here, to) > self.opts.tolerance {
+            // Too far to count as arrived: plan again from here.
+            return Err(Stop::Replan(format!(
+                "{who} stopped {:.2} m short of its target ({:.2}, {:.2})",
+                dist(here, to),
+                to[0],
+                to[1]
+            )));
+        } else {
+            self.event(
+                "approach-skipped",
+                format!("the straight approach of {who} is not clear; stopping short"),
+            );
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,623 @@
+//! The global contract: where on a support polygon a disk-shaped robot can stand, split into
+//! connected components, computed with `geo`'s boolean operations (i_overlay inside).
+//!
+//! Construction (all conservative, never optimistic):
+//! `free = support − ⋃ stadium(edge, r') − ⋃ (piece ⊕ disk(r'))`, where the stadiums around the
+//! support's edges erode it by `r'` (`{x ∈ S : d(x, ∂S) ≥ r'}`), the obstacles are split into
+//! convex pieces whose Minkowski sums with the disk are built with circumscribed corners (see
+//! [`grow_convex`]), and `r' = r + margin + 2e-8 · extent`: the spec's margin plus a term that
+//! covers the coordinate snapping of the boolean operations (about `extent · 2⁻²⁹`). This is
+//! exact along straight edges and overshoots by at most `r (1 / cos(step / 2) - 1)` at rounded
+//! corners (0.5% of `r` for the contracts' step of π/16), so it is tighter than buffering with
+//! `r / cos(step)`.
+//!
+//! A [`FreespaceSpec`] names the three numbers (robot radius, margin, arc step). The `motion`
+//! and `carry` contracts use [`FreespaceSpec::contract`]; the reactive controller is built from
+//! a component of the same freespace.
+
+use super::clip::clip_half_plane;
+use super::decompose::convex_pieces;
+use super::offset::{grow_convex, FREESPACE_ARC_STEP};
+use super::polygon::{Point, Polygon};
+use geo::{Area, BooleanOps, BoundingRect, Distance, Euclidean};
+
+/// What a freespace is computed for: a disk of `radius`, grown by `margin` (plus the snapping
+/// term of the module documentation), its corners approximated in steps of `arc_step` radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreespaceSpec {
+    /// Radius of the robot's disk (or of the disk circumscribing robot and held object).
+    pub radius: f64,
+    /// Added to the radius, in metres.
+    pub margin: f64,
+    /// Largest angle one straight piece of a circumscribed corner arc spans.
+    pub arc_step: f64,
+}
+
+impl FreespaceSpec {
+    /// Margin of the contracts: covers rounding of the offsets.
+    pub const CONTRACT_MARGIN: f64 = 1e-9;
+
+    /// The spec of the `motion` and `carry` contracts for a disk of `radius`.
+    pub fn contract(radius: f64) -> FreespaceSpec {
+        FreespaceSpec {
+            radius,
+            margin: FreespaceSpec::CONTRACT_MARGIN,
+            arc_step: FREESPACE_ARC_STEP,
+        }
+    }
+
+    /// The radius the obstacles and the support's edges are grown by on a support whose
+    /// bounding box is `(lo, hi)`: `radius + margin + 2e-8 · extent` (see the module
+    /// documentation).
+    pub fn grown_radius(&self, lo: Point, hi: Point) -> f64 {
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * self.radius + 0.01;
+        self.radius + self.margin + 2e-8 * extent
+    }
+}
+
+/// Components with less area than this are dropped (numerical crumbs; dropping is conservative).
+const MIN_COMPONENT_AREA: f64 = 1e-10;
+
+/// Freespace of a disk of radius `radius` on a support polygon, as connected components.
+///
+/// Every point inside (or on the boundary of) a component is a position where the true disk is
+/// inside the support and clear of every obstacle.
+#[derive(Clone, Debug)]
+pub struct Freespace {
+    spec: FreespaceSpec,
+    components: Vec<geo::Polygon<f64>>,
+    /// Bounding box `(min, max)` of each component, for fast rejection.
+    bboxes: Vec<(Point, Point)>,
+}
+
+fn intersects_box(lo: Point, hi: Point, olo: Point, ohi: Point) -> bool {
+    (0..2).all(|k| lo[k] <= ohi[k] && olo[k] <= hi[k])
+}
+
+impl Freespace {
+    /// An empty freespace (no components) for the contract spec of `radius`.
+    pub fn empty(radius: f64) -> Freespace {
+        Freespace::empty_for(FreespaceSpec::contract(radius))
+    }
+
+    fn empty_for(spec: FreespaceSpec) -> Freespace {
+        Freespace {
+            spec,
+            components: vec![],
+            bboxes: vec![],
+        }
+    }
+
+    /// Computes the freespace of a disk of `radius` on `support` among `obstacles`.
+    ///
+    /// Degenerate input gives sane, conservative results: an invalid support (checked with
+    /// [`Polygon::new`]), a negative or non-finite radius, or a support too small for the disk
+    /// give no components; invalid obstacles are replaced by their convex hull; obstacles outside
+    /// the support are ignored; a zero radius gives the support minus the obstacles (shrunk by the
+    /// numerical margin).
+    pub fn compute(support: &Polygon, radius: f64, obstacles: &[Polygon]) -> Freespace {
+        Freespace::with_spec(&FreespaceSpec::contract(radius), support, obstacles)
+    }
+
+    /// Computes the freespace of `spec` on `support` among `obstacles` (see [`Freespace::compute`]
+    /// for degenerate input; a negative or non-finite margin also gives no components).
+    pub fn with_spec(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> Freespace {
+        let spec = *spec;
+        let radius = spec.radius;
+        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0) {
+            return Freespace::empty_for(spec);
+        }
+        let Ok(support) = Polygon::new(support.points.clone()) else {
+            return Freespace::empty_for(spec);
+        };
+        let (lo, hi) = support.bounding_box();
+        // Every cutter is clipped to the support's box padded by `pad`, so all coordinates the
+        // boolean operations see lie within `extent` and snap to a grid of about
+        // `extent * 2^-30`; the margin is some 20 grid cells.
+        let grown = spec.grown_radius(lo, hi);
+        let pad = 2.0 * grown + 1e-3;
+        let (glo, ghi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
+        let clip_box = [glo, [ghi[0], glo[1]], ghi, [glo[0], ghi[1]]];
+        let clip = |mut points: Vec<Point>| {
+            for k in 0..4 {
+                points = clip_half_plane(&points, clip_box[k], clip_box[(k + 1) % 4], 0.0);
+            }
+            points
+        };
+
+        let n = support.points.len();
+        let mut cutters: Vec<geo::Polygon<f64>> = (0..n)
+            .map(|i| {
+                let seg = [support.points[i], support.points[(i + 1) % n]];
+                Polygon {
+                    points: grow_convex(&seg, grown, spec.arc_step),
+                }
+                .to_geo()
+            })
+            .collect();
+        for obstacle in obstacles {
+            let (olo, ohi) = obstacle.bounding_box();
+            // (bounding_box skips NaN coordinates, like the hull that replaces a bad ring)
+            let (olo, ohi) = (
+                [olo[0] - grown, olo[1] - grown],
+                [ohi[0] + grown, ohi[1] + grown],
+            );
+            if !intersects_box(lo, hi, olo, ohi) {
+                continue;
+            }
+            for piece in convex_pieces(obstacle) {
+                let g = Polygon {
+                    points: clip(grow_convex(&piece, grown, spec.arc_step)),
+                };
+                if g.points.len() >= 3 && g.area() > 0.0 {
+                    cutters.push(g.to_geo());
+                }
+            }
+        }
+        let blocked = geo::unary_union(cutters.iter());
+        let free = support.to_geo().difference(&blocked);
+        let components: Vec<geo::Polygon<f64>> = free
+            .0
+            .into_iter()
+            .filter(|c| c.unsigned_area() >= MIN_COMPONENT_AREA)
+            .collect();
+        let bboxes = components
+            .iter()
+            .map(|c| match c.bounding_rect() {
+                Some(r) => ([r.min().x, r.min().y], [r.max().x, r.max().y]),
+                None => ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            })
+            .collect();
+        Freespace {
+            spec,
+            components,
+            bboxes,
+        }
+    }
+
+    /// The radius this freespace was computed for.
+    pub fn radius(&self) -> f64 {
+        self.spec.radius
+    }
+
+    /// The spec this freespace was computed for.
+    pub fn spec(&self) -> &FreespaceSpec {
+        &self.spec
+    }
+
+    /// The connected components (geo polygons, possibly with holes).
+    pub fn components(&self) -> &[geo::Polygon<f64>] {
+        &self.components
+    }
+
+    /// Number of components.
+    pub fn len(&self) -> usize {
+        self.components.len()
+    }
+
+    /// True if there is no component.
+    pub fn is_empty(&self) -> bool {
+        self.components.is_empty()
+    }
+
+    /// Distance from `p` to component `i` (0 inside or on its boundary; infinite for a bad index).
+    pub fn distance_to_component(&self, i: usize, p: Point) -> f64 {
+        match self.components.get(i) {
+            Some(c) => Euclidean.distance(&geo::Point::new(p[0], p[1]), c),
+            None => f64::INFINITY,
+        }
+    }
+
+    /// Index of the component containing `p`; a point within `tol` of a component counts as in
+    /// it (the nearest one wins), so points on a boundary work. `None` for non-finite input.
+    pub fn component_of(&self, p: Point, tol: f64) -> Option<usize> {
+        if !(p[0].is_finite() && p[1].is_finite()) || tol.is_nan() {
+            return None;
+        }
+        let tol = tol.max(0.0);
+        let mut best: Option<(usize, f64)> = None;
+        for (i, (lo, hi)) in self.bboxes.iter().enumerate() {
+            let near = (0..2).all(|k| p[k] >= lo[k] - tol && p[k] <= hi[k] + tol);
+            if !near {
+                continue;
+            }
+            let d = self.distance_to_component(i, p);
+            if d <= tol && best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((i, d));
+                if d == 0.0 {
+                    break;
+                }
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// True iff both points lie in the same component (each within `tol`).
+    pub fn same_component(&self, a: Point, b: Point, tol: f64) -> bool {
+        match (self.component_of(a, tol), self.component_of(b, tol)) {
+            (Some(i), Some(j)) => i == j,
+            _ => false,
+        }
+    }
+
+    /// Distance between components `i` and `j` (0 for `i == j`, infinite for a bad index).
+    pub fn component_distance(&self, i: usize, j: usize) -> f64 {
+        match (self.components.get(i), self.components.get(j)) {
+            (Some(_), Some(_)) if i == j => 0.0,
+            (Some(a), Some(b)) => Euclidean.distance(a, b),
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Total area of all components.
+    pub fn total_area(&self) -> f64 {
+        self.components.iter().map(|c| c.unsigned_area()).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polygon::{disk_inside_polygon, TOUCH_TOL};
+
+    /// Tiny deterministic generator (xorshift64*), so the tests need no extra crate.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.next()
+        }
+    }
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
+        Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()
+    }
+
+    /// A wall across the 10x10 support at x in [4.8, 5.2] with a gap of `gap` centred at y = 5.
+    fn wall_with_gap(gap: f64) -> Vec<Polygon> {
+        vec![
+            rect(4.8, -1.0, 5.2, 5.0 - 0.5 * gap),
+            rect(4.8, 5.0 + 0.5 * gap, 5.2, 11.0),
+        ]
+    }
+
+    pub fn random_world(seed: u64, count: usize) -> (Polygon, Vec<Polygon>) {
+        let mut rng = Rng(seed);
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        let obstacles = (0..count)
+            .map(|_| {
+                let (x, y) = (rng.range(0.0, 9.5), rng.range(0.0, 9.5));
+                rect(x, y, x + 0.5, y + 0.5)
+            })
+            .collect();
+        (support, obstacles)
+    }
+
+    #[test]
+    fn open_square_is_one_component() {
+        let f = Freespace::compute(&rect(0.0, 0.0, 10.0, 10.0), 0.3, &[]);
+        assert_eq!(f.len(), 1);
+        // eroded square is 9.4 x 9.4, minus the margin
+        assert!(
+            (f.total_area() - 9.4 * 9.4).abs() < 1e-4,
+            "{}",
+            f.total_area()
+        );
+        assert_eq!(f.component_of([5.0, 5.0], 0.0), Some(0));
+        assert_eq!(f.component_of([0.1, 5.0], 1e-6), None);
+        assert_eq!(f.component_of([0.1, 5.0], 0.25), Some(0));
+        assert!(f.same_component([1.0, 1.0], [9.0, 9.0], 0.0));
+        assert_eq!(f.component_distance(0, 0), 0.0);
+        assert_eq!(f.component_distance(0, 7), f64::INFINITY);
+    }
+
+    #[test]
+    fn gap_narrower_than_diameter_splits() {
+        let r = 0.3;
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        let narrow = Freespace::compute(&support, r, &wall_with_gap(2.0 * r * 0.95));
+        assert_eq!(narrow.len(), 2);
+        assert!(!narrow.same_component([2.0, 5.0], [8.0, 5.0], 1e-6));
+        let d = narrow.component_distance(0, 1);
+        assert!(d > 0.4 && d < 0.4 + 2.0 * r + 1e-3, "{d}");
+        let wide = Freespace::compute(&support, r, &wall_with_gap(2.0 * r * 1.05));
+        assert_eq!(wide.len(), 1);
+        assert!(wide.same_component([2.0, 5.0], [8.0, 5.0], 1e-6));
+        assert!(wide.same_component([5.0, 5.0], [8.0, 5.0], 1e-6)); // in the gap
+    }
+
+    #[test]
+    fn degenerate_inputs() {
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        // support smaller than the disk
+        assert!(Freespace::compute(&rect(0.0, 0.0, 0.5, 0.5), 0.3, &[]).is_empty());
+        // invalid radius or support
+        assert!(Freespace::compute(&support, f64::NAN, &[]).is_empty());
+        assert!(Freespace::compute(&support, -1.0, &[]).is_empty());
+        assert!(Freespace::compute(&Polygon { points: vec![] }, 0.3, &[]).is_empty());
+        let bow = Polygon {
+            points: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
+        };
+        assert!(Freespace::compute(&bow, 0.1, &[]).is_empty());
+        // zero radius: the whole square (minus the margin)
+        let z = Freespace::compute(&support, 0.0, &[]);
+        assert_eq!(z.len(), 1);
+        assert!((z.total_area() - 100.0).abs() < 1e-4);
+        // obstacles outside the support, an obstacle covering everything, a bad literal
+        let far = vec![rect(20.0, 20.0, 21.0, 21.0), rect(-5.0, -5.0, -4.0, -4.0)];
+        assert_eq!(Freespace::compute(&support, 0.3, &far).len(), 1);
+        assert!(Freespace::compute(&support, 0.3, &[rect(-1.0, -1.0, 11.0, 11.0)]).is_empty());
+        let bad = Polygon {
+            points: vec![
+                [4.0, 4.0],
+                [6.0, 6.0],
+                [6.0, 4.0],
+                [4.0, 6.0],
+                [f64::NAN, 0.0],
+            ],
+        };
+        let f = Freespace::compute(
+            &support,
+            0.3,
+            &[
+                bad,
+                Polygon {
+                    points: vec![[2.0, 2.0]],
+                },
+            ],
+        );
+        assert_eq!(f.len(), 1);
+        assert_eq!(f.component_of([5.0, 5.0], 0.0), None); // the bow-tie's hull is blocked
+        assert_eq!(f.component_of([2.0, 2.0], 0.0), None); // a point obstacle blocks a disk
+        assert_eq!(f.component_of([f64::NAN, 2.0], 0.0), None);
+        assert_eq!(f.component_of([8.0, 8.0], f64::NAN), None);
+    }
+
+    #[test]
+    fn point_exactly_r_from_an_edge() {
+        let r = 0.3;
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        let obstacle = rect(4.0, 4.0, 6.0, 6.0);
+        let f = Freespace::compute(&support, r, std::slice::from_ref(&obstacle));
+        assert_eq!(f.len(), 1);
+        let d = r / 2f64.sqrt();
+        for p in [[6.0 + r, 5.0], [5.0, 4.0 - r], [r, 5.0], [6.0 + d, 6.0 + d]] {
+            let got = f.component_of(p, 1e-6);
+            assert!(got.is_none() || got == Some(0), "{p:?}");
+        }
+        assert_eq!(f.component_of([6.0 + r + 1e-4, 5.0], 1e-6), Some(0));
+        assert_eq!(f.component_of([6.0 + r - 1e-4, 5.0], 1e-6), None);
+    }
+
+    #[test]
+    fn conservative_on_random_worlds() {
+        for seed in 1..=12u64 {
+            let (support, obstacles) = random_world(seed * 7919, 20);
+            let mut rng = Rng(seed * 31 + 5);
+            let r = rng.range(0.1, 0.5);
+            let f = Freespace::compute(&support, r, &obstacles);
+            assert!(!f.is_empty());
+            let mut inside = 0;
+            for _ in 0..4000 {
+                let p = [rng.range(0.0, 10.0), rng.range(0.0, 10.0)];
+                if f.component_of(p, 0.0).is_none() {
+                    continue;
+                }
+                inside += 1;
+                assert!(support.contains_point(p));
+                assert!(
+                    support.boundary_distance(p) >= r - 1e-9,
+                    "seed {seed} {p:?}"
+                );
+                assert!(disk_inside_polygon(p, r, &support));
+                for o in &obstacles {
+                    let d = o.distance_to_point(p);
+                    assert!(d >= r - 1e-9, "seed {seed} {p:?}: {d} < {r}");
+                }
+            }
+            assert!(inside > 100, "seed {seed}: only {inside}");
+            // Component boundaries too (vertices are the extreme points).
+            for c in f.components() {
+                for ring in std::iter::once(c.exterior()).chain(c.interiors()) {
+                    for v in &ring.0 {
+                        let p = [v.x, v.y];
+                        assert!(support.boundary_distance(p) >= r - 1e-9);
+                        for o in &obstacles {
+                            assert!(o.distance_to_point(p) >= r - 1e-9);
+                        }
+                    }
+                }
+            }
+            // And not too conservative: grid points clearly free are found.
+            for i in 0..50 {
+                for j in 0..50 {
+                    let p = [0.1 + 0.2 * i as f64, 0.1 + 0.2 * j as f64];
+                    let clear = support.boundary_distance(p) >= r + 1e-3 + TOUCH_TOL
+                        && obstacles
+                            .iter()
+                            .all(|o| o.distance_to_point(p) >= r * 1.006 + 1e-6);
+                    if clear {
+                        assert!(f.component_of(p, 0.0).is_some(), "seed {seed} {p:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn conservative_on_rotated_non_convex_worlds() {
+        use crate::pose::Pose;
+        let l = Polygon::new(vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 4.0],
+            [4.0, 4.0],
+            [4.0, 10.0],
+            [0.0, 10.0],
+        ])
+        .unwrap();
+        let u = Polygon::new(vec![
+            [0.0, 0.0],
+            [1.5, 0.0],
+            [1.5, 1.5],
+            [1.0, 1.5],
+            [1.0, 0.5],
+            [0.5, 0.5],
+            [0.5, 1.5],
+            [0.0, 1.5],
+        ])
+        .unwrap();
+        let tri = Polygon::new(vec![[0.0, 0.0], [0.8, 0.1], [0.3, 0.7]]).unwrap();
+        let shapes = [Polygon::rectangle(0.6, 0.3), u, tri];
+        for seed in 1..=8u64 {
+            let mut rng = Rng(seed * 65_537);
+            let world = Pose::new(
+                rng.range(-5.0, 5.0),
+                rng.range(-5.0, 5.0),
+                rng.range(-3.0, 3.0),
+            );
+            let support = l.transformed(&world);
+            let obstacles: Vec<Polygon> = (0..12)
+                .map(|i| {
+                    let local = Pose::new(
+                        rng.range(0.0, 9.0),
+                        rng.range(0.0, 9.0),
+                        rng.range(-3.0, 3.0),
+                    );
+                    shapes[i % 3].transformed(&world.compose(&local))
+                })
+                .collect();
+            let r = rng.range(0.05, 0.4);
+            let f = Freespace::compute(&support, r, &obstacles);
+            let mut inside = 0;
+            for _ in 0..3000 {
+                let local = [rng.range(0.0, 10.0), rng.range(0.0, 10.0)];
+                let p = world.apply(local);
+                if f.component_of(p, 0.0).is_none() {
+                    continue;
+                }
+                inside += 1;
+                assert!(support.contains_point(p));
+                assert!(
+                    support.boundary_distance(p) >= r - 1e-9,
+                    "seed {seed} {p:?}"
+                );
+                for o in &obstacles {
+                    assert!(o.distance_to_point(p) >= r - 1e-9, "seed {seed} {p:?}");
+                }
+            }
+            assert!(inside > 100, "seed {seed}: {inside}");
+            for c in f.components() {
+                for ring in std::iter::once(c.exterior()).chain(c.interiors()) {
+                    for v in &ring.0 {
+                        let p = [v.x, v.y];
+                        assert!(support.boundary_distance(p) >= r - 1e-9);
+                        assert!(obstacles.iter().all(|o| o.distance_to_point(p) >= r - 1e-9));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn non_convex_obstacles_and_support() {
+        // U-shaped obstacle: the pocket inside it is freespace only if wide enough.
+        let u = Polygon::new(vec![
+            [2.0, 2.0],
+            [8.0, 2.0],
+            [8.0, 8.0],
+            [6.0, 8.0],
+            [6.0, 4.0],
+            [4.0, 4.0],
+            [4.0, 8.0],
+            [2.0, 8.0],
+        ])
+        .unwrap();
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        let f = Freespace::compute(&support, 0.5, std::slice::from_ref(&u));
+        assert_eq!(f.len(), 1);
+        assert!(f.same_component([5.0, 6.0], [1.0, 1.0], 0.0));
+        assert_eq!(f.component_of([3.0, 5.0], 0.0), None); // inside the obstacle
+        let f = Freespace::compute(&support, 1.1, std::slice::from_ref(&u));
+        assert_eq!(f.component_of([5.0, 6.0], 0.0), None); // pocket too narrow
+                                                           // L-shaped support: its reflex corner is rounded away conservatively.
+        let l = Polygon::new(vec![
+            [0.0, 0.0],
+            [6.0, 0.0],
+            [6.0, 2.0],
+            [2.0, 2.0],
+            [2.0, 6.0],
+            [0.0, 6.0],
+        ])
+        .unwrap();
+        let f = Freespace::compute(&l, 0.5, &[]);
+        assert_eq!(f.len(), 1);
+        for c in f.components() {
+            for v in &c.exterior().0 {
+                assert!(l.boundary_distance([v.x, v.y]) >= 0.5 - 1e-9);
+            }
+        }
+        // A narrow corridor joining two rooms disconnects them for a big disk.
+        let dumbbell = Polygon::new(vec![
+            [0.0, 0.0],
+            [3.0, 0.0],
+            [3.0, 1.4],
+            [5.0, 1.4],
+            [5.0, 0.0],
+            [8.0, 0.0],
+            [8.0, 3.0],
+            [5.0, 3.0],
+            [5.0, 1.6],
+            [3.0, 1.6],
+            [3.0, 3.0],
+            [0.0, 3.0],
+        ])
+        .unwrap();
+        assert_eq!(Freespace::compute(&dumbbell, 0.05, &[]).len(), 1);
+        assert_eq!(Freespace::compute(&dumbbell, 0.2, &[]).len(), 2);
+    }
+
+    #[test]
+    fn never_panics_on_odd_worlds() {
+        let mut rng = Rng(99);
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        for _ in 0..40 {
+            let obstacles: Vec<Polygon> = (0..rng.range(0.0, 6.0) as usize)
+                .map(|_| {
+                    let n = rng.range(0.0, 7.0) as usize;
+                    Polygon {
+                        points: (0..n)
+                            .map(|_| [rng.range(-2.0, 12.0), rng.range(-2.0, 12.0)])
+                            .collect(),
+                    }
+                })
+                .collect();
+            let r = rng.range(0.0, 1.0);
+            let f = Freespace::compute(&support, r, &obstacles);
+            let w = crate::sweep::SweepWorld::new(&support, &obstacles);
+            for _ in 0..50 {
+                let p = [rng.range(0.0, 10.0), rng.range(0.0, 10.0)];
+                if f.component_of(p, 0.0).is_some() {
+                    // a free point: its disk is clear of every valid obstacle, and of the hull
+                    // that stands in for an invalid one
+                    for o in &obstacles {
+                        let stand_in = match Polygon::new(o.points.clone()) {
+                            Ok(v) => v,
+                            Err(_) => Polygon {
+                                points: crate::hull::convex_hull(&o.points),
+                            },
+                        };
+                        let d = stand_in.distance_to_point(p);
+                        assert!(d >= r - 1e-9, "{p:?} {d} {r}");
+                    }
+                    assert!(w.capsule_free(p, p, r * 0.999) || r < 1e-5);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,931 @@
+//! Checks a problem against its domain: the world, the initial state and the goal.
+
+use super::check::{Checker, Scope};
+use super::types::{builtin_id, Builtin, Ty, TypeTable};
+use super::world::{Body, Region, Robot, Role, World};
+use super::*;
+use c3c_geometry::{self as geometry, Polygon, PolygonError, Pose};
+use c3c_syntax::ast;
+use c3c_syntax::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
+use std::collections::{HashMap, HashSet};
+
+#[derive(Clone, Debug)]
+pub struct InitValue {
+    pub var: VarId,
+    pub args: Vec<ObjectId>,
+    pub value: Term,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Problem {
+    pub name: String,
+    pub name_span: Span,
+    pub domain: String,
+    pub world: World,
+    /// Objects in the order of [`World::objects`], with their types.
+    pub objects: Vec<(String, Ty, Span)>,
+    pub init: Vec<InitValue>,
+    pub goal: Vec<CondAt>,
+}
+
+/// Sides of a circumscribing polygon standing for a disk in the world.
+pub const DISK_SIDES: usize = 16;
+
+fn bad_world(span: Span, message: impl Into<String>, label: impl Into<String>) -> Diagnostic {
+    Diagnostic::error(codes::BAD_WORLD, message, Label::new(span, label))
+}
+
+struct Entry<'a> {
+    e: &'a ast::WorldEntry,
+    kind: EntryKind,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum EntryKind {
+    Body(Role, usize),
+    Robot,
+    Region,
+}
+
+fn attr<'a>(e: &'a ast::WorldEntry, key: &str) -> Option<&'a ast::Attr> {
+    e.attrs.iter().find(|a| a.key.name == key)
+}
+
+/// Checks a problem against its domain. Returns the problem (if no errors) and every
+/// diagnostic.
+///
+/// The world is checked in passes: each entry's kind and name, then the bodies' attributes
+/// (and their support chains), the robot's, the regions'; the geometry only if all of that is
+/// valid. The initial state and the goal are checked even if the world has errors.
+pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Diagnostics) {
+    let mut diags = Diagnostics::default();
+    if let Some(d) = domain_mismatch(p, domain) {
+        diags.push(d);
+        return (None, diags);
+    }
+    let types = &domain.types;
+    // Entries rejected in the first pass: references to them fail quietly, the entry having an
+    // error.
+    let (entries, rejected) = entry_kinds(p, types, &mut diags);
+    let Some(re) = the_robot(p, &entries, &mut diags) else {
+        return (None, diags);
+    };
+    let body_entries: Vec<&Entry> = entries
+        .iter()
+        .filter(|x| matches!(x.kind, EntryKind::Body(..)))
+        .collect();
+    let body_names = Names::new(
+        body_entries
+            .iter()
+            .map(|x| x.e.name.name.as_str())
+            .collect(),
+        &rejected,
+    );
+    let bodies = check_bodies(&body_entries, &body_names, &mut diags);
+    let robot = check_robot(re, &body_names, &bodies, &mut diags);
+    let regions = check_regions(&entries, &body_names, &mut diags);
+    // The world, if its entries are valid; the geometry is checked only then.
+    let world = match robot {
+        Some(robot) if !diags.has_errors() => {
+            let world = World {
+                robot,
+                bodies,
+                regions,
+            };
+            check_initial_geometry(&world, &mut diags);
+            Some(world)
+        }
+        _ => None,
+    };
+    let objects = problem_objects(re, &body_entries, &entries);
+
+    let mut ck = Checker::new(
+        types,
+        &domain.catalogue,
+        &domain.variables,
+        &domain.contracts,
+        &mut diags,
+    );
+    ck.rejected = rejected;
+    let scope = Scope {
+        params: &[],
+        objects: &objects,
+        what: "problem",
+    };
+    let init = check_init(&mut ck, p, domain, &scope);
+    let mut goal = vec![];
+    for g in &p.goal {
+        if let Some(c) = ck.condition(g, &scope) {
+            goal.push(c);
+        }
+    }
+    let Some(world) = world.filter(|_| !diags.has_errors()) else {
+        return (None, diags);
+    };
+    (
+        Some(Problem {
+            name: p.name.name.clone(),
+            name_span: p.name.span,
+            domain: p.domain.name.clone(),
+            world,
+            objects,
+            init,
+            goal,
+        }),
+        diags,
+    )
+}
+
+/// A problem written for another domain.
+fn domain_mismatch(p: &ast::Problem, domain: &Domain) -> Option<Diagnostic> {
+    if p.domain.name == domain.name {
+        return None;
+    }
+    Some(
+        Diagnostic::error(
+            codes::DOMAIN_MISMATCH,
+            format!(
+                "problem `{}` is written for domain `{}`, but the domain given is `{}`",
+                p.name.name, p.domain.name, domain.name
+            ),
+            Label::new(p.domain.span, format!("expects domain `{}`", p.domain.name)),
+        )
+        .with_secondary(Label::new(
+            domain.name_span,
+            format!("this domain is `{}`", domain.name),
+        )),
+    )
+}
+
+/// First pass over the world: each entry's kind and name. Returns the accepted entries and the
+/// names of the rejected ones.
+fn entry_kinds<'a>(
+    p: &'a ast::Problem,
+    types: &TypeTable,
+    diags: &mut Diagnostics,
+) -> (Vec<Entry<'a>>, HashSet<String>) {
+    let mut entries: Vec<Entry> = vec![];
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut rejected: HashSet<String> = HashSet::new();
+    for e in &p.world {
+        let kind = match e.kind.name.as_str() {
+            "robot" => EntryKind::Robot,
+            "region" => EntryKind::Region,
+            k => match types.lookup(k) {
+                Some(t) => match types.root(t) {
+                    Builtin::Surface => EntryKind::Body(Role::Surface, t),
+                    Builtin::Static => EntryKind::Body(Role::Static, t),
+                    Builtin::Movable => EntryKind::Body(Role::Movable, t),
+                    Builtin::Region => EntryKind::Region,
+                    _ => {
+                        diags.push(bad_world(
+                            e.kind.span,
+                            format!("`{k}` is not a kind of world entry"),
+                            "expected surface, static, movable, robot, region or a subtype",
+                        ));
+                        rejected.insert(e.name.name.clone());
+                        continue;
+                    }
+                },
+                None => {
+                    let mut cands = vec!["surface", "static", "movable", "robot", "region"];
+                    cands.extend(types.names());
+                    let mut d = Diagnostic::error(
+                        codes::UNKNOWN_NAME,
+                        format!("unknown world entry kind `{k}`"),
+                        Label::new(e.kind.span, "not a body kind"),
+                    );
+                    if let Some(s) = did_you_mean(k, cands) {
+                        d = d.with_help(format!("did you mean `{s}`?"));
+                    } else {
+                        d = d.with_help("world entries are `surface`, `static`, `movable`, `robot` or `region` (or a declared subtype)");
+                    }
+                    diags.push(d);
+                    rejected.insert(e.name.name.clone());
+                    continue;
+                }
+            },
+        };
+        if let Some(first) = seen.get(e.name.name.as_str()) {
+            diags.push(
+                Diagnostic::error(
+                    codes::DUPLICATE,
+                    format!("`{}` is declared twice in the world", e.name.name),
+                    Label::new(e.name.span, "declared again here"),
+                )
+                .with_secondary(Label::new(*first, "first declared here")),
+            );
+            continue;
+        }
+        seen.insert(&e.name.name, e.name.span);
+        if e.name.name == "none" {
+            diags.push(bad_world(
+                e.name.span,
+                "`none` is reserved and cannot name an object",
+                "reserved name",
+            ));
+            continue;
+        }
+        entries.push(Entry { e, kind });
+    }
+    (entries, rejected)
+}
+
+/// The one robot of the world.
+fn the_robot<'a>(
+    p: &ast::Problem,
+    entries: &[Entry<'a>],
+    diags: &mut Diagnostics,
+) -> Option<&'a ast::WorldEntry> {
+    let robots: Vec<&Entry> = entries
+        .iter()
+        .filter(|x| x.kind == EntryKind::Robot)
+        .collect();
+    if robots.is_empty() {
+        diags.push(bad_world(
+            p.name.span,
+            format!("the world of problem `{}` has no robot", p.name.name),
+            "add `(robot NAME :on SUPPORT :pose (x y theta) :radius R ...)` to `:world`",
+        ));
+        return None;
+    }
+    if robots.len() > 1 {
+        diags.push(
+            bad_world(
+                robots[1].e.name.span,
+                "the world has more than one robot; c3c plans for one",
+                "second robot",
+            )
+            .with_secondary(Label::new(robots[0].e.name.span, "first robot")),
+        );
+        return None;
+    }
+    Some(robots[0].e)
+}
+
+/// The bodies' attributes, then their support chains, which must end at a surface. Indices are
+/// those of `names`, also for bodies with errors.
+fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnostics) -> Vec<Body> {
+    let mut bodies: Vec<Body> = vec![];
+    for x in body_entries {
+        let EntryKind::Body(role, ty) = x.kind else {
+            continue;
+        };
+        let allowed: &[&str] = match role {
+            Role::Surface => &["z", "pose", "polygon", "box", "disk"],
+            _ => &["on", "z", "pose", "polygon", "box", "disk"],
+        };
+        check_attr_keys(x.e, allowed, diags);
+        let polygon = shape(x.e, diags);
+        let z = match attr(x.e, "z") {
+            Some(a) => number(a, diags),
+            None if role == Role::Surface => Some(0.0),
+            None => {
+                diags.push(bad_world(
+                    x.e.name.span,
+                    format!("`{}` needs `:z`, the height of its top", x.e.name.name),
+                    "missing `:z`",
+                ));
+                None
+            }
+        };
+        let pose = pose_attr(x.e, diags);
+        let on = match (role, attr(x.e, "on")) {
+            (Role::Surface, _) => Some(None),
+            (_, Some(a)) => support_ref(a, body_names, &x.e.name, diags).map(Some),
+            (_, None) => {
+                diags.push(bad_world(
+                    x.e.name.span,
+                    format!("`{}` needs `:on`, the body it stands on", x.e.name.name),
+                    "missing `:on`",
+                ));
+                None
+            }
+        };
+        if let (Some(polygon), Some(z), Some(pose), Some(on)) = (polygon, z, pose, on) {
+            bodies.push(Body {
+                name: x.e.name.name.clone(),
+                role,
+                ty,
+                z,
+                on,
+                pose,
+                polygon,
+                span: x.e.span,
+            });
+        } else {
+            // Keep indices aligned with `body_names`; the problem is rejected anyway.
+            bodies.push(Body {
+                name: x.e.name.name.clone(),
+                role,
+                ty,
+                z: 0.0,
+                on: None,
+                pose: Pose::identity(),
+                polygon: Polygon::rectangle(1.0, 1.0),
+                span: x.e.span,
+            });
+        }
+    }
+    // Support chains must end at a surface.
+    for (i, b) in bodies.iter().enumerate() {
+        let mut cur = b.on;
+        let mut steps = 0;
+        while let Some(s) = cur {
+            steps += 1;
+            if s == i || steps > bodies.len() {
+                diags.push(bad_world(
+                    b.span,
+                    format!("`{}` stands on itself through a cycle of supports", b.name),
+                    "support cycle",
+                ));
+                break;
+            }
+            cur = bodies[s].on;
+        }
+    }
+
+    bodies
+}
+
+/// The robot's attributes.
+fn check_robot(
+    re: &ast::WorldEntry,
+    body_names: &Names,
+    bodies: &[Body],
+    diags: &mut Diagnostics,
+) -> Option<Robot> {
+    check_attr_keys(
+        re,
+        &[
+            "on",
+            "pose",
+            "radius",
+            "max-jump-height",
+            "max-jump-distance",
+            "holding",
+        ],
+        diags,
+    );
+    let req_num = |key: &str, diags: &mut Diagnostics| match attr(re, key) {
+        Some(a) => number(a, diags),
+        None => {
+            diags.push(bad_world(
+                re.name.span,
+                format!("robot `{}` needs `:{key}`", re.name.name),
+                format!("missing `:{key}`"),
+            ));
+            None
+        }
+    };
+    let radius = req_num("radius", diags);
+    let mjh = req_num("max-jump-height", diags);
+    let mjd = req_num("max-jump-distance", diags);
+    for (v, key) in [
+        (radius, "radius"),
+        (mjh, "max-jump-height"),
+        (mjd, "max-jump-distance"),
+    ] {
+        if let Some(v) = v {
+            if v < 0.0 || (key == "radius" && v <= 0.0) {
+                let a = attr(re, key).map(|a| a.span).unwrap_or(re.name.span);
+                diags.push(bad_world(
+                    a,
+                    format!(
+                        "robot `:{key}` must be {}, not {v}",
+                        if key == "radius" {
+                            "positive"
+                        } else {
+                            "non-negative"
+                        }
+                    ),
+                    "invalid value",
+                ));
+            }
+        }
+    }
+    let rpose = pose_attr(re, diags);
+    let ron = match attr(re, "on") {
+        Some(a) => support_ref(a, body_names, &re.name, diags),
+        None => {
+            diags.push(bad_world(
+                re.name.span,
+                format!(
+                    "robot `{}` needs `:on`, the body it stands on",
+                    re.name.name
+                ),
+                "missing `:on`",
+            ));
+            None
+        }
+    };
+    let holding = match attr(re, "holding") {
+        Some(ast::Attr {
+            value: ast::AttrValue::Name(n),
+            ..
+        }) if n.name == "none" => Some(None),
+        Some(a) => match support_ref(a, body_names, &re.name, diags) {
+            Some(h) if bodies[h].role == Role::Movable => Some(Some(h)),
+            Some(h) => {
+                diags.push(bad_world(
+                    a.span,
+                    format!(
+                        "the robot can hold only movable bodies, and `{}` is not movable",
+                        bodies[h].name
+                    ),
+                    "not movable",
+                ));
+                None
+            }
+            None => None,
+        },
+        None => Some(None),
+    };
+
+    Some(Robot {
+        name: re.name.name.clone(),
+        radius: radius?,
+        max_jump_height: mjh?,
+        max_jump_distance: mjd?,
+        pose: rpose?,
+        on: ron?,
+        holding: holding?,
+        span: re.span,
+    })
+}
+
+/// The regions' attributes.
+fn check_regions(entries: &[Entry], body_names: &Names, diags: &mut Diagnostics) -> Vec<Region> {
+    let mut regions = vec![];
+    for x in entries.iter().filter(|x| x.kind == EntryKind::Region) {
+        check_attr_keys(x.e, &["on", "pose", "polygon", "box", "disk"], diags);
+        let polygon = shape(x.e, diags);
+        let pose = pose_attr(x.e, diags);
+        let on = match attr(x.e, "on") {
+            Some(a) => support_ref(a, body_names, &x.e.name, diags).map(Some),
+            None => Some(None),
+        };
+        if let (Some(poly), Some(pose), Some(on)) = (polygon, pose, on) {
+            regions.push(Region {
+                name: x.e.name.name.clone(),
+                on,
+                polygon: poly.transformed(&pose),
+                span: x.e.span,
+            });
+        }
+    }
+    regions
+}
+
+/// Objects in [`World::objects`] order (the robot, the bodies, the regions), from the entries,
+/// so that the initial state and the goal are checked even if the world has errors.
+fn problem_objects(
+    re: &ast::WorldEntry,
+    body_entries: &[&Entry],
+    entries: &[Entry],
+) -> Vec<(String, Ty, Span)> {
+    let mut objects: Vec<(String, Ty, Span)> =
+        vec![(re.name.name.clone(), Ty::of(Builtin::Robot), re.name.span)];
+    for x in body_entries {
+        if let EntryKind::Body(_, ty) = x.kind {
+            objects.push((x.e.name.name.clone(), Ty(vec![ty]), x.e.span));
+        }
+    }
+    for x in entries.iter().filter(|x| x.kind == EntryKind::Region) {
+        objects.push((
+            x.e.name.name.clone(),
+            Ty(vec![builtin_id(Builtin::Region)]),
+            x.e.span,
+        ));
+    }
+
+    objects
+}
+
+/// The `:init` values: state variables not bound to the world, indexed by objects, each value
+/// of the variable's type.
+fn check_init(
+    ck: &mut Checker,
+    p: &ast::Problem,
+    domain: &Domain,
+    scope: &Scope,
+) -> Vec<InitValue> {
+    let mut init = vec![];
+    for f in &p.init {
+        let before = ck.diags.count();
+        let Some((Term::Var(vi, args), _)) = ck.term(&ast::Expr::Call(f.target.clone()), scope)
+        else {
+            if ck.diags.count() == before {
+                ck.diags.push(Diagnostic::error(
+                    codes::BAD_EFFECT,
+                    format!(
+                        "`{}` is not a state variable: `:init` sets state variables",
+                        f.target.name.name
+                    ),
+                    Label::new(f.target.name.span, "not a state variable"),
+                ));
+            }
+            continue;
+        };
+        let var = &domain.variables[vi];
+        if var.world.is_some() {
+            ck.diags.push(
+                Diagnostic::error(codes::BAD_WORLD, format!("`{}` is given by the world, not by `:init`", var.name), Label::new(f.span, "set by the world entries"))
+                    .with_help("set poses, supports and what the robot holds with `:pose`, `:on` and `:holding` in `:world`"),
+            );
+            continue;
+        }
+        let Some((value, vty)) = ck.term(&f.value, scope) else {
+            continue;
+        };
+        if !ck.types.ty_within(&vty, &var.value) {
+            ck.diags.push(
+                Diagnostic::error(
+                    codes::TYPE_MISMATCH,
+                    format!(
+                        "`{}` holds {}, but this value is {}",
+                        var.name,
+                        ck.types.display(&var.value),
+                        ck.types.display(&vty)
+                    ),
+                    Label::new(
+                        f.value.span(),
+                        format!("this is {}", ck.types.display(&vty)),
+                    ),
+                )
+                .with_secondary(Label::new(
+                    var.span,
+                    format!("`{}` is declared here", var.name),
+                )),
+            );
+            continue;
+        }
+        let objs: Vec<ObjectId> = args
+            .iter()
+            .filter_map(|a| {
+                if let Term::Object(o) = a {
+                    Some(*o)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        if objs.len() != args.len() {
+            ck.diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                "state variables in `:init` are indexed by object names",
+                Label::new(f.target.span, "expected object names"),
+            ));
+            continue;
+        }
+        init.push(InitValue {
+            var: vi,
+            args: objs,
+            value,
+            span: f.span,
+        });
+    }
+    init
+}
+
+fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostics) {
+    let shapes = ["polygon", "box", "disk"];
+    let mut shape_seen: Option<Span> = None;
+    for (i, a) in e.attrs.iter().enumerate() {
+        if !allowed.contains(&a.key.name.as_str()) {
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_KEYWORD,
+                format!("`{}` does not take `:{}`", e.kind.name, a.key.name),
+                Label::new(a.key.span, "unknown attribute"),
+            );
+            d = match did_you_mean(&a.key.name, allowed.iter().copied()) {
+                Some(s) => d.with_help(format!("did you mean `:{s}`?")),
+                None => d.with_help(format!(
+                    "`{}` takes {}",
+                    e.kind.name,
+                    allowed
+                        .iter()
+                        .map(|k| format!("`:{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
+            };
+            diags.push(d);
+        }
+        if e.attrs[..i].iter().any(|b| b.key.name == a.key.name) {
+            diags.push(Diagnostic::error(
+                codes::DUPLICATE,
+                format!("`:{}` is given twice for `{}`", a.key.name, e.name.name),
+                Label::new(a.key.span, "given again here"),
+            ));
+        }
+        if shapes.contains(&a.key.name.as_str()) {
+            if let Some(first) = shape_seen {
+                diags.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE,
+                        format!("`{}` has more than one shape", e.name.name),
+                        Label::new(a.key.span, "second shape"),
+                    )
+                    .with_secondary(Label::new(first, "first shape")),
+                );
+            }
+            shape_seen = Some(a.key.span);
+        }
+    }
+}
+
+fn number(a: &ast::Attr, diags: &mut Diagnostics) -> Option<f64> {
+    match &a.value {
+        ast::AttrValue::Number(n) => Some(*n),
+        _ => {
+            diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!("`:{}` takes a number", a.key.name),
+                Label::new(a.span, "expected a number"),
+            ));
+            None
+        }
+    }
+}
+
+fn pose_attr(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Pose> {
+    match attr(e, "pose") {
+        None => Some(Pose::identity()),
+        Some(ast::Attr {
+            value: ast::AttrValue::Pose(p),
+            ..
+        }) => Some(Pose::new(p[0], p[1], p[2])),
+        Some(a) => {
+            diags.push(Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                "`:pose` takes `(x y theta)`",
+                Label::new(a.span, "expected `(x y theta)`"),
+            ));
+            None
+        }
+    }
+}
+
+/// The bodies of the world by name, for `:on` and `:holding`.
+struct Names<'a> {
+    list: Vec<&'a str>,
+    index: HashMap<&'a str, usize>,
+    /// Entries rejected earlier: a reference to one is not reported again.
+    rejected: &'a HashSet<String>,
+}
+
+impl<'a> Names<'a> {
+    fn new(list: Vec<&'a str>, rejected: &'a HashSet<String>) -> Names<'a> {
+        let mut index = HashMap::new();
+        for (i, n) in list.iter().enumerate() {
+            index.entry(*n).or_insert(i);
+        }
+        Names {
+            list,
+            index,
+            rejected,
+        }
+    }
+}
+
+fn support_ref(
+    a: &ast::Attr,
+    names: &Names,
+    owner: &ast::Ident,
+    diags: &mut Diagnostics,
+) -> Option<usize> {
+    let ast::AttrValue::Name(n) = &a.value else {
+        diags.push(Diagnostic::error(
+            codes::TYPE_MISMATCH,
+            format!("`:{}` takes the name of a body", a.key.name),
+            Label::new(a.span, "expected a name"),
+        ));
+        return None;
+    };
+    if n.name == owner.name {
+        diags.push(bad_world(
+            n.span,
+            format!("`{}` cannot stand on or hold itself", owner.name),
+            "refers to itself",
+        ));
+        return None;
+    }
+    match names.index.get(n.name.as_str()) {
+        Some(i) => Some(*i),
+        None if names.rejected.contains(&n.name) => None,
+        None => {
+            let mut d = Diagnostic::error(
+                codes::UNKNOWN_NAME,
+                format!("unknown body `{}`", n.name),
+                Label::new(n.span, "no body of this name in the world"),
+            );
+            if let Some(s) = did_you_mean(&n.name, names.list.iter().copied()) {
+                d = d.with_help(format!("did you mean `{s}`?"));
+            }
+            diags.push(d);
+            None
+        }
+    }
+}
+
+fn shape(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Polygon> {
+    let a = e
+        .attrs
+        .iter()
+        .find(|a| matches!(a.value, ast::AttrValue::Shape(_)));
+    let Some(a) = a else {
+        diags.push(bad_world(
+            e.name.span,
+            format!("`{}` has no shape", e.name.name),
+            "add `:polygon ((x y) ...)`, `:box (w h)` or `:disk r`",
+        ));
+        return None;
+    };
+    let ast::AttrValue::Shape(s) = &a.value else {
+        return None;
+    };
+    match s {
+        ast::Shape::Box { width, height } => {
+            if !(*width > 0.0 && *height > 0.0) {
+                diags.push(Diagnostic::error(
+                    codes::DEGENERATE_POLYGON,
+                    format!("`:box` needs a positive width and height, not ({width} {height})"),
+                    Label::new(a.span, "degenerate box"),
+                ));
+                return None;
+            }
+            Some(Polygon::rectangle(*width, *height))
+        }
+        ast::Shape::Disk { radius } => {
+            if *radius <= 0.0 || !radius.is_finite() {
+                diags.push(Diagnostic::error(
+                    codes::DEGENERATE_POLYGON,
+                    format!("`:disk` needs a positive radius, not {radius}"),
+                    Label::new(a.span, "degenerate disk"),
+                ));
+                return None;
+            }
+            // Conservative: the polygon circumscribes the disk.
+            Some(Polygon::circumscribing_disk(
+                [0.0, 0.0],
+                *radius,
+                DISK_SIDES,
+            ))
+        }
+        ast::Shape::Polygon(points) => {
+            let pts: Vec<[f64; 2]> = points.iter().map(|(p, _)| *p).collect();
+            let span_of = |i: usize| points.get(i).map(|(_, s)| *s).unwrap_or(a.span);
+            match Polygon::new(pts) {
+                Ok(p) => Some(p),
+                Err(err) => {
+                    // Vertices and edges are numbered from 1 in messages, in the order written.
+                    let (code, what, label_span, label) = match &err {
+                        PolygonError::SelfIntersecting { edge_a, edge_b } => (
+                            codes::SELF_INTERSECTING,
+                            format!("edges {} and {} cross or touch", edge_a + 1, edge_b + 1),
+                            span_of(*edge_b),
+                            format!("edge {} starts here and crosses edge {}", edge_b + 1, edge_a + 1),
+                        ),
+                        PolygonError::RepeatedVertex { first, second } => (
+                            codes::DEGENERATE_POLYGON,
+                            format!("vertices {} and {} coincide", first + 1, second + 1),
+                            span_of(*second),
+                            format!("vertex {} repeats vertex {}", second + 1, first + 1),
+                        ),
+                        PolygonError::NonFinite { index } => (
+                            codes::DEGENERATE_POLYGON,
+                            format!("vertex {} is not a finite point", index + 1),
+                            span_of(*index),
+                            "not a finite point".to_string(),
+                        ),
+                        PolygonError::OutOfRange { index } => (
+                            codes::DEGENERATE_POLYGON,
+                            format!("vertex {} is too far from the origin (coordinates are at most 1e9)", index + 1),
+                            span_of(*index),
+                            "too far out".to_string(),
+                        ),
+                        PolygonError::TooFewVertices { count } => (
+                            codes::DEGENERATE_POLYGON,
+                            format!("a polygon needs at least 3 distinct vertices, this one has {count}"),
+                            a.span,
+                            "too few vertices".to_string(),
+                        ),
+                        PolygonError::ZeroArea { .. } => (
+                            codes::DEGENERATE_POLYGON,
+                            "it encloses no area (are its vertices on one line?)".to_string(),
+                            a.span,
+                            "no area".to_string(),
+                        ),
+                        #[allow(unreachable_patterns)]
+                        _ => (
+                            codes::DEGENERATE_POLYGON,
+                            err.to_string(),
+                            a.span,
+                            "this polygon".to_string(),
+                        ),
+                    };
+                    let mut d = Diagnostic::error(
+                        code,
+                        format!("invalid polygon for `{}`: {what}", e.name.name),
+                        Label::new(label_span, label),
+                    );
+                    match err {
+                        PolygonError::SelfIntersecting { edge_a, .. } => {
+                            d = d
+                                .with_secondary(Label::new(
+                                    span_of(edge_a),
+                                    format!("edge {} starts here", edge_a + 1),
+                                ))
+                                .with_help("list the vertices in order around the boundary");
+                        }
+                        PolygonError::RepeatedVertex { first, .. } => {
+                            d = d.with_secondary(Label::new(
+                                span_of(first),
+                                format!("vertex {} is here", first + 1),
+                            ));
+                        }
+                        _ => {}
+                    }
+                    diags.push(d);
+                    None
+                }
+            }
+        }
+    }
+}
+
+/// Every body inside its support and clear of the other bodies on it; the robot likewise.
+fn check_initial_geometry(w: &World, diags: &mut Diagnostics) {
+    let world_poly: Vec<Polygon> = w
+        .bodies
+        .iter()
+        .map(|b| b.polygon.transformed(&b.pose))
+        .collect();
+    for (i, b) in w.bodies.iter().enumerate() {
+        let Some(s) = b.on else { continue };
+        if !geometry::polygon_inside_polygon(&world_poly[i], &world_poly[s]) {
+            diags.push(
+                Diagnostic::error(
+                    codes::OFF_SUPPORT,
+                    format!(
+                        "`{}` is not inside its support `{}` at the start",
+                        b.name, w.bodies[s].name
+                    ),
+                    Label::new(b.span, "this body"),
+                )
+                .with_secondary(Label::new(w.bodies[s].span, "its support")),
+            );
+        }
+        if b.z < w.bodies[s].z {
+            diags.push(Diagnostic::warning(
+                codes::BAD_WORLD,
+                format!(
+                    "the top of `{}` (z = {}) is below the top of its support `{}` (z = {})",
+                    b.name, b.z, w.bodies[s].name, w.bodies[s].z
+                ),
+                Label::new(b.span, "this body"),
+            ));
+        }
+        for (j, o) in w.bodies.iter().enumerate().skip(i + 1) {
+            if o.on == Some(s) && geometry::polygons_overlap(&world_poly[i], &world_poly[j]) {
+                diags.push(
+                    Diagnostic::error(
+                        codes::COLLISION,
+                        format!("`{}` and `{}` overlap at the start", b.name, o.name),
+                        Label::new(o.span, format!("overlaps `{}`", b.name)),
+                    )
+                    .with_secondary(Label::new(b.span, format!("`{}` is here", b.name))),
+                );
+            }
+        }
+    }
+    let r = &w.robot;
+    let c = r.pose.xy();
+    if !geometry::disk_inside_polygon(c, r.radius, &world_poly[r.on]) {
+        diags.push(
+            Diagnostic::error(
+                codes::OFF_SUPPORT,
+                format!(
+                    "robot `{}` (radius {}) is not inside its support `{}` at the start",
+                    r.name, r.radius, w.bodies[r.on].name
+                ),
+                Label::new(r.span, "the robot"),
+            )
+            .with_secondary(Label::new(w.bodies[r.on].span, "its support")),
+        );
+    }
+    for (j, o) in w.bodies.iter().enumerate() {
+        if o.on == Some(r.on) && !geometry::disk_clear_of_polygon(c, r.radius, &world_poly[j]) {
+            diags.push(
+                Diagnostic::error(
+                    codes::COLLISION,
+                    format!("robot `{}` overlaps `{}` at the start", r.name, o.name),
+                    Label::new(r.span, format!("overlaps `{}`", o.name)),
+                )
+                .with_secondary(Label::new(o.span, format!("`{}` is here", o.name))),
+            );
+        }
+    }
+}

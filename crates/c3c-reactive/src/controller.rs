@@ -1,0 +1,831 @@
+//! One control step of the reactive layer ([`Controller`]). The robot's position is mapped to
+//! the model world of the diffeomorphism ([`super::diffeo`]), the law computes virtual inputs
+//! toward the mapped target from model-space range readings (ray casts against the model disks
+//! and the sensed unknown obstacles), and the inputs are pulled back to the robot through `Dh`.
+//!
+//! Pull-back for the unicycle (Vasilopoulos & Koditschek 2018, eqs. 24-25): with `e` the
+//! heading, the model heading is `ξ = ∠(Dh e)`, so `v̂ = |Dh e| v` and
+//! `ŵ = v ∂ξ/∂x·e + (det Dh / |Dh e|²) w`. `Dh` is closed form (see [`super::diffeo`]); the directional
+//! derivative `∂ξ/∂x·e` (which needs second derivatives of `h`) is a central difference of the
+//! closed-form `Dh` along `e`, with a step of [`FD_STEP`].
+//!
+//! For pushing, the controlled point is the centre of the circumscribed disk of the robot and
+//! the held object (the same disk the `carry` contract uses). That point is rigid with the robot
+//! and ahead of it, so it is fully actuated: the law's holonomic version gives its model
+//! velocity, `Dh⁻¹` pulls it back, and the unicycle inputs follow from the point's offset.
+//!
+//! Unknown obstacles are convex (cylinders) and are not purged: they enter the model world at
+//! `h(centre)` with their radius, which is exact where `h` is the identity (the standing
+//! assumption of the construction: unknown obstacles are separated from familiar ones).
+
+use super::diffeo::{Diffeo, DiffeoParams};
+use super::law::{self, LawParams, Scratch};
+use c3c_geometry::clip::shrink_convex;
+use c3c_geometry::decompose::convex_pieces;
+use c3c_geometry::hull::convex_hull;
+use c3c_geometry::offset::grow_convex;
+use c3c_geometry::{normalize_angle, FreespaceSpec, Point, Polygon};
+use nalgebra::{Matrix2, Vector2};
+
+/// Largest angle a corner of a grown obstacle is cut into by [`Controller::new`]
+/// (circumscribed, so the grown polygon contains the exact Minkowski sum; the excess is
+/// `r (1 / cos(step / 2) - 1)`, 3.5% of `r`).
+pub const CORNER_STEP: f64 = std::f64::consts::PI / 6.0;
+
+/// How far inside the eroded component's straight sides the workspace's sides lie, in metres.
+const WORKSPACE_INSET: f64 = 1e-6;
+
+/// How far from its freespace component the controlled point may start, in metres.
+pub const START_REACH: f64 = 0.3;
+
+/// Step of the central difference of `Dh` along the heading, in metres.
+pub const FD_STEP: f64 = 1e-5;
+
+#[derive(Clone, Debug)]
+pub struct ReactiveParams {
+    /// Added to the controlled radius when familiar obstacles are grown ([`Controller::new`]), or
+    /// the certified component is eroded by ([`Controller::from_component`]), in metres.
+    pub clearance: f64,
+    pub diffeo: DiffeoParams,
+    pub law: LawParams,
+}
+
+impl Default for ReactiveParams {
+    fn default() -> Self {
+        ReactiveParams {
+            // 2 cm to spare: the discretised loop and the safety filter then never graze.
+            clearance: 0.02,
+            diffeo: DiffeoParams::default(),
+            law: LawParams::default(),
+        }
+    }
+}
+
+/// A valid polygon from a closed geo ring (`None` for slivers).
+fn ring_polygon(ring: &geo::LineString<f64>) -> Option<Polygon> {
+    let mut pts: Vec<Point> = ring.0.iter().map(|c| [c.x, c.y]).collect();
+    if pts.len() > 1 && pts.first() == pts.last() {
+        pts.pop();
+    }
+    Polygon::new(pts).ok().filter(|p| p.area() > 1e-9)
+}
+
+/// One support's reactive controller for a disk of a given radius.
+pub struct Controller {
+    diffeo: Diffeo,
+    params: LawParams,
+    radius: f64,
+    scratch: Scratch,
+    ranges: Vec<f64>,
+    disks: Vec<(Point, f64)>,
+}
+
+fn mat(j: &Matrix2<f64>, v: Point) -> Point {
+    let r = j * Vector2::new(v[0], v[1]);
+    [r[0], r[1]]
+}
+
+impl Controller {
+    /// The controller of a disk of `radius` on `support` among the familiar `obstacles` (world
+    /// footprints), for the freespace component that contains `start` (or the nearest one
+    /// within 0.3 m). The workspace is the support's convex hull shrunk by the radius plus
+    /// [`ReactiveParams::clearance`]; what the hull adds to a non-convex support becomes
+    /// obstacles. The obstacles are grown by the same amount (corner arcs in steps of
+    /// [`CORNER_STEP`]), and the diffeomorphism is built for the component alone: its holes, and
+    /// what separates it from the rest of the workspace (merged into the boundary), are its
+    /// obstacles. [`Controller::from_component`] builds it from a certified component instead.
+    pub fn new(
+        support: &Polygon,
+        obstacles: &[Polygon],
+        radius: f64,
+        start: Point,
+        p: &ReactiveParams,
+    ) -> Result<Controller, String> {
+        use geo::{BooleanOps, Distance, Euclidean};
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(format!(
+                "the controlled radius must be positive, not {radius}"
+            ));
+        }
+        let hull = convex_hull(&support.points);
+        let grow = radius + p.clearance.max(0.0);
+        let workspace = shrink_convex(&hull, grow);
+        if workspace.len() < 3 {
+            return Err("the support is too small for the robot".into());
+        }
+        let mut grown: Vec<Vec<Point>> = vec![];
+        for o in obstacles {
+            for piece in convex_pieces(o) {
+                if piece.len() >= 3 {
+                    grown.push(convex_hull(&grow_convex(&piece, grow, CORNER_STEP)));
+                }
+            }
+        }
+        // Parts of the hull that are not support: obstacles too.
+        if let Ok(h) = Polygon::new(hull.clone()) {
+            if (h.area() - support.area()).abs() > 1e-9 {
+                let pockets = h.to_geo().difference(&support.to_geo());
+                for pk in pockets.0 {
+                    if let Some(pp) = ring_polygon(pk.exterior()) {
+                        for piece in convex_pieces(&pp) {
+                            if piece.len() >= 3 {
+                                grown.push(convex_hull(&grow_convex(&piece, grow, CORNER_STEP)));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let w = Polygon::new(workspace.clone())
+            .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
+            .to_geo();
+        let grown_geo: Vec<geo::Polygon<f64>> = grown
+            .iter()
+            .filter_map(|g| Polygon::new(g.clone()).ok())
+            .map(|g| g.to_geo())
+            .collect();
+        let blocked = geo::unary_union(&grown_geo);
+        let free = w.difference(&blocked);
+        let at = geo::Point::new(start[0], start[1]);
+        let component = free
+            .0
+            .iter()
+            .map(|c| (c, Euclidean.distance(c, &at)))
+            .filter(|(_, d)| *d <= 0.3)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(c, _)| c)
+            .ok_or_else(|| "the start is in no freespace component".to_string())?;
+        let mut parts: Vec<Vec<Point>> = component
+            .interiors()
+            .iter()
+            .filter_map(ring_polygon)
+            .map(|p| p.points)
+            .collect();
+        let outside = w.difference(&geo::Polygon::new(component.exterior().clone(), vec![]));
+        for piece in outside.0 {
+            if let Some(pp) = ring_polygon(piece.exterior()) {
+                parts.push(pp.points);
+            }
+        }
+        let diffeo = Diffeo::new(&workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
+        Ok(Controller {
+            diffeo,
+            params: p.law.clone(),
+            radius,
+            scratch: Scratch::default(),
+            ranges: Vec::with_capacity(p.law.rays),
+            disks: vec![],
+        })
+    }
+
+    /// The controller for one certified freespace `component` of `spec` on `support`. The
+    /// component is eroded by [`ReactiveParams::clearance`] and clipped to the workspace, the
+    /// support's convex hull shrunk by the spec's grown radius plus the clearance (and 1e-6 m);
+    /// the part nearest `start`, within 0.3 m, is kept, and the diffeomorphism is built for it
+    /// alone: its holes, and what separates it from the rest of the workspace (merged into the
+    /// boundary), are its obstacles.
+    pub fn from_component(
+        support: &Polygon,
+        component: &geo::Polygon<f64>,
+        spec: &FreespaceSpec,
+        start: Point,
+        p: &ReactiveParams,
+    ) -> Result<Controller, String> {
+        use geo::algorithm::buffer::{BufferStyle, LineJoin};
+        use geo::{BooleanOps, Buffer, Distance, Euclidean};
+        let radius = spec.radius;
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(format!(
+                "the controlled radius must be positive, not {radius}"
+            ));
+        }
+        let hull = convex_hull(&support.points);
+        let Ok(support) = Polygon::new(support.points.clone()) else {
+            return Err("the support is not a valid polygon".into());
+        };
+        let (lo, hi) = support.bounding_box();
+        // Just inside the eroded component where it runs along the support's edges, so that
+        // the component meets the workspace's sides there and what lies outside it is pockets
+        // along the sides, not a ring around it.
+        let clearance = p.clearance.max(0.0);
+        let inset = spec.grown_radius(lo, hi) + clearance + WORKSPACE_INSET;
+        let workspace = shrink_convex(&hull, inset);
+        if workspace.len() < 3 {
+            return Err("the support is too small for the robot".into());
+        }
+        let w = Polygon::new(workspace.clone())
+            .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
+            .to_geo();
+        let eroded = if clearance > 0.0 {
+            // Mitred joins: the round corners of the component already are arcs (of the spec's
+            // arc step), and a mitre keeps their vertex count.
+            component
+                .buffer_with_style(BufferStyle::new(-clearance).line_join(LineJoin::Miter(0.01)))
+        } else {
+            geo::MultiPolygon(vec![component.clone()])
+        };
+        // Clipped to the workspace: the component lies in it up to the boolean operations'
+        // snapping.
+        let eroded = w.intersection(&eroded);
+        let at = geo::Point::new(start[0], start[1]);
+        let component = eroded
+            .0
+            .iter()
+            .map(|c| (c, Euclidean.distance(c, &at)))
+            .filter(|(_, d)| *d <= START_REACH)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(c, _)| c)
+            .ok_or_else(|| "the start is in no freespace component".to_string())?;
+        let mut parts: Vec<Vec<Point>> = component
+            .interiors()
+            .iter()
+            .filter_map(ring_polygon)
+            .map(|p| p.points)
+            .collect();
+        let outside = w.difference(&geo::Polygon::new(component.exterior().clone(), vec![]));
+        for piece in outside.0 {
+            if let Some(pp) = ring_polygon(piece.exterior()) {
+                parts.push(pp.points);
+            }
+        }
+        let diffeo = Diffeo::new(&workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
+        Ok(Controller {
+            diffeo,
+            params: p.law.clone(),
+            radius,
+            scratch: Scratch::default(),
+            ranges: Vec::with_capacity(p.law.rays),
+            disks: vec![],
+        })
+    }
+
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    pub fn diffeo(&self) -> &Diffeo {
+        &self.diffeo
+    }
+
+    /// Whether the controlled disk's centre may stand at `x` (as the controller sees the world).
+    pub fn is_free(&self, x: Point) -> bool {
+        self.diffeo.is_free(x)
+    }
+
+    /// The free point nearest to `x` within `reach`, searched on rings of 1 cm in 32 directions
+    /// (`x` itself if free).
+    pub fn nearest_free(&self, x: Point, reach: f64) -> Option<Point> {
+        if self.is_free(x) {
+            return Some(x);
+        }
+        let rings = (reach / 0.01).ceil() as usize;
+        for k in 1..=rings {
+            let d = 0.01 * k as f64;
+            for j in 0..32 {
+                let a = j as f64 * std::f64::consts::TAU / 32.0;
+                let q = [x[0] + d * a.cos(), x[1] + d * a.sin()];
+                if self.is_free(q) {
+                    return Some(q);
+                }
+            }
+        }
+        None
+    }
+
+    /// Model-space range readings at the model point `xh`, with the sensed unknown obstacles
+    /// `(centre, radius)` in the world, grown by the controlled radius.
+    fn readings(&mut self, xh: Point, unknown: &[(Point, f64)]) {
+        self.disks.clear();
+        self.disks.extend_from_slice(&self.diffeo.model().disks);
+        for (c, r) in unknown {
+            self.disks.push((self.diffeo.map(*c), r + self.radius));
+        }
+        law::model_ranges(
+            xh,
+            &self.diffeo.model().boundary,
+            &self.disks,
+            &self.params,
+            &mut self.ranges,
+        );
+    }
+
+    /// Unicycle inputs `(v, w)` for a robot at `x` with heading `psi`, toward `target`
+    /// (unsaturated: the gait layer bounds them).
+    pub fn unicycle(
+        &mut self,
+        x: Point,
+        psi: f64,
+        target: Point,
+        unknown: &[(Point, f64)],
+    ) -> (f64, f64) {
+        let (xh, j) = self.diffeo.map_jacobian(x);
+        let e = [psi.cos(), psi.sin()];
+        let je = mat(&j, e);
+        let n2 = je[0] * je[0] + je[1] * je[1];
+        let det = j.determinant();
+        if !(n2 > 1e-18 && det > 1e-12) {
+            return (0.0, 0.0);
+        }
+        let psih = je[1].atan2(je[0]);
+        let gh = self.diffeo.map(target);
+        self.readings(xh, unknown);
+        let (vh, wh) =
+            law::unicycle_command(xh, psih, gh, &self.ranges, &self.params, &mut self.scratch);
+        let v = vh / n2.sqrt();
+        // ∂ξ/∂x · e by a central difference of the closed-form Jacobian.
+        let xi = |p: Point| {
+            let (_, jj) = self.diffeo.map_jacobian(p);
+            let v = mat(&jj, e);
+            v[1].atan2(v[0])
+        };
+        let d = FD_STEP;
+        let ahead = xi([x[0] + d * e[0], x[1] + d * e[1]]);
+        let behind = xi([x[0] - d * e[0], x[1] - d * e[1]]);
+        let dxi = normalize_angle(ahead - behind) / (2.0 * d);
+        let w = (wh - v * dxi) / (det / n2);
+        (v, w)
+    }
+
+    /// World velocity for a fully actuated point at `c`, toward `target`.
+    pub fn holonomic(&mut self, c: Point, target: Point, unknown: &[(Point, f64)]) -> Point {
+        let (ch, j) = self.diffeo.map_jacobian(c);
+        let Some(inv) = j.try_inverse() else {
+            return [0.0, 0.0];
+        };
+        if j.determinant() <= 1e-12 {
+            return [0.0, 0.0];
+        }
+        let gh = self.diffeo.map(target);
+        self.readings(ch, unknown);
+        let u = law::holonomic_command(ch, gh, &self.ranges, &self.params, &mut self.scratch);
+        mat(&inv, u)
+    }
+}
+
+/// Unicycle inputs that move a point rigid with the robot, at `offset` in the robot frame
+/// (`offset[0] > 0`: ahead), with world velocity `u`: the point moves as
+/// `(v - w l) e + w d e⊥` for `offset = (d, l)`.
+pub fn point_inputs(psi: f64, offset: Point, u: Point) -> (f64, f64) {
+    let (d, l) = (offset[0], offset[1]);
+    let e = [psi.cos(), psi.sin()];
+    let ep = [-psi.sin(), psi.cos()];
+    let along = u[0] * e[0] + u[1] * e[1];
+    let across = u[0] * ep[0] + u[1] * ep[1];
+    if d.abs() < 1e-6 {
+        return (along, 0.0);
+    }
+    let w = across / d;
+    (along + w * l, w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 10 x 8 world: boxes, an L-shaped obstacle and a wall from the boundary.
+    fn test_world() -> (Polygon, Vec<Polygon>) {
+        let ground =
+            Polygon::new(vec![[0.0, 0.0], [10.0, 0.0], [10.0, 8.0], [0.0, 8.0]]).expect("ground");
+        let boxed = |x: f64, y: f64, w: f64, h: f64| {
+            Polygon::new(vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]]).expect("box")
+        };
+        let l = Polygon::new(vec![
+            [6.0, 1.5],
+            [8.0, 1.5],
+            [8.0, 2.1],
+            [6.6, 2.1],
+            [6.6, 4.0],
+            [6.0, 4.0],
+        ])
+        .expect("L");
+        (
+            ground,
+            vec![
+                boxed(2.0, 2.0, 0.8, 0.8),
+                boxed(3.5, 5.0, 1.2, 0.6),
+                boxed(8.5, 5.5, 0.5, 0.5),
+                l,
+                boxed(0.0, 6.4, 2.5, 0.3), // from the west boundary
+            ],
+        )
+    }
+
+    fn clearance(obstacles: &[Polygon], ground: &Polygon, p: Point, r: f64) -> f64 {
+        let mut c = -ground.signed_distance(p) - r;
+        for o in obstacles {
+            c = c.min(o.signed_distance(p) - r);
+        }
+        c
+    }
+
+    #[test]
+    fn closed_loop_robot_converges_without_collision_from_random_starts() {
+        use rand::{RngExt, SeedableRng};
+        let (ground, obstacles) = test_world();
+        let r = 0.3;
+        let free = c3c_geometry::Freespace::compute(&ground, r, &obstacles);
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+        let draw = |rng: &mut rand::rngs::ChaCha8Rng| loop {
+            let p = [10.0 * rng.random::<f64>(), 8.0 * rng.random::<f64>()];
+            // Clear of everything by 0.1 m: goals right on an obstacle are the final approach's.
+            if clearance(&obstacles, &ground, p, r) > 0.1 {
+                break p;
+            }
+        };
+        let (mut runs, mut arrived) = (0, 0);
+        let mut worst = f64::INFINITY;
+        while runs < 40 {
+            let (start, goal) = (draw(&mut rng), draw(&mut rng));
+            if !free.same_component(start, goal, 1e-9) {
+                continue;
+            }
+            runs += 1;
+            let mut ctl =
+                Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default())
+                    .expect("controller");
+            let (mut x, mut psi) = (start, std::f64::consts::TAU * rng.random::<f64>());
+            let dt = 0.01;
+            for _ in 0..8000 {
+                if ((x[0] - goal[0]).powi(2) + (x[1] - goal[1]).powi(2)).sqrt() < 0.1 {
+                    arrived += 1;
+                    break;
+                }
+                let (v, w) = ctl.unicycle(x, psi, goal, &[]);
+                let s = 1.0f64
+                    .min(0.5 / v.abs().max(1e-12))
+                    .min(1.5 / w.abs().max(1e-12));
+                let (v, w) = (v * s, w * s);
+                x = [x[0] + v * dt * psi.cos(), x[1] + v * dt * psi.sin()];
+                psi += w * dt;
+                let c = clearance(&obstacles, &ground, x, r);
+                worst = worst.min(c);
+                assert!(
+                    c > -1e-9,
+                    "from {start:?} to {goal:?}: the robot entered an obstacle at {x:?} ({c})"
+                );
+            }
+        }
+        assert_eq!(
+            arrived, runs,
+            "{arrived} of {runs} runs arrived (worst clearance {worst})"
+        );
+    }
+
+    #[test]
+    fn closed_loop_pair_converges_around_unknown_obstacles() {
+        let (ground, obstacles) = test_world();
+        let r = 0.45; // a robot-object pair's disk
+                      // The unknown cylinder stands on the straight way, clear of the familiar obstacles'
+                      // collars (the standing assumption: there h is the identity).
+        let start = [4.3, 0.6]; // off the axis: the law converges from almost every start
+        let goal = [4.4, 3.8];
+        let unknown = [([4.4, 2.2], 0.15)];
+        let mut ctl = Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default())
+            .expect("controller");
+        let mut c = start;
+        let dt = 0.01;
+        let mut arrived = false;
+        for _ in 0..20000 {
+            if ((c[0] - goal[0]).powi(2) + (c[1] - goal[1]).powi(2)).sqrt() < 0.1 {
+                arrived = true;
+                break;
+            }
+            let u = ctl.holonomic(c, goal, &unknown);
+            let n = (u[0] * u[0] + u[1] * u[1]).sqrt();
+            let s = 1.0f64.min(0.25 / n.max(1e-12));
+            c = [c[0] + s * u[0] * dt, c[1] + s * u[1] * dt];
+            assert!(
+                clearance(&obstacles, &ground, c, r) > -1e-9,
+                "entered an obstacle at {c:?}"
+            );
+            for (uc, ur) in &unknown {
+                let d = ((c[0] - uc[0]).powi(2) + (c[1] - uc[1]).powi(2)).sqrt();
+                assert!(
+                    d > ur + r - 1e-9,
+                    "entered an unknown obstacle at {c:?} by {}",
+                    ur + r - d
+                );
+            }
+        }
+        assert!(arrived, "the pair stopped at {c:?}");
+    }
+
+    #[test]
+    fn point_inputs_reproduce_the_velocity() {
+        let psi: f64 = 0.7;
+        let offset = [0.8, 0.2];
+        let u = [0.3, -0.1];
+        let (v, w) = point_inputs(psi, offset, u);
+        let e = [psi.cos(), psi.sin()];
+        let ep = [-psi.sin(), psi.cos()];
+        let (d, l) = (offset[0], offset[1]);
+        let got = [
+            (v - w * l) * e[0] + w * d * ep[0],
+            (v - w * l) * e[1] + w * d * ep[1],
+        ];
+        assert!((got[0] - u[0]).abs() < 1e-12 && (got[1] - u[1]).abs() < 1e-12);
+    }
+
+    // Closed loops in the world of the blocked hallway (they moved here from the diffeomorphism
+    // tests).
+
+    use crate::diffeo::{edge_planes, plan_tree};
+    use c3c_geometry::decompose::{convex_pieces, is_reflex, purge_pieces, GOOD_PURGE};
+    use c3c_geometry::predicates::signed_area;
+    use c3c_geometry::simplify::wall_side;
+    use c3c_geometry::vector::bounding_box as bbox;
+    use c3c_geometry::Vec2;
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
+        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+    }
+
+    fn world(s: f64) -> Vec<Point> {
+        rect(0.0, 0.0, s, s)
+    }
+
+    fn l_shape() -> Vec<Point> {
+        vec![
+            [5.0, 5.0],
+            [9.0, 5.0],
+            [9.0, 6.0],
+            [6.0, 6.0],
+            [6.0, 9.0],
+            [5.0, 9.0],
+        ]
+    }
+
+    fn u_shape() -> Vec<Point> {
+        vec![
+            [4.0, 4.0],
+            [9.0, 4.0],
+            [9.0, 9.0],
+            [8.0, 9.0],
+            [8.0, 5.0],
+            [5.0, 5.0],
+            [5.0, 9.0],
+            [4.0, 9.0],
+        ]
+    }
+
+    /// The world of `c3c run domains/minitaur.c3 problems/unknown-environment.c3 --unknown
+    /// problems/unknown/hallway-blocked.json` after the replan: the walls and the crate of the
+    /// problem and the given cylinders `(x, y, r)` as 16-gons of radius `r + 0.05` (the map's
+    /// growth of sensed obstacles), on the 15 m ground.
+    fn hallway_world(cylinders: &[(f64, f64, f64)]) -> (Polygon, Vec<Polygon>) {
+        let ground = Polygon::new(world(15.0)).unwrap();
+        let mut obstacles: Vec<Polygon> = [
+            rect(11.9, 1.0, 12.1, 12.0), // hall-west
+            rect(6.9, 11.9, 11.9, 12.1), // room-south
+            rect(6.9, 12.1, 7.1, 13.0),  // room-west-a
+            rect(6.9, 14.2, 7.1, 15.0),  // room-west-b
+        ]
+        .into_iter()
+        .map(|r| Polygon::new(r).unwrap())
+        .collect();
+        #[allow(clippy::approx_constant)] // the problem's 1.5708
+        let crate_pose = c3c_geometry::Pose::new(6.35, 13.6, 1.5708);
+        obstacles.push(Polygon::rectangle(1.5, 0.5).transformed(&crate_pose));
+        for &(x, y, r) in cylinders {
+            obstacles.push(Polygon::circumscribing_disk([x, y], r + 0.05, 16));
+        }
+        (ground, obstacles)
+    }
+
+    /// The cylinders of `problems/unknown/hallway-blocked.json`.
+    const HALLWAY_BLOCKED: [(f64, f64, f64); 5] = [
+        (12.463336, 5.211238, 0.164548),
+        (13.385362, 5.187844, 0.28485),
+        (14.176654, 5.202654, 0.128771),
+        (14.642416, 5.254127, 0.200721),
+        (12.954868, 10.256524, 0.202688),
+    ];
+
+    /// The four the executive sensed, where its sensor put them (the static bodies `sensed-1`
+    /// to `sensed-4` of `plans[1].problem` in the run's trace).
+    const HALLWAY_SENSED: [(f64, f64, f64); 4] = [
+        (13.387862921369992, 5.208499099752176, 0.28485),
+        (14.169607169569872, 5.2200198571503424, 0.128771),
+        (12.477903548324084, 5.220156535920576, 0.164548),
+        (14.665108965868502, 5.2555440967318585, 0.200721),
+    ];
+
+    /// The pre-contact pose of the replanned walk to the crate.
+    const CRATE_APPROACH: Point = [5.44, 13.51];
+
+    fn hallway_controller(cylinders: &[(f64, f64, f64)], start: Point) -> Controller {
+        let (ground, obstacles) = hallway_world(cylinders);
+        Controller::new(&ground, &obstacles, 0.3, start, &ReactiveParams::default()).unwrap()
+    }
+
+    struct Drive {
+        arrived: bool,
+        steps: usize,
+        /// Steps where the safety filter held the robot back.
+        stops: usize,
+        /// Steps that ended in an obstacle.
+        entered: usize,
+        end: Point,
+    }
+
+    /// The executive's closed loop for a Walk: start and goal moved to where the controller
+    /// can work (as `reactive_drive` does), `Controller::unicycle`, the safety filter (the step
+    /// the command asks for, clamped to 0.5 m/s, must be free, else `v = 0`), the gait layer
+    /// (`v >= 0`, `|v| <= 0.5`, `|w| <= 1.5` by common scaling) and the exact unicycle step,
+    /// `dt = 0.01`, until within 0.1 m of the goal.
+    fn drive(ctl: &mut Controller, start: Point, psi: f64, goal: Point, max_steps: usize) -> Drive {
+        let start = ctl.nearest_free(start, 0.2).expect("a free start");
+        let goal = ctl.nearest_free(goal, 0.3).expect("a free goal");
+        let (mut x, mut psi) = (start, psi);
+        let dt = 0.01;
+        let (mut stops, mut entered) = (0, 0);
+        for step in 0..max_steps {
+            if x.dist(goal) < 0.1 {
+                return Drive {
+                    arrived: true,
+                    steps: step,
+                    stops,
+                    entered,
+                    end: x,
+                };
+            }
+            let (mut v, mut w) = ctl.unicycle(x, psi, goal, &[]);
+            let vs = v.clamp(-0.5, 0.5);
+            if !ctl.is_free([x[0] + vs * dt * psi.cos(), x[1] + vs * dt * psi.sin()]) {
+                stops += 1;
+                v = 0.0;
+                if w.abs() < 1e-9 {
+                    w = 0.5;
+                }
+            }
+            let v = if v.is_finite() { v.max(0.0) } else { 0.0 };
+            let w = if w.is_finite() { w } else { 0.0 };
+            let s = [(v, 0.5), (w.abs(), 1.5)]
+                .iter()
+                .filter(|(a, m)| a > m)
+                .map(|(a, m)| m / a)
+                .fold(1.0, f64::min);
+            let (v, w) = (v * s, w * s);
+            if w.abs() > 1e-9 {
+                x = [
+                    x[0] + v / w * ((psi + w * dt).sin() - psi.sin()),
+                    x[1] - v / w * ((psi + w * dt).cos() - psi.cos()),
+                ];
+            } else {
+                x = [x[0] + v * dt * psi.cos(), x[1] + v * dt * psi.sin()];
+            }
+            psi += w * dt;
+            if !ctl.is_free(x) {
+                entered += 1;
+            }
+        }
+        Drive {
+            arrived: false,
+            steps: max_steps,
+            stops,
+            entered,
+            end: x,
+        }
+    }
+
+    /// The stall of the replanned walk to the crate (robot against `hall-west` at about
+    /// (12.40, 4.68), over 100,000 safety stops): the merged obstacle (everything beyond the
+    /// blocked hallway, with the 11 m wall as an arm) was cut by Hertel-Mehlhorn into slivers
+    /// fanning out of two vertices, so pieces were purged across long diagonal edges with
+    /// angles near π at their ends (173° at (12.4, 4.71), the arm's top corner). There the
+    /// collar left a free wedge about 1e-3 m wide, the switch was numerically a step, and free
+    /// points next to the obstacle were mapped deep into the model freespace: the law drove
+    /// into the wall. Now: around the bottom end of the wall and up to the crate.
+    #[test]
+    fn hallway_blocked_walk_reaches_the_crate() {
+        let runs = [
+            (&HALLWAY_BLOCKED[..], [12.5, 4.5], std::f64::consts::PI),
+            // from where the replanned walk started, with the sensed cylinders
+            (
+                &HALLWAY_SENSED[..],
+                [13.50064707900223, 2.2999989254661113],
+                1.565317835975801,
+            ),
+        ];
+        for (cylinders, start, psi) in runs {
+            let mut ctl = hallway_controller(cylinders, start);
+            let r = drive(&mut ctl, start, psi, CRATE_APPROACH, 15000);
+            assert!(
+                r.arrived && r.entered == 0,
+                "from {start:?}: arrived {} after {} steps ({} safety stops, {} in obstacles), \
+                 at {:?}",
+                r.arrived,
+                r.steps,
+                r.stops,
+                r.entered,
+                r.end
+            );
+        }
+    }
+
+    /// The merged obstacle of the blocked hallway: every purge is well conditioned with the cut
+    /// decomposition, and was not with Hertel-Mehlhorn (the cause of the stall above).
+    #[test]
+    fn hallway_obstacle_purges_are_well_conditioned() {
+        let ctl = hallway_controller(&HALLWAY_BLOCKED, [12.5, 4.5]);
+        let d = ctl.diffeo();
+        let w = &d.model().boundary;
+        let wplanes = edge_planes(w, 0.0);
+        let (lo, hi) = bbox(w);
+        let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let tol_wall = 1e-7 * scale;
+        let big = d
+            .obstacles()
+            .iter()
+            .max_by(|a, b| signed_area(a).total_cmp(&signed_area(b)))
+            .unwrap();
+        let touches = (0..big.len())
+            .any(|i| wall_side(big[i], big[(i + 1) % big.len()], &wplanes, tol_wall).is_some());
+        assert!(touches && big.len() > 20, "{}", big.len());
+        let cut = purge_pieces(big, &wplanes, tol_wall).expect("cut");
+        let (q_cut, tree) = plan_tree(cut, true, &wplanes, tol_wall, scale).expect("tree");
+        assert!(q_cut >= GOOD_PURGE, "{q_cut}");
+        assert!(tree.piece_count() <= 10, "{}", tree.piece_count());
+        let poly = Polygon::new(big.clone()).unwrap();
+        let (q_hm, _) = plan_tree(convex_pieces(&poly), true, &wplanes, tol_wall, scale)
+            .expect("Hertel-Mehlhorn tree");
+        assert!(q_hm < 0.2, "{q_hm}");
+        // Free points 3e-4 m off the wall where the robot stalled map near the model boundary,
+        // as the wall itself does (with Hertel-Mehlhorn they stayed where they were, 2.26 m
+        // from it: the map was numerically discontinuous there).
+        let wp = Polygon { points: w.clone() };
+        let mut far = vec![];
+        for y in [4.3, 4.4, 4.5, 4.6, 4.65] {
+            let (mut inside, mut free) = (12.3, 12.5);
+            for _ in 0..60 {
+                let m = 0.5 * (inside + free);
+                if d.is_free([m, y]) {
+                    free = m;
+                } else {
+                    inside = m;
+                }
+            }
+            let x = [inside + 3e-4, y];
+            let h = d.map(x);
+            if -wp.signed_distance(h) >= 0.3 {
+                far.push((x, h));
+            }
+        }
+        assert!(far.is_empty(), "{far:?}");
+    }
+
+    /// Cut pieces are convex, tile the obstacle and share whole edges along a tree.
+    #[test]
+    fn cut_pieces_tile_obstacles_along_a_tree() {
+        let w = world(15.0);
+        let wplanes = edge_planes(&w, 0.0);
+        let comb = vec![
+            [2.0, 2.0],
+            [8.0, 2.0],
+            [8.0, 5.0],
+            [7.0, 5.0],
+            [7.0, 3.0],
+            [6.0, 3.0],
+            [6.0, 6.0],
+            [5.0, 6.0],
+            [5.0, 3.0],
+            [4.0, 3.0],
+            [4.0, 5.0],
+            [3.0, 5.0],
+            [3.0, 3.0],
+            [2.0, 3.0],
+        ];
+        let hallway = hallway_controller(&HALLWAY_BLOCKED, [12.5, 4.5])
+            .diffeo()
+            .obstacles()
+            .to_vec();
+        let mut rings = vec![l_shape(), u_shape(), comb];
+        rings.extend(hallway);
+        for ring in rings {
+            let poly = Polygon::new(ring.clone()).unwrap();
+            let pieces = purge_pieces(&poly.points, &wplanes, 1.5e-6).expect("pieces");
+            let area: f64 = pieces.iter().map(|p| signed_area(p)).sum();
+            assert!((area - poly.area()).abs() < 1e-9 * poly.area().max(1.0));
+            let mut shared = 0;
+            for (i, p) in pieces.iter().enumerate() {
+                let k = p.len();
+                assert!((0..k).all(|j| !is_reflex(p[(j + k - 1) % k], p[j], p[(j + 1) % k])));
+                for q in &pieces[i + 1..] {
+                    for a in 0..k {
+                        let (u, v) = (p[a], p[(a + 1) % k]);
+                        shared += (0..q.len())
+                            .filter(|&b| u == q[(b + 1) % q.len()] && v == q[b])
+                            .count();
+                    }
+                }
+            }
+            assert_eq!(shared + 1, pieces.len(), "{ring:?}");
+        }
+        // the L: one cut from its reflex vertex, both pieces 1 m wide
+        let pieces = purge_pieces(&l_shape(), &wplanes, 1.5e-6).unwrap();
+        assert_eq!(pieces.len(), 2);
+        assert!(pieces
+            .iter()
+            .all(|p| (signed_area(p) - 3.0).abs() < 1e-9 || (signed_area(p) - 4.0).abs() < 1e-9));
+    }
+}

@@ -1,0 +1,553 @@
+//! The pipeline, from source text to a re-validated plan: read and check a domain and a
+//! problem held in a [`SourceMap`], compile, lint the instance, plan, re-validate; and the plan
+//! as a `c3c-plan/1` document or as text.
+//!
+//! Invariant: no file IO here. The caller (the `c3c` binary, a generator, a test) puts the
+//! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
+
+use crate::planning::{Options, Outcome, Planner, Stats, Status};
+use c3c_formats::plan as format;
+use c3c_model::problem::{check_problem, Problem};
+use c3c_model::world::Role;
+use c3c_model::{check::check_domain, Domain};
+use c3c_providers::contracts::Mode;
+use c3c_syntax::ast::File;
+use c3c_syntax::diagnostics::{codes, Diagnostic, Label};
+use c3c_syntax::{reader, FileId, SourceMap};
+use c3c_task::relaxed::Relaxation;
+use c3c_task::{Instance, State, Value};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// Everything known after loading and checking a domain and (optionally) a problem.
+pub struct Loaded {
+    pub sources: SourceMap,
+    pub diagnostics: Vec<Diagnostic>,
+    pub domain: Option<Domain>,
+    pub problem: Option<Problem>,
+}
+
+impl Loaded {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(|d| d.is_error())
+    }
+
+    /// The compiled instance, when the domain and the problem were read and checked without
+    /// errors.
+    pub fn instance(&self) -> Option<Instance> {
+        if self.has_errors() {
+            return None;
+        }
+        match (&self.domain, &self.problem) {
+            // The domain was checked against the registry's own catalogue, so every provider
+            // it binds is in the registry: a failure here is a bug in c3c, reported by the
+            // panic hook with exit code 3.
+            #[allow(clippy::expect_used)]
+            (Some(d), Some(p)) => Some(
+                c3c_providers::builtins::compile(d.clone(), p.clone())
+                    .expect("a checked domain compiles with the registry it was checked against"),
+            ),
+            _ => None,
+        }
+    }
+}
+
+/// A source given to [`load`]: its file in the source map, or the diagnostic saying why it
+/// could not be read.
+pub type Input = Result<FileId, Box<Diagnostic>>;
+
+fn read_as(
+    sources: &SourceMap,
+    input: Input,
+    want_domain: bool,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<File> {
+    let id = match input {
+        Ok(id) => id,
+        Err(d) => {
+            diags.push(*d);
+            return None;
+        }
+    };
+    let file = sources.file(id)?;
+    match reader::read_file(id, &file.text) {
+        Ok(f) => {
+            let is_domain = matches!(f, File::Domain(_));
+            if is_domain != want_domain {
+                let (span, found) = match &f {
+                    File::Domain(d) => (d.name.span, "a domain"),
+                    File::Problem(p) => (p.name.span, "a problem"),
+                };
+                diags.push(
+                    Diagnostic::error(
+                        codes::MALFORMED,
+                        format!(
+                            "expected {}, but `{}` defines {found}",
+                            if want_domain { "a domain" } else { "a problem" },
+                            file.name
+                        ),
+                        Label::new(span, format!("{found} is defined here")),
+                    )
+                    .with_help(
+                        "c3c takes the domain first, then the problem: `c3c plan DOMAIN PROBLEM`",
+                    ),
+                );
+                return None;
+            }
+            Some(f)
+        }
+        Err(d) => {
+            diags.extend(d.into_vec());
+            None
+        }
+    }
+}
+
+/// Reads and checks a domain and, if given, a problem, both held in `sources`.
+pub fn load(sources: SourceMap, domain: Input, problem: Option<Input>) -> Loaded {
+    let mut diagnostics = vec![];
+    let dom_ast = read_as(&sources, domain, true, &mut diagnostics);
+    let prob_ast = problem.and_then(|p| read_as(&sources, p, false, &mut diagnostics));
+    let mut domain = None;
+    if let Some(File::Domain(d)) = &dom_ast {
+        let (m, diags) = check_domain(d, &c3c_providers::builtins::catalogue());
+        diagnostics.extend(diags.into_vec());
+        domain = m;
+    }
+    let mut problem = None;
+    if let (Some(d), Some(File::Problem(p))) = (&domain, &prob_ast) {
+        let (m, diags) = check_problem(p, d);
+        diagnostics.extend(diags.into_vec());
+        // A variable the goal reads is read: the domain alone could not know.
+        if let Some(pm) = &m {
+            let mut read = vec![];
+            for g in &pm.goal {
+                for t in g.cond.terms() {
+                    t.visit_vars(&mut |v, _| read.push(d.variables[v].span));
+                }
+            }
+            diagnostics.retain(|x| {
+                !(x.code == codes::NEVER_READ
+                    && x.primary.as_ref().is_some_and(|l| read.contains(&l.span)))
+            });
+        }
+        problem = m;
+    }
+    Loaded {
+        sources,
+        diagnostics,
+        domain,
+        problem,
+    }
+}
+
+/// [`load`] of texts given with their names (`(name, text)`).
+pub fn load_text(domain: (&str, &str), problem: Option<(&str, &str)>) -> Loaded {
+    let mut sources = SourceMap::default();
+    let d = sources.add(domain.0, domain.1);
+    let p = problem.map(|(name, text)| sources.add(name, text));
+    load(sources, Ok(d), p.map(Ok))
+}
+
+/// Lints that need the compiled instance: goals the relaxation cannot reach and actions that
+/// can never apply.
+pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
+    let mut out = vec![];
+    let relax = Relaxation::new(inst);
+    let cx = c3c_task::ContractContext::new(&inst.problem.world, Options::default().mode);
+    let holds = inst.goal_holds(&cx, &inst.init);
+    for (i, why) in relax.explain_unreachable(inst, &holds) {
+        let g = &inst.goal()[i];
+        out.push(Diagnostic::error(codes::UNREACHABLE_GOAL, why, Label::new(g.span, "this goal cannot be reached")).with_note("found by relaxed reachability: discrete requirements and effects, heights and fixed footprints; no plan can exist"));
+    }
+    let reachable = relax.reachable_actions(inst);
+    for (ai, a) in inst.domain.actions.iter().enumerate() {
+        let groundings: Vec<usize> = (0..inst.actions.len())
+            .filter(|g| inst.actions[*g].action == ai)
+            .collect();
+        if groundings.iter().any(|g| reachable[*g]) {
+            continue;
+        }
+        let reason = if groundings.is_empty() {
+            let pruned: Vec<String> = inst
+                .pruned
+                .iter()
+                .filter(|p| p.action == ai)
+                .take(3)
+                .map(|p| format!("{}: {}", p.label, p.reason))
+                .collect();
+            if pruned.is_empty() {
+                "no objects of the problem fit its parameters".to_string()
+            } else {
+                format!("every grounding is impossible ({})", pruned.join("; "))
+            }
+        } else {
+            "its discrete requirements are never reachable from the initial state".to_string()
+        };
+        out.push(Diagnostic::warning(
+            codes::NEVER_APPLICABLE,
+            format!(
+                "action `{}` can never apply in problem `{}`: {reason}",
+                a.name, inst.problem.name
+            ),
+            Label::new(a.span, "never applicable"),
+        ));
+    }
+    out
+}
+
+// ------------------------------------------------------------------------------- output
+
+/// A pose on the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
+fn pose_doc(p: &c3c_geometry::Pose) -> c3c_formats::world::Pose {
+    let r = |x: f64| (x * 1e9).round() / 1e9;
+    [r(p.x), r(p.y), r(p.theta)]
+}
+
+fn value_doc(inst: &Instance, v: &Value) -> Option<format::Value> {
+    match v {
+        Value::Unset | Value::None => None,
+        Value::Obj(o) => Some(format::Value::Object(inst.problem.objects[*o].0.clone())),
+        Value::Pose(p) => Some(format::Value::Pose(pose_doc(p))),
+        Value::Real(r) => Some(format::Value::Real(*r)),
+    }
+}
+
+/// A state of `inst` as written in plans.
+pub fn state_doc(inst: &Instance, s: &State) -> format::State {
+    let w = &inst.problem.world;
+    let cfg = inst.config(s);
+    let mut bodies = BTreeMap::new();
+    for (b, body) in w.bodies.iter().enumerate() {
+        if body.role == Role::Movable {
+            bodies.insert(
+                body.name.clone(),
+                format::BodyState {
+                    on: cfg.on[b].map(|x| w.bodies[x].name.clone()),
+                    pose: pose_doc(&cfg.poses[b]),
+                },
+            );
+        }
+    }
+    let mut variables = BTreeMap::new();
+    for (g, gv) in inst.vars.iter().enumerate() {
+        if inst.domain.variables[gv.var].world.is_none() {
+            variables.insert(gv.label.clone(), value_doc(inst, &s.0[g]));
+        }
+    }
+    format::State {
+        bodies,
+        robot: format::RobotState {
+            holding: cfg.holding.map(|h| w.bodies[h].name.clone()),
+            on: w.bodies[cfg.robot_on].name.clone(),
+            pose: pose_doc(&cfg.robot),
+        },
+        variables,
+    }
+}
+
+/// A planning run, for writing it.
+pub struct PlanRun<'a> {
+    pub inst: &'a Instance,
+    pub opts: &'a Options,
+    pub outcome: &'a Outcome,
+    pub validation: &'a [String],
+}
+
+/// The contract mode as written in the formats.
+pub fn contracts_doc(mode: Mode) -> format::Contracts {
+    match mode {
+        Mode::Global => format::Contracts::Global,
+        Mode::Local => format::Contracts::Local,
+    }
+}
+
+fn status_doc(status: Status) -> format::Status {
+    match status {
+        Status::Solved => format::Status::Solved,
+        Status::Unsolved => format::Status::Unsolved,
+        Status::Infeasible => format::Status::Infeasible,
+    }
+}
+
+fn stats_doc(s: &Stats, plan_length: usize) -> format::Stats {
+    let c = &s.contracts;
+    format::Stats {
+        contracts: format::ContractStats {
+            freespace_cache_hits: c.freespace_cache_hits,
+            freespace_computations: c.freespace_computations,
+            per_provider: c
+                .per_provider
+                .iter()
+                .map(|(k, n)| {
+                    let count = format::Count {
+                        calls: n.calls,
+                        successes: n.successes,
+                    };
+                    (k.clone(), count)
+                })
+                .collect(),
+            sweep_worlds: c.sweep_worlds,
+        },
+        generated: s.generated,
+        lazy_rejections: s.lazy_rejections,
+        node_expansions: s.node_expansions,
+        plan_cost: s.plan_cost,
+        plan_length,
+        planning_time_s: s.planning_time_s,
+        rounds: s.rounds,
+        samples: s.samples,
+        samples_per_key: s.samples_per_key,
+        samplers: s
+            .samplers
+            .iter()
+            .map(|(k, n)| {
+                let count = format::SamplerCount {
+                    calls: n.calls,
+                    drawn: n.drawn,
+                    returned: n.returned,
+                    successes: n.successes,
+                };
+                (k.clone(), count)
+            })
+            .collect(),
+        time_per_expansion_s: s.time_per_expansion_s,
+    }
+}
+
+/// The run as a `c3c-plan/1` document.
+pub fn plan_document(run: &PlanRun) -> format::Plan {
+    let inst = run.inst;
+    let steps = run
+        .outcome
+        .steps
+        .iter()
+        .map(|st| {
+            let ga = &inst.actions[st.action];
+            let a = &inst.domain.actions[ga.action];
+            format::Step {
+                action: a.name.clone(),
+                args: a
+                    .params
+                    .iter()
+                    .zip(&st.params)
+                    .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
+                    .collect(),
+                cost: st.cost,
+                state: state_doc(inst, &st.state),
+            }
+        })
+        .collect();
+    format::Plan {
+        contracts: contracts_doc(run.opts.mode),
+        domain: inst.domain.name.clone(),
+        format: <format::Plan as c3c_formats::Format>::FORMAT.into(),
+        initial: state_doc(inst, &inst.init),
+        problem: inst.problem.name.clone(),
+        reason: run.outcome.reason.clone(),
+        seed: run.opts.seed,
+        stats: stats_doc(&run.outcome.stats, run.outcome.steps.len()),
+        status: status_doc(run.outcome.status),
+        steps,
+        validated: run.outcome.status == Status::Solved && run.validation.is_empty(),
+    }
+}
+
+/// [`plan_document`] as a JSON value (for documents that embed plans).
+pub fn plan_json(run: &PlanRun) -> serde_json::Value {
+    // Serializing cannot fail: every map of the document has string keys.
+    serde_json::to_value(plan_document(run)).expect("a c3c-plan/1 document serializes")
+}
+
+fn fmt_value(inst: &Instance, v: &Value) -> String {
+    inst.value_text(v)
+}
+
+pub fn plan_text(run: &PlanRun) -> String {
+    let inst = run.inst;
+    let o = run.outcome;
+    let mut out = String::new();
+    let status = match o.status {
+        Status::Solved => "solved",
+        Status::Unsolved => "unsolved",
+        Status::Infeasible => "infeasible",
+    };
+    let _ = writeln!(
+        out,
+        "; problem `{}` (domain `{}`), contracts {}, seed {}: {status}",
+        inst.problem.name,
+        inst.domain.name,
+        run.opts.mode.name(),
+        run.opts.seed
+    );
+    if let Some(r) = &o.reason {
+        for line in r.lines() {
+            let _ = writeln!(out, "; {line}");
+        }
+    }
+    for st in &o.steps {
+        let ga = &inst.actions[st.action];
+        let a = &inst.domain.actions[ga.action];
+        let args: Vec<String> = st.params.iter().map(|v| fmt_value(inst, v)).collect();
+        if args.is_empty() {
+            let _ = writeln!(out, "({})", a.name);
+        } else {
+            let _ = writeln!(out, "({} {})", a.name, args.join(" "));
+        }
+    }
+    let s = &o.stats;
+    if o.status == Status::Solved {
+        let _ = writeln!(out, "; cost = {:.3} ({} steps)", s.plan_cost, o.steps.len());
+    }
+    let _ = writeln!(out, "; planning time: {:.3} ms", s.planning_time_s * 1e3);
+    let _ = writeln!(out, "; node expansions: {} ({:.3} ms per expansion), {} successors generated, {} dropped by lazy contract checks", s.node_expansions, s.time_per_expansion_s * 1e3, s.generated, s.lazy_rejections);
+    let _ = writeln!(
+        out,
+        "; samples drawn: {} ({} round(s), {} per sampler key at the end)",
+        s.samples, s.rounds, s.samples_per_key
+    );
+    let checks: Vec<String> = s
+        .contracts
+        .per_provider
+        .iter()
+        .map(|(k, c)| format!("{k} {} ({} ok)", c.calls, c.successes))
+        .collect();
+    let _ = writeln!(
+        out,
+        "; contract checks: {}",
+        if checks.is_empty() {
+            "none".into()
+        } else {
+            checks.join(", ")
+        }
+    );
+    let _ = writeln!(
+        out,
+        "; freespace computations: {} ({} cache hits)",
+        s.contracts.freespace_computations, s.contracts.freespace_cache_hits
+    );
+    let samplers: Vec<String> = s
+        .samplers
+        .iter()
+        .map(|(k, c)| {
+            format!(
+                "{k} {} calls ({} with samples, {} samples)",
+                c.calls, c.successes, c.returned
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "; samplers: {}",
+        if samplers.is_empty() {
+            "none".into()
+        } else {
+            samplers.join(", ")
+        }
+    );
+    out
+}
+
+/// Compiles, plans and re-validates. Returns the outcome and the validation errors (empty if
+/// valid). A plan that fails validation is reported as unsolved, never printed as solved.
+pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
+    let mut planner = Planner::new(inst, opts);
+    let mut outcome = planner.solve(opts);
+    let mut errors = vec![];
+    if outcome.status == Status::Solved {
+        errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);
+        if !errors.is_empty() {
+            // Never print a plan that failed re-validation.
+            outcome.steps.clear();
+            outcome.status = Status::Unsolved;
+            outcome.reason = Some(format!(
+                "the plan found failed re-validation (this is a bug in c3c): {}",
+                errors.join("; ")
+            ));
+        }
+    }
+    (outcome, errors)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::de::DeserializeOwned;
+    use serde::Serialize;
+
+    fn toy() -> Loaded {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/toy.c3");
+        let text = std::fs::read_to_string(path).expect("problems/toy.c3 is readable");
+        load_text(
+            (
+                "domains/minitaur.c3",
+                include_str!("../../../domains/minitaur.c3"),
+            ),
+            Some(("problems/toy.c3", &text)),
+        )
+    }
+
+    /// A document reads back as itself, and it is written with sorted keys (as the formats
+    /// always were): declaration order is alphabetical order.
+    fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(doc: &T) {
+        let text = serde_json::to_string_pretty(doc).expect("serializes");
+        let back: T = serde_json::from_str(&text).expect("reads back");
+        assert_eq!(&back, doc);
+        let sorted = serde_json::to_value(doc).expect("to a value");
+        assert_eq!(
+            text,
+            format!("{sorted:#}"),
+            "fields not in alphabetical order"
+        );
+    }
+
+    #[test]
+    fn plan_world_and_diagnostics_documents_read_back() {
+        let loaded = toy();
+        let inst = loaded.instance().expect("toy compiles");
+        let opts = Options {
+            max_samples: Some(20_000),
+            ..Options::default()
+        };
+        let (outcome, validation) = plan(&inst, &opts);
+        assert_eq!(outcome.status, Status::Solved);
+        let doc = plan_document(&PlanRun {
+            inst: &inst,
+            opts: &opts,
+            outcome: &outcome,
+            validation: &validation,
+        });
+        assert!(doc.validated && !doc.steps.is_empty());
+        round_trip(&doc);
+        let problem = loaded.problem.as_ref().expect("toy is checked");
+        round_trip(&problem.world.to_document(&problem.name));
+
+        let broken = load_text(("d.c3", "(define (domain d) (:types x - nothing))"), None);
+        let diags = c3c_syntax::diagnostics::render_json(&broken.diagnostics, &broken.sources);
+        assert!(diags.errors > 0 && diags.diagnostics[0].location.is_some());
+        round_trip(&diags);
+    }
+
+    #[test]
+    fn a_document_of_another_format_is_refused() {
+        let loaded = toy();
+        let problem = loaded.problem.as_ref().expect("toy is checked");
+        let mut world =
+            serde_json::to_value(problem.world.to_document(&problem.name)).expect("to a value");
+        world["format"] = "c3c-plan/1".into();
+        let err = serde_json::from_value::<c3c_formats::world::World>(world).expect_err("refused");
+        assert!(err.to_string().contains("not `c3c-world/1`"), "{err}");
+    }
+
+    #[test]
+    fn files_are_read_by_the_caller() {
+        let mut sources = SourceMap::default();
+        let d = sources.add("d.c3", include_str!("../../../domains/minitaur.c3"));
+        let unreadable = Box::new(Diagnostic::global(codes::IO, "cannot read `p.c3`"));
+        let loaded = load(sources, Ok(d), Some(Err(unreadable)));
+        assert!(loaded.domain.is_some() && loaded.problem.is_none());
+        assert_eq!(loaded.diagnostics.len(), 1);
+        assert_eq!(loaded.diagnostics[0].code, codes::IO);
+        assert!(loaded.instance().is_none());
+    }
+}

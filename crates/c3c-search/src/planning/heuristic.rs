@@ -1,0 +1,58 @@
+//! Heuristics of the search, behind one trait, and the default: FF over the relaxation of
+//! [`c3c_task::relaxed`], with the geometric relaxed preconditions of the providers.
+
+use c3c_task::relaxed::Relaxation;
+use c3c_task::{ContractContext, Instance, Mode, State};
+use std::collections::HashMap;
+
+/// A goal-distance estimate for the search.
+pub trait Heuristic {
+    /// The estimate of `s` (whose goal conditions hold as `goal_holds` says), or `None` if the
+    /// state provably cannot reach the goal. `cx` is the run's contract context.
+    fn estimate(&mut self, cx: &ContractContext, s: &State, goal_holds: &[bool]) -> Option<f64>;
+}
+
+/// What the FF estimate of a state depends on: its discrete part, which goals hold, and the
+/// geometric relaxed preconditions.
+type HeuristicKey = (Vec<i64>, Vec<bool>, Vec<(usize, Vec<usize>)>);
+
+/// The FF heuristic: the length of a relaxed plan extracted from h_add best supporters, with
+/// "this body must move first" preconditions from the providers' per-state relaxations.
+pub struct Ff<'i> {
+    inst: &'i Instance,
+    relax: Relaxation,
+    cache: HashMap<HeuristicKey, Option<f64>>,
+}
+
+impl<'i> Ff<'i> {
+    pub fn new(inst: &'i Instance) -> Ff<'i> {
+        Ff {
+            inst,
+            relax: Relaxation::new(inst),
+            cache: HashMap::new(),
+        }
+    }
+}
+
+impl Heuristic for Ff<'_> {
+    fn estimate(&mut self, cx: &ContractContext, s: &State, goal: &[bool]) -> Option<f64> {
+        // The freespace view of a goal (which movable bodies are in the way) is the global
+        // contract's knowledge: the local baseline plans without it.
+        let view = (cx.mode == Mode::Global).then_some(cx);
+        let extra = self.relax.geometric_pre(self.inst, s, view);
+        // Most entries are empty: the key keeps only the others.
+        let sparse: Vec<(usize, Vec<usize>)> = extra
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| !e.is_empty())
+            .map(|(i, e)| (i, e.clone()))
+            .collect();
+        let key = (s.discrete_key(), goal.to_vec(), sparse);
+        if let Some(h) = self.cache.get(&key) {
+            return *h;
+        }
+        let h = self.relax.h(s, goal, &extra);
+        self.cache.insert(key, h);
+        h
+    }
+}

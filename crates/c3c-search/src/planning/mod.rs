@@ -1,0 +1,540 @@
+//! The deliberative layer's search (the paper's section 3.D): a lazy weighted A* over the
+//! implicit graph that the sampled action parameters define.
+//!
+//! * Successors are generated lazily on expansion, one per grounding of an action and choice
+//!   of samples; cheap requirements are checked then.
+//! * Expensive contracts (`motion`, `carry`) are checked only when the search first pops a
+//!   state through that edge (a candidate plan reaches it); a failed edge is dropped and the
+//!   search goes on.
+//! * When the graph is exhausted without a plan, every sampler key gets twice as many samples
+//!   and the search restarts (contract caches are kept): probabilistic completeness.
+//! * The heuristic is behind the [`Heuristic`] trait; the default is FF over the relaxation of
+//!   [`c3c_task::relaxed`] ([`heuristic::Ff`]).
+
+pub mod heuristic;
+
+use c3c_model::signature::{Cost, Slot};
+use c3c_model::{Cond, Term};
+pub use c3c_task::eval::DISTANCE_WEIGHT;
+use c3c_task::relaxed::Relaxation;
+use c3c_task::sampling::Samplers;
+use c3c_task::{ContractContext, Instance, Mode, State, Value};
+pub use heuristic::{Ff, Heuristic};
+use serde::Serialize;
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub mode: Mode,
+    pub seed: u64,
+    pub timeout: Option<Duration>,
+    pub max_samples: Option<u64>,
+    /// Samples per sampler key in the first round.
+    pub initial_samples: usize,
+    /// f = g + weight * h.
+    pub weight: f64,
+    /// Largest number of samples per key before the planner gives up.
+    pub max_samples_per_key: usize,
+    /// Print every expansion to standard error (`--trace`).
+    pub trace: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            mode: Mode::Global,
+            seed: 0,
+            timeout: Some(Duration::from_secs(60)),
+            max_samples: None,
+            initial_samples: 16,
+            weight: 2.0,
+            max_samples_per_key: 1024,
+            trace: false,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Solved,
+    Unsolved,
+    Infeasible,
+}
+
+#[derive(Clone, Debug)]
+pub struct Step {
+    pub action: usize,
+    /// All parameters: objects and sampled values.
+    pub params: Vec<Value>,
+    pub cost: f64,
+    pub state: State,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Stats {
+    pub planning_time_s: f64,
+    pub node_expansions: u64,
+    pub time_per_expansion_s: f64,
+    pub samples: u64,
+    pub generated: u64,
+    pub lazy_rejections: u64,
+    pub rounds: u32,
+    pub samples_per_key: usize,
+    pub plan_cost: f64,
+    pub contracts: c3c_task::context::ContractStats,
+    pub samplers: std::collections::BTreeMap<String, c3c_task::sampling::SamplerCount>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub status: Status,
+    pub steps: Vec<Step>,
+    pub reason: Option<String>,
+    pub stats: Stats,
+}
+
+struct Node {
+    state: State,
+    parent: Option<usize>,
+    step: Option<(usize, Vec<Value>, f64)>,
+    g: f64,
+}
+
+struct Pending {
+    state: State,
+    parent: usize,
+    action: usize,
+    params: Vec<Value>,
+    cost: f64,
+    g: f64,
+}
+
+#[derive(PartialEq)]
+struct Entry {
+    f: f64,
+    h: f64,
+    seq: u64,
+    pending: usize,
+}
+impl Eq for Entry {}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Max-heap: reverse, lowest f first, then lowest h, then first generated.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(other.h.total_cmp(&self.h))
+            .then(other.seq.cmp(&self.seq))
+    }
+}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Per action: which requirement conditions are certified by its samplers, and which are
+/// expensive (checked lazily).
+struct ActionInfo {
+    certified: Vec<bool>,
+    expensive: Vec<bool>,
+    /// Whether a condition reads a continuous parameter.
+    continuous: Vec<bool>,
+}
+
+/// A successor: (grounded action, parameters, cost, next state).
+type Successor = (usize, Vec<Value>, f64, State);
+
+pub struct Planner<'i, H: Heuristic = Ff<'i>> {
+    pub inst: &'i Instance,
+    pub providers: ContractContext<'i>,
+    pub samplers: Samplers<'i>,
+    heuristic: H,
+    info: Vec<ActionInfo>,
+}
+
+impl<'i> Planner<'i> {
+    /// A planner with the default heuristic ([`Ff`]).
+    pub fn new(inst: &'i Instance, opts: &Options) -> Planner<'i> {
+        Planner::with_heuristic(inst, opts, Ff::new(inst))
+    }
+}
+
+impl<'i, H: Heuristic> Planner<'i, H> {
+    pub fn with_heuristic(inst: &'i Instance, opts: &Options, heuristic: H) -> Planner<'i, H> {
+        let info = inst
+            .domain
+            .actions
+            .iter()
+            .map(|a| {
+                let mut certified = vec![];
+                let mut expensive = vec![];
+                let mut continuous = vec![];
+                for c in &a.requirement {
+                    let mut cert = false;
+                    let mut exp = false;
+                    if let Cond::Contract(k, args) = &c.cond {
+                        // In global mode a motion check is a point location in the freespace
+                        // decomposition, computed once per configuration: cheap, so it is
+                        // checked eagerly. Straight-line sweeps (local mode) stay lazy.
+                        let sig = inst.domain.contracts[*k].sig;
+                        exp = sig.cost == Cost::Expensive
+                            && !(sig.mode_dependent && opts.mode == Mode::Global);
+                        for s in &a.samples {
+                            for f in &inst.domain.samplers[s.sampler].certified {
+                                if f.contract != *k || f.args.len() != args.len() {
+                                    continue;
+                                }
+                                let matches = f.args.iter().zip(args).all(|(slot, t)| match slot {
+                                    Slot::In(i) => s.args.get(*i) == Some(t),
+                                    Slot::Out(j) => {
+                                        s.outputs.get(*j).map(|p| Term::Param(*p)).as_ref()
+                                            == Some(t)
+                                    }
+                                });
+                                cert |= matches;
+                            }
+                        }
+                    }
+                    let mut cont = false;
+                    for t in c.cond.terms() {
+                        t.visit_params(&mut |i| cont |= a.params[i].continuous);
+                    }
+                    certified.push(cert);
+                    expensive.push(exp);
+                    continuous.push(cont);
+                }
+                ActionInfo {
+                    certified,
+                    expensive,
+                    continuous,
+                }
+            })
+            .collect();
+        Planner {
+            inst,
+            providers: ContractContext::new(&inst.problem.world, opts.mode),
+            samplers: {
+                let mut s = Samplers::new(&inst.problem.world, inst.registry, opts.seed);
+                s.set_limit(opts.max_samples);
+                s
+            },
+            heuristic,
+            info,
+        }
+    }
+
+    /// Whether condition `c` holds in state `s` under `env`.
+    pub fn holds(&self, c: &Cond, env: &[Value], s: &State, cfg: &c3c_task::Config) -> bool {
+        self.inst.holds(&self.providers, c, env, s, cfg)
+    }
+
+    pub fn goal_holds(&self, s: &State) -> Vec<bool> {
+        self.inst.goal_holds(&self.providers, s)
+    }
+
+    fn h(&mut self, s: &State, goal: &[bool]) -> Option<f64> {
+        self.heuristic.estimate(&self.providers, s, goal)
+    }
+
+    /// Successors of a state: (action, params, cost, next state). Cheap conditions are checked;
+    /// expensive ones are left for [`Planner::edge_ok`].
+    /// An action whose cost has no value is an error of the domain, not a cost of 1.
+    fn successors(&self, s: &State, n: usize) -> Result<Vec<Successor>, String> {
+        let inst = self.inst;
+        let cfg = inst.config(s);
+        let mut out = vec![];
+        for (gi, ga) in inst.actions.iter().enumerate() {
+            if !ga
+                .pre
+                .iter()
+                .all(|(g, v)| s.0.get(*g).is_some_and(|x| c3c_task::same(x, v)))
+            {
+                continue;
+            }
+            let a = &inst.domain.actions[ga.action];
+            let info = &self.info[ga.action];
+            // Conditions without sampled parameters, cheap ones first.
+            let ok = ga.dynamic.iter().all(|ci| {
+                info.continuous[*ci]
+                    || info.expensive[*ci]
+                    || self.holds(&a.requirement[*ci].cond, &ga.binding, s, &cfg)
+            });
+            if !ok {
+                continue;
+            }
+            // Choices of samples.
+            let mut envs: Vec<Vec<Value>> = vec![ga.binding.clone()];
+            for smp in &a.samples {
+                let sampler = &inst.domain.samplers[smp.sampler];
+                let provider = inst.sampler_of[smp.sampler];
+                let mut next = vec![];
+                for env in &envs {
+                    let inputs: Option<Vec<Value>> =
+                        smp.args.iter().map(|t| inst.eval(t, env, s)).collect();
+                    let Some(inputs) = inputs else { continue };
+                    let samples = self.samplers.sample(
+                        &sampler.name,
+                        provider,
+                        &inputs,
+                        &cfg,
+                        n,
+                        &self.providers,
+                    );
+                    for sample in samples {
+                        // Every output goes to its parameter (the checker matched the counts).
+                        let mut e = env.clone();
+                        for (out_param, v) in smp.outputs.iter().zip(sample) {
+                            e[*out_param] = v;
+                        }
+                        next.push(e);
+                    }
+                }
+                envs = next;
+            }
+            for env in envs {
+                let ok = ga.dynamic.iter().all(|ci| {
+                    !info.continuous[*ci]
+                        || info.expensive[*ci]
+                        || info.certified[*ci]
+                        || self.holds(&a.requirement[*ci].cond, &env, s, &cfg)
+                });
+                if !ok {
+                    continue;
+                }
+                let Some(next) = inst.apply(ga.action, &env, s) else {
+                    continue;
+                };
+                let cost = inst
+                    .step_cost(ga.action, &env, s, &next)
+                    .map_err(|e| e.to_string())?;
+                out.push((gi, env, cost, next));
+            }
+        }
+        Ok(out)
+    }
+
+    /// The expensive requirement conditions of an edge, checked on its source state.
+    pub fn edge_ok(&self, ground: usize, env: &[Value], s: &State) -> bool {
+        let ga = &self.inst.actions[ground];
+        let a = &self.inst.domain.actions[ga.action];
+        let info = &self.info[ga.action];
+        let cfg = self.inst.config(s);
+        ga.dynamic
+            .iter()
+            .filter(|ci| info.expensive[**ci])
+            .all(|ci| self.holds(&a.requirement[*ci].cond, env, s, &cfg))
+    }
+
+    pub fn solve(&mut self, opts: &Options) -> Outcome {
+        let start = Instant::now();
+        let mut stats = Stats::default();
+        let init = self.inst.init.clone();
+        let goal0 = self.goal_holds(&init);
+        if self.h(&init, &goal0).is_none() {
+            let why = Relaxation::new(self.inst).explain_unreachable(self.inst, &goal0);
+            let reason = why
+                .into_iter()
+                .map(|(_, s)| s)
+                .collect::<Vec<_>>()
+                .join("\n");
+            return self.finish(Status::Infeasible, vec![], Some(reason), stats, start);
+        }
+        let mut n = opts.initial_samples.max(1);
+        loop {
+            stats.rounds += 1;
+            stats.samples_per_key = n;
+            match self.search(&init, n, opts, &mut stats, start) {
+                Ok(Some(steps)) => return self.finish(Status::Solved, steps, None, stats, start),
+                Ok(None) => {}
+                Err(reason) => {
+                    return self.finish(Status::Unsolved, vec![], Some(reason), stats, start)
+                }
+            }
+            if n * 2 > opts.max_samples_per_key {
+                let reason = format!(
+                    "no plan with up to {n} samples per sampler key (the limit is {})",
+                    opts.max_samples_per_key
+                );
+                return self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
+            }
+            n *= 2;
+        }
+    }
+
+    fn finish(
+        &self,
+        status: Status,
+        steps: Vec<Step>,
+        reason: Option<String>,
+        mut stats: Stats,
+        start: Instant,
+    ) -> Outcome {
+        stats.planning_time_s = start.elapsed().as_secs_f64();
+        stats.time_per_expansion_s = if stats.node_expansions > 0 {
+            stats.planning_time_s / stats.node_expansions as f64
+        } else {
+            0.0
+        };
+        stats.samples = self.samplers.total_drawn();
+        stats.contracts = self.providers.stats.borrow().clone();
+        stats.samplers = self.samplers.stats.borrow().clone();
+        stats.plan_cost = steps.iter().fold(0.0, |c, s| c + s.cost);
+        Outcome {
+            status,
+            steps,
+            reason,
+            stats,
+        }
+    }
+
+    /// One round of lazy weighted A* with `n` samples per key. `Ok(None)`: graph exhausted.
+    fn search(
+        &mut self,
+        init: &State,
+        n: usize,
+        opts: &Options,
+        stats: &mut Stats,
+        start: Instant,
+    ) -> Result<Option<Vec<Step>>, String> {
+        let mut nodes: Vec<Node> = vec![];
+        let mut closed: HashMap<State, usize> = HashMap::new();
+        let mut pending: Vec<Pending> = vec![];
+        let mut open = BinaryHeap::new();
+        let mut seq = 0u64;
+        nodes.push(Node {
+            state: init.clone(),
+            parent: None,
+            step: None,
+            g: 0.0,
+        });
+        closed.insert(init.clone(), 0);
+        let mut frontier = vec![0usize];
+        loop {
+            // Expand newly closed nodes.
+            while let Some(id) = frontier.pop() {
+                if let Some(t) = opts.timeout {
+                    if start.elapsed() > t {
+                        return Err(format!("timeout after {:.1} s", t.as_secs_f64()));
+                    }
+                }
+                if let Some(m) = opts.max_samples {
+                    if self.samplers.total_drawn() >= m {
+                        return Err(format!("sample budget of {m} spent"));
+                    }
+                }
+                let state = nodes[id].state.clone();
+                if self.goal_holds(&state).iter().all(|b| *b) {
+                    return Ok(Some(self.extract(&nodes, id)));
+                }
+                stats.node_expansions += 1;
+                let g = nodes[id].g;
+                if opts.trace {
+                    let goal = self.goal_holds(&state);
+                    let h = self.h(&state, &goal);
+                    let via = match &nodes[id].step {
+                        Some((a, params, _)) => {
+                            let ga = &self.inst.actions[*a];
+                            let args: Vec<String> =
+                                params.iter().map(|v| self.inst.value_text(v)).collect();
+                            format!(
+                                "({} {})",
+                                self.inst.domain.actions[ga.action].name,
+                                args.join(" ")
+                            )
+                        }
+                        None => "the initial state".to_string(),
+                    };
+                    eprintln!(
+                        "; expansion {} (round {}, {n} samples per key): g = {g:.3}, h = {}, reached by {via}",
+                        stats.node_expansions,
+                        stats.rounds,
+                        h.map_or("unreachable".to_string(), |h| format!("{h}"))
+                    );
+                }
+                for (action, params, cost, next) in self.successors(&state, n)? {
+                    stats.generated += 1;
+                    if closed.contains_key(&next) {
+                        continue;
+                    }
+                    let g2 = g + cost;
+                    let goal = self.goal_holds(&next);
+                    // Goal test on generation: a successor that reaches the goal through an
+                    // edge that holds ends the search (the plan is not optimal, and weighted
+                    // A* never promised it).
+                    if goal.iter().all(|b| *b) && self.edge_ok(action, &params, &state) {
+                        let goal_id = nodes.len();
+                        nodes.push(Node {
+                            state: next,
+                            parent: Some(id),
+                            step: Some((action, params, cost)),
+                            g: g2,
+                        });
+                        return Ok(Some(self.extract(&nodes, goal_id)));
+                    }
+                    let Some(h) = self.h(&next, &goal) else {
+                        continue;
+                    };
+                    pending.push(Pending {
+                        state: next,
+                        parent: id,
+                        action,
+                        params,
+                        cost,
+                        g: g2,
+                    });
+                    open.push(Entry {
+                        f: g2 + opts.weight * h,
+                        h,
+                        seq,
+                        pending: pending.len() - 1,
+                    });
+                    seq += 1;
+                }
+            }
+            // Pop the best candidate and check its edge lazily.
+            loop {
+                let Some(e) = open.pop() else { return Ok(None) };
+                let p = &pending[e.pending];
+                if closed.contains_key(&p.state) {
+                    continue;
+                }
+                if !self.edge_ok(p.action, &p.params, &nodes[p.parent].state) {
+                    // Dropped; another edge may still reach this state.
+                    stats.lazy_rejections += 1;
+                    continue;
+                }
+                let p = &pending[e.pending];
+                let id = nodes.len();
+                nodes.push(Node {
+                    state: p.state.clone(),
+                    parent: Some(p.parent),
+                    step: Some((p.action, p.params.clone(), p.cost)),
+                    g: p.g,
+                });
+                closed.insert(p.state.clone(), id);
+                frontier.push(id);
+                break;
+            }
+        }
+    }
+
+    fn extract(&self, nodes: &[Node], mut id: usize) -> Vec<Step> {
+        let mut steps = vec![];
+        while let (Some(parent), Some((action, params, cost))) = (nodes[id].parent, &nodes[id].step)
+        {
+            steps.push(Step {
+                action: *action,
+                params: params.clone(),
+                cost: *cost,
+                state: nodes[id].state.clone(),
+            });
+            id = parent;
+        }
+        steps.reverse();
+        steps
+    }
+}

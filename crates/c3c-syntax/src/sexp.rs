@@ -1,0 +1,539 @@
+//! The s-expression tree of a `.c3` file.
+//!
+//! `grammar/c3.pest` is the lexical and tree grammar, and [`parse`] runs the parser pest derives
+//! from it. Two things happen outside the grammar: a bracket pre-pass ([`check_brackets`]) that
+//! reports an unclosed `(` where it was opened and bounds the nesting depth (so that pest's
+//! recursive descent, and every later pass, stays far from the stack limit), and the tree is
+//! built by walking pest's flat token queue with an explicit stack (no `Pair` per node).
+//! When pest stops, the diagnostic is worded from the character at the offset where it stopped
+//! ([`syntax_error`]). The unit tests keep a hand-written scanner of the same grammar as an
+//! independent oracle: both must build the same trees and stop at the same offsets.
+
+use super::{FileId, Span};
+use crate::diagnostics::{codes, Diagnostic, Label};
+use pest::Parser as _;
+
+/// The parser pest derives from the grammar.
+#[derive(pest_derive::Parser)]
+#[grammar = "../../../grammar/c3.pest"]
+struct Grammar;
+
+/// Deepest list nesting accepted. Real files nest less than 10 levels; the limit keeps the
+/// recursive parser and every later pass far from the stack limit.
+pub const MAX_DEPTH: usize = 64;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SexpKind {
+    List(Vec<Sexp>),
+    /// A plain name: `move`, `ground`, `none`, `and`.
+    Symbol(String),
+    /// `:parameters` (stored without the colon).
+    Keyword(String),
+    /// `?p` (stored without the question mark).
+    Variable(String),
+    Number(f64),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sexp {
+    pub kind: SexpKind,
+    pub span: Span,
+}
+
+impl Sexp {
+    pub fn as_list(&self) -> Option<&[Sexp]> {
+        match &self.kind {
+            SexpKind::List(items) => Some(items),
+            _ => None,
+        }
+    }
+    pub fn as_symbol(&self) -> Option<&str> {
+        match &self.kind {
+            SexpKind::Symbol(s) => Some(s),
+            _ => None,
+        }
+    }
+    pub fn as_keyword(&self) -> Option<&str> {
+        match &self.kind {
+            SexpKind::Keyword(s) => Some(s),
+            _ => None,
+        }
+    }
+    /// A short description for error messages ("a list", "the number 3", ...).
+    pub fn describe(&self) -> String {
+        match &self.kind {
+            SexpKind::List(items) if items.is_empty() => "an empty list".into(),
+            SexpKind::List(_) => "a list".into(),
+            SexpKind::Symbol(s) => format!("the name `{s}`"),
+            SexpKind::Keyword(k) => format!("the keyword `:{k}`"),
+            SexpKind::Variable(v) => format!("the parameter `?{v}`"),
+            SexpKind::Number(n) => format!("the number {n}"),
+        }
+    }
+}
+
+/// Parses a whole file into its top-level forms.
+pub fn parse(file: FileId, text: &str) -> Result<Vec<Sexp>, Box<Diagnostic>> {
+    check_brackets(file, text)?;
+    tree(file, text).map_err(|at| Box::new(syntax_error(file, text, at)))
+}
+
+/// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
+fn tree(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
+    let pairs = Grammar::parse(Rule::file, text).map_err(|e| match e.location {
+        pest::error::InputLocation::Pos(at) => at,
+        pest::error::InputLocation::Span((at, _)) => at,
+    })?;
+    use pest::Token;
+    // The items of the lists still open (the file's top level first) and where each opened.
+    let mut items: Vec<Vec<Sexp>> = vec![vec![]];
+    let mut opened: Vec<usize> = vec![];
+    let mut atom_start = 0;
+    for token in pairs.tokens() {
+        match token {
+            Token::Start {
+                rule: Rule::list,
+                pos,
+            } => {
+                opened.push(pos.pos());
+                items.push(vec![]);
+            }
+            Token::Start { pos, .. } => atom_start = pos.pos(),
+            Token::End { rule, pos } => {
+                let (start, end) = (atom_start, pos.pos());
+                let kind = match rule {
+                    Rule::list => {
+                        let (Some(at), Some(list)) = (opened.pop(), items.pop()) else {
+                            continue;
+                        };
+                        if let Some(outer) = items.last_mut() {
+                            outer.push(Sexp {
+                                kind: SexpKind::List(list),
+                                span: Span::new(file, at, end),
+                            });
+                        }
+                        continue;
+                    }
+                    Rule::number => SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN)),
+                    Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
+                    Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
+                    Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
+                    _ => continue,
+                };
+                if let Some(current) = items.last_mut() {
+                    current.push(Sexp {
+                        kind,
+                        span: Span::new(file, start, end),
+                    });
+                }
+            }
+        }
+    }
+    Ok(items.pop().unwrap_or_default())
+}
+
+/// `name_char` of the grammar.
+fn name_char(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b"_-+*/<>=!.".contains(&b)
+}
+
+/// The diagnostic for a place where no form can start.
+fn syntax_error(file: FileId, text: &str, at: usize) -> Diagnostic {
+    let b = text.as_bytes();
+    let Some(c) = text.get(at..).and_then(|r| r.chars().next()) else {
+        return Diagnostic::error(
+            codes::SYNTAX,
+            "unexpected end of file",
+            Label::new(
+                Span::new(file, text.len(), text.len()),
+                "the file ends here",
+            ),
+        );
+    };
+    let one = Span::new(file, at, at + c.len_utf8());
+    let looks_numeric = c.is_ascii_digit()
+        || (matches!(c, '+' | '-' | '.')
+            && b.get(at + 1)
+                .is_some_and(|n| n.is_ascii_digit() || *n == b'.'));
+    if looks_numeric {
+        // A digit starts it, so it is no name, and something after the digits makes it no number.
+        let end = at
+            + 1
+            + b[at + 1..]
+                .iter()
+                .take_while(|x| name_char(**x) || x.is_ascii_digit())
+                .count();
+        let token = &text[at..end];
+        return Diagnostic::error(
+            codes::SYNTAX,
+            format!("`{token}` is neither a number nor a name"),
+            Label::new(Span::new(file, at, end), "not a number or a name"),
+        )
+        .with_help(
+            "numbers are written `3`, `-0.5` or `1e-3`; names start with a letter or one of `_ - + * / < > = !`",
+        );
+    }
+    if c == ':' || c == '?' {
+        let what = if c == ':' { "keyword" } else { "parameter" };
+        return Diagnostic::error(
+            codes::SYNTAX,
+            format!("`{c}` must be followed by a {what} name"),
+            Label::new(one, "expected a name right after this"),
+        )
+        .with_help(if c == ':' {
+            "e.g. `:parameters`"
+        } else {
+            "e.g. `?robot`"
+        });
+    }
+    let message = if c.is_control() {
+        format!("unexpected control character {c:?}")
+    } else {
+        format!("unexpected character `{c}`")
+    };
+    Diagnostic::error(codes::SYNTAX, message, Label::new(one, "not valid here"))
+        .with_help("expected `(`, `)`, a name, a `:keyword`, a `?parameter` or a number")
+}
+
+/// Bracket balance and nesting depth, checked before the grammar so that the errors can name the
+/// bracket that was opened and never closed, and so that deep nesting cannot overflow the stack.
+fn check_brackets(file: FileId, text: &str) -> Result<(), Box<Diagnostic>> {
+    let mut stack: Vec<usize> = Vec::new();
+    let mut in_comment = false;
+    for (i, b) in text.bytes().enumerate() {
+        if in_comment {
+            if b == b'\n' {
+                in_comment = false;
+            }
+            continue;
+        }
+        match b {
+            b';' => in_comment = true,
+            b'(' => {
+                stack.push(i);
+                if stack.len() > MAX_DEPTH {
+                    return Err(Box::new(
+                        Diagnostic::error(
+                            codes::NESTING_TOO_DEEP,
+                            format!("lists nest more than {MAX_DEPTH} levels deep"),
+                            Label::new(Span::new(file, i, i + 1), "this list is too deeply nested"),
+                        )
+                        .with_help(
+                            "C3 files need only a few levels of nesting; check for runaway parentheses",
+                        ),
+                    ));
+                }
+            }
+            b')' => {
+                let Some(_) = stack.pop() else {
+                    return Err(Box::new(Diagnostic::error(
+                        codes::UNBALANCED,
+                        "unexpected `)` with no matching `(`",
+                        Label::new(Span::new(file, i, i + 1), "this `)` closes nothing"),
+                    )));
+                };
+            }
+            _ => {}
+        }
+    }
+    if let Some(&open) = stack.last() {
+        let mut d = Diagnostic::error(
+            codes::UNBALANCED,
+            "unclosed `(`: expected `)` before the end of the file",
+            Label::new(Span::new(file, open, open + 1), "this `(` is never closed"),
+        );
+        if let Some(&outer) = stack.first() {
+            if outer != open {
+                d = d.with_secondary(Label::new(
+                    Span::new(file, outer, outer + 1),
+                    "inside the list opened here",
+                ));
+            }
+        }
+        return Err(Box::new(d.with_help("add the missing `)`")));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The oracle: a hand-written scanner of the same grammar, independent of pest.
+    mod oracle {
+        use super::super::{name_char, FileId, Sexp, SexpKind, Span};
+
+        /// `name_start` of the grammar.
+        fn name_start(b: u8) -> bool {
+            b.is_ascii_alphabetic() || b"_-+*/<>=!".contains(&b)
+        }
+
+        fn digits(b: &[u8], from: usize) -> usize {
+            b.get(from..)
+                .map(|r| r.iter().take_while(|c| c.is_ascii_digit()).count())
+                .unwrap_or(0)
+        }
+
+        /// The end of the `number` that starts at `i`, if one does (PEG semantics: each optional part
+        /// is taken greedily, and the whole fails if a name character follows).
+        fn number_end(b: &[u8], i: usize) -> Option<usize> {
+            let mut j = i;
+            if matches!(b.get(j), Some(b'+' | b'-')) {
+                j += 1;
+            }
+            let d = digits(b, j);
+            if d > 0 {
+                j += d;
+                if b.get(j) == Some(&b'.') {
+                    j += 1 + digits(b, j + 1);
+                }
+            } else if b.get(j) == Some(&b'.') && digits(b, j + 1) > 0 {
+                j += 1 + digits(b, j + 1);
+            } else {
+                return None;
+            }
+            if matches!(b.get(j), Some(b'e' | b'E')) {
+                let mut k = j + 1;
+                if matches!(b.get(k), Some(b'+' | b'-')) {
+                    k += 1;
+                }
+                let d = digits(b, k);
+                if d > 0 {
+                    j = k + d;
+                }
+            }
+            match b.get(j) {
+                Some(c) if name_char(*c) => None,
+                _ => Some(j),
+            }
+        }
+
+        /// The end of the name characters from `i`.
+        fn name_end(b: &[u8], i: usize) -> usize {
+            i + b[i..].iter().take_while(|c| name_char(**c)).count()
+        }
+
+        /// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
+        /// Iterative, so that nesting depth cannot exhaust the stack.
+        pub fn scan(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
+            let b = text.as_bytes();
+            let mut open: Vec<(usize, Vec<Sexp>)> = vec![];
+            let mut items: Vec<Sexp> = vec![];
+            let mut i = 0;
+            loop {
+                // WHITESPACE and COMMENT.
+                while i < b.len() {
+                    match b[i] {
+                        b' ' | b'\t' | b'\r' | b'\n' => i += 1,
+                        0xEF if b[i..].starts_with("\u{feff}".as_bytes()) => i += 3,
+                        b';' => {
+                            i += b[i..]
+                                .iter()
+                                .position(|c| *c == b'\n')
+                                .unwrap_or(b.len() - i)
+                        }
+                        _ => break,
+                    }
+                }
+                if i == b.len() {
+                    break;
+                }
+                let start = i;
+                let kind = match b[i] {
+                    b'(' => {
+                        open.push((i, std::mem::take(&mut items)));
+                        i += 1;
+                        continue;
+                    }
+                    b')' => {
+                        let (at, outer) = open.pop().ok_or(i)?;
+                        let list = std::mem::replace(&mut items, outer);
+                        i += 1;
+                        items.push(Sexp {
+                            kind: SexpKind::List(list),
+                            span: Span::new(file, at, i),
+                        });
+                        continue;
+                    }
+                    _ => {
+                        if let Some(end) = number_end(b, i) {
+                            i = end;
+                            SexpKind::Number(text[start..i].parse().unwrap_or(f64::NAN))
+                        } else if b[i] == b':' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Keyword(text[start + 1..i].to_string())
+                        } else if b[i] == b'?' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Variable(text[start + 1..i].to_string())
+                        } else if name_start(b[i]) {
+                            i = name_end(b, i + 1);
+                            SexpKind::Symbol(text[start..i].to_string())
+                        } else {
+                            return Err(i);
+                        }
+                    }
+                };
+                items.push(Sexp {
+                    kind,
+                    span: Span::new(file, start, i),
+                });
+            }
+            match open.last() {
+                Some(_) => Err(b.len()),
+                None => Ok(items),
+            }
+        }
+    }
+
+    /// The pest parser and the oracle build the same tree, or (brackets balanced, so that the
+    /// pre-pass lets the grammar run) stop at the same offset, from which the diagnostic is made.
+    fn agree(text: &str) {
+        let (want, got) = (oracle::scan(0, text), tree(0, text));
+        if check_brackets(0, text).is_ok() {
+            assert_eq!(want, got, "pest parser and oracle differ on {text:?}");
+        } else {
+            assert_eq!(
+                want.ok(),
+                got.ok(),
+                "pest parser and oracle differ on {text:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn pest_parser_agrees_with_the_oracle_on_tricky_tokens() {
+        for text in [
+            "",
+            " ",
+            "\u{feff}(a)",
+            "; only a comment",
+            "(a ; comment\n b)",
+            "(a;c\r\n)",
+            "a?b",
+            "abc(def)",
+            "1abc",
+            "-1x",
+            "-1",
+            "+.5",
+            "-.5",
+            ".5",
+            ".",
+            "1.",
+            "1.x",
+            "1.5e3",
+            "1e",
+            "1e+",
+            "1E-7",
+            "1e5x",
+            "-",
+            "->",
+            "+",
+            "::a",
+            ":a",
+            ":",
+            "?",
+            "?a?b",
+            "?-",
+            ":-x",
+            "a.b",
+            "x.",
+            "_",
+            "!=",
+            "<=",
+            "(= (on ?r) ?s)",
+            "((1 2) (3 4))",
+            "(1 2 3)",
+            "#",
+            "(a #b)",
+            "\"s\"",
+            "{",
+            "é",
+            "(aé)",
+            "a\u{1}",
+            "(\u{a0})",
+            "()",
+            "(()())",
+            ")",
+            "(",
+            "(a))",
+            "((a)",
+            "1 2",
+            "3.",
+            "0.0.0",
+            "1..2",
+            "--5",
+            "+-5",
+            "1e1e1",
+            "(define (domain d))",
+            "a\tb\r\nc",
+            "a;b\nc",
+            "1e999",
+        ] {
+            agree(text);
+        }
+    }
+
+    #[test]
+    fn pest_parser_agrees_with_the_oracle_on_the_repository_files() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut files = vec![];
+        for dir in ["domains", "problems"] {
+            for e in std::fs::read_dir(root.join(dir))
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
+                files.push(e.path());
+            }
+        }
+        for case in std::fs::read_dir(root.join("tests/bad"))
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
+            for e in std::fs::read_dir(case.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
+                files.push(e.path());
+            }
+        }
+        assert!(files.len() > 10);
+        for f in files {
+            if let Ok(text) = std::fs::read_to_string(&f) {
+                agree(&text);
+            }
+        }
+    }
+
+    #[test]
+    fn pest_parser_agrees_with_the_oracle_on_random_inputs() {
+        let alphabet: Vec<char> = "()  \n;:?-+.15eEaZ_x!=<#\t\r\u{feff}é\"".chars().collect();
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut accepted = 0;
+        for _ in 0..30_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let len = (x % 16) as usize;
+            let text: String = (0..len)
+                .map(|k| alphabet[((x >> (k * 4 % 60)) as usize + k * 7) % alphabet.len()])
+                .collect();
+            agree(&text);
+            accepted += usize::from(tree(0, &text).is_ok());
+        }
+        // Both kinds of input are well represented.
+        assert!(
+            (3_000..27_000).contains(&accepted),
+            "{accepted} of 30000 accepted"
+        );
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let text = "(".repeat(100_000) + &")".repeat(100_000);
+        let e = parse(0, &text).unwrap_err();
+        assert_eq!(e.code, codes::NESTING_TOO_DEEP);
+    }
+}

@@ -1,0 +1,184 @@
+//! The per-run context contract providers decide in: the world, the contract mode, the caches
+//! of freespace decompositions and sweep worlds (per configuration of the obstacles), a memo
+//! for per-state relaxations, and the counters of provider calls.
+
+use super::provider::{Contract, Mode};
+use super::Config;
+use c3c_geometry::{self as geometry, Freespace, Polygon, Pose, SweepWorld};
+use c3c_model::world::World;
+use serde::Serialize;
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// Tolerance for locating a point in a freespace component (points on a boundary count).
+pub const COMPONENT_TOL: f64 = 1e-6;
+
+/// Calls and successes of one provider.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Count {
+    pub calls: u64,
+    pub successes: u64,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ContractStats {
+    pub per_provider: std::collections::BTreeMap<String, Count>,
+    pub freespace_computations: u64,
+    pub freespace_cache_hits: u64,
+    pub sweep_worlds: u64,
+}
+
+type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
+/// A per-state relaxation's answer, per (provider, what the answer depends on).
+type Memo = HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>;
+
+/// A pose on the 1e-9 grid the caches key on.
+pub fn pose_key(p: &Pose) -> [i64; 3] {
+    let q = |x: f64| (x * 1e9).round() as i64;
+    [q(p.x), q(p.y), q(geometry::normalize_angle(p.theta))]
+}
+
+/// The world footprint of a body in a configuration.
+pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
+    world.bodies[b].polygon.transformed(&cfg.poses[b])
+}
+
+/// The context of one planning run (or one validation, or one view), with its caches and
+/// counters.
+pub struct ContractContext<'w> {
+    pub world: &'w World,
+    pub mode: Mode,
+    freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
+    sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
+    memo: RefCell<Memo>,
+    pub stats: RefCell<ContractStats>,
+}
+
+impl<'w> ContractContext<'w> {
+    pub fn new(world: &'w World, mode: Mode) -> ContractContext<'w> {
+        ContractContext {
+            world,
+            mode,
+            freespace: RefCell::new(HashMap::new()),
+            sweeps: RefCell::new(HashMap::new()),
+            memo: RefCell::new(HashMap::new()),
+            stats: RefCell::new(ContractStats::default()),
+        }
+    }
+
+    /// Decides a contract on a configuration (arguments evaluated) and counts the call.
+    pub fn check(&self, contract: &dyn Contract, args: &[Value], cfg: &Config) -> bool {
+        let ok = contract.decide(self, args, cfg).unwrap_or(false);
+        let mut stats = self.stats.borrow_mut();
+        let c = stats
+            .per_provider
+            .entry(contract.signature().name.to_string())
+            .or_default();
+        c.calls += 1;
+        c.successes += u64::from(ok);
+        ok
+    }
+
+    /// The body an object value names, if it names one.
+    pub fn body(&self, v: &Value) -> Option<usize> {
+        body_of(self.world, v)
+    }
+
+    /// The cache key of the obstacles on `support` in `cfg`, leaving out the bodies in `except`
+    /// (the support's own pose included: a cart moves too).
+    fn obstacle_key(
+        &self,
+        cfg: &Config,
+        support: usize,
+        except: &[usize],
+    ) -> Vec<(usize, [i64; 3])> {
+        let mut keys = vec![(support, pose_key(&cfg.poses[support]))];
+        for b in 0..self.world.bodies.len() {
+            if cfg.on[b] == Some(support) && !except.contains(&b) {
+                keys.push((b, pose_key(&cfg.poses[b])));
+            }
+        }
+        keys
+    }
+
+    /// Footprints of the obstacles named by a key (all but its first entry, the support).
+    fn obstacle_polygons(&self, cfg: &Config, key: &[(usize, [i64; 3])]) -> Vec<Polygon> {
+        key.iter()
+            .skip(1)
+            .map(|(b, _)| footprint(self.world, cfg, *b))
+            .collect()
+    }
+
+    /// The freespace of a disk of `radius` on `support`, cached per obstacle configuration.
+    pub fn freespace(
+        &self,
+        cfg: &Config,
+        support: usize,
+        radius: f64,
+        except: &[usize],
+    ) -> Rc<Freespace> {
+        let key = (
+            support,
+            radius.to_bits(),
+            self.obstacle_key(cfg, support, except),
+        );
+        if let Some(f) = self.freespace.borrow().get(&key) {
+            self.stats.borrow_mut().freespace_cache_hits += 1;
+            return f.clone();
+        }
+        let polys = self.obstacle_polygons(cfg, &key.2);
+        let f = Rc::new(Freespace::compute(
+            &footprint(self.world, cfg, support),
+            radius,
+            &polys,
+        ));
+        self.stats.borrow_mut().freespace_computations += 1;
+        self.freespace.borrow_mut().insert(key, f.clone());
+        f
+    }
+
+    /// The swept-collision world of `support` (its obstacles as convex pieces), cached per
+    /// obstacle configuration.
+    pub fn sweep_world(&self, cfg: &Config, support: usize, except: &[usize]) -> Rc<SweepWorld> {
+        let key = (support, 0, self.obstacle_key(cfg, support, except));
+        if let Some(f) = self.sweeps.borrow().get(&key) {
+            return f.clone();
+        }
+        let polys = self.obstacle_polygons(cfg, &key.2);
+        let f = Rc::new(SweepWorld::new(
+            &footprint(self.world, cfg, support),
+            &polys,
+        ));
+        self.stats.borrow_mut().sweep_worlds += 1;
+        self.sweeps.borrow_mut().insert(key, f.clone());
+        f
+    }
+
+    /// A memo for per-state relaxations: the answer of `provider` for `key` (everything the
+    /// answer depends on), computed by `f` once.
+    pub fn memo(
+        &self,
+        provider: &'static str,
+        key: Vec<i64>,
+        f: impl FnOnce() -> Option<Vec<usize>>,
+    ) -> Option<Vec<usize>> {
+        let key = (provider, key);
+        if let Some(v) = self.memo.borrow().get(&key) {
+            return v.clone();
+        }
+        let v = f();
+        self.memo.borrow_mut().insert(key, v.clone());
+        v
+    }
+}
+
+use super::Value;
+
+/// The body an object value names, if it names one.
+pub fn body_of(world: &World, v: &Value) -> Option<usize> {
+    match world.object_kind(v.as_obj()?)? {
+        c3c_model::world::ObjectKind::Body(b) => Some(b),
+        _ => None,
+    }
+}

@@ -1,0 +1,98 @@
+//! The semantics of conditions and effects on states, shared by the planner and the
+//! validator: whether a condition holds, which goals hold, the state after an action, and an
+//! action's cost.
+
+use super::context::ContractContext;
+use super::{same, Instance, State, Value};
+use c3c_model::Cond;
+use thiserror::Error;
+
+/// Weight of the distance the robot travels in the default action cost (1 per action).
+pub const DISTANCE_WEIGHT: f64 = 0.1;
+
+/// An action's `:cost` that has no value in a state.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[error("the cost `{expr}` of `{action}` has no value in this state (it must be a real)")]
+pub struct CostError {
+    pub action: String,
+    pub expr: String,
+}
+
+impl Instance {
+    /// Whether condition `c` holds in state `s` (configuration `cfg`) under `env`. A condition
+    /// with a term that has no value does not hold.
+    pub fn holds(
+        &self,
+        cx: &ContractContext,
+        c: &Cond,
+        env: &[Value],
+        s: &State,
+        cfg: &super::Config,
+    ) -> bool {
+        match c {
+            Cond::Eq(a, b) | Cond::Neq(a, b) => {
+                let eq = matches!(c, Cond::Eq(..));
+                match (self.eval(a, env, s), self.eval(b, env, s)) {
+                    (Some(x), Some(y)) => same(&x, &y) == eq,
+                    _ => false,
+                }
+            }
+            Cond::Contract(k, args) => {
+                let vals: Option<Vec<Value>> = args.iter().map(|t| self.eval(t, env, s)).collect();
+                match vals {
+                    Some(v) => cx.check(self.contract_of[*k], &v, cfg),
+                    None => false,
+                }
+            }
+        }
+    }
+
+    /// Which goal conditions hold in `s`.
+    pub fn goal_holds(&self, cx: &ContractContext, s: &State) -> Vec<bool> {
+        let cfg = self.config(s);
+        self.goal()
+            .iter()
+            .map(|g| self.holds(cx, &g.cond, &[], s, &cfg))
+            .collect()
+    }
+
+    /// The state after applying action `a` (a domain action index) with parameters `env` in
+    /// `s` (effects are simultaneous: every value is computed in `s`); `None` if an effect has
+    /// no value.
+    pub fn apply(&self, a: usize, env: &[Value], s: &State) -> Option<State> {
+        let mut next = s.clone();
+        for e in &self.domain.actions[a].effects {
+            let objs: Option<Vec<usize>> = e
+                .args
+                .iter()
+                .map(|t| self.eval(t, env, s).and_then(|v| v.as_obj()))
+                .collect();
+            let g = *self.var_index.get(&(e.var, objs?))?;
+            next.0[g] = self.eval(&e.value, env, s)?;
+        }
+        Some(next)
+    }
+
+    /// The cost of action `a` with `env` from `s` to `next`: its `:cost` evaluated in `s`
+    /// (negative counts as 0), or `1 + 0.1 × d` for the distance `d` the robot moves.
+    pub fn step_cost(
+        &self,
+        a: usize,
+        env: &[Value],
+        s: &State,
+        next: &State,
+    ) -> Result<f64, CostError> {
+        let action = &self.domain.actions[a];
+        if let Some(c) = &action.cost {
+            return match self.eval(c, env, s).and_then(|v| v.as_real()) {
+                Some(v) => Ok(v.max(0.0)),
+                None => Err(CostError {
+                    action: action.name.clone(),
+                    expr: self.term_text(c, env),
+                }),
+            };
+        }
+        let (before, after) = (self.config(s), self.config(next));
+        Ok(1.0 + DISTANCE_WEIGHT * before.robot.distance_xy(&after.robot))
+    }
+}

@@ -1,0 +1,540 @@
+//! The compiled instance: a checked domain and problem grounded over the problem's objects,
+//! with the world bound to the state variables that describe it.
+//!
+//! Invariant: search, samplers and contract providers see the task only through [`Instance`]:
+//! grounded variables, grounded actions (discrete parameters fixed, continuous ones left to
+//! samplers), the initial state and the goal.
+
+pub mod config_ext;
+pub mod context;
+pub mod eval;
+pub mod provider;
+pub mod relaxed;
+pub mod sampling;
+pub mod state;
+pub mod steps;
+
+use c3c_geometry::Pose;
+use c3c_model::problem::Problem;
+use c3c_model::signature::Function;
+use c3c_model::world::{ObjectKind, Role};
+use c3c_model::{Action, Cond, CondAt, Domain, ObjectId, Term, VarId, WorldRole};
+pub use context::{footprint, ContractContext};
+pub use provider::{Contract, Mode, Registry, Sampler};
+pub use state::{State, Value};
+use std::collections::HashMap;
+use thiserror::Error;
+
+/// A domain that cannot be compiled with the given registry.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+pub enum CompileError {
+    #[error(
+        "the domain binds {kind} provider `{name}`, which the provider registry does not have"
+    )]
+    MissingProvider { kind: &'static str, name: String },
+}
+
+#[derive(Clone, Debug)]
+pub struct GroundVar {
+    pub var: VarId,
+    pub args: Vec<ObjectId>,
+    pub label: String,
+}
+
+#[derive(Clone, Debug)]
+pub struct GroundAction {
+    pub action: usize,
+    /// One value per action parameter: objects for discrete ones, `Unset` for sampled ones.
+    pub binding: Vec<Value>,
+    pub label: String,
+    /// Discrete equalities of the requirement, as (variable, value): the relaxed preconditions.
+    pub pre: Vec<(usize, Value)>,
+    /// Requirement conditions that can only be decided on a state, in source order.
+    pub dynamic: Vec<usize>,
+}
+
+/// The geometric configuration a state stands for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub robot: Pose,
+    pub robot_on: usize,
+    pub holding: Option<usize>,
+    pub poses: Vec<Pose>,
+    pub on: Vec<Option<usize>>,
+}
+
+/// An action that grounding removed, and why (for lints and infeasibility reports).
+#[derive(Clone, Debug)]
+pub struct Pruned {
+    pub action: usize,
+    /// The parameter binding, as in [`GroundAction::binding`].
+    pub binding: Vec<Value>,
+    pub label: String,
+    pub reason: String,
+}
+
+pub struct Instance {
+    /// The providers the instance is decided with.
+    pub registry: Registry,
+    /// Per domain contract: its provider.
+    pub contract_of: Vec<&'static dyn Contract>,
+    /// Per domain sampler: its provider.
+    pub sampler_of: Vec<&'static dyn Sampler>,
+    pub domain: Domain,
+    pub problem: Problem,
+    pub vars: Vec<GroundVar>,
+    pub var_index: HashMap<(VarId, Vec<ObjectId>), usize>,
+    pub actions: Vec<GroundAction>,
+    pub pruned: Vec<Pruned>,
+    pub init: State,
+    /// Per object: the grounded variables holding its pose and support, if any.
+    pub pose_var: Vec<Option<usize>>,
+    pub support_var: Vec<Option<usize>>,
+    pub holding_var: Option<usize>,
+}
+
+fn product(choices: &[Vec<Value>]) -> Vec<Vec<Value>> {
+    let mut out = vec![vec![]];
+    for c in choices {
+        let mut next = vec![];
+        for prefix in &out {
+            for v in c {
+                let mut p = prefix.clone();
+                p.push(*v);
+                next.push(p);
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+impl Instance {
+    /// Grounds a checked domain and problem; the domain's providers are looked up in
+    /// `registry` by their signatures.
+    pub fn compile(
+        domain: Domain,
+        problem: Problem,
+        registry: Registry,
+    ) -> Result<Instance, CompileError> {
+        let contract_of = domain
+            .contracts
+            .iter()
+            .map(|c| {
+                registry
+                    .contract_for(c.sig)
+                    .ok_or_else(|| CompileError::MissingProvider {
+                        kind: "contract",
+                        name: c.sig.name.to_string(),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let sampler_of = domain
+            .samplers
+            .iter()
+            .map(|s| {
+                registry
+                    .sampler_for(s.sig)
+                    .ok_or_else(|| CompileError::MissingProvider {
+                        kind: "sampler",
+                        name: s.sig.name.to_string(),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let types = &domain.types;
+        let objects_of = |ty: &c3c_model::types::Ty| -> Vec<ObjectId> {
+            (0..problem.objects.len())
+                .filter(|o| types.ty_within(&problem.objects[*o].1, ty))
+                .collect()
+        };
+        // Variables.
+        let mut vars = vec![];
+        let mut var_index = HashMap::new();
+        for (vi, v) in domain.variables.iter().enumerate() {
+            let choices: Vec<Vec<Value>> = v
+                .params
+                .iter()
+                .map(|t| objects_of(t).into_iter().map(Value::Obj).collect())
+                .collect();
+            for combo in product(&choices) {
+                let args: Vec<ObjectId> = combo.iter().filter_map(Value::as_obj).collect();
+                let names: Vec<&str> = args
+                    .iter()
+                    .map(|o| problem.objects[*o].0.as_str())
+                    .collect();
+                let label = if names.is_empty() {
+                    format!("({})", v.name)
+                } else {
+                    format!("({} {})", v.name, names.join(" "))
+                };
+                var_index.insert((vi, args.clone()), vars.len());
+                vars.push(GroundVar {
+                    var: vi,
+                    args,
+                    label,
+                });
+            }
+        }
+        let nobj = problem.objects.len();
+        let mut pose_var = vec![None; nobj];
+        let mut support_var = vec![None; nobj];
+        let mut holding_var = None;
+        for (g, gv) in vars.iter().enumerate() {
+            match domain.variables[gv.var].world {
+                Some(WorldRole::Pose) => pose_var[gv.args[0]] = Some(g),
+                Some(WorldRole::Support) => support_var[gv.args[0]] = Some(g),
+                Some(WorldRole::Holding) => holding_var = Some(g),
+                None => {}
+            }
+        }
+        // Initial state: the world, then `:init`.
+        let w = &problem.world;
+        let mut init = vec![Value::Unset; vars.len()];
+        for o in 0..nobj {
+            let (pose, on) = match w.object_kind(o) {
+                Some(ObjectKind::Robot) => (Some(w.robot.pose), Some(w.robot.on)),
+                Some(ObjectKind::Body(b)) => (Some(w.bodies[b].pose), w.bodies[b].on),
+                _ => (None, None),
+            };
+            if let (Some(g), Some(p)) = (pose_var[o], pose) {
+                init[g] = Value::Pose(p);
+            }
+            if let (Some(g), Some(s)) = (support_var[o], on) {
+                init[g] = Value::Obj(w.object_of_body(s));
+            }
+        }
+        if let Some(g) = holding_var {
+            init[g] = match w.robot.holding {
+                Some(h) => Value::Obj(w.object_of_body(h)),
+                None => Value::None,
+            };
+        }
+        let mut inst = Instance {
+            registry,
+            contract_of,
+            sampler_of,
+            domain,
+            problem,
+            vars,
+            var_index,
+            actions: vec![],
+            pruned: vec![],
+            init: State(init),
+            pose_var,
+            support_var,
+            holding_var,
+        };
+        let init_values: Vec<(usize, Value)> = inst
+            .problem
+            .init
+            .iter()
+            .filter_map(|iv| {
+                let g = *inst.var_index.get(&(iv.var, iv.args.clone()))?;
+                let v = inst.eval(&iv.value, &[], &inst.init)?;
+                Some((g, v))
+            })
+            .collect();
+        for (g, v) in init_values {
+            inst.init.0[g] = v;
+        }
+        inst.ground_actions();
+        Ok(inst)
+    }
+
+    fn ground_actions(&mut self) {
+        let types = &self.domain.types;
+        let mut actions = vec![];
+        let mut pruned = vec![];
+        // Grounded in the order of action names, so that declaration order does not change the
+        // order successors are generated in (and so the plan).
+        let mut order: Vec<usize> = (0..self.domain.actions.len()).collect();
+        order.sort_by(|a, b| {
+            self.domain.actions[*a]
+                .name
+                .cmp(&self.domain.actions[*b].name)
+        });
+        for ai in order {
+            let a = &self.domain.actions[ai];
+            let choices: Vec<Vec<Value>> = a
+                .params
+                .iter()
+                .map(|p| {
+                    if p.continuous {
+                        vec![Value::Unset]
+                    } else {
+                        (0..self.problem.objects.len())
+                            .filter(|o| types.ty_within(&self.problem.objects[*o].1, &p.ty))
+                            .map(Value::Obj)
+                            .collect()
+                    }
+                })
+                .collect();
+            for binding in product(&choices) {
+                let label = self.action_label(a, &binding);
+                match self.ground_one(a, &binding) {
+                    Ok((pre, dynamic)) => actions.push(GroundAction {
+                        action: ai,
+                        binding,
+                        label,
+                        pre,
+                        dynamic,
+                    }),
+                    Err(reason) => pruned.push(Pruned {
+                        action: ai,
+                        binding: binding.clone(),
+                        label,
+                        reason,
+                    }),
+                }
+            }
+        }
+        self.actions = actions;
+        self.pruned = pruned;
+    }
+
+    pub fn action_label(&self, a: &Action, binding: &[Value]) -> String {
+        let args: Vec<String> = a
+            .params
+            .iter()
+            .zip(binding)
+            .filter(|(p, _)| !p.continuous)
+            .map(|(_, v)| match v {
+                Value::Obj(o) => self.problem.objects[*o].0.clone(),
+                _ => "?".into(),
+            })
+            .collect();
+        format!("{}({})", a.name, args.join(", "))
+    }
+
+    /// Splits the requirement of one grounding into relaxed preconditions and conditions left
+    /// for the search, or explains why the grounding can never apply.
+    fn ground_one(&self, a: &Action, binding: &[Value]) -> Result<SplitRequirement, String> {
+        let mut pre = vec![];
+        let mut dynamic = vec![];
+        for (ci, c) in a.requirement.iter().enumerate() {
+            match &c.cond {
+                Cond::Eq(x, y) | Cond::Neq(x, y) => {
+                    let eq = matches!(c.cond, Cond::Eq(..));
+                    let sx = self.static_value(x, binding);
+                    let sy = self.static_value(y, binding);
+                    if let (Some(vx), Some(vy)) = (sx, sy) {
+                        if same(&vx, &vy) != eq {
+                            return Err(format!("`{}` is false", self.cond_text(&c.cond, binding)));
+                        }
+                        continue;
+                    }
+                    if eq {
+                        if let Some(atom) = self
+                            .atom_of(x, y, binding)
+                            .or_else(|| self.atom_of(y, x, binding))
+                        {
+                            pre.push(atom);
+                        }
+                    }
+                    dynamic.push(ci);
+                }
+                Cond::Contract(k, args) => {
+                    let vals: Vec<Option<Value>> =
+                        args.iter().map(|t| self.static_value(t, binding)).collect();
+                    if let Some(reason) =
+                        self.contract_of[*k].impossible(&vals, &self.problem.world)
+                    {
+                        return Err(format!(
+                            "`{}` can never hold: {reason}",
+                            self.domain.contracts[*k].name
+                        ));
+                    }
+                    dynamic.push(ci);
+                }
+            }
+        }
+        Ok((pre, dynamic))
+    }
+
+    fn atom_of(&self, var: &Term, value: &Term, binding: &[Value]) -> Option<(usize, Value)> {
+        let Term::Var(v, args) = var else { return None };
+        let objs: Option<Vec<ObjectId>> = args
+            .iter()
+            .map(|t| self.static_value(t, binding).and_then(|x| x.as_obj()))
+            .collect();
+        let g = *self.var_index.get(&(*v, objs?))?;
+        let val = self.static_value(value, binding)?;
+        val.is_discrete().then_some((g, val))
+    }
+
+    /// The value of a term that does not depend on the state, if it has one.
+    pub fn static_value(&self, t: &Term, binding: &[Value]) -> Option<Value> {
+        match t {
+            Term::Var(..) => None,
+            Term::Param(i) => binding.get(*i).copied().filter(|v| *v != Value::Unset),
+            _ => {
+                let mut pure = true;
+                t.visit_vars(&mut |_, _| pure = false);
+                if !pure {
+                    return None;
+                }
+                self.eval(t, binding, &State(vec![]))
+            }
+        }
+    }
+
+    /// Evaluates a term under a parameter binding in a state.
+    pub fn eval(&self, t: &Term, env: &[Value], s: &State) -> Option<Value> {
+        let w = &self.problem.world;
+        match t {
+            Term::Param(i) => env.get(*i).copied().filter(|v| *v != Value::Unset),
+            Term::Object(o) => Some(Value::Obj(*o)),
+            Term::None => Some(Value::None),
+            Term::Number(n) => Some(Value::Real(*n)),
+            Term::Pose(p) => Some(Value::Pose(*p)),
+            Term::Var(v, args) => {
+                let objs: Option<Vec<ObjectId>> = args
+                    .iter()
+                    .map(|a| self.eval(a, env, s).and_then(|x| x.as_obj()))
+                    .collect();
+                let g = *self.var_index.get(&(*v, objs?))?;
+                s.0.get(g).copied()
+            }
+            Term::Func(f, args) => {
+                let vals: Option<Vec<Value>> = args.iter().map(|a| self.eval(a, env, s)).collect();
+                let vals = vals?;
+                let pose = |i: usize| vals.get(i).and_then(Value::as_pose);
+                let real = |i: usize| vals.get(i).and_then(Value::as_real);
+                Some(match f {
+                    Function::Compose => Value::Pose(pose(0)?.compose(&pose(1)?)),
+                    Function::Relative => Value::Pose(pose(0)?.relative(&pose(1)?)),
+                    Function::Inverse => Value::Pose(pose(0)?.inverse()),
+                    Function::MaxJumpHeight => Value::Real(w.robot.max_jump_height),
+                    Function::MaxJumpDistance => Value::Real(w.robot.max_jump_distance),
+                    Function::Radius => Value::Real(w.robot.radius),
+                    Function::Z => match w.object_kind(vals[0].as_obj()?)? {
+                        ObjectKind::Body(b) => Value::Real(w.bodies[b].z),
+                        _ => return None,
+                    },
+                    Function::Add => Value::Real(real(0)? + real(1)?),
+                    Function::Sub => Value::Real(real(0)? - real(1)?),
+                    Function::Mul => Value::Real(real(0)? * real(1)?),
+                    Function::Div => {
+                        let d = real(1)?;
+                        if d == 0.0 {
+                            return None;
+                        }
+                        Value::Real(real(0)? / d)
+                    }
+                })
+            }
+        }
+    }
+
+    /// The geometric configuration of a state: world-bound variables, falling back to the
+    /// world's initial placement for bodies no variable describes.
+    pub fn config(&self, s: &State) -> Config {
+        let w = &self.problem.world;
+        let body_of = |v: Value| -> Option<usize> {
+            match w.object_kind(v.as_obj()?)? {
+                ObjectKind::Body(b) => Some(b),
+                _ => None,
+            }
+        };
+        let get = |g: Option<usize>| g.and_then(|g| s.0.get(g).copied());
+        let robot = get(self.pose_var[0])
+            .and_then(|v| v.as_pose())
+            .unwrap_or(w.robot.pose);
+        let robot_on = get(self.support_var[0])
+            .and_then(body_of)
+            .unwrap_or(w.robot.on);
+        let holding = match self.holding_var {
+            Some(g) => s.0.get(g).copied().and_then(body_of),
+            None => w.robot.holding,
+        };
+        let mut poses = vec![];
+        let mut on = vec![];
+        for (b, body) in w.bodies.iter().enumerate() {
+            let o = w.object_of_body(b);
+            let movable = body.role == Role::Movable;
+            poses.push(if movable {
+                get(self.pose_var[o])
+                    .and_then(|v| v.as_pose())
+                    .unwrap_or(body.pose)
+            } else {
+                body.pose
+            });
+            on.push(if movable {
+                get(self.support_var[o]).and_then(body_of).or(body.on)
+            } else {
+                body.on
+            });
+        }
+        Config {
+            robot,
+            robot_on,
+            holding,
+            poses,
+            on,
+        }
+    }
+
+    /// A readable rendering of a condition under a binding, for messages.
+    pub fn cond_text(&self, c: &Cond, binding: &[Value]) -> String {
+        match c {
+            Cond::Eq(a, b) => format!(
+                "(= {} {})",
+                self.term_text(a, binding),
+                self.term_text(b, binding)
+            ),
+            Cond::Neq(a, b) => format!(
+                "(not (= {} {}))",
+                self.term_text(a, binding),
+                self.term_text(b, binding)
+            ),
+            Cond::Contract(k, args) => {
+                let a: Vec<String> = args.iter().map(|t| self.term_text(t, binding)).collect();
+                format!("({} {})", self.domain.contracts[*k].name, a.join(" "))
+            }
+        }
+    }
+
+    pub fn term_text(&self, t: &Term, binding: &[Value]) -> String {
+        match t {
+            Term::Param(i) => match binding.get(*i) {
+                Some(Value::Obj(o)) => self.problem.objects[*o].0.clone(),
+                _ => format!("?{}", "p"),
+            },
+            Term::Object(o) => self.problem.objects[*o].0.clone(),
+            Term::None => "none".into(),
+            Term::Number(n) => format!("{n}"),
+            Term::Pose(p) => format!("({} {} {})", p.x, p.y, p.theta),
+            Term::Var(v, args) => {
+                let a: Vec<String> = args.iter().map(|x| self.term_text(x, binding)).collect();
+                format!("({} {})", self.domain.variables[*v].name, a.join(" "))
+            }
+            Term::Func(f, args) => {
+                let a: Vec<String> = args.iter().map(|x| self.term_text(x, binding)).collect();
+                format!("({} {})", f.name(), a.join(" "))
+            }
+        }
+    }
+
+    pub fn value_text(&self, v: &Value) -> String {
+        match v {
+            Value::Unset => "unset".into(),
+            Value::None => "none".into(),
+            Value::Obj(o) => self.problem.objects[*o].0.clone(),
+            Value::Pose(p) => format!("({:.3} {:.3} {:.3})", p.x, p.y, p.theta),
+            Value::Real(r) => format!("{r:.3}"),
+        }
+    }
+
+    /// The goal conditions.
+    pub fn goal(&self) -> &[CondAt] {
+        &self.problem.goal
+    }
+}
+
+/// Relaxed preconditions (variable, value) and the indices of the conditions left for search.
+type SplitRequirement = (Vec<(usize, Value)>, Vec<usize>);
+
+/// Equality of values as the state compares them.
+pub fn same(a: &Value, b: &Value) -> bool {
+    State(vec![*a]) == State(vec![*b])
+}

@@ -1,0 +1,258 @@
+//! The sampling engine: seeded candidate streams per key, companion streams, and the generic
+//! certificate check.
+//!
+//! Samples are drawn per body (or per pair of bodies) independently, as the paper's Theorem 1
+//! allows, in the frame of the body they are attached to (a support, a grasped object), so the
+//! same samples serve every configuration of the other bodies. Each key (sampler, stream,
+//! inputs, context) owns a seeded generator: the i-th sample of a key is the same whatever
+//! order the search asks in.
+//!
+//! Invariant: every sample returned satisfies, in the configuration it was asked in, exactly
+//! the facts its provider's signature certifies: the engine evaluates each of them with its
+//! contract provider, so a certificate is never a promise the code does not check.
+
+use super::context::ContractContext;
+use super::provider::{Draw, Registry, Sampler};
+use super::{Config, Value};
+use c3c_geometry::Pose;
+use c3c_model::signature::Slot;
+use c3c_model::world::World;
+use rand::rngs::ChaCha8Rng;
+use rand::SeedableRng;
+use serde::Serialize;
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{Hash, Hasher};
+
+/// Attempts per requested sample before a key is declared exhausted for that count.
+pub const ATTEMPTS_PER_SAMPLE: usize = 30;
+
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct SamplerCount {
+    /// Times the search asked the sampler for samples.
+    pub calls: u64,
+    /// Calls that returned at least one sample.
+    pub successes: u64,
+    /// Candidates drawn.
+    pub drawn: u64,
+    /// Samples returned (after the certified facts were checked).
+    pub returned: u64,
+}
+
+#[derive(Hash, PartialEq, Eq, Clone, Debug)]
+struct Key {
+    /// The domain sampler's name, not its index, so that declaration order does not change
+    /// samples.
+    sampler: String,
+    /// Which stream: 0 for the sampler's own, a companion's variant otherwise.
+    variant: u8,
+    inputs: Vec<i64>,
+    /// Configuration the samples depend on (empty for samples in a body frame).
+    context: Vec<i64>,
+}
+
+struct Stream {
+    rng: ChaCha8Rng,
+    /// Candidates in the stream's frame, one value per output.
+    candidates: Vec<Vec<Value>>,
+    attempts: usize,
+}
+
+/// One sample: a value per output of the sampler, in the world frame.
+pub type Sample = Vec<Value>;
+
+/// The sample streams of one planning run.
+pub struct Samplers<'w> {
+    world: &'w World,
+    registry: Registry,
+    seed: u64,
+    streams: RefCell<HashMap<Key, Stream>>,
+    drawn_total: std::cell::Cell<u64>,
+    limit: Option<u64>,
+    pub stats: RefCell<BTreeMap<String, SamplerCount>>,
+}
+
+/// FNV-1a: a fixed hash, so that `--seed` gives the same samples on every build (the
+/// standard library's hasher may change between Rust versions).
+struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fnv1a {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= u64::from(*b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+fn q(x: f64) -> i64 {
+    (x * 1e9).round() as i64
+}
+
+fn value_key(v: &Value) -> i64 {
+    match v {
+        Value::Obj(o) => *o as i64,
+        Value::Real(r) => q(*r),
+        Value::None => -1,
+        _ => -2,
+    }
+}
+
+/// A candidate stored in `frame`, in the world frame.
+fn in_world(frame: &Pose, c: &[Value]) -> Sample {
+    c.iter()
+        .map(|v| match v {
+            Value::Pose(p) => Value::Pose(frame.compose(p)),
+            other => *other,
+        })
+        .collect()
+}
+
+impl<'w> Samplers<'w> {
+    pub fn new(world: &'w World, registry: Registry, seed: u64) -> Samplers<'w> {
+        Samplers {
+            world,
+            registry,
+            seed,
+            streams: RefCell::new(HashMap::new()),
+            drawn_total: std::cell::Cell::new(0),
+            limit: None,
+            stats: RefCell::new(BTreeMap::new()),
+        }
+    }
+
+    /// Up to `n` samples of the domain sampler `name` (bound to `sampler`) for these inputs per
+    /// stream (its own, then each companion's), in the world frame of configuration `cfg`,
+    /// each satisfying every fact the provider certifies.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample(
+        &self,
+        name: &str,
+        sampler: &dyn Sampler,
+        inputs: &[Value],
+        cfg: &Config,
+        n: usize,
+        cx: &ContractContext,
+    ) -> Vec<Sample> {
+        let (mut candidates, mut drawn) = self.stream(name, 0, sampler, inputs, cfg, n);
+        for c in sampler.companions(self.world, inputs, cfg) {
+            let (more, d) = self.stream(name, c.variant, c.sampler, &c.inputs, cfg, n);
+            candidates.extend(more);
+            drawn += d;
+        }
+        let out: Vec<Sample> = candidates
+            .into_iter()
+            .filter(|c| self.certified(sampler, inputs, c, cfg, cx))
+            .collect();
+        let mut stats = self.stats.borrow_mut();
+        let s = stats.entry(name.to_string()).or_default();
+        s.calls += 1;
+        s.successes += u64::from(!out.is_empty());
+        s.drawn += drawn;
+        s.returned += out.len() as u64;
+        out
+    }
+
+    /// Whether a candidate satisfies every fact the sampler's signature certifies (a fact whose
+    /// contract or slot is missing fails: the check never passes by default).
+    fn certified(
+        &self,
+        sampler: &dyn Sampler,
+        inputs: &[Value],
+        outputs: &[Value],
+        cfg: &Config,
+        cx: &ContractContext,
+    ) -> bool {
+        sampler.signature().certifies.iter().all(|fact| {
+            let Some(contract) = self.registry.contract_for(fact.contract) else {
+                return false;
+            };
+            let args: Option<Vec<Value>> = fact
+                .args
+                .iter()
+                .map(|slot| match slot {
+                    Slot::In(i) => inputs.get(*i).copied(),
+                    Slot::Out(j) => outputs.get(*j).copied(),
+                })
+                .collect();
+            args.is_some_and(|a| cx.check(contract, &a, cfg))
+        })
+    }
+
+    /// The first `n` candidates of one stream, in the world frame, and how many were drawn now.
+    fn stream(
+        &self,
+        name: &str,
+        variant: u8,
+        sampler: &dyn Sampler,
+        inputs: &[Value],
+        cfg: &Config,
+        n: usize,
+    ) -> (Vec<Sample>, u64) {
+        let Some(frame) = sampler.frame(self.world, inputs, cfg) else {
+            return (vec![], 0);
+        };
+        let key = Key {
+            sampler: name.to_string(),
+            variant,
+            inputs: inputs.iter().map(value_key).collect(),
+            context: frame.context,
+        };
+        let mut streams = self.streams.borrow_mut();
+        let stream = streams.entry(key.clone()).or_insert_with(|| {
+            let mut h = Fnv1a::default();
+            self.seed.hash(&mut h);
+            key.hash(&mut h);
+            Stream {
+                rng: ChaCha8Rng::seed_from_u64(h.finish()),
+                candidates: vec![],
+                attempts: 0,
+            }
+        });
+        let mut drawn = 0u64;
+        while stream.candidates.len() < n
+            && stream.attempts < n * ATTEMPTS_PER_SAMPLE
+            && self.limit.is_none_or(|l| self.drawn_total.get() < l)
+        {
+            let attempt = stream.attempts;
+            stream.attempts += 1;
+            drawn += 1;
+            self.drawn_total.set(self.drawn_total.get() + 1);
+            let draw = Draw {
+                rng: &mut stream.rng,
+                attempt,
+            };
+            if let Some(c) = sampler.candidate(self.world, inputs, cfg, draw) {
+                stream.candidates.push(c);
+            }
+        }
+        (
+            stream
+                .candidates
+                .iter()
+                .take(n)
+                .map(|c| in_world(&frame.pose, c))
+                .collect(),
+            drawn,
+        )
+    }
+
+    /// Total candidates drawn by every sampler.
+    pub fn total_drawn(&self) -> u64 {
+        self.drawn_total.get()
+    }
+
+    /// Stop drawing once `limit` candidates have been drawn in all (`--max-samples`).
+    pub fn set_limit(&mut self, limit: Option<u64>) {
+        self.limit = limit;
+    }
+}

@@ -1,0 +1,246 @@
+//! The step classifier: what kind of step a plan step is, read from what it changes in the
+//! configuration (robot pose, support, what it holds, body poses), never from its action's name,
+//! so that a domain's new actions are drawn, executed and checked without Rust code.
+//!
+//! One classifier for every consumer: `render` draws a step by its kind, the executive maps it to
+//! the gait layer's behaviours, and the validator may use it to say which steps a backend can
+//! execute ([`classify_step`] is pure and takes only the two configurations).
+//!
+//! The rules, in order (see `docs/execution.md`, "Steps to behaviours"):
+//! 1. what the robot holds changes: nothing held before and a body held after is a
+//!    **grasp**; a body held before and nothing after is a **release**; one body for another is
+//!    a conflict. A grasp or release must keep the support and move no body.
+//! 2. the support changes: a **jump** (holding nothing; a jump that carries a body is a conflict).
+//! 3. the held body moves: a **push** (the robot and the body move together).
+//! 4. a body the robot does not hold moves: a conflict.
+//! 5. the robot's pose changes, position or heading (a turn in place is a walk): a **walk**.
+//! 6. nothing changes: **idle**.
+//!
+//! A change is a difference above [`POSE_TOLERANCE`] in position or heading; the tolerance is far
+//! above the `1e-9` grid poses are written on (`c3c-plan/1`), so a plan read back from JSON
+//! classifies as the planner's own states do.
+
+use super::Config;
+use c3c_geometry::{normalize_angle, Pose};
+
+/// Position (metres) and heading (radians) differences up to this are "unchanged".
+pub const POSE_TOLERANCE: f64 = 1e-6;
+
+/// What a step asks of the robot. Bodies are indices into the world's bodies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepKind {
+    /// Nothing in the configuration changes.
+    Idle,
+    /// Only the robot's pose changes (on the same support, holding the same thing or nothing).
+    Walk { target: Pose },
+    /// The robot takes hold of `object` at the `contact` pose.
+    Grasp { object: usize, contact: Pose },
+    /// The robot lets go and ends at `target`.
+    Release { object: usize, target: Pose },
+    /// The robot's support changes to `to`; it lands at `landing`.
+    Jump { to: usize, landing: Pose },
+    /// The robot moves the body it holds; it ends at `target`.
+    Push { object: usize, target: Pose },
+}
+
+impl StepKind {
+    /// The kind's name, as `render` labels it and `docs/execution.md` lists it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StepKind::Idle => "idle",
+            StepKind::Walk { .. } => "walk",
+            StepKind::Grasp { .. } => "grasp",
+            StepKind::Release { .. } => "release",
+            StepKind::Jump { .. } => "jump",
+            StepKind::Push { .. } => "push",
+        }
+    }
+}
+
+/// A step that changes the configuration in a way no single kind of step does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum StepConflict {
+    #[error("the step grasps and changes support at once")]
+    GraspAndJump,
+    #[error("the step releases and changes support at once")]
+    ReleaseAndJump,
+    #[error("the step grasps or releases and moves body {body} at once")]
+    HandAndMove { body: usize },
+    #[error("the step swaps the held object")]
+    SwapHeld,
+    #[error("the step jumps while holding an object")]
+    JumpHolding,
+    #[error("the step moves body {body}, which the robot does not hold")]
+    MovesUnheld { body: usize },
+}
+
+/// Whether two poses differ by more than [`POSE_TOLERANCE`] in position or heading.
+pub fn pose_changed(a: &Pose, b: &Pose) -> bool {
+    a.distance_xy(b) > POSE_TOLERANCE || normalize_angle(a.theta - b.theta).abs() > POSE_TOLERANCE
+}
+
+/// The bodies whose pose changes between two configurations, in index order.
+pub fn moved_bodies(before: &Config, after: &Config) -> Vec<usize> {
+    before
+        .poses
+        .iter()
+        .zip(&after.poses)
+        .enumerate()
+        .filter(|(_, (a, b))| pose_changed(a, b))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// The kind of the step from `before` to `after` (the rules of the module documentation).
+pub fn classify_step(before: &Config, after: &Config) -> Result<StepKind, StepConflict> {
+    let jumps = before.robot_on != after.robot_on;
+    let moved = moved_bodies(before, after);
+    match (before.holding, after.holding) {
+        (None, Some(object)) => {
+            if jumps {
+                return Err(StepConflict::GraspAndJump);
+            }
+            if let Some(&body) = moved.first() {
+                return Err(StepConflict::HandAndMove { body });
+            }
+            return Ok(StepKind::Grasp {
+                object,
+                contact: after.robot,
+            });
+        }
+        (Some(object), None) => {
+            if jumps {
+                return Err(StepConflict::ReleaseAndJump);
+            }
+            if let Some(&body) = moved.first() {
+                return Err(StepConflict::HandAndMove { body });
+            }
+            return Ok(StepKind::Release {
+                object,
+                target: after.robot,
+            });
+        }
+        (Some(a), Some(b)) if a != b => return Err(StepConflict::SwapHeld),
+        _ => {}
+    }
+    if jumps {
+        if before.holding.is_some() {
+            return Err(StepConflict::JumpHolding);
+        }
+        if let Some(&body) = moved.first() {
+            return Err(StepConflict::MovesUnheld { body });
+        }
+        return Ok(StepKind::Jump {
+            to: after.robot_on,
+            landing: after.robot,
+        });
+    }
+    if let Some(&body) = moved.iter().find(|b| Some(**b) != after.holding) {
+        return Err(StepConflict::MovesUnheld { body });
+    }
+    if let (Some(object), false) = (after.holding, moved.is_empty()) {
+        return Ok(StepKind::Push {
+            object,
+            target: after.robot,
+        });
+    }
+    Ok(if pose_changed(&before.robot, &after.robot) {
+        StepKind::Walk {
+            target: after.robot,
+        }
+    } else {
+        StepKind::Idle
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cfg() -> Config {
+        Config {
+            robot: Pose::new(0.0, 0.0, 0.0),
+            robot_on: 0,
+            holding: None,
+            poses: vec![Pose::new(0.0, 0.0, 0.0), Pose::new(2.0, 0.0, 0.0)],
+            on: vec![None, Some(0)],
+        }
+    }
+
+    #[test]
+    fn each_kind_is_read_from_what_changes() {
+        let a = cfg();
+        assert_eq!(classify_step(&a, &a), Ok(StepKind::Idle));
+        let mut walk = a.clone();
+        walk.robot = Pose::new(1.0, 0.0, 0.0);
+        assert_eq!(
+            classify_step(&a, &walk),
+            Ok(StepKind::Walk { target: walk.robot })
+        );
+        let mut grasp = walk.clone();
+        grasp.holding = Some(1);
+        assert!(matches!(
+            classify_step(&walk, &grasp),
+            Ok(StepKind::Grasp { object: 1, .. })
+        ));
+        let mut push = grasp.clone();
+        push.robot = Pose::new(2.0, 0.0, 0.0);
+        push.poses[1] = Pose::new(3.0, 0.0, 0.0);
+        assert!(matches!(
+            classify_step(&grasp, &push),
+            Ok(StepKind::Push { object: 1, .. })
+        ));
+        let mut release = push.clone();
+        release.holding = None;
+        release.robot = Pose::new(1.7, 0.0, 0.0);
+        assert!(matches!(
+            classify_step(&push, &release),
+            Ok(StepKind::Release { object: 1, .. })
+        ));
+        let mut jump = a.clone();
+        jump.robot_on = 1;
+        assert!(matches!(
+            classify_step(&a, &jump),
+            Ok(StepKind::Jump { to: 1, .. })
+        ));
+    }
+
+    /// The classifiers render and the executive had disagreed on these; the answer now is one.
+    #[test]
+    fn the_former_disagreements_have_one_answer() {
+        let a = cfg();
+        // A turn in place: render said "other" (position only), the executive "walk".
+        let mut turn = a.clone();
+        turn.robot.theta = 1.0;
+        assert!(matches!(
+            classify_step(&a, &turn),
+            Ok(StepKind::Walk { .. })
+        ));
+        // A body moved by a robot that holds nothing: render drew a push, the executive refused.
+        let mut unheld = a.clone();
+        unheld.poses[1].x += 0.5;
+        assert_eq!(
+            classify_step(&a, &unheld),
+            Err(StepConflict::MovesUnheld { body: 1 })
+        );
+        // A grasp that moves the body: render drew a push, the executive a grasp (and left the
+        // body where it was).
+        let mut grab = unheld.clone();
+        grab.holding = Some(1);
+        assert_eq!(
+            classify_step(&a, &grab),
+            Err(StepConflict::HandAndMove { body: 1 })
+        );
+        // A jump carrying a body: render drew a jump, the executive refused.
+        let mut held = a.clone();
+        held.holding = Some(1);
+        let mut carry = held.clone();
+        carry.robot_on = 1;
+        assert_eq!(classify_step(&held, &carry), Err(StepConflict::JumpHolding));
+        // Moves below the tolerance (the plan format's rounding) are no change, for both.
+        let mut tiny = a.clone();
+        tiny.robot.x += 1e-8;
+        tiny.poses[1].x += 1e-8;
+        assert_eq!(classify_step(&a, &tiny), Ok(StepKind::Idle));
+    }
+}

@@ -1,0 +1,10 @@
+//! Tools of c3c: scenario generators, rendering, plots and benchmarks.
+
+pub mod bench;
+pub mod bench_exec;
+pub mod plots;
+pub mod render;
+pub mod scenarios;
+
+/// The shipped Minitaur domain, for generators and benchmarks that need it without a file.
+pub const MINITAUR_DOMAIN: &str = include_str!("../../../domains/minitaur.c3");

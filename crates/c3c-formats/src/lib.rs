@@ -75,7 +75,7 @@ mod tests {
     /// The committed schemas are the ones the types generate (`UPDATE_SCHEMAS=1` rewrites them).
     #[test]
     fn committed_schemas_are_current() {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/schemas");
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/schemas");
         let update = std::env::var_os("UPDATE_SCHEMAS").is_some();
         let mut stale = vec![];
         for f in schemas() {
@@ -89,7 +89,7 @@ mod tests {
         }
         assert!(
             stale.is_empty(),
-            "stale JSON Schemas (regenerate with `UPDATE_SCHEMAS=1 cargo test --lib formats`): {stale:?}"
+            "stale JSON Schemas (regenerate with `UPDATE_SCHEMAS=1 cargo test -p c3c-formats`): {stale:?}"
         );
     }
 

@@ -4,7 +4,7 @@
 //! through the [`c3c_task::Contract`] and [`c3c_task::Sampler`] traits.
 //!
 //! Invariant: a provider name appears in Rust only in its provider's file (its signature);
-//! adding a provider is one new file in `src/contracts/` or `src/samplers/` and one line
+//! adding a provider is one new file in `crates/c3c-providers/src/contracts/` or `crates/c3c-providers/src/samplers/` and one line
 //! here. `docs/language.md` section 9 is generated from the signatures
 //! ([`providers_markdown`]; a test keeps the committed text current).
 
@@ -161,12 +161,12 @@ mod tests {
     /// `docs/language.md` section 9 holds the generated tables; `UPDATE_DOCS=1` rewrites them.
     #[test]
     fn language_doc_provider_tables_are_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/language.md");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/language.md");
         let mut text = std::fs::read_to_string(path).expect("docs/language.md is readable");
         let mut stale = vec![];
         for (name, generated) in generated_docs() {
             let begin = format!(
-                "<!-- BEGIN GENERATED {name}: UPDATE_DOCS=1 cargo test --lib builtins -->\n"
+                "<!-- BEGIN GENERATED {name}: UPDATE_DOCS=1 cargo test -p c3c-providers builtins -->\n"
             );
             let end = format!("<!-- END GENERATED {name} -->");
             let (Some(b), Some(e)) = (text.find(&begin), text.find(&end)) else {
@@ -183,7 +183,7 @@ mod tests {
                 std::fs::write(path, text).expect("docs/language.md is writable");
             } else {
                 panic!(
-                    "docs/language.md is out of date ({}): run `UPDATE_DOCS=1 cargo test --lib builtins`",
+                    "docs/language.md is out of date ({}): run `UPDATE_DOCS=1 cargo test -p c3c-providers builtins`",
                     stale.join(", ")
                 );
             }

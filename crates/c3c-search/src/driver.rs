@@ -476,7 +476,7 @@ mod tests {
     use serde::Serialize;
 
     fn toy() -> Loaded {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/toy.c3");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../problems/toy.c3");
         let text = std::fs::read_to_string(path).expect("problems/toy.c3 is readable");
         load_text(
             (

@@ -475,7 +475,8 @@ mod tests {
 
     #[test]
     fn pest_parser_agrees_with_the_oracle_on_the_repository_files() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        // The repository root, two levels above this crate.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         let mut files = vec![];
         for dir in ["domains", "problems"] {
             for e in std::fs::read_dir(root.join(dir))

@@ -46,6 +46,8 @@ pub fn schemas() -> Vec<SchemaFile> {
         schema_of::<plan::Plan>(),
         schema_of::<diagnostics::Diagnostics>(),
         schema_of::<bench::Bench>(),
+        schema_of::<run::RunTrace>(),
+        schema_of::<unknown::UnknownFile>(),
     ]
 }
 

@@ -7,6 +7,8 @@
 //! robot's way) are written as `null`, as JSON has no infinity, and read back as infinity.
 
 use crate::unknown::UnknownObstacle;
+use crate::Format;
+use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::collections::BTreeMap;
 
@@ -14,9 +16,11 @@ use std::collections::BTreeMap;
 pub const FORMAT: &str = "c3c-run/1";
 
 /// A `c3c-run/1` document.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RunTrace {
+    /// Always `"c3c-run/1"`.
+    #[serde(deserialize_with = "crate::check_format::<_, RunTrace>")]
+    #[schemars(extend("const" = "c3c-run/1"))]
     pub format: String,
     pub plans: Vec<PlanRecord>,
     pub events: Vec<Event>,
@@ -29,8 +33,7 @@ pub struct RunTrace {
 }
 
 /// One plan of the run (the first, or a replan).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanRecord {
     pub time: f64,
     pub reason: String,
@@ -45,8 +48,7 @@ pub struct PlanRecord {
 }
 
 /// Something that happened, at simulated time `t`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Event {
     pub t: f64,
     pub kind: String,
@@ -54,8 +56,7 @@ pub struct Event {
 }
 
 /// A sensed obstacle, as the robot's map holds it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SensedObstacle {
     pub x: f64,
     pub y: f64,
@@ -63,19 +64,24 @@ pub struct SensedObstacle {
 }
 
 /// How the run ended, and its figures.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RunOutcome {
     pub reached_goal: bool,
     pub collisions: usize,
     pub replans: usize,
     /// Contract breaks detected by the monitor (each led to a replan or the end).
     pub contract_breaks: usize,
+    /// `null` when nothing was ever in range (infinite clearance).
     #[serde(deserialize_with = "null_as_infinity")]
+    #[schemars(with = "Option<f64>")]
     pub min_clearance: f64,
+    /// `null` when nothing was ever in range (infinite clearance).
     #[serde(deserialize_with = "null_as_infinity")]
+    #[schemars(with = "Option<f64>")]
     pub min_clearance_known: f64,
+    /// `null` when nothing was ever in range (infinite clearance).
     #[serde(deserialize_with = "null_as_infinity")]
+    #[schemars(with = "Option<f64>")]
     pub min_clearance_unknown: f64,
     pub sim_time_s: f64,
     pub distance: f64,
@@ -98,8 +104,7 @@ pub struct RunOutcome {
 }
 
 /// The run's settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RunInfo {
     pub domain: String,
     pub problem: String,
@@ -117,8 +122,7 @@ pub struct RunInfo {
 }
 
 /// The range sensor's settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SensorInfo {
     pub rays: usize,
     pub range: f64,
@@ -126,7 +130,7 @@ pub struct SensorInfo {
 }
 
 /// The gait layer's behaviours (the paper's section 6, after Topping et al. 2019).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Behaviour {
     Stand,
@@ -153,8 +157,7 @@ impl Behaviour {
 }
 
 /// One recorded moment of a run: the robot's pose, command, behaviour and support (by name).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Sample {
     pub t: f64,
     pub x: f64,
@@ -240,4 +243,8 @@ mod tests {
         assert!(text.contains("\"push-walk\""));
         assert_eq!(RunTrace::from_json(&text), Ok(t));
     }
+}
+
+impl Format for RunTrace {
+    const FORMAT: &'static str = FORMAT;
 }

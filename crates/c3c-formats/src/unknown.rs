@@ -8,15 +8,20 @@
 //! Every obstacle is an object with exactly these fields (`on` optional); an obstacle written
 //! any other way (an array `[x, y, radius]`, say) is rejected.
 
+use crate::Format;
+use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// The format tag.
 pub const FORMAT: &str = "c3c-unknown/1";
 
 /// A `c3c-unknown/1` document.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UnknownFile {
+    /// Always `"c3c-unknown/1"`.
+    #[schemars(extend("const" = "c3c-unknown/1"))]
     pub format: String,
     pub obstacles: Vec<UnknownObstacle>,
 }
@@ -36,7 +41,7 @@ pub struct UnknownObstacle {
 /// The fields of an obstacle object; read only from a JSON object (serde's derived
 /// `Deserialize` of a struct also takes a sequence of the fields in order, which this format
 /// does not allow).
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct ObstacleFields {
     x: f64,
@@ -116,5 +121,19 @@ mod tests {
         assert!(UnknownFile::from_json(text)
             .unwrap_err()
             .contains("c3c-unknown/2"));
+    }
+}
+
+impl Format for UnknownFile {
+    const FORMAT: &'static str = FORMAT;
+}
+
+/// An obstacle's schema is that of the object it is read from.
+impl JsonSchema for UnknownObstacle {
+    fn schema_name() -> Cow<'static, str> {
+        "UnknownObstacle".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        ObstacleFields::json_schema(generator)
     }
 }

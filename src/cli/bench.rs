@@ -263,22 +263,26 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
             lib::doorways_config(a.doorways.as_ref(), a.objects.as_ref(), &(&a.common).into())
         }
         Sweep::Unknown(a) => {
-            return c3c::bench_exec::unknown_main(&c3c::bench_exec::UnknownArgs {
-                seeds: a.seeds,
-                contracts: a.contracts.map(Into::into),
-                timeout: a.timeout,
-                jobs: a.jobs,
-                out: a.out.clone(),
-                quiet: a.quiet,
-            })
+            return exec_report(c3c::bench_exec::unknown_main(
+                &c3c::bench_exec::UnknownArgs {
+                    seeds: a.seeds,
+                    contracts: a.contracts.map(Into::into),
+                    timeout: a.timeout,
+                    jobs: a.jobs,
+                    out: a.out.clone(),
+                    quiet: a.quiet,
+                },
+            ))
         }
         Sweep::Reactive(a) => {
-            return c3c::bench_exec::reactive_main(&c3c::bench_exec::ReactiveArgs {
-                steps: a.steps,
-                obstacles: a.obstacles,
-                unknown: a.unknown,
-                seed: a.seed,
-            })
+            return exec_report(c3c::bench_exec::reactive_main(
+                &c3c::bench_exec::ReactiveArgs {
+                    steps: a.steps,
+                    obstacles: a.obstacles,
+                    unknown: a.unknown,
+                    seed: a.seed,
+                },
+            ))
         }
     };
     let cfg = match cfg {
@@ -302,6 +306,24 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
         Err(e) => {
             eprintln!("error: {e}");
             usage_error()
+        }
+    }
+}
+
+/// Prints what an execution benchmark returned, with its exit code.
+fn exec_report(r: Result<String, c3c::bench_exec::BenchError>) -> ExitCode {
+    match r {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e @ c3c::bench_exec::BenchError::Usage(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(e @ c3c::bench_exec::BenchError::Internal(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
         }
     }
 }

@@ -36,7 +36,12 @@ pub fn run(a: Args) -> ExitCode {
         Ok(inst) => inst,
         Err(code) => return code,
     };
-    let plan = match a.plan.as_deref().map(c3c::render::read_plan).transpose() {
+    let plan = a.plan.as_deref().map(|path| {
+        std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read plan `{}`: {e}", path.display()))
+            .and_then(|text| c3c::render::read_plan(&path.display().to_string(), &text))
+    });
+    let plan = match plan.transpose() {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");

@@ -193,6 +193,10 @@ impl RunTrace {
     }
 }
 
+impl Format for RunTrace {
+    const FORMAT: &'static str = FORMAT;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -243,8 +247,4 @@ mod tests {
         assert!(text.contains("\"push-walk\""));
         assert_eq!(RunTrace::from_json(&text), Ok(t));
     }
-}
-
-impl Format for RunTrace {
-    const FORMAT: &'static str = FORMAT;
 }

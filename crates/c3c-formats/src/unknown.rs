@@ -92,6 +92,20 @@ impl UnknownFile {
     }
 }
 
+impl Format for UnknownFile {
+    const FORMAT: &'static str = FORMAT;
+}
+
+/// An obstacle's schema is that of the object it is read from.
+impl JsonSchema for UnknownObstacle {
+    fn schema_name() -> Cow<'static, str> {
+        "UnknownObstacle".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        ObstacleFields::json_schema(generator)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,19 +135,5 @@ mod tests {
         assert!(UnknownFile::from_json(text)
             .unwrap_err()
             .contains("c3c-unknown/2"));
-    }
-}
-
-impl Format for UnknownFile {
-    const FORMAT: &'static str = FORMAT;
-}
-
-/// An obstacle's schema is that of the object it is read from.
-impl JsonSchema for UnknownObstacle {
-    fn schema_name() -> Cow<'static, str> {
-        "UnknownObstacle".into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        ObstacleFields::json_schema(generator)
     }
 }

@@ -24,7 +24,6 @@ use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
@@ -259,15 +258,28 @@ fn csv(runs: &[UnknownRun]) -> String {
     s
 }
 
-/// `c3c bench unknown`.
-pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
+/// Why an execution benchmark did not run: bad options or output (exit 2), or a bug (exit 3).
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error("{0}")]
+    Usage(String),
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// `c3c bench unknown`: runs the sweep, writes `runs.csv` and `summary.json` into `a.out`, and
+/// returns the summary table to print.
+pub fn unknown_main(a: &UnknownArgs) -> Result<String, BenchError> {
     if a.seeds == 0 || a.jobs == Some(0) || !(a.timeout.is_finite() && a.timeout > 0.0) {
-        eprintln!("error: --seeds and --jobs must be at least 1, --timeout positive");
-        return ExitCode::from(2);
+        return Err(BenchError::Usage(
+            "--seeds and --jobs must be at least 1, --timeout positive".into(),
+        ));
     }
     if let Err(e) = std::fs::create_dir_all(&a.out) {
-        eprintln!("error: cannot create `{}`: {e}", a.out.display());
-        return ExitCode::from(2);
+        return Err(BenchError::Usage(format!(
+            "cannot create `{}`: {e}",
+            a.out.display()
+        )));
     }
     let modes: Vec<Mode> = match a.contracts {
         Some(m) => vec![m],
@@ -280,10 +292,7 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
     let pb = crate::bench::progress(jobs.len() as u64, "unknown", a.quiet);
     let pool = match crate::bench::worker_pool(a.jobs.unwrap_or(0)) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return Err(BenchError::Usage(e.to_string())),
     };
     let t0 = Instant::now();
     let results: Vec<Result<UnknownRun, String>> = pool.install(|| {
@@ -297,10 +306,7 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
     for r in results {
         match r {
             Ok(r) => runs.push(r),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(3);
-            }
+            Err(e) => return Err(BenchError::Internal(e)),
         }
     }
     let sums = summarize(&runs);
@@ -319,17 +325,14 @@ pub fn unknown_main(a: &UnknownArgs) -> ExitCode {
     if let Err(e) =
         write("runs.csv", csv(&runs)).and_then(|_| write("summary.json", format!("{doc:#}\n")))
     {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
+        return Err(BenchError::Usage(e));
     }
-    println!("{table}");
-    println!(
-        "{} runs in {:.1} s; runs.csv and summary.json in {}",
+    Ok(format!(
+        "{table}\n{} runs in {:.1} s; runs.csv and summary.json in {}\n",
         runs.len(),
         t0.elapsed().as_secs_f64(),
         a.out.display()
-    );
-    ExitCode::SUCCESS
+    ))
 }
 
 /// A 15 m x 15 m world of `n` separated random boxes (0.3-1.2 m a side), for timing.
@@ -360,7 +363,7 @@ pub fn timing_world(n: usize, seed: u64) -> (Polygon, Vec<Polygon>) {
 }
 
 /// `c3c bench reactive`: time per control step.
-pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
+pub fn reactive_main(a: &ReactiveArgs) -> Result<String, BenchError> {
     let (ground, obstacles) = timing_world(a.obstacles, a.seed);
     let r = 0.3;
     let mut rng0 = rand::rngs::ChaCha8Rng::seed_from_u64(a.seed ^ 0x73_7461_7274);
@@ -376,10 +379,7 @@ pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
     let t_build = Instant::now();
     let mut ctl = match Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default()) {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(3);
-        }
+        Err(e) => return Err(BenchError::Internal(e.to_string())),
     };
     let build = t_build.elapsed();
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(a.seed ^ 0x7265_6163);
@@ -409,8 +409,8 @@ pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
     times.sort_by(|a, b| a.total_cmp(b));
     let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize];
     let mean = times.iter().sum::<f64>() / times.len() as f64;
-    println!(
-        "reactive control step, {} familiar obstacles ({} purge steps), {} sensed unknown, {} rays: mean {:.1} µs, median {:.1} µs, p95 {:.1} µs, max {:.1} µs over {} steps (controller built in {:.1} ms){}",
+    Ok(format!(
+        "reactive control step, {} familiar obstacles ({} purge steps), {} sensed unknown, {} rays: mean {:.1} µs, median {:.1} µs, p95 {:.1} µs, max {:.1} µs over {} steps (controller built in {:.1} ms){}\n",
         obstacles.len(),
         ctl.diffeo().node_count(),
         a.unknown,
@@ -422,6 +422,5 @@ pub fn reactive_main(a: &ReactiveArgs) -> ExitCode {
         times.len(),
         build.as_secs_f64() * 1e3,
         if sink.is_finite() { "" } else { " (non-finite commands!)" }
-    );
-    ExitCode::SUCCESS
+    ))
 }

@@ -4,12 +4,10 @@
 
 use super::*;
 
-/// Reads a `c3c-plan/1` JSON file (only parsed here; checked against the instance by
-/// [`render_svg`]).
-pub fn read_plan(path: &std::path::Path) -> Result<Json, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read plan `{}`: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("`{}` is not JSON: {e}", path.display()))
+/// Parses the text of a `c3c-plan/1` document named `name` (checked against the instance by
+/// [`render_svg`]; the binary reads the file).
+pub fn read_plan(name: &str, text: &str) -> Result<Json, String> {
+    serde_json::from_str(text).map_err(|e| format!("`{name}` is not JSON: {e}"))
 }
 
 /// One step of a plan, as the configurations before and after it.

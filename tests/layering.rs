@@ -61,8 +61,8 @@ fn crates_depend_only_on_lower_layers() {
             if !names.contains(dep) {
                 continue;
             }
-            // Dev-dependencies may reach anything below the binary (tests of a layer use the
-            // oracle and lower layers), but never upward either.
+            // Every dependency, dev-dependencies included, points down; the one exception is
+            // the replay oracle, which any layer's tests may use (it depends on no c3c crate).
             let theirs = layer.get(dep).copied().unwrap_or(u32::MAX);
             if theirs >= mine && !(d["kind"].as_str() == Some("dev") && dep == "c3c-replay") {
                 problems.push(format!(

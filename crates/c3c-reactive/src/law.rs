@@ -51,8 +51,8 @@
 //! reusable [`Scratch`].
 //!
 //! Reference: O. Arslan and D. E. Koditschek, "Sensor-based reactive navigation in unknown
-//! convex sphere worlds", IJRR 2019 (WAFR 2016); the pipeline of
-//! `/work/shared/reference/reactive-layer.md`.
+//! convex sphere worlds", IJRR 2019 (WAFR 2016); the construction is described in
+//! `docs/reactive.md`.
 
 use c3c_geometry::clip::clip_convex_into;
 use c3c_geometry::{Point, Vec2};

@@ -101,7 +101,7 @@ impl Controller {
         start: Point,
         p: &ReactiveParams,
     ) -> Result<Controller, String> {
-        use geo::{BooleanOps, Distance, Euclidean};
+        use geo::BooleanOps;
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!(
                 "the controlled radius must be positive, not {radius}"
@@ -114,12 +114,16 @@ impl Controller {
             return Err("the support is too small for the robot".into());
         }
         let mut grown: Vec<Vec<Point>> = vec![];
-        for o in obstacles {
+        // Each convex piece of an obstacle, grown by `grow` with circumscribed corners.
+        let grow_pieces = |o: &Polygon, grown: &mut Vec<Vec<Point>>| {
             for piece in convex_pieces(o) {
                 if piece.len() >= 3 {
                     grown.push(convex_hull(&grow_convex(&piece, grow, CORNER_STEP)));
                 }
             }
+        };
+        for o in obstacles {
+            grow_pieces(o, &mut grown);
         }
         // Parts of the hull that are not support: obstacles too.
         if let Ok(h) = Polygon::new(hull.clone()) {
@@ -127,11 +131,7 @@ impl Controller {
                 let pockets = h.to_geo().difference(&support.to_geo());
                 for pk in pockets.0 {
                     if let Some(pp) = ring_polygon(pk.exterior()) {
-                        for piece in convex_pieces(&pp) {
-                            if piece.len() >= 3 {
-                                grown.push(convex_hull(&grow_convex(&piece, grow, CORNER_STEP)));
-                            }
-                        }
+                        grow_pieces(&pp, &mut grown);
                     }
                 }
             }
@@ -146,36 +146,7 @@ impl Controller {
             .collect();
         let blocked = geo::unary_union(&grown_geo);
         let free = w.difference(&blocked);
-        let at = geo::Point::new(start[0], start[1]);
-        let component = free
-            .0
-            .iter()
-            .map(|c| (c, Euclidean.distance(c, &at)))
-            .filter(|(_, d)| *d <= 0.3)
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(c, _)| c)
-            .ok_or_else(|| "the start is in no freespace component".to_string())?;
-        let mut parts: Vec<Vec<Point>> = component
-            .interiors()
-            .iter()
-            .filter_map(ring_polygon)
-            .map(|p| p.points)
-            .collect();
-        let outside = w.difference(&geo::Polygon::new(component.exterior().clone(), vec![]));
-        for piece in outside.0 {
-            if let Some(pp) = ring_polygon(piece.exterior()) {
-                parts.push(pp.points);
-            }
-        }
-        let diffeo = Diffeo::new(&workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
-        Ok(Controller {
-            diffeo,
-            params: p.law.clone(),
-            radius,
-            scratch: Scratch::default(),
-            ranges: Vec::with_capacity(p.law.rays),
-            disks: vec![],
-        })
+        Controller::for_part_of(&workspace, &w, &free, radius, start, p)
     }
 
     /// The controller for one certified freespace `component` of `spec` on `support`. The
@@ -192,7 +163,7 @@ impl Controller {
         p: &ReactiveParams,
     ) -> Result<Controller, String> {
         use geo::algorithm::buffer::{BufferStyle, LineJoin};
-        use geo::{BooleanOps, Buffer, Distance, Euclidean};
+        use geo::{BooleanOps, Buffer};
         let radius = spec.radius;
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!(
@@ -227,8 +198,23 @@ impl Controller {
         // Clipped to the workspace: the component lies in it up to the boolean operations'
         // snapping.
         let eroded = w.intersection(&eroded);
+        Controller::for_part_of(&workspace, &w, &eroded, radius, start, p)
+    }
+
+    /// The controller for the part of `free` (inside workspace `w`, the polygon `workspace`)
+    /// nearest `start`, within [`START_REACH`]: its holes, and what separates it from the rest
+    /// of the workspace (merged into the boundary), are the diffeomorphism's obstacles.
+    fn for_part_of(
+        workspace: &[Point],
+        w: &geo::Polygon<f64>,
+        free: &geo::MultiPolygon<f64>,
+        radius: f64,
+        start: Point,
+        p: &ReactiveParams,
+    ) -> Result<Controller, String> {
+        use geo::{BooleanOps, Distance, Euclidean};
         let at = geo::Point::new(start[0], start[1]);
-        let component = eroded
+        let component = free
             .0
             .iter()
             .map(|c| (c, Euclidean.distance(c, &at)))
@@ -248,7 +234,7 @@ impl Controller {
                 parts.push(pp.points);
             }
         }
-        let diffeo = Diffeo::new(&workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
+        let diffeo = Diffeo::new(workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
         Ok(Controller {
             diffeo,
             params: p.law.clone(),

@@ -29,6 +29,11 @@
     :parameters (?r - robot ?from - body ?to - body ?takeoff - pose ?landing - pose
                  ?max-height - real ?max-distance - real)
     :provider jump)
+  (:contract over-clear     ; nothing under the flight path rises above ?max-obstacle-height
+                            ; over the higher of the two surfaces
+    :parameters (?r - robot ?from - body ?to - body ?takeoff - pose ?landing - pose
+                 ?max-obstacle-height - real)
+    :provider flight)
   (:contract free-on        ; the robot or a body fits at ?p on ?s, clear of everything there
     :parameters (?b - (either robot movable) ?s - body ?p - pose)
     :provider clear)
@@ -86,6 +91,7 @@
     :requirement (and (= (on ?r) ?from)
                       (= (holding ?r) none)
                       (leap ?r ?from ?to (pose ?r) ?p (max-jump-height ?r) (max-jump-distance ?r))
+                      (over-clear ?r ?from ?to (pose ?r) ?p 0)
                       (fits-on ?r ?to ?p)
                       (free-on ?r ?to ?p))
     :effect (and (assign (on ?r) ?to)
@@ -134,6 +140,7 @@
     :requirement (and (= (on ?r) ?from)
                       (= (holding ?r) none)
                       (leap ?r ?from ?to (pose ?r) ?p 0.1 2.5)
+                      (over-clear ?r ?from ?to (pose ?r) ?p 0)
                       (fits-on ?r ?to ?p)
                       (free-on ?r ?to ?p))
     :effect (and (assign (on ?r) ?to)

@@ -9,14 +9,21 @@
 //! a contact pose out of reach, a jump higher or longer than the robot's limits (the same limits
 //! the problem declares and the domain's `jump` contract reads), a landing spot off the target
 //! body or on something.
+//!
+//! Every behaviour moves the robot as a unicycle within the limits: Mount's approach and
+//! Dismount's back-off turn in place at the Walk yaw limit, drive straight at the approach speed
+//! (backwards with a negative `v`) and turn in place to the target heading; a jump turns to
+//! face the landing spot, flies straight with the heading held, and turns on landing. Each
+//! recorded sample carries the `(v, w)` applied in the period that ends at it (a jump's
+//! landing sample: the mean flight speed).
 
 use super::sensor::{RangeSensor, Scan, Shape};
 use super::unknown::Cylinder;
 use super::{
     Backend, Behaviour, Detection, Limits, Profile, RobotState, Transition, TransitionError,
 };
-use c3c_geometry::{polygons_overlap, Point, Polygon, Pose};
-use c3c_model::world::{Role, World};
+use c3c_geometry::{normalize_angle, polygons_overlap, Point, Polygon, Pose};
+use c3c_model::world::{Role, World, GRIP_DISTANCE};
 use rand::SeedableRng;
 use serde::Serialize;
 
@@ -233,25 +240,64 @@ impl Minitaur {
         }
     }
 
-    /// Moves straight (turning first) to `to`, at `speed`, accounting clearances along the way.
-    fn straight(&mut self, to: Pose, speed: f64) {
+    /// Drives to `to` as a unicycle within the Minitaur's limits, every period integrated with
+    /// the command it records: turns in place (at most `yaw` rad/s) to face the line to `to`
+    /// (backwards if `to` lies more than 90 degrees off the heading), drives along it at most
+    /// at `speed` (backing up at `-speed`), then turns in place to `to`'s heading. A disk turning
+    /// in place sweeps nothing, so the clearances accounted along the way are those of the
+    /// straight line. Nothing is held (Mount approaches, Dismount backs off).
+    fn drive_to(&mut self, to: Pose, speed: f64, yaw: f64) {
         let from = self.state.pose;
         let d = from.distance_xy(&to);
-        let n = ((d / (speed * PERIOD)).ceil() as usize).max(1);
-        for i in 1..=n {
-            let f = i as f64 / n as f64;
-            let p = Pose::new(
-                from.x + f * (to.x - from.x),
-                from.y + f * (to.y - from.y),
-                from.theta,
-            );
-            self.set_pose(p);
-            self.state.time += PERIOD;
-            self.after_step(speed, 0.0);
+        if d > 1e-9 {
+            let ahead = (to.y - from.y).atan2(to.x - from.x);
+            let forward = normalize_angle(ahead - from.theta).abs() <= std::f64::consts::FRAC_PI_2;
+            let facing = if forward {
+                ahead
+            } else {
+                normalize_angle(ahead + std::f64::consts::PI)
+            };
+            self.turn_to(facing, yaw);
+            let n = ((d / (speed * PERIOD)).ceil() as usize).max(1);
+            let v = d / (n as f64 * PERIOD);
+            let v = if forward { v } else { -v };
+            for i in 1..=n {
+                let next = if i == n {
+                    Pose::new(to.x, to.y, self.state.pose.theta)
+                } else {
+                    super::unicycle_step(&self.state.pose, v, 0.0, PERIOD)
+                };
+                self.set_pose(next);
+                self.state.time += PERIOD;
+                self.after_step(v, 0.0);
+            }
         }
+        self.turn_to(to.theta, yaw);
         let mut end = self.state.pose;
         end.theta = to.theta;
         self.set_pose(end);
+    }
+
+    /// Turns in place to heading `theta` (the shorter way), at most `yaw` rad/s, one recorded
+    /// command a period.
+    fn turn_to(&mut self, theta: f64, yaw: f64) {
+        let start = self.state.pose;
+        let delta = normalize_angle(theta - start.theta);
+        if delta.abs() <= 1e-12 {
+            return;
+        }
+        let n = ((delta.abs() / (yaw * PERIOD)).ceil() as usize).max(1);
+        let w = delta / (n as f64 * PERIOD);
+        for i in 1..=n {
+            let next = if i == n {
+                Pose::new(start.x, start.y, start.theta + delta)
+            } else {
+                super::unicycle_step(&self.state.pose, 0.0, w, PERIOD)
+            };
+            self.set_pose(next);
+            self.state.time += PERIOD;
+            self.after_step(0.0, w);
+        }
     }
 
     fn after_step(&mut self, v: f64, w: f64) {
@@ -387,7 +433,7 @@ impl Backend for Minitaur {
                 }
                 let gap = self.footprint(*object).distance_to_point(contact.xy())
                     - self.world.robot.radius;
-                if gap > 0.05 {
+                if gap > GRIP_DISTANCE {
                     return Err(TransitionError::ContactGap {
                         gap,
                         body: body.name.clone(),
@@ -395,7 +441,7 @@ impl Backend for Minitaur {
                 }
                 self.behaviour = Behaviour::Mount;
                 self.record(0.0, 0.0);
-                self.straight(*contact, l.approach_v);
+                self.drive_to(*contact, l.approach_v, l.walk_w);
                 self.wait(l.mount_s);
                 self.state.holding = Some(*object);
                 self.grip = Some(self.state.pose.relative(&self.poses[*object]));
@@ -435,7 +481,7 @@ impl Backend for Minitaur {
                         p.y - best * p.theta.sin(),
                         p.theta,
                     );
-                    self.straight(to, l.approach_v);
+                    self.drive_to(to, l.approach_v, l.walk_w);
                 }
                 self.record(0.0, 0.0);
                 Ok(Behaviour::Dismount)
@@ -476,14 +522,25 @@ impl Backend for Minitaur {
                 } else {
                     l.jump_across_s
                 };
+                // Face the landing spot (turning in place at the yaw limit), fly straight to it
+                // in `secs` with the heading held, then turn in place to the landing heading.
                 // Airborne: no contact with anything below, so no accounting until landing.
-                let n = (secs / PERIOD).round() as usize;
-                self.state.time += n as f64 * PERIOD;
+                let p = self.state.pose;
+                if dist > 1e-9 {
+                    self.turn_to((landing.y - p.y).atan2(landing.x - p.x), l.walk_w);
+                }
+                self.record(0.0, 0.0);
+                let n = ((secs / PERIOD).round() as usize).max(1);
+                let flight = n as f64 * PERIOD;
+                self.state.time += flight;
                 self.acct.distance += dist;
-                self.state.pose = *landing;
+                self.state.pose = Pose::new(landing.x, landing.y, self.state.pose.theta);
                 self.state.support = *to;
                 self.in_contact = false;
                 self.account();
+                self.record(dist / flight, 0.0);
+                self.turn_to(landing.theta, l.walk_w);
+                self.state.pose = *landing;
                 self.record(0.0, 0.0);
                 Ok(b)
             }

@@ -2,7 +2,7 @@
 
 use super::check::{Checker, Scope};
 use super::types::{builtin_id, Builtin, Ty, TypeTable};
-use super::world::{Body, Region, Robot, Role, World};
+use super::world::{Body, Region, Robot, Role, World, GRIP_DISTANCE};
 use super::*;
 use c3c_geometry::{self as geometry, Polygon, PolygonError, Pose};
 use c3c_syntax::ast;
@@ -94,6 +94,8 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
                 regions,
             };
             check_initial_geometry(&world, &mut diags);
+            let holding_span = attr(re, "holding").map_or(re.span, |a| a.span);
+            check_holding(&world, holding_span, &mut diags);
             Some(world)
         }
         _ => None,
@@ -853,6 +855,55 @@ fn shape(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Polygon> {
                 }
             }
         }
+    }
+}
+
+/// How far beyond [`GRIP_DISTANCE`] the gap to a body held at the start may be: the rounding
+/// of poses written with a few decimals (the `touching` contract's own tolerance below contact).
+pub const HOLD_TOL: f64 = geometry::TOUCH_TOL;
+
+/// A body the robot holds at the start is on the robot's support and within grip distance of
+/// its disk, decided as the `touching` contract decides grasping: the gap between the disk and
+/// the body's footprint is between `−TOUCH_TOL` and [`GRIP_DISTANCE`] (plus [`HOLD_TOL`]).
+/// (An overlap deeper than that is already reported as a collision.) The error is at the
+/// `:holding` attribute.
+fn check_holding(w: &World, holding_span: Span, diags: &mut Diagnostics) {
+    let r = &w.robot;
+    let Some(h) = r.holding else { return };
+    let b = &w.bodies[h];
+    if b.on != Some(r.on) {
+        let on = b.on.map_or("nothing".to_string(), |s| format!("`{}`", w.bodies[s].name));
+        diags.push(
+            Diagnostic::error(
+                codes::HELD_OUT_OF_REACH,
+                format!(
+                    "robot `{}` starts holding `{}`, which stands on {on}, not on the robot's support `{}`",
+                    r.name, b.name, w.bodies[r.on].name
+                ),
+                Label::new(holding_span, "held here"),
+            )
+            .with_secondary(Label::new(b.span, format!("`{}` is here", b.name)))
+            .with_help("hold a body on the robot's support, within grip distance of its disk, or start with `:holding none`"),
+        );
+        return;
+    }
+    let gap = w.grip_gap(h, r.pose.xy());
+    if gap > GRIP_DISTANCE + HOLD_TOL {
+        diags.push(
+            Diagnostic::error(
+                codes::HELD_OUT_OF_REACH,
+                format!(
+                    "robot `{}` starts holding `{}`, but its disk is {gap:.3} m from it (a held body must be within the grip distance, {GRIP_DISTANCE} m)",
+                    r.name, b.name
+                ),
+                Label::new(holding_span, format!("`{}` is out of reach", b.name)),
+            )
+            .with_secondary(Label::new(b.span, format!("`{}` is here", b.name)))
+            .with_help(format!(
+                "place the robot so that its disk touches `{}` (a gap of at most {GRIP_DISTANCE} m), or start with `:holding none`",
+                b.name
+            )),
+        );
     }
 }
 

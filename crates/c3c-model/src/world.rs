@@ -7,6 +7,10 @@ use c3c_geometry::{Polygon, Pose};
 use c3c_syntax::Span;
 use serde::Serialize;
 
+/// Largest gap between the robot's disk and an object it grasps or holds (metres): the
+/// `touching` contract and the problem checker's `:holding` rule use it.
+pub const GRIP_DISTANCE: f64 = 0.05;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Role {
@@ -67,6 +71,14 @@ pub enum ObjectKind {
 }
 
 impl World {
+    /// The gap between the robot's disk centred at `robot` and body `b`'s footprint at its pose
+    /// in this world (negative when they overlap, down to minus the radius): what `touching`
+    /// compares with [`GRIP_DISTANCE`].
+    pub fn grip_gap(&self, b: usize, robot: c3c_geometry::Point) -> f64 {
+        let body = &self.bodies[b];
+        body.polygon.transformed(&body.pose).distance_to_point(robot) - self.robot.radius
+    }
+
     /// Objects in a fixed order: the robot, the bodies, the regions.
     pub fn objects(&self) -> Vec<ObjectKind> {
         let mut v = vec![ObjectKind::Robot];

@@ -8,7 +8,7 @@
 //! here. `docs/language.md` section 9 is generated from the signatures
 //! ([`providers_markdown`]; a test keeps the committed text current).
 
-use crate::contracts::{carry, clear, in_region, jump, motion, near, touching, within};
+use crate::contracts::{carry, clear, flight, in_region, jump, motion, near, touching, within};
 use crate::samplers::{adjacent_placement, contact, landing, placement, region_placement, takeoff};
 use c3c_model::signature::{Catalogue, Slot};
 use c3c_model::types::{Ty, TypeTable};
@@ -20,6 +20,7 @@ pub static REGISTRY: Registry = Registry {
         &motion::Motion as &dyn Contract,
         &carry::Carry,
         &jump::Jump,
+        &flight::Flight,
         &clear::Clear,
         &within::Within,
         &touching::Touching,

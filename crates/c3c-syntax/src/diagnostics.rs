@@ -55,6 +55,7 @@ pub mod codes {
         COLLISION = "E0202", "body-in-collision", "a body or the robot overlaps another body on its support at the start";
         OFF_SUPPORT = "E0203", "body-off-support", "a body or the robot is not inside its support at the start";
         BAD_WORLD = "E0204", "bad-world", "a world entry with a missing or invalid attribute";
+        HELD_OUT_OF_REACH = "E0205", "held-out-of-reach", "the robot starts holding a body it does not touch, or one on another support";
         UNREACHABLE_GOAL = "E0300", "unreachable-goal", "a goal that no sequence of actions can reach, even ignoring geometry";
         UNCERTIFIED_OUTPUT = "W0001", "uncertified-sampler-output", "a sampler output that no certified fact mentions";
         UNUSED_SAMPLER = "W0002", "unused-sampler", "a sampler that no action uses";

@@ -12,6 +12,7 @@
 
 pub mod carry;
 pub mod clear;
+pub mod flight;
 pub mod in_region;
 pub mod jump;
 pub mod motion;

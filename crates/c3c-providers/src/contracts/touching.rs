@@ -6,8 +6,9 @@ use c3c_model::signature::{ContractSig, Cost, MOVABLE, POSE, ROBOT};
 use c3c_task::provider::Contract;
 use c3c_task::{Config, Value};
 
-/// Largest gap between the robot's disk and an object it grasps.
-pub const GRIP_DISTANCE: f64 = 0.05;
+/// Largest gap between the robot's disk and an object it grasps (shared with the problem
+/// checker's `:holding` rule).
+pub use c3c_model::world::GRIP_DISTANCE;
 
 pub static SIG: ContractSig = ContractSig {
     name: "touching",

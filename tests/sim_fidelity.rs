@@ -171,7 +171,12 @@ fn toy_keeps_the_limits_in_both_modes() {
 fn corridor_and_doorways_keep_the_limits() {
     check("problems/corridor.c3", Mode::Global, Unknown::None, 0);
     check("problems/doorways-3-3.c3", Mode::Global, Unknown::None, 0);
-    check("problems/doorways-3-3.c3", Mode::Global, Unknown::Random(4), 2);
+    check(
+        "problems/doorways-3-3.c3",
+        Mode::Global,
+        Unknown::Random(4),
+        2,
+    );
 }
 
 #[test]
@@ -189,6 +194,16 @@ fn run_fixtures_keep_the_limits() {
 #[test]
 fn unknown_environment_keeps_the_limits_while_replanning() {
     let p = "problems/unknown-environment.c3";
-    check(p, Mode::Global, Unknown::File("problems/unknown/hallway-sparse.json"), 0);
-    check(p, Mode::Local, Unknown::File("problems/unknown/hallway-blocked.json"), 0);
+    check(
+        p,
+        Mode::Global,
+        Unknown::File("problems/unknown/hallway-sparse.json"),
+        0,
+    );
+    check(
+        p,
+        Mode::Local,
+        Unknown::File("problems/unknown/hallway-blocked.json"),
+        0,
+    );
 }

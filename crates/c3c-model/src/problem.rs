@@ -872,7 +872,8 @@ fn check_holding(w: &World, holding_span: Span, diags: &mut Diagnostics) {
     let Some(h) = r.holding else { return };
     let b = &w.bodies[h];
     if b.on != Some(r.on) {
-        let on = b.on.map_or("nothing".to_string(), |s| format!("`{}`", w.bodies[s].name));
+        let on =
+            b.on.map_or("nothing".to_string(), |s| format!("`{}`", w.bodies[s].name));
         diags.push(
             Diagnostic::error(
                 codes::HELD_OUT_OF_REACH,

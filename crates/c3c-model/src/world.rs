@@ -76,7 +76,10 @@ impl World {
     /// compares with [`GRIP_DISTANCE`].
     pub fn grip_gap(&self, b: usize, robot: c3c_geometry::Point) -> f64 {
         let body = &self.bodies[b];
-        body.polygon.transformed(&body.pose).distance_to_point(robot) - self.robot.radius
+        body.polygon
+            .transformed(&body.pose)
+            .distance_to_point(robot)
+            - self.robot.radius
     }
 
     /// Objects in a fixed order: the robot, the bodies, the regions.

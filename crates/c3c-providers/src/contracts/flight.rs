@@ -10,12 +10,12 @@ use super::{footprint, static_body, static_real, ContractContext};
 use c3c_geometry::hull::convex_hull;
 use c3c_geometry::predicates::{ring_edges, segment_segment_distance};
 use c3c_geometry::{Point, Polygon, TOUCH_TOL};
-use geo::{BooleanOps, Intersects};
 use c3c_model::signature::{ContractSig, Cost, BODY, POSE, REAL, ROBOT};
 use c3c_model::world::{Role, World};
 use c3c_model::ObjectId;
 use c3c_task::provider::{Contract, GapFn};
 use c3c_task::{Config, Value};
+use geo::{BooleanOps, Intersects};
 
 pub static SIG: ContractSig = ContractSig {
     name: "flight",
@@ -58,9 +58,7 @@ pub fn tall_bodies_under(
 ) -> Vec<usize> {
     (0..world.bodies.len())
         .filter(|&o| world.bodies[o].z > ceiling + 1e-9 && cfg.holding != Some(o))
-        .filter(|&o| {
-            segment_polygon_distance(a, b, &footprint(world, cfg, o)) < radius - TOUCH_TOL
-        })
+        .filter(|&o| segment_polygon_distance(a, b, &footprint(world, cfg, o)) < radius - TOUCH_TOL)
         .collect()
 }
 
@@ -113,7 +111,15 @@ impl Contract for Flight {
         let hull_geo = hull.to_geo();
         let tall: Vec<(usize, geo::Polygon<f64>)> = (0..world.bodies.len())
             .filter(|&o| world.bodies[o].role != Role::Movable && world.bodies[o].z > top + 1e-9)
-            .map(|o| (o, world.bodies[o].polygon.transformed(&world.bodies[o].pose).to_geo()))
+            .map(|o| {
+                (
+                    o,
+                    world.bodies[o]
+                        .polygon
+                        .transformed(&world.bodies[o].pose)
+                        .to_geo(),
+                )
+            })
             .filter(|(_, g)| g.intersects(&hull_geo))
             .collect();
         if tall.is_empty() {

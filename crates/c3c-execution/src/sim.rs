@@ -707,7 +707,16 @@ mod tests {
             .expect("a jump within the limits");
         assert_eq!(b, Behaviour::JumpUp);
         assert_eq!(m.state().support, cart);
-        assert!((m.state().time - t0 - m.limits.jump_up_s).abs() < 1e-9);
+        // Its duration, and the turns in place at the yaw limit to face the landing spot from
+        // heading 0 and back to the landing heading 0.
+        let face = (1.6f64 - 2.7).atan2(3.0 - 2.0).abs();
+        let turn = (face / (m.limits.walk_w * PERIOD)).ceil() * PERIOD;
+        let took = m.state().time - t0;
+        assert!(
+            (took - m.limits.jump_up_s - 2.0 * turn).abs() < 1e-9,
+            "{took}"
+        );
+        assert_eq!(m.state().pose, Pose::new(3.0, 1.6, 0.0));
     }
 
     #[test]

@@ -8,6 +8,10 @@ use c3c_model::ObjectId;
 use c3c_task::provider::Contract;
 use c3c_task::{Config, Value};
 use geo::{BoundingRect, Distance, Euclidean, Intersects};
+use petgraph::algo::dijkstra;
+use petgraph::graph::{DiGraph, NodeIndex};
+use petgraph::visit::EdgeRef;
+use petgraph::Direction;
 
 pub static SIG: ContractSig = ContractSig {
     name: "in-region",
@@ -69,7 +73,7 @@ impl Contract for InRegion {
 
 /// The movable bodies that must move before the robot can walk from where it is into
 /// `region` on its support (the geometric relaxation of a goal `(in-region robot ...)`):
-/// a 0-1 shortest path from the robot's freespace component to a component meeting the
+/// a shortest path (petgraph's Dijkstra, weights 0 and 1) from the robot's freespace component to a component meeting the
 /// region, where crossing a movable body costs 1. `None` if the region is not on the robot's
 /// support (nothing to say); `Some(vec![])` if it is already reachable.
 pub fn region_blockers(
@@ -137,17 +141,20 @@ pub fn region_blockers(
         };
         let comp_boxes: Vec<_> = comps.iter().map(bbox).collect();
         let fp_boxes: Vec<_> = fps.iter().map(bbox).collect();
-        // Nodes: components 0..c, then movables c..c+m.
+        // Nodes: components 0..c, then movables c..c+m. Entering a movable body costs 1
+        // (it must move first), leaving it into a component it touches costs 0.
         let c = comps.len();
-        let n = c + movables.len();
-        let mut adj: Vec<Vec<(usize, u32)>> = vec![vec![]; n];
+        let mut graph: DiGraph<(), u32> = DiGraph::with_capacity(c + movables.len(), 0);
+        let nodes: Vec<NodeIndex> = (0..c + movables.len())
+            .map(|_| graph.add_node(()))
+            .collect();
         for (i, comp) in comps.iter().enumerate() {
             for (j, fp) in fps.iter().enumerate() {
                 if near(&comp_boxes[i], &fp_boxes[j], touch)
                     && Euclidean.distance(comp, fp) <= touch
                 {
-                    adj[i].push((c + j, 1));
-                    adj[c + j].push((i, 0));
+                    graph.add_edge(nodes[i], nodes[c + j], 1);
+                    graph.add_edge(nodes[c + j], nodes[i], 0);
                 }
             }
         }
@@ -156,8 +163,8 @@ pub fn region_blockers(
                 if near(&fp_boxes[j], &fp_boxes[k], 2.0 * touch)
                     && Euclidean.distance(&fps[j], &fps[k]) <= 2.0 * touch
                 {
-                    adj[c + j].push((c + k, 1));
-                    adj[c + k].push((c + j, 1));
+                    graph.add_edge(nodes[c + j], nodes[c + k], 1);
+                    graph.add_edge(nodes[c + k], nodes[c + j], 1);
                 }
             }
         }
@@ -165,36 +172,23 @@ pub fn region_blockers(
             .iter()
             .map(|comp| comp.intersects(&region_geo))
             .collect();
-        // 0-1 BFS.
-        let mut dist = vec![u32::MAX; n];
-        let mut prev = vec![usize::MAX; n];
-        let mut dq = std::collections::VecDeque::new();
-        dist[start] = 0;
-        dq.push_back(start);
-        while let Some(u) = dq.pop_front() {
-            for &(v, wgt) in &adj[u] {
-                let d = dist[u] + wgt;
-                if d < dist[v] {
-                    dist[v] = d;
-                    prev[v] = u;
-                    if wgt == 0 {
-                        dq.push_front(v);
-                    } else {
-                        dq.push_back(v);
-                    }
-                }
-            }
-        }
-        let best = (0..c).filter(|i| target[*i]).min_by_key(|i| dist[*i]);
+        let reached = dijkstra(&graph, nodes[start], None, |e| *e.weight());
+        let dist: Vec<Option<u32>> = nodes.iter().map(|v| reached.get(v).copied()).collect();
+        let best = (0..c)
+            .filter(|i| target[*i])
+            .filter_map(|i| dist[i].map(|d| (i, d)))
+            .min_by_key(|(_, d)| *d);
         match best {
-            Some(t) if dist[t] != u32::MAX => {
+            Some((t, _)) => {
+                let prev = breadth_first_predecessors(&graph, &dist, c);
                 let mut out = vec![];
-                let mut cur = t;
-                while cur != start && cur != usize::MAX {
-                    if cur >= c {
-                        out.push(movables[cur - c]);
+                let mut cur = nodes[t];
+                while cur != nodes[start] {
+                    let p = prev[cur.index()]?;
+                    if p.index() >= c {
+                        out.push(movables[p.index() - c]);
                     }
-                    cur = prev[cur];
+                    cur = p;
                 }
                 out.reverse();
                 Some(out)
@@ -204,4 +198,146 @@ pub fn region_blockers(
             _ => None,
         }
     })
+}
+
+/// The predecessor of every reached node on one shortest route, chosen among the tight edges
+/// (`dist[u] + w = dist[v]`) the way a breadth-first 0-1 search that scans neighbours in
+/// ascending index would: the tight predecessor it reaches first. That order is the
+/// lexicographic order of the routes from the start, where a movable body (node `>= c`)
+/// sorts by its index and a component by its index descending (a 0-1 search pushes the
+/// components a body opens onto the front of its queue, so they come out in reverse). Which
+/// route wins among equal costs decides which bodies the relaxation names, so it is fixed
+/// here rather than left to the order of a priority queue.
+fn breadth_first_predecessors(
+    graph: &DiGraph<(), u32>,
+    dist: &[Option<u32>],
+    c: usize,
+) -> Vec<Option<NodeIndex>> {
+    let n = graph.node_count();
+    let sort_key = |v: usize| if v >= c { v as i64 } else { -(v as i64) - 1 };
+    // A component's tight predecessors are bodies at its own distance, a body's are at the
+    // distance below: visit by distance, bodies before components.
+    let mut order: Vec<(u32, NodeIndex)> = graph
+        .node_indices()
+        .filter_map(|v| dist[v.index()].map(|d| (d, v)))
+        .collect();
+    order.sort_by_key(|(d, v)| (*d, v.index() < c, v.index()));
+    let mut key: Vec<Option<Vec<i64>>> = vec![None; n];
+    let mut prev: Vec<Option<NodeIndex>> = vec![None; n];
+    for (d, v) in order {
+        let best = graph
+            .edges_directed(v, Direction::Incoming)
+            .filter(|e| dist[e.source().index()].is_some_and(|du| du + e.weight() == d))
+            .filter_map(|e| key[e.source().index()].as_ref().map(|k| (e.source(), k)))
+            .min_by(|a, b| a.1.cmp(b.1));
+        let mut k = match best {
+            Some((u, ku)) => {
+                prev[v.index()] = Some(u);
+                ku.clone()
+            }
+            None if d == 0 => vec![],
+            None => continue,
+        };
+        k.push(sort_key(v.index()));
+        key[v.index()] = Some(k);
+    }
+    prev
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A graph of `c` components and bodies `c..`, from (component, body) contacts and
+    /// (body, body) contacts, weighted as `region_blockers` weights them.
+    fn graph(n: usize, c: usize, touches: &[(usize, usize)]) -> DiGraph<(), u32> {
+        let mut g = DiGraph::new();
+        let v: Vec<NodeIndex> = (0..n).map(|_| g.add_node(())).collect();
+        for &(a, b) in touches {
+            if a < c {
+                g.add_edge(v[a], v[b], 1);
+                g.add_edge(v[b], v[a], 0);
+            } else {
+                g.add_edge(v[a], v[b], 1);
+                g.add_edge(v[b], v[a], 1);
+            }
+        }
+        g
+    }
+
+    fn route(g: &DiGraph<(), u32>, c: usize, to: usize) -> Vec<usize> {
+        let reached = dijkstra(g, NodeIndex::new(0), None, |e| *e.weight());
+        let dist: Vec<Option<u32>> = g.node_indices().map(|v| reached.get(&v).copied()).collect();
+        let prev = breadth_first_predecessors(g, &dist, c);
+        let mut out = vec![to];
+        let mut cur = to;
+        while let Some(p) = prev[cur] {
+            out.push(p.index());
+            cur = p.index();
+        }
+        out.reverse();
+        out
+    }
+
+    #[test]
+    fn equal_routes_break_ties_as_a_breadth_first_search() {
+        // Two routes of two bodies from component 0 to component 3: through bodies 5 and 7
+        // (component 1) or 8 and 6 (component 2). The first body the search reaches wins.
+        let g = graph(
+            11,
+            4,
+            &[
+                (0, 4),
+                (0, 5),
+                (0, 8),
+                (0, 9),
+                (1, 5),
+                (1, 7),
+                (2, 6),
+                (2, 8),
+                (3, 6),
+                (3, 7),
+                (3, 10),
+            ],
+        );
+        assert_eq!(route(&g, 4, 3), vec![0, 5, 1, 7, 3]);
+        // Three bodies either way from 0 to 4, splitting after component 1: through body 6
+        // (the lower index, reached first) rather than 9.
+        let g = graph(
+            12,
+            5,
+            &[
+                (0, 5),
+                (0, 10),
+                (1, 5),
+                (1, 6),
+                (1, 9),
+                (2, 6),
+                (2, 8),
+                (3, 7),
+                (3, 9),
+                (4, 7),
+                (4, 8),
+                (4, 11),
+            ],
+        );
+        assert_eq!(route(&g, 5, 4), vec![0, 5, 1, 6, 2, 8, 4]);
+        // Two components opened by one body come out of the queue in reverse: body 4 opens
+        // components 1 and 2, both touching body 6; the route to 3 goes through 2.
+        let g = graph(
+            7,
+            4,
+            &[
+                (0, 4),
+                (1, 4),
+                (2, 4),
+                (1, 5),
+                (2, 5),
+                (1, 6),
+                (2, 6),
+                (3, 6),
+            ],
+        );
+        assert_eq!(route(&g, 4, 3), vec![0, 4, 2, 6, 3]);
+    }
 }

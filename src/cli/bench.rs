@@ -1,7 +1,7 @@
 //! `c3c bench`: the paper's sweeps (`known`, `doorways`), the executed scenario (`unknown`),
 //! reactive timing (`reactive`), and planning statistics of problem files.
 
-use super::{internal_error, json_text, load_files, report, usage_error, Contracts};
+use super::{instance_failure, internal_error, json_text, load_files, usage_error, Contracts};
 use c3c::bench::{self as lib, parse_axis, Axis, FilesConfig, SweepRequest};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -212,11 +212,8 @@ pub fn run(a: Args) -> ExitCode {
     for p in &a.problems {
         let loaded = load_files(&domain, Some(p));
         match loaded.instance() {
-            Some(inst) => insts.push(inst),
-            None => {
-                report(&loaded);
-                return usage_error();
-            }
+            Ok(inst) => insts.push(inst),
+            Err(e) => return instance_failure(&loaded, &e),
         }
     }
     let runs = match lib::files_bench(&insts, &cfg) {

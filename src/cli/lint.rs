@@ -37,8 +37,13 @@ pub fn run(a: Args) -> ExitCode {
         return ExitCode::from(2);
     };
     let mut loaded = load_files(&domain, a.problem.as_deref());
-    if let Some(inst) = loaded.instance() {
-        loaded.diagnostics.extend(driver::instance_lints(&inst));
+    match loaded.instance() {
+        Ok(inst) => loaded.diagnostics.extend(driver::instance_lints(&inst)),
+        Err(e) if e.is_internal() => {
+            eprintln!("error: {e}");
+            return super::internal_error();
+        }
+        Err(_) => {}
     }
     match a.format {
         LintFormat::Human => {

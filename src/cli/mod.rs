@@ -141,13 +141,22 @@ pub fn load_files(domain: &Path, problem: Option<&Path>) -> Loaded {
     driver::load(sources, d, p)
 }
 
-/// Reads, checks and compiles a domain and a problem; on errors, reports them (exit code 2).
+/// Reads, checks and compiles a domain and a problem; on errors, reports them (exit code 2,
+/// or 3 when a checked domain fails to compile: a bug in c3c).
 pub fn load_instance(domain: &Path, problem: &Path) -> Result<Instance, ExitCode> {
     let loaded = load_files(domain, Some(problem));
-    loaded.instance().ok_or_else(|| {
-        report(&loaded);
-        usage_error()
-    })
+    loaded.instance().map_err(|e| instance_failure(&loaded, &e))
+}
+
+/// Reports why `loaded` has no instance and picks the exit code: 3 for an internal error,
+/// else 2 with the diagnostics.
+pub fn instance_failure(loaded: &Loaded, e: &driver::InstanceError) -> ExitCode {
+    if e.is_internal() {
+        eprintln!("error: {e}");
+        return internal_error();
+    }
+    report(loaded);
+    usage_error()
 }
 
 /// The domain a problem is for: the one given, or the one [`guess_domain`] finds (else an

@@ -34,21 +34,36 @@ impl Loaded {
 
     /// The compiled instance, when the domain and the problem were read and checked without
     /// errors.
-    pub fn instance(&self) -> Option<Instance> {
+    pub fn instance(&self) -> Result<Instance, InstanceError> {
         if self.has_errors() {
-            return None;
+            return Err(InstanceError::Invalid);
         }
         match (&self.domain, &self.problem) {
-            // The domain was checked against the registry's own catalogue, so every provider
-            // it binds is in the registry: a failure here is a bug in c3c, reported by the
-            // panic hook with exit code 3.
-            #[allow(clippy::expect_used)]
-            (Some(d), Some(p)) => Some(
-                c3c_providers::builtins::compile(d.clone(), p.clone())
-                    .expect("a checked domain compiles with the registry it was checked against"),
-            ),
-            _ => None,
+            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile(d.clone(), p.clone())?),
+            _ => Err(InstanceError::NoProblem),
         }
+    }
+}
+
+/// Why [`Loaded::instance`] has no instance.
+#[derive(Clone, Debug, thiserror::Error, PartialEq, Eq)]
+pub enum InstanceError {
+    /// The inputs have errors; they are in [`Loaded::diagnostics`] (an input error).
+    #[error("the domain or the problem has errors")]
+    Invalid,
+    /// Only a domain was loaded.
+    #[error("no problem was given")]
+    NoProblem,
+    /// The domain was checked against the registry's own catalogue, so every provider it
+    /// binds should be in the registry: a compile failure is a bug in c3c (exit code 3).
+    #[error("internal error: a checked domain does not compile: {0}")]
+    Internal(#[from] c3c_task::CompileError),
+}
+
+impl InstanceError {
+    /// A bug in c3c rather than a fault of the inputs.
+    pub fn is_internal(&self) -> bool {
+        matches!(self, InstanceError::Internal(_))
     }
 }
 
@@ -548,6 +563,6 @@ mod tests {
         assert!(loaded.domain.is_some() && loaded.problem.is_none());
         assert_eq!(loaded.diagnostics.len(), 1);
         assert_eq!(loaded.diagnostics[0].code, codes::IO);
-        assert!(loaded.instance().is_none());
+        assert_eq!(loaded.instance().err(), Some(InstanceError::Invalid));
     }
 }

@@ -205,9 +205,9 @@ pub fn compile_generated(name: &str, text: &str) -> Result<Instance, String> {
         ("domains/minitaur.c3", crate::MINITAUR_DOMAIN),
         Some((&format!("{name}.c3"), text)),
     );
-    loaded.instance().ok_or_else(|| {
+    loaded.instance().map_err(|e| {
         format!(
-            "generated problem `{name}` does not compile (a bug in c3c):\n{}",
+            "generated problem `{name}` does not compile (a bug in c3c: {e}):\n{}",
             c3c_syntax::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)
         )
     })

@@ -197,7 +197,7 @@ pub fn solvable(problem: &str, timeout: std::time::Duration) -> Result<bool, Gen
         ("domains/minitaur.c3", crate::MINITAUR_DOMAIN),
         Some(("generated.c3", problem)),
     );
-    let Some(inst) = loaded.instance() else {
+    let Ok(inst) = loaded.instance() else {
         return Err(GenError::Internal(format!(
             "a generated problem does not compile:\n{}",
             c3c_syntax::diagnostics::render_human(&loaded.diagnostics, &loaded.sources, false)

@@ -267,34 +267,61 @@ fn broken_plans_are_errors_not_panics() {
 fn library_rejects_malformed_steps() {
     let inst = toy();
     let opts = RenderOptions::default();
-    let base = |steps: Value| json!({"format": "c3c-plan/1", "problem": "toy", "domain": "minitaur", "steps": steps});
-    let robot =
-        |pose: Value, on: Value| json!({"robot": {"pose": pose, "on": on, "holding": null}});
+    // A whole `c3c-plan/1` document with these steps (the rest as `c3c plan` writes it).
+    let initial = serde_json::to_value(c3c::driver::state_doc(&inst, &inst.init)).expect("value");
+    let stats = serde_json::to_value(c3c::formats::plan::Stats::default()).expect("value");
+    let doc = |domain: &str, steps: Value| {
+        json!({"format": "c3c-plan/1", "problem": "toy", "domain": domain, "contracts": "global",
+               "initial": initial, "reason": null, "seed": 0, "stats": stats, "status": "solved",
+               "validated": true, "steps": steps})
+    };
+    let base = |steps: Value| doc("minitaur", steps);
+    let robot = |pose: Value, on: Value| json!({"robot": {"pose": pose, "on": on, "holding": null}, "bodies": {}, "variables": {}});
+    let step = |action: &str, state: Value| json!({"action": action, "args": {}, "cost": 1.0, "state": state});
     let bad = [
         json!({"format": "c3c-plan/1", "problem": "toy", "domain": "minitaur"}),
         base(json!("no")),
-        base(json!([{"action": "fly", "state": robot(json!([1, 3, 0]), json!("ground"))}])),
-        base(json!([{"action": "move", "state": robot(json!([1, "x", 0]), json!("ground"))}])),
-        base(json!([{"action": "move", "state": robot(json!([1, 3]), json!("ground"))}])),
-        base(json!([{"action": "move", "state": robot(json!([1, 3, 0]), json!("moon"))}])),
-        base(json!([{"action": "move", "state": robot(json!([1, 3, 0]), json!(7))}])),
+        base(json!([step(
+            "fly",
+            robot(json!([1, 3, 0]), json!("ground"))
+        )])),
+        base(json!([step(
+            "move",
+            robot(json!([1, "x", 0]), json!("ground"))
+        )])),
+        base(json!([step("move", robot(json!([1, 3]), json!("ground")))])),
+        base(json!([step(
+            "move",
+            robot(json!([1, 3, 0]), json!("moon"))
+        )])),
+        base(json!([step("move", robot(json!([1, 3, 0]), json!(7)))])),
         base(json!([{"action": "move"}])),
-        base(
-            json!([{"action": "move", "state": {"robot": {"pose": [1, 3, 0], "on": "ground"},
-                                                  "bodies": {"obstacle": {"pose": [0, 0, 0], "on": "ground"}}}}]),
-        ),
-        json!({"format": "c3c-plan/1", "problem": "toy", "domain": "other", "steps": []}),
+        base(json!([step(
+            "move",
+            json!({"robot": {"pose": [1, 3, 0], "on": "ground", "holding": null},
+                   "bodies": {"obstacle": {"pose": [0, 0, 0], "on": "ground"}}, "variables": {}})
+        )])),
+        doc("other", json!([])),
         json!([1, 2, 3]),
-        base(json!([{"action": "move", "state": robot(json!([1e300, 3, 0]), json!("ground"))}])),
+        base(json!([step(
+            "move",
+            robot(json!([1e300, 3, 0]), json!("ground"))
+        )])),
     ];
+    let render = |plan: &Value| {
+        serde_json::from_value::<c3c::formats::plan::Plan>(plan.clone())
+            .map_err(|e| e.to_string())
+            .and_then(|p| render_svg(&inst, Some(&p), &opts))
+    };
     for plan in &bad {
-        let r = render_svg(&inst, Some(plan), &opts);
-        assert!(r.is_err(), "accepted {plan}");
+        assert!(render(plan).is_err(), "accepted {plan}");
     }
     // A hand-written plan of one walk is fine, and numbered.
-    let ok =
-        base(json!([{"action": "move", "state": robot(json!([2, 4.5, 1.0]), json!("ground"))}]));
-    let svg = render_svg(&inst, Some(&ok), &opts).expect("renders");
+    let ok = base(json!([step(
+        "move",
+        robot(json!([2, 4.5, 1.0]), json!("ground"))
+    )]));
+    let svg = render(&ok).expect("renders");
     assert_eq!(texts(&svg, "step-label"), vec!["1".to_string()]);
     let png = svg_to_png(&svg, 0.5).expect("PNG");
     png_size(&png);

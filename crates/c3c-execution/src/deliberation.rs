@@ -10,7 +10,7 @@ use std::time::Duration;
 /// A plan of the run: the planner's outcome and its `c3c-plan/1` document.
 pub struct Planned {
     pub outcome: Outcome,
-    pub document: serde_json::Value,
+    pub document: c3c_formats::plan::Plan,
 }
 
 /// How to plan: contracts, planner seed, time limit and sample budget.
@@ -31,7 +31,7 @@ pub fn plan(inst: &Instance, request: &PlanRequest) -> Planned {
         ..Options::default()
     };
     let (outcome, validation) = c3c_search::driver::plan(inst, &popts);
-    let document = c3c_search::driver::plan_json(&c3c_search::driver::PlanRun {
+    let document = c3c_search::driver::plan_document(&c3c_search::driver::PlanRun {
         inst,
         opts: &popts,
         outcome: &outcome,

@@ -41,7 +41,7 @@ pub struct PlanRecord {
     pub node_expansions: u64,
     pub steps: usize,
     /// The `c3c-plan/1` document.
-    pub plan: serde_json::Value,
+    pub plan: crate::plan::Plan,
     /// The problem text planned (replans only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub problem: Option<String>,

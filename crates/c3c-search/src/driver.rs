@@ -368,12 +368,6 @@ pub fn plan_document(run: &PlanRun) -> format::Plan {
     }
 }
 
-/// [`plan_document`] as a JSON value (for documents that embed plans).
-pub fn plan_json(run: &PlanRun) -> serde_json::Value {
-    // Serializing cannot fail: every map of the document has string keys.
-    serde_json::to_value(plan_document(run)).expect("a c3c-plan/1 document serializes")
-}
-
 fn fmt_value(inst: &Instance, v: &Value) -> String {
     inst.value_text(v)
 }

@@ -43,7 +43,6 @@ use c3c_model::{Cond, Term};
 use c3c_task::steps::{classify_step, moved_bodies, StepKind};
 use c3c_task::{Config, Instance};
 use c3c_task::{ContractContext, Mode};
-use serde_json::Value as Json;
 use std::fmt::Write as _;
 use svg::node::element::{
     Circle, Definitions, Element, Group, Line, Marker, Path, Pattern, Rectangle,
@@ -96,7 +95,7 @@ impl Default for RenderOptions {
 /// format, problem or domain, an initial state that differs, or names the problem lacks.
 pub fn render_svg(
     inst: &Instance,
-    plan: Option<&Json>,
+    plan: Option<&c3c_formats::plan::Plan>,
     opts: &RenderOptions,
 ) -> Result<String, String> {
     let plan = plan.map(|p| read_plan_view(inst, p)).transpose()?;

@@ -38,6 +38,9 @@ enum Command {
     /// Plan, then execute the plan on the simulated Minitaur (reactive and gait layers, range sensor, unknown obstacles, replanning) and report the outcome.
     #[command(after_help = cli::run::RUN_EXIT_HELP)]
     Run(cli::run::Args),
+    /// Replay a plan (c3c-plan/1 JSON or the text `c3c plan` prints) and report the first failing step with the condition that failed, the values involved and how to repair it.
+    #[command(after_help = cli::validate::VALIDATE_EXIT_HELP)]
+    Validate(cli::validate::Args),
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
     World(cli::world::Args),
@@ -57,6 +60,7 @@ fn run(cli: Cli) -> ExitCode {
         Command::Bench(a) => cli::bench::run(a),
         Command::Gen { scenario } => cli::gen::run(scenario),
         Command::Run(a) => cli::run::run(a),
+        Command::Validate(a) => cli::validate::run(a),
         Command::World(a) => cli::world::run(a),
         Command::Render(a) => cli::render::run(a),
     }

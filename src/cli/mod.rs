@@ -8,6 +8,7 @@ pub mod lint;
 pub mod plan;
 pub mod render;
 pub mod run;
+pub mod validate;
 pub mod world;
 
 use c3c::compile::Instance;

@@ -57,6 +57,11 @@ pub mod codes {
         BAD_WORLD = "E0204", "bad-world", "a world entry with a missing or invalid attribute";
         HELD_OUT_OF_REACH = "E0205", "held-out-of-reach", "the robot starts holding a body it does not touch, or one on another support";
         UNREACHABLE_GOAL = "E0300", "unreachable-goal", "a goal that no sequence of actions can reach, even ignoring geometry";
+        PLAN_REQUIREMENT = "E0400", "requirement-fails", "a plan step whose requirement does not hold on the state before it, or that can never apply";
+        PLAN_EFFECT = "E0401", "effect-fails", "a plan step with an effect that has no value";
+        PLAN_STATE = "E0402", "recorded-state-differs", "a plan step whose recorded state is not the state its effects give";
+        PLAN_WORLD = "E0403", "world-invariant-broken", "a plan step after which the robot or a body is off its support or overlaps a body";
+        PLAN_GOAL = "E0404", "goal-not-reached", "a plan after which a goal condition does not hold";
         UNCERTIFIED_OUTPUT = "W0001", "uncertified-sampler-output", "a sampler output that no certified fact mentions";
         UNUSED_SAMPLER = "W0002", "unused-sampler", "a sampler that no action uses";
         UNCONSTRAINED_PARAMETER = "W0003", "unconstrained-parameter", "an action parameter that no requirement, sampler or effect uses";

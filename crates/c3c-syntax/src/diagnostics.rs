@@ -333,6 +333,7 @@ fn printable(text: &str) -> std::borrow::Cow<'_, str> {
 /// A source for miette that finds lines through the file's line index (miette's own `String`
 /// source scans the file from its start for every label, and miscounts lines, which merges
 /// snippets that are far apart).
+#[derive(Clone, Copy)]
 struct Indexed<'a> {
     text: &'a str,
     starts: &'a [usize],
@@ -391,8 +392,9 @@ impl miette::SourceCode for Indexed<'_> {
     }
 }
 
+/// A diagnostic's snippet as miette draws it: the source and the labels. Its message is
+/// empty: the header c3c writes itself carries the message.
 struct MietteView<'a> {
-    message: &'a str,
     severity: Severity,
     source: Indexed<'a>,
     labels: &'a [DrawLabel],
@@ -400,12 +402,12 @@ struct MietteView<'a> {
 
 impl std::fmt::Debug for MietteView<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.message)
+        write!(f, "MietteView")
     }
 }
 impl std::fmt::Display for MietteView<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.message)
+    fn fmt(&self, _: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        Ok(())
     }
 }
 impl std::error::Error for MietteView<'_> {}
@@ -578,19 +580,29 @@ pub fn render_human(diags: &[Diagnostic], sources: &SourceMap, color: bool) -> S
             } else if has_long_lines(file, &labels) {
                 window_snippet(&mut out, file, text, &labels);
             } else {
+                let source = Indexed {
+                    text,
+                    starts: file.line_starts(),
+                };
+                // miette draws the message (empty here: the header above has it), then the
+                // snippet. What it draws for an empty message is the same for every
+                // diagnostic of this severity: drawn without labels, it is the prefix to drop.
                 let view = MietteView {
-                    message: &d.message,
                     severity: d.severity,
-                    source: Indexed {
-                        text,
-                        starts: file.line_starts(),
-                    },
+                    source,
                     labels: &labels,
                 };
-                let mut body = String::new();
-                if handler.render_report(&mut body, &view).is_ok() {
-                    // miette starts with the message, which the header above already has.
-                    for line in body.lines().skip_while(|l| !l.contains('╭')) {
+                let bare = MietteView {
+                    severity: d.severity,
+                    source,
+                    labels: &[],
+                };
+                let (mut body, mut prefix) = (String::new(), String::new());
+                if handler.render_report(&mut body, &view).is_ok()
+                    && handler.render_report(&mut prefix, &bare).is_ok()
+                {
+                    let snippet = body.strip_prefix(prefix.as_str()).unwrap_or(&body);
+                    for line in snippet.lines().skip_while(|l| l.trim().is_empty()) {
                         let _ = writeln!(out, "{}", line.trim_end());
                     }
                 }

@@ -66,37 +66,12 @@ pub fn from_document(inst: &Instance, doc: &format::Plan) -> Result<ReadPlan, Re
             inst.problem.name
         )));
     }
-    let mut steps = vec![];
-    for (k, st) in doc.steps.iter().enumerate() {
-        let at = format!("steps[{k}]");
-        let a =
-            action_named(inst, &st.action).ok_or_else(|| unknown_action(inst, &at, &st.action))?;
-        let mut params = vec![];
-        for p in &inst.domain.actions[a].params {
-            let v = st.args.get(&p.name).ok_or_else(|| {
-                ReadError::input(format!(
-                    "plan: `{at}.args` has no `{}` (action `{}`)",
-                    p.name, st.action
-                ))
-            })?;
-            let v = match v {
-                None => Value::None,
-                Some(format::Value::Object(o)) => {
-                    object(inst, o, &format!("{at}.args.{}", p.name))?
-                }
-                Some(format::Value::Pose(x)) => pose(x, &format!("{at}.args.{}", p.name))?,
-                Some(format::Value::Real(r)) if r.is_finite() => Value::Real(*r),
-                Some(format::Value::Real(_)) => {
-                    return Err(ReadError::input(format!(
-                        "plan: `{at}.args.{}` is not finite",
-                        p.name
-                    )))
-                }
-            };
-            params.push(v);
-        }
-        steps.push(ground(inst, k, a, params)?);
-    }
+    let steps = doc
+        .steps
+        .iter()
+        .enumerate()
+        .map(|(k, st)| step_of(inst, k, st))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(ReadPlan {
         steps,
         recorded: doc.steps.iter().map(|s| s.state.clone()).collect(),
@@ -105,6 +80,35 @@ pub fn from_document(inst: &Instance, doc: &format::Plan) -> Result<ReadPlan, Re
             format::Contracts::Local => Mode::Local,
         }),
     })
+}
+
+/// Step `k` of a `c3c-plan/1` document as a grounded action and its parameters.
+pub fn step_of(inst: &Instance, k: usize, st: &format::Step) -> Result<PlanStep, ReadError> {
+    let at = format!("steps[{k}]");
+    let a = action_named(inst, &st.action).ok_or_else(|| unknown_action(inst, &at, &st.action))?;
+    let mut params = vec![];
+    for p in &inst.domain.actions[a].params {
+        let v = st.args.get(&p.name).ok_or_else(|| {
+            ReadError::input(format!(
+                "plan: `{at}.args` has no `{}` (action `{}`)",
+                p.name, st.action
+            ))
+        })?;
+        let v = match v {
+            None => Value::None,
+            Some(format::Value::Object(o)) => object(inst, o, &format!("{at}.args.{}", p.name))?,
+            Some(format::Value::Pose(x)) => pose(x, &format!("{at}.args.{}", p.name))?,
+            Some(format::Value::Real(r)) if r.is_finite() => Value::Real(*r),
+            Some(format::Value::Real(_)) => {
+                return Err(ReadError::input(format!(
+                    "plan: `{at}.args.{}` is not finite",
+                    p.name
+                )))
+            }
+        };
+        params.push(v);
+    }
+    ground(inst, k, a, params)
 }
 
 /// The steps of the text form of a plan.

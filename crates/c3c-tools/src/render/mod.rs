@@ -1,8 +1,9 @@
 //! `c3c render`: the world of a problem seen from above, as SVG (and PNG through resvg).
 //!
-//! What is drawn, bottom to top: surfaces shaded by height; the robot's freespace components
-//! on its support (the global contract's view) or, with local contracts, the straight sweeps
-//! of the plan's walks; regions (those a goal names highlighted); static and movable bodies
+//! What is drawn, bottom to top: surfaces shaded by height; the contracts' view, built from
+//! the execution monitors of the plan's steps (`c3c_task::monitors::step_monitors`): for each
+//! monitored disk, the freespace component it must stay in (global) or its straight sweep
+//! (local); without a plan, the freespace components of the robot's support; regions (those a goal names highlighted); static and movable bodies
 //! (movables hatched); a plan as numbered steps (walks as arrows, pushes with the object's
 //! swept outline, jumps as arcs, grasps and releases as small diamonds); the robot with its
 //! radius and heading; labels; a legend with the heights.

@@ -3,6 +3,7 @@
 
 use super::*;
 use c3c_formats::plan::{Plan, State as PlanState, Status};
+use c3c_task::provider::Monitor;
 
 /// Parses the text of a `c3c-plan/1` document named `name` (checked against the instance by
 /// [`render_svg`]; the binary reads the file).
@@ -20,6 +21,9 @@ pub(super) struct Step {
     pub(super) action: String,
     pub(super) before: Config,
     pub(super) after: Config,
+    /// What the step's contracts monitor while it runs (empty when its arguments do not name
+    /// a grounded action, as in a plan written by hand without `args`).
+    pub(super) monitors: Vec<Monitor>,
 }
 
 /// A plan read and checked against the instance.
@@ -137,10 +141,14 @@ pub(super) fn read_plan_view(inst: &Instance, plan: &Plan) -> Result<PlanView, S
             ));
         }
         let after = state_config(inst, &st.state, &before, &format!("{at}.state"))?;
+        let monitors = c3c_search::validate::read::step_of(inst, k, st)
+            .map(|g| c3c_task::monitors::step_monitors(inst, g.action, &g.params, &before))
+            .unwrap_or_default();
         steps.push(Step {
             action: st.action.clone(),
             before: before.clone(),
             after: after.clone(),
+            monitors,
         });
         before = after;
     }

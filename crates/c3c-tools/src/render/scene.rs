@@ -4,6 +4,7 @@
 use super::*;
 use c3c_geometry::hull::convex_hull;
 use c3c_geometry::Vec2;
+use c3c_task::provider::Monitor;
 
 /// Label sizes, page pixels.
 pub(super) const LABEL_SIZE: f64 = 12.0;
@@ -215,21 +216,33 @@ impl<'a> Scene<'a> {
         }
     }
 
-    /// The freespace components of the robot's support (global) or the straight sweeps of the
-    /// plan's walks (local). Returns a note for the legend.
+    /// The contracts' view, drawn from the execution monitors of the plan's steps
+    /// (`c3c_task::monitors::step_monitors`): for each `Monitor::Disk`, global mode draws the
+    /// freespace component of its support (for its radius, its `except` bodies not obstacles,
+    /// in the configuration before the step) that contains `from`; local mode the swept
+    /// capsule from `from` to `to`, marked when it is not clear. Without a plan (or monitors),
+    /// global mode draws the components of the robot's support. Returns a note for the legend.
     pub(super) fn contracts_view(&self, g: &mut Group) -> String {
         let w = self.world();
-        let radius = w.robot.radius;
+        let disks: Vec<(&Config, usize, f64, Point, Point, &[usize])> = self
+            .steps()
+            .iter()
+            .flat_map(|s| {
+                s.monitors.iter().map(move |m| match m {
+                    Monitor::Disk {
+                        support,
+                        radius,
+                        from,
+                        to,
+                        except,
+                    } => (&s.before, *support, *radius, *from, *to, except.as_slice()),
+                })
+            })
+            .collect();
         if self.mode == Mode::Global {
-            let support = self.shown.robot_on;
-            let free = self.providers.freespace(&self.shown, support, radius, &[]);
-            let comps = free.components();
-            let mine = free.component_of(
-                self.shown.robot.xy(),
-                c3c_providers::contracts::COMPONENT_TOL,
-            );
             let mut fg = Group::new().set("class", "freespace");
-            for (k, c) in comps.iter().enumerate() {
+            let mut drawn: Vec<String> = vec![];
+            let mut draw = |fg: &mut Group, c: &geo::Polygon<f64>, own: bool| {
                 let mut d = String::new();
                 let ext: Vec<Point> = c.exterior().coords().map(|p| [p.x, p.y]).collect();
                 ring_path(&ext, &mut d);
@@ -237,10 +250,14 @@ impl<'a> Scene<'a> {
                     let h: Vec<Point> = hole.coords().map(|p| [p.x, p.y]).collect();
                     ring_path(&h, &mut d);
                 }
-                let own = Some(k) == mine;
+                let d = d.trim_end().to_string();
+                if drawn.contains(&d) {
+                    return;
+                }
+                drawn.push(d.clone());
                 let color = if own { FREE } else { FREE_OTHER };
                 fg.append(
-                    path(d.trim_end().to_string())
+                    path(d)
                         .set("fill", color)
                         .set("fill-opacity", if own { 0.14 } else { 0.07 })
                         .set("fill-rule", "evenodd")
@@ -249,43 +266,70 @@ impl<'a> Scene<'a> {
                         .set("stroke-width", n(self.u(1.0)))
                         .set("stroke-dasharray", dashed(4.0, 3.0, &self.view)),
                 );
+            };
+            let tol = c3c_providers::contracts::COMPONENT_TOL;
+            if disks.is_empty() {
+                let support = self.shown.robot_on;
+                let free = self
+                    .providers
+                    .freespace(&self.shown, support, w.robot.radius, &[]);
+                let comps = free.components();
+                let mine = free.component_of(self.shown.robot.xy(), tol);
+                for (k, c) in comps.iter().enumerate() {
+                    draw(&mut fg, c, Some(k) == mine);
+                }
+                g.append(fg);
+                return format!(
+                    "{} component{} on {}",
+                    comps.len(),
+                    if comps.len() == 1 { "" } else { "s" },
+                    w.bodies[support].name
+                );
+            }
+            let mut missing = 0;
+            for (cfg, support, radius, from, _, except) in &disks {
+                let free = self.providers.freespace(cfg, *support, *radius, except);
+                match free.component_of(*from, tol) {
+                    Some(k) => draw(&mut fg, &free.components()[k], true),
+                    None => missing += 1,
+                }
             }
             g.append(fg);
-            format!(
-                "{} component{} on {}",
-                comps.len(),
-                if comps.len() == 1 { "" } else { "s" },
-                w.bodies[support].name
-            )
+            let mut note = format!(
+                "{} monitored component{}",
+                drawn.len(),
+                if drawn.len() == 1 { "" } else { "s" }
+            );
+            if missing > 0 {
+                let _ = write!(note, ", {missing} start outside the freespace");
+            }
+            note
         } else {
             let mut sg = Group::new()
                 .set("class", "sweeps")
                 .set("stroke", FREE)
                 .set("stroke-opacity", 0.16)
                 .set("stroke-linecap", "round")
-                .set("stroke-width", n(2.0 * radius))
                 .set("fill", "none");
             let (mut count, mut blocked) = (0, 0);
-            for s in self.steps() {
-                let walk = s.before.robot_on == s.after.robot_on
-                    && moved_bodies(&s.before, &s.after).is_empty();
-                if walk && s.before.robot.distance_xy(&s.after.robot) > 1e-6 {
-                    count += 1;
-                    let support = s.before.robot_on;
-                    let obstacles: Vec<Polygon> = (0..w.bodies.len())
-                        .filter(|b| s.before.on[*b] == Some(support))
-                        .map(|b| fp(self.inst, &s.before, b))
-                        .collect();
-                    let (a, b) = (s.before.robot.xy(), s.after.robot.xy());
-                    let free = SweepWorld::new(&fp(self.inst, &s.before, support), &obstacles)
-                        .capsule_free(a, b, radius);
-                    let mut p = path(format!("M{} {} L{} {}", n(a[0]), n(a[1]), n(b[0]), n(b[1])));
-                    if !free {
-                        blocked += 1;
-                        p = p.set("stroke", BLOCKED).set("stroke-opacity", 0.22);
-                    }
-                    sg.append(p);
+            for (cfg, support, radius, a, b, except) in &disks {
+                if a.dist(*b) <= 1e-6 {
+                    continue;
                 }
+                count += 1;
+                let obstacles: Vec<Polygon> = (0..w.bodies.len())
+                    .filter(|o| cfg.on[*o] == Some(*support) && !except.contains(o))
+                    .map(|o| fp(self.inst, cfg, o))
+                    .collect();
+                let free = SweepWorld::new(&fp(self.inst, cfg, *support), &obstacles)
+                    .capsule_free(*a, *b, *radius);
+                let mut p = path(format!("M{} {} L{} {}", n(a[0]), n(a[1]), n(b[0]), n(b[1])))
+                    .set("stroke-width", n(2.0 * radius));
+                if !free {
+                    blocked += 1;
+                    p = p.set("stroke", BLOCKED).set("stroke-opacity", 0.22);
+                }
+                sg.append(p);
             }
             g.append(sg);
             let mut note = format!(
@@ -889,12 +933,16 @@ impl<'a> Scene<'a> {
         l.entry("named by the goal");
         if self.mode == Mode::Global {
             l.swatch(FREE, FREE, 1.0, Some("3 2"), 0.16);
-            l.entry("freespace: the robot's component");
-            l.swatch(FREE_OTHER, FREE_OTHER, 1.0, Some("3 2"), 0.1);
-            l.entry("freespace: other components");
+            if self.steps().iter().any(|s| !s.monitors.is_empty()) {
+                l.entry("freespace component a step's contract monitors");
+            } else {
+                l.entry("freespace: the robot's component");
+                l.swatch(FREE_OTHER, FREE_OTHER, 1.0, Some("3 2"), 0.1);
+                l.entry("freespace: other components");
+            }
         } else {
             l.swatch(FREE, FREE, 1.0, None, 0.16);
-            l.entry("straight sweep of a walk");
+            l.entry("straight sweep of a step (its contract's disk)");
             l.swatch(BLOCKED, BLOCKED, 1.0, None, 0.2);
             l.entry("sweep that is not clear");
         }

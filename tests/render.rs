@@ -328,3 +328,29 @@ fn library_rejects_malformed_steps() {
     assert!(svg_to_png(&svg, 0.0).is_err());
     assert!(svg_to_png("not svg", 1.0).is_err());
 }
+
+/// The contracts' view comes from the steps' execution monitors: in local mode, one sweep per
+/// monitored disk, the pushes with the robot-object pair's disk (wider than the robot's).
+#[test]
+fn the_contracts_view_draws_the_monitored_disks() {
+    let text = std::fs::read_to_string("tests/validate/plans/toy-local.json").expect("plan");
+    let plan = c3c::render::read_plan("toy-local.json", &text).expect("a plan");
+    let inst = toy();
+    let svg = render_svg(&inst, Some(&plan), &RenderOptions::default()).expect("renders");
+    let at = svg.find("class=\"sweeps\"").expect("the sweeps");
+    let group = &svg[at..at + svg[at..].find("</g>").expect("closed")];
+    let widths: Vec<f64> = group
+        .split("stroke-width=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next()?.parse().ok())
+        .collect();
+    // grasp (walk to the contact), push, push, release (walk away); the jumps monitor nothing.
+    let r = inst.problem.world.robot.radius;
+    assert_eq!(widths.len(), 4, "{group}");
+    assert!((widths[0] - 2.0 * r).abs() < 1e-3 && (widths[3] - 2.0 * r).abs() < 1e-3);
+    assert!(
+        widths[1] > 2.0 * r + 0.5 && widths[2] > 2.0 * r + 0.5,
+        "{widths:?}"
+    );
+    assert!(svg.contains("4 straight sweeps"));
+}

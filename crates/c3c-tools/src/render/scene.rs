@@ -12,6 +12,10 @@ pub(super) const LEGEND_SIZE: f64 = 12.0;
 pub(super) const LEGEND_W: f64 = 290.0;
 pub(super) const ROW: f64 = 21.0;
 
+/// A disk a step's contract monitors: the configuration before the step, the support, the
+/// radius, start and end, and the bodies that are not obstacles.
+type MonitoredDisk<'c> = (&'c Config, usize, f64, Point, Point, &'c [usize]);
+
 /// Everything a rendering needs, computed once.
 pub(super) struct Scene<'a> {
     pub(super) inst: &'a Instance,
@@ -224,7 +228,7 @@ impl<'a> Scene<'a> {
     /// global mode draws the components of the robot's support. Returns a note for the legend.
     pub(super) fn contracts_view(&self, g: &mut Group) -> String {
         let w = self.world();
-        let disks: Vec<(&Config, usize, f64, Point, Point, &[usize])> = self
+        let disks: Vec<MonitoredDisk> = self
             .steps()
             .iter()
             .flat_map(|s| {

@@ -8,6 +8,7 @@
 pub mod config_ext;
 pub mod context;
 pub mod eval;
+pub mod monitors;
 pub mod provider;
 pub mod relaxed;
 pub mod sampling;

@@ -119,6 +119,15 @@ pub enum Sweep {
     /// seeded runs in both contract modes over the cases of Fig. 6 (no unknown obstacles, a few
     /// the hallway survives, a row that blocks it); collisions, goal-reached rate, replans.
     Unknown(UnknownArgs),
+    /// The known-environment and doorways scenarios executed on the simulated Minitaur.
+    ///
+    /// Per scenario, contract mode and unknown setting (none, or --cylinders random unknown
+    /// cylinders), seeds 0..N: known environment (10 s) mod 21 obstacles, doorways [1,3,5][s mod
+    /// 3] doorways with (3 s) mod 8 objects. Reports per mode: runs, first plan found, goal
+    /// reached, collisions, route fallbacks, replans per cause (contract-broken,
+    /// effect-not-reached, behaviour-refused, stall) and the pushed bodies' final pose errors
+    /// against the plan (max and 95th percentile).
+    Execute(ExecuteArgs),
     /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
     /// 20 familiar obstacles and sensed unknown ones.
     Reactive(ReactiveArgs),
@@ -168,6 +177,39 @@ pub struct UnknownArgs {
     /// Output directory: runs.csv and summary.json.
     #[arg(long, default_value = "bench-out/unknown")]
     pub out: PathBuf,
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq)]
+pub enum ReportFormat {
+    Text,
+    Json,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct ExecuteArgs {
+    /// Seeds 0..N per scenario, mode and unknown setting [default: 21; --quick: 2]
+    #[arg(long, value_name = "N")]
+    pub seeds: Option<u64>,
+    /// A small configuration for CI (2 seeds); explicit options still win.
+    #[arg(long)]
+    pub quick: bool,
+    /// Random unknown cylinders in the runs that have them.
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    pub cylinders: usize,
+    /// Only this contract mode (both by default).
+    #[arg(long, value_enum)]
+    pub contracts: Option<Contracts>,
+    /// Planning time limit per (re)plan, seconds.
+    #[arg(long, default_value_t = 30.0)]
+    pub timeout: f64,
+    /// Parallel runs [default: all cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// `text` (a table and the runs that missed their goal) or `json` (c3c-bench/1).
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: ReportFormat,
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -274,6 +316,7 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
                 },
             ))
         }
+        Sweep::Execute(a) => return execute_command(a),
         Sweep::Reactive(a) => {
             return exec_report(c3c::bench_exec::reactive_main(
                 &c3c::bench_exec::ReactiveArgs {
@@ -308,6 +351,26 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
             usage_error()
         }
     }
+}
+
+/// `c3c bench execute`.
+fn execute_command(a: &ExecuteArgs) -> ExitCode {
+    use c3c::bench_exec::execute;
+    let r = execute::execute_main(&execute::ExecuteArgs {
+        seeds: a.seeds,
+        quick: a.quick,
+        cylinders: a.cylinders,
+        contracts: a.contracts.map(Into::into),
+        timeout: a.timeout,
+        jobs: a.jobs,
+        quiet: a.quiet,
+    });
+    exec_report(r.and_then(|(summary, runs)| match a.format {
+        ReportFormat::Text => Ok(execute::report(&summary, &runs)),
+        ReportFormat::Json => {
+            c3c::bench::json_text(&summary).map_err(c3c::bench_exec::BenchError::Internal)
+        }
+    }))
 }
 
 /// Prints what an execution benchmark returned, with its exit code.

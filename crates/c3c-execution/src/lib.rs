@@ -284,6 +284,10 @@ pub enum Transition {
     Dismount,
     /// Jump onto `to`, landing at `landing` (Jump-Up or Jump-Across by the height gain).
     Jump { to: usize, landing: Pose },
+    /// The end of a Push-Walk: turn the robot and the held object together about the point
+    /// `about` (the centre of the pair's enclosing disk, which then stays where it is, so the
+    /// pair never leaves that disk) until the robot's heading is `heading`. Needs a held object.
+    PushTurn { about: Point, heading: f64 },
 }
 
 /// The plan-executing interface of a robot (the simulator, or a bridge to a real one).

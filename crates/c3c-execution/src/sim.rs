@@ -486,6 +486,38 @@ impl Backend for Minitaur {
                 self.record(0.0, 0.0);
                 Ok(Behaviour::Dismount)
             }
+            Transition::PushTurn { about, heading } => {
+                if self.state.holding.is_none() {
+                    return Err(TransitionError::NotHolding);
+                }
+                // Rigid rotation about `about` at the Push-Walk limits: |w| <= push_w, and the
+                // robot's centre (at distance `arm` from `about`) no faster than push_v.
+                let p0 = self.state.pose;
+                let turn = c3c_geometry::normalize_angle(heading - p0.theta);
+                let arm = p0.distance_xy(&Pose::new(about[0], about[1], 0.0));
+                let rate = l.push_w.min(l.push_v / arm.max(1e-9));
+                let n = ((turn.abs() / (rate * PERIOD)).ceil() as usize).max(1);
+                let w = turn / (n as f64 * PERIOD);
+                // The centre in the robot frame: the forward speed of a turn about it.
+                let local = p0.inverse().apply(*about);
+                self.behaviour = Behaviour::PushWalk;
+                self.record(w * local[1], w);
+                for i in 1..=n {
+                    let a = turn * i as f64 / n as f64;
+                    let (c, s) = (a.cos(), a.sin());
+                    let (dx, dy) = (p0.x - about[0], p0.y - about[1]);
+                    let p = Pose::new(
+                        about[0] + c * dx - s * dy,
+                        about[1] + s * dx + c * dy,
+                        p0.theta + a,
+                    );
+                    self.set_pose(p);
+                    self.state.time += PERIOD;
+                    self.after_step(w * local[1], w);
+                }
+                self.record(0.0, 0.0);
+                Ok(Behaviour::PushWalk)
+            }
             Transition::Jump { to, landing } => {
                 let r = &self.world.robot;
                 let Some(target) = self.world.bodies.get(*to) else {

@@ -1,5 +1,5 @@
-//! `c3c-bench/1`: the `summary.json` of `c3c bench known|doorways`, and the `--json` summary of
-//! `c3c bench DOMAIN PROBLEM...`.
+//! `c3c-bench/1`: the `summary.json` of `c3c bench known|doorways|execute`, and the `--json`
+//! summary of `c3c bench DOMAIN PROBLEM...`.
 
 use super::plan::Contracts;
 use super::Format;
@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 pub enum Bench {
     Sweep(Box<SweepSummary>),
     Files(FilesSummary),
+    Execute(ExecuteSummary),
 }
 
 impl Format for Bench {
@@ -27,6 +28,8 @@ pub enum Scenario {
     Doorways,
     /// Given problem files.
     Files,
+    /// The known-environment and doorways scenarios executed (`c3c bench execute`).
+    Execute,
 }
 
 /// `summary.json` of `c3c bench known|doorways`.
@@ -163,4 +166,57 @@ pub struct SuccessRate {
     pub worlds: usize,
     /// Worlds the global mode solved (those get retries).
     pub worlds_solved_by_global: usize,
+}
+
+/// `summary.json` of `c3c bench execute` (format `c3c-bench/1`, scenario `execute`): executed
+/// runs of the known-environment and doorways scenarios, per contract mode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct ExecuteSummary {
+    /// Always `"c3c-bench/1"`.
+    #[serde(deserialize_with = "super::check_format::<_, Bench>")]
+    #[schemars(extend("const" = "c3c-bench/1"))]
+    pub format: String,
+    /// Always `execute`.
+    pub scenario: Scenario,
+    pub quick: bool,
+    /// Seeds 0..N per scenario, mode and unknown-obstacle setting.
+    pub seeds: u64,
+    /// Random unknown cylinders in the runs that have them.
+    pub unknown_cylinders: usize,
+    /// Planning time limit per (re)plan, s.
+    pub timeout_s: f64,
+    /// Per (scenario, unknown obstacles, mode), then per mode over everything (`scenario`
+    /// `all`).
+    pub summary: Vec<ExecuteRow>,
+    /// Wall-clock time of the benchmark, s.
+    pub wall_time_s: f64,
+}
+
+/// Executed runs of one group.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct ExecuteRow {
+    /// `known`, `doorways` or `all`.
+    pub scenario: String,
+    /// `none`, `random` or `all`.
+    pub unknown: String,
+    pub mode: Contracts,
+    pub runs: usize,
+    /// Runs whose first plan was found (the others are not executed).
+    pub planned: usize,
+    pub goal_reached: usize,
+    pub collisions: usize,
+    /// Motions the route fallback finished.
+    pub route_fallbacks: u64,
+    pub replans: crate::run::ReplanCauses,
+    /// Push steps executed, and the pushed bodies' pose errors at their ends.
+    pub pushes: usize,
+    pub push_error_m: ErrorStat,
+    pub push_error_deg: ErrorStat,
+}
+
+/// The largest value and the 95th percentile; `null` without values.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct ErrorStat {
+    pub max: Option<f64>,
+    pub p95: Option<f64>,
 }

@@ -37,6 +37,9 @@ pub struct RunTrace {
 pub struct PlanRecord {
     pub time: f64,
     pub reason: String,
+    /// Why this plan was made: `null` for the first plan, else the replan's cause.
+    #[serde(default)]
+    pub cause: Option<ReplanCause>,
     pub planning_time_s: f64,
     pub node_expansions: u64,
     pub steps: usize,
@@ -45,6 +48,97 @@ pub struct PlanRecord {
     /// The problem text planned (replans only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub problem: Option<String>,
+}
+
+/// Why the executive replanned.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanCause {
+    /// A newly sensed obstacle broke the running step's contract (or, with local contracts, a
+    /// later step's straight line).
+    ContractBroken,
+    /// A step ended away from its planned effect (the robot's pose, support or grasp, or a moved
+    /// body's pose, beyond the declared tolerances), or the plan ended without the goal holding.
+    EffectNotReached,
+    /// The backend refused a transitional behaviour (Mount, a jump).
+    BehaviourRefused,
+    /// A motion made no progress.
+    Stall,
+}
+
+impl ReplanCause {
+    pub const ALL: [ReplanCause; 4] = [
+        ReplanCause::ContractBroken,
+        ReplanCause::EffectNotReached,
+        ReplanCause::BehaviourRefused,
+        ReplanCause::Stall,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ReplanCause::ContractBroken => "contract-broken",
+            ReplanCause::EffectNotReached => "effect-not-reached",
+            ReplanCause::BehaviourRefused => "behaviour-refused",
+            ReplanCause::Stall => "stall",
+        }
+    }
+}
+
+/// Replans per cause.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+pub struct ReplanCauses {
+    pub contract_broken: usize,
+    pub effect_not_reached: usize,
+    pub behaviour_refused: usize,
+    pub stall: usize,
+}
+
+impl ReplanCauses {
+    pub fn count(&mut self, cause: ReplanCause) {
+        *self.get_mut(cause) += 1;
+    }
+
+    fn get_mut(&mut self, cause: ReplanCause) -> &mut usize {
+        match cause {
+            ReplanCause::ContractBroken => &mut self.contract_broken,
+            ReplanCause::EffectNotReached => &mut self.effect_not_reached,
+            ReplanCause::BehaviourRefused => &mut self.behaviour_refused,
+            ReplanCause::Stall => &mut self.stall,
+        }
+    }
+
+    pub fn get(&self, cause: ReplanCause) -> usize {
+        match cause {
+            ReplanCause::ContractBroken => self.contract_broken,
+            ReplanCause::EffectNotReached => self.effect_not_reached,
+            ReplanCause::BehaviourRefused => self.behaviour_refused,
+            ReplanCause::Stall => self.stall,
+        }
+    }
+
+    /// The sum of two counts.
+    pub fn add(&mut self, other: &ReplanCauses) {
+        for c in ReplanCause::ALL {
+            *self.get_mut(c) += other.get(c);
+        }
+    }
+
+    pub fn total(&self) -> usize {
+        ReplanCause::ALL.iter().map(|c| self.get(*c)).sum()
+    }
+}
+
+/// Where a pushed body ended against its planned pose, at the end of the push step that moved
+/// it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PushError {
+    pub body: String,
+    /// Distance of the body's actual position from the planned one, metres.
+    pub position_m: f64,
+    /// The body's heading error, degrees (absolute).
+    pub heading_deg: f64,
 }
 
 /// Something that happened, at simulated time `t`.
@@ -69,6 +163,9 @@ pub struct RunOutcome {
     pub reached_goal: bool,
     pub collisions: usize,
     pub replans: usize,
+    /// The replans, per cause.
+    #[serde(default)]
+    pub replan_causes: ReplanCauses,
     /// Contract breaks detected by the monitor (each led to a replan or the end).
     pub contract_breaks: usize,
     /// `null` when nothing was ever in range (infinite clearance).
@@ -99,6 +196,9 @@ pub struct RunOutcome {
     /// Motions the reactive layer could not finish, completed along a shortest route of the
     /// map's component with straight segments.
     pub route_fallbacks: u64,
+    /// Every push step's pushed body: how far from its planned pose it ended.
+    #[serde(default)]
+    pub push_errors: Vec<PushError>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
 }

@@ -46,7 +46,7 @@ mod route;
 mod straight;
 pub mod trace;
 
-pub use c3c_formats::run::{Event, PlanRecord, RunOutcome};
+pub use c3c_formats::run::{Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunOutcome};
 pub use replanning::execute;
 
 use super::unknown::Cylinder;
@@ -55,8 +55,10 @@ use c3c_geometry::{Point, Pose};
 use c3c_model::world::Role;
 use c3c_providers::contracts::Mode;
 use c3c_reactive::ReactiveParams;
+use c3c_task::provider::Monitor;
 use c3c_task::steps::{classify_step, StepKind};
 use c3c_task::{Config, Instance};
+use std::fmt::Write as _;
 use std::time::Duration;
 
 #[derive(Clone, Debug)]
@@ -77,6 +79,33 @@ pub struct RunOptions {
     pub tolerance: f64,
     /// Sensed obstacles are grown by this much in the map (localisation error).
     pub grow: f64,
+    /// How far a step's effect may be from the plan's before the executive replans.
+    pub effect: EffectTolerance,
+}
+
+/// How far the state a step reaches may be from the step's planned effect (its `after`
+/// configuration) before the executive replans from the actual state (cause
+/// `effect-not-reached`). Supports and the grasp must match exactly.
+#[derive(Clone, Debug)]
+pub struct EffectTolerance {
+    /// The robot's position, metres (a walk's heading is not part of its effect: the `motion`
+    /// contract ignores headings). The default is the reactive hand-over tolerance
+    /// ([`RunOptions::tolerance`]): a walk whose straight approach is not clear stops that close.
+    pub robot_position: f64,
+    /// A moved body's position, metres (issue 9: 2 cm).
+    pub body_position: f64,
+    /// A moved body's heading, radians (issue 9: 2 degrees).
+    pub body_heading: f64,
+}
+
+impl Default for EffectTolerance {
+    fn default() -> Self {
+        EffectTolerance {
+            robot_position: 0.1,
+            body_position: 0.02,
+            body_heading: 2f64.to_radians(),
+        }
+    }
 }
 
 impl Default for RunOptions {
@@ -92,6 +121,7 @@ impl Default for RunOptions {
             sense_every: 10,
             tolerance: 0.1,
             grow: 0.05,
+            effect: EffectTolerance::default(),
         }
     }
 }
@@ -106,8 +136,8 @@ pub struct Run {
 
 /// Why a behaviour stopped early.
 enum Stop {
-    /// The contract broke (or the robot refused or stalled): replan.
-    Replan(String),
+    /// The contract broke, the robot refused or stalled, or an effect was not reached: replan.
+    Replan(ReplanCause, String),
     /// The run cannot go on.
     Fail(String),
 }
@@ -130,8 +160,30 @@ struct Exec<'a, B: Backend> {
     filtered: u64,
     /// Motions finished by the route fallback.
     fallbacks: u64,
-    /// The map's planned poses of bodies, to re-express targets: (body, planned pose).
+    /// Control periods since the last scan.
     since_sense: usize,
+    /// The contract monitors of the running step.
+    watch: Watch,
+    /// The pushed bodies' errors at the end of each push step.
+    push_errors: Vec<PushError>,
+}
+
+/// The contract monitors of the running step (from [`c3c_task::monitors::step_monitors`]) and
+/// how their planned disks map to where the robot actually is.
+#[derive(Clone, Debug, Default)]
+struct Watch {
+    /// The running step's monitors: checked from where the disk is now to its target.
+    running: Vec<Monitor>,
+    /// The later steps' monitors, as planned (local contracts only: their straight sweeps).
+    later: Vec<Monitor>,
+    /// The robot's planned pose before the step: a running monitor's disk rides with the robot
+    /// (it is the robot's disk or the pushed pair's), so its `from` is carried by
+    /// `actual robot pose ∘ planned⁻¹`.
+    planned_from: Pose,
+    /// The step's target as planned (the robot's pose after it) and as executed (re-expressed
+    /// on the body it belongs to): a running monitor's `to` is carried by `actual ∘ planned⁻¹`.
+    planned_to: Pose,
+    actual_to: Pose,
 }
 
 /// Distance between two points (the kernel's, under the name the executive's code uses).
@@ -165,22 +217,31 @@ impl<'a, B: Backend> Exec<'a, B> {
         actual.compose(&planned.poses[body].relative(&p))
     }
 
+    /// Runs one step: `watch` holds its monitors (its targets are filled in here).
     fn run_step(
         &mut self,
         inst: &Instance,
         before: &Config,
         after: &Config,
-        rest: &[(Point, Point, f64)],
+        mut watch: Watch,
     ) -> Result<(), Stop> {
         let plan = classify_step(before, after)
             .map_err(|e| Stop::Fail(format!("the gait layer cannot execute this step: {e}")))?;
         let s = self.b.state();
+        watch.planned_from = before.robot;
+        watch.planned_to = after.robot;
+        watch.actual_to = match plan {
+            StepKind::Grasp { object, contact } => self.reexpress(inst, before, object, contact),
+            StepKind::Jump { to, landing } => self.reexpress(inst, before, to, landing),
+            _ => self.reexpress(inst, before, s.support, after.robot),
+        };
+        self.watch = watch;
         match plan {
             StepKind::Idle => Ok(()),
             StepKind::Walk { target } => {
                 let t = self.reexpress(inst, before, s.support, target);
                 let from = self.reexpress(inst, before, s.support, before.robot);
-                self.walk(inst, Some(from), t, rest)
+                self.walk(inst, Some(from), t)
             }
             StepKind::Grasp { object, contact } => {
                 let c = self.reexpress(inst, before, object, contact);
@@ -209,12 +270,14 @@ impl<'a, B: Backend> Exec<'a, B> {
                 };
                 if let Some(pre) = pre {
                     let from = self.reexpress(inst, before, s.support, before.robot);
-                    self.walk(inst, Some(from), pre, rest)?;
+                    self.walk(inst, Some(from), pre)?;
                 }
                 self.perceive(true);
                 self.b
                     .transition(&Transition::Mount { object, contact: c })
-                    .map_err(|e| Stop::Replan(format!("Mount refused: {e}")))?;
+                    .map_err(|e| {
+                        Stop::Replan(ReplanCause::BehaviourRefused, format!("Mount refused: {e}"))
+                    })?;
                 self.event(
                     "behaviour",
                     format!("mount `{}`", inst.problem.world.bodies[object].name),
@@ -228,14 +291,16 @@ impl<'a, B: Backend> Exec<'a, B> {
                 self.event("behaviour", "dismount");
                 let t = self.reexpress(inst, before, s.support, target);
                 let from = self.reexpress(inst, before, s.support, before.robot);
-                self.walk(inst, Some(from), t, rest)
+                self.walk(inst, Some(from), t)
             }
             StepKind::Jump { to, landing } => {
                 let l = self.reexpress(inst, before, to, landing);
                 let b = self
                     .b
                     .transition(&Transition::Jump { to, landing: l })
-                    .map_err(|e| Stop::Replan(format!("{} refused: {e}", "jump")))?;
+                    .map_err(|e| {
+                        Stop::Replan(ReplanCause::BehaviourRefused, format!("jump refused: {e}"))
+                    })?;
                 self.event(
                     "behaviour",
                     format!("{} onto `{}`", b.name(), inst.problem.world.bodies[to].name),
@@ -245,8 +310,109 @@ impl<'a, B: Backend> Exec<'a, B> {
             }
             StepKind::Push { object, target } => {
                 let t = self.reexpress(inst, before, s.support, target);
-                self.push(inst, object, t, rest)
+                self.push(inst, object, t)
             }
         }
+    }
+}
+
+impl<'a, B: Backend> Exec<'a, B> {
+    /// Compares the state the backend reached with the step's planned effect `after` (from
+    /// `before`): the robot's support, grasp and position, and the pose of every body the step
+    /// moved (targets re-expressed on the bodies they belong to, as the behaviours drive them).
+    /// Records the pushed bodies' errors, and an `effect` event with what was reached. Beyond
+    /// [`RunOptions::effect`]: a replan from here, cause `effect-not-reached`.
+    fn check_effect(
+        &mut self,
+        inst: &Instance,
+        before: &Config,
+        after: &Config,
+    ) -> Result<(), Stop> {
+        let w = &inst.problem.world;
+        let tol = &self.opts.effect;
+        let s = self.b.state();
+        let name = |b: usize| w.bodies[b].name.clone();
+        let mut misses: Vec<String> = vec![];
+        if s.support != after.robot_on {
+            misses.push(format!(
+                "the robot stands on `{}`, not `{}`",
+                name(s.support),
+                name(after.robot_on)
+            ));
+        }
+        if s.holding != after.holding {
+            let h =
+                |x: Option<usize>| x.map_or("nothing".to_string(), |b| format!("`{}`", name(b)));
+            misses.push(format!(
+                "the robot holds {}, not {}",
+                h(s.holding),
+                h(after.holding)
+            ));
+        }
+        let target = self.reexpress(inst, after, after.robot_on, after.robot);
+        let d_robot = dist(s.pose.xy(), target.xy());
+        if d_robot > tol.robot_position {
+            misses.push(format!(
+                "the robot is {d_robot:.3} m from its planned position ({:.2}, {:.2})",
+                target.x, target.y
+            ));
+        }
+        let mut reached = format!(
+            "robot at ({:.3}, {:.3}, {:.3}) on `{}`, {:.3} m from plan",
+            s.pose.x,
+            s.pose.y,
+            s.pose.theta,
+            name(s.support),
+            d_robot
+        );
+        for b in 0..w.bodies.len() {
+            if w.bodies[b].role != Role::Movable || b >= before.poses.len() {
+                continue;
+            }
+            let (p0, p1) = (before.poses[b], after.poses[b]);
+            let moved = p0.distance_xy(&p1) > 1e-9
+                || c3c_geometry::normalize_angle(p1.theta - p0.theta).abs() > 1e-9;
+            if !moved {
+                continue;
+            }
+            let planned = match after.on.get(b).copied().flatten() {
+                Some(support) => self.reexpress(inst, after, support, p1),
+                None => p1,
+            };
+            let actual = self.b.body_pose(b);
+            let dp = dist(actual.xy(), planned.xy());
+            let dh = c3c_geometry::normalize_angle(actual.theta - planned.theta).abs();
+            self.push_errors.push(PushError {
+                body: name(b),
+                position_m: dp,
+                heading_deg: dh.to_degrees(),
+            });
+            let _ = write!(
+                reached,
+                "; `{}` at ({:.3}, {:.3}, {:.3}), {:.3} m and {:.2} deg from plan",
+                name(b),
+                actual.x,
+                actual.y,
+                actual.theta,
+                dp,
+                dh.to_degrees()
+            );
+            if dp > tol.body_position || dh > tol.body_heading {
+                misses.push(format!(
+                    "`{}` is {dp:.3} m and {:.1} deg from its planned pose (tolerance {} m, {:.1} deg)",
+                    name(b),
+                    dh.to_degrees(),
+                    tol.body_position,
+                    tol.body_heading.to_degrees()
+                ));
+            }
+        }
+        self.event("effect", reached);
+        if misses.is_empty() {
+            return Ok(());
+        }
+        let msg = format!("effect not reached: {}", misses.join("; "));
+        self.event("effect-not-reached", msg.clone());
+        Err(Stop::Replan(ReplanCause::EffectNotReached, msg))
     }
 }

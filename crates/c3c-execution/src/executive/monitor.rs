@@ -1,16 +1,19 @@
 //! The robot's map (the instance's bodies where the backend says they are, plus what was
-//! sensed), perception, and the contract monitors: global (the robot and its target in one
-//! freespace component of the map) and local (the rest of the plan's straight segments clear of
-//! what was sensed).
+//! sensed), perception, and the contract monitors. The monitors are the contracts' own
+//! ([`c3c_task::monitors::step_monitors`]: a [`Monitor`] per requirement of the step); the mode
+//! decides how one is checked: global (its disk and its target in one freespace component of
+//! the map) or local (its straight sweep, and the later steps', clear of what was sensed). A
+//! new contract provider that returns a monitor is monitored with no change here.
 
 use super::route::nearest_component;
-use super::{seg_point_distance, Exec, Stop};
+use super::{seg_point_distance, Exec, ReplanCause, Stop};
 use crate::unknown::{self, Cylinder};
 use crate::{Backend, Detection};
 use c3c_geometry::{Freespace, Point, Polygon, Pose};
 use c3c_model::world::Role;
-use c3c_providers::contracts::pair_disk;
-use c3c_task::{Config, Instance};
+use c3c_providers::contracts::Mode;
+use c3c_task::provider::Monitor;
+use c3c_task::Instance;
 
 impl<'a, B: Backend> Exec<'a, B> {
     /// Scans when due; adds new detections to the map. Returns whether something new was seen.
@@ -89,18 +92,60 @@ impl<'a, B: Backend> Exec<'a, B> {
             .transformed(&self.pose_of(inst, s))
     }
 
-    /// The global contract of the running motion, on the map: `from` and `to` in one component
-    /// of the freespace of a disk of `radius` on `support` (sensed obstacles included).
-    pub(super) fn global_ok(
+    /// The running step's contract, on the map, from its monitors ([`super::Watch`]): every
+    /// running monitor from where its disk is now to its target, and with local contracts the
+    /// later steps' monitors as planned. How a [`Monitor`] is checked is the mode's: global, its
+    /// two ends in one component of the map's freespace for its disk (sensed obstacles
+    /// included); local, its straight sweep clear of the sensed obstacles.
+    pub(super) fn contract_ok(&self, inst: &Instance) -> bool {
+        let w = &self.watch;
+        let pose = self.b.state().pose;
+        let ride = pose.compose(&w.planned_from.inverse());
+        let aim = w.actual_to.compose(&w.planned_to.inverse());
+        let running = w.running.iter().all(|m| match m {
+            Monitor::Disk {
+                support,
+                radius,
+                from,
+                to,
+                except,
+            } => {
+                let (a, b) = (ride.apply(*from), aim.apply(*to));
+                match self.opts.mode {
+                    Mode::Global => self.disk_connected(inst, *support, except, *radius, a, b),
+                    Mode::Local => self.local_ok(*support, &[(a, b, *radius)]),
+                }
+            }
+        });
+        running
+            && (self.opts.mode == Mode::Global
+                || w.later.iter().all(|m| match m {
+                    Monitor::Disk {
+                        support,
+                        radius,
+                        from,
+                        to,
+                        ..
+                    } => self.local_ok(*support, &[(*from, *to, *radius)]),
+                }))
+    }
+
+    /// `from` and `to` in one component of the map's freespace of a disk of `radius` on
+    /// `support` (the bodies in `except` are not obstacles; sensed obstacles are).
+    fn disk_connected(
         &self,
         inst: &Instance,
         support: usize,
-        except: Option<usize>,
+        except: &[usize],
         radius: f64,
         from: Point,
         to: Point,
     ) -> bool {
-        let mut obs = self.map_obstacles(inst, support, except);
+        let w = &inst.problem.world;
+        let mut obs: Vec<Polygon> = (0..w.bodies.len())
+            .filter(|b| *b != support && !except.contains(b) && w.bodies[*b].on == Some(support))
+            .map(|b| w.bodies[b].polygon.transformed(&self.pose_of(inst, b)))
+            .collect();
         for c in self.new_sensed(support) {
             obs.push(unknown::footprint(&c, self.opts.grow));
         }
@@ -140,7 +185,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         self.contract_breaks += 1;
         let msg = format!("contract broken: {what}");
         self.event("contract-broken", msg.clone());
-        Err(Stop::Replan(msg))
+        Err(Stop::Replan(ReplanCause::ContractBroken, msg))
     }
 
     pub(super) fn straight_clear(
@@ -179,31 +224,4 @@ impl<'a, B: Backend> Exec<'a, B> {
             &obs,
         ))
     }
-}
-
-/// The straight segments of the plan's later steps on `support` (for the local monitor).
-pub(super) fn later_segments(
-    inst: &Instance,
-    configs: &[Config],
-    from: usize,
-    support: usize,
-) -> Vec<(Point, Point, f64)> {
-    let w = &inst.problem.world;
-    let r = w.robot.radius;
-    let mut out = vec![];
-    for k in from..configs.len().saturating_sub(1) {
-        let (a, b) = (&configs[k], &configs[k + 1]);
-        if a.robot_on != support || b.robot_on != support {
-            break;
-        }
-        match (a.holding, b.holding) {
-            (Some(m), Some(_)) => {
-                let obj = w.bodies[m].polygon.transformed(&a.poses[m]);
-                let (local, radius) = pair_disk(w, &a.robot, &obj);
-                out.push((a.robot.apply(local), b.robot.apply(local), radius));
-            }
-            _ => out.push((a.robot.xy(), b.robot.xy(), r)),
-        }
-    }
-    out
 }

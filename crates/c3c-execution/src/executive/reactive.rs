@@ -3,7 +3,7 @@
 //! shortest route in `Profile::stall_s`: 5 cm in 15 s for the Minitaur) handing over to intermediate targets and then to the route fallback.
 
 use super::route::route_in;
-use super::{dist, Exec, Stop};
+use super::{dist, Exec, ReplanCause, Stop};
 use crate::{Backend, Behaviour};
 use c3c_geometry::{Point, Pose};
 use c3c_providers::contracts::{pair_disk, Mode};
@@ -28,7 +28,6 @@ impl<'a, B: Backend> Exec<'a, B> {
         inst: &Instance,
         planned_from: Option<Pose>,
         target: Pose,
-        rest: &[(Point, Point, f64)],
     ) -> Result<(), Stop> {
         let s = self.b.state();
         let support = s.support;
@@ -59,32 +58,18 @@ impl<'a, B: Backend> Exec<'a, B> {
                         self.contract_breaks += 1;
                         let msg = "contract broken: the robot is off the plan's line and the straight way is not clear".to_string();
                         self.event("contract-broken", msg.clone());
-                        return Err(Stop::Replan(msg));
+                        return Err(Stop::Replan(ReplanCause::ContractBroken, msg));
                     }
                 }
             }
-            let from = self.b.state().pose.xy();
-            let mut segs = vec![(from, to, r)];
-            segs.extend_from_slice(rest);
-            let check = move |e: &Self| e.local_ok(support, &segs);
+            // The step's monitors, re-checked as the robot moves (only the sweep still ahead
+            // matters).
+            let check = move |e: &Self| e.contract_ok(inst);
             let what = "a waypoint of the plan meets a sensed obstacle";
             self.monitor(&check, what)?;
-            // Re-checked as the robot moves: only the segment still ahead matters.
-            return self.straight_walk(
-                to,
-                &|e: &Self| {
-                    let here = e.b.state().pose.xy();
-                    let mut segs = vec![(here, to, r)];
-                    segs.extend_from_slice(rest);
-                    e.local_ok(support, &segs)
-                },
-                what,
-            );
+            return self.straight_walk(to, &check, what);
         }
-        let check = move |e: &Self| {
-            let here = e.b.state().pose.xy();
-            e.global_ok(inst, support, None, r, here, to)
-        };
+        let check = move |e: &Self| e.contract_ok(inst);
         self.monitor(&check, &what)?;
         let obstacles = self.map_obstacles(inst, support, None);
         let foot = self.support_footprint(inst, support);
@@ -107,7 +92,6 @@ impl<'a, B: Backend> Exec<'a, B> {
         inst: &Instance,
         object: usize,
         target: Pose,
-        rest: &[(Point, Point, f64)],
     ) -> Result<(), Stop> {
         let s = self.b.state();
         let support = s.support;
@@ -121,28 +105,13 @@ impl<'a, B: Backend> Exec<'a, B> {
             "the pushed pair and its target ({:.2}, {:.2}) are no longer connected",
             to[0], to[1]
         );
+        let check = move |e: &Self| e.contract_ok(inst);
         if self.opts.mode == Mode::Local {
-            let here = s.pose.apply(local);
-            let mut segs = vec![(here, to, radius)];
-            segs.extend_from_slice(rest);
             let what = "a waypoint of the plan meets a sensed obstacle";
-            self.monitor(&|e: &Self| e.local_ok(support, &segs), what)?;
-            return self.straight_push(
-                local,
-                to,
-                &|e: &Self| {
-                    let here = e.b.state().pose.apply(local);
-                    let mut segs = vec![(here, to, radius)];
-                    segs.extend_from_slice(rest);
-                    e.local_ok(support, &segs)
-                },
-                what,
-            );
+            self.monitor(&check, what)?;
+            self.straight_push(local, to, &check, what)?;
+            return self.turn_pair(local, target.theta);
         }
-        let check = move |e: &Self| {
-            let here = e.b.state().pose.apply(local);
-            e.global_ok(inst, support, Some(object), radius, here, to)
-        };
         self.monitor(&check, &what)?;
         let obstacles = self.map_obstacles(inst, support, Some(object));
         let foot = self.support_footprint(inst, support);
@@ -166,7 +135,8 @@ impl<'a, B: Backend> Exec<'a, B> {
             to,
             &check,
             &what,
-        )
+        )?;
+        self.turn_pair(local, target.theta)
     }
 
     /// Runs the reactive controller until the controlled point is within tolerance of `to`.

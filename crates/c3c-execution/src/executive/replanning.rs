@@ -2,8 +2,9 @@
 //! replan, write the world as it is now (everything sensed included) as a new problem, compile
 //! it and plan again.
 
-use super::monitor::later_segments;
-use super::{Exec, PlanRecord, Run, RunOptions, RunOutcome, Stop};
+use super::{
+    Exec, PlanRecord, ReplanCause, ReplanCauses, Run, RunOptions, RunOutcome, Stop, Watch,
+};
 use crate::deliberation;
 use crate::replan::{self, Source};
 use crate::unknown::Cylinder;
@@ -11,6 +12,7 @@ use crate::Backend;
 use c3c_model::world::Role;
 use c3c_syntax::ast::Problem as AstProblem;
 use c3c_task::config_ext::{state_of, step_text};
+use c3c_task::monitors::step_monitors;
 use c3c_task::{Config, Instance};
 
 /// The actual configuration in `inst`'s terms, from the backend.
@@ -27,6 +29,13 @@ fn actual_config<B: Backend>(inst: &Instance, b: &B, planned: &Config) -> Config
         }
     }
     cfg
+}
+
+/// Whether the original problem's goal holds in the backend's actual state.
+fn goal_reached<B: Backend>(original: &Instance, b: &B, opts: &RunOptions) -> bool {
+    let cfg = actual_config(original, b, &original.config(&original.init));
+    let state = state_of(original, &original.init, &cfg);
+    deliberation::goal_holds(original, &state, opts.mode)
 }
 
 /// Plans `src` and executes the plan on `backend`, replanning when contracts break.
@@ -53,9 +62,13 @@ pub fn execute<B: Backend>(
         filtered: 0,
         fallbacks: 0,
         since_sense: 0,
+        watch: Watch::default(),
+        push_errors: vec![],
     };
     let mut plans: Vec<PlanRecord> = vec![];
     let mut replans = 0;
+    let mut causes = ReplanCauses::default();
+    let mut cause: Option<ReplanCause> = None;
     let mut failure: Option<String> = None;
     let mut steps_executed = 0;
     let mut planning_time = 0.0;
@@ -85,6 +98,7 @@ pub fn execute<B: Backend>(
         plans.push(PlanRecord {
             time: ex.b.state().time,
             reason: reason.clone(),
+            cause,
             planning_time_s: outcome.stats.planning_time_s,
             node_expansions: outcome.stats.node_expansions,
             steps: outcome.steps.len(),
@@ -111,26 +125,53 @@ pub fn execute<B: Backend>(
         configs.extend(outcome.steps.iter().map(|s| inst.config(&s.state)));
         let mut states = vec![inst.init.clone()];
         states.extend(outcome.steps.iter().map(|s| s.state.clone()));
-        for k in 0..outcome.steps.len() {
-            let ga = &inst.actions[outcome.steps[k].action];
-            let label = inst.domain.actions[ga.action].name.clone();
-            ex.event(
-                "step",
-                format!(
-                    "{} {}",
-                    k + 1,
-                    step_text(inst, &label, &outcome.steps[k].params)
-                ),
-            );
-            let rest = later_segments(inst, &configs, k + 1, configs[k + 1].robot_on);
-            match ex.run_step(inst, &configs[k], &configs[k + 1], &rest) {
-                Ok(()) => steps_executed += 1,
+        let monitors: Vec<_> = outcome
+            .steps
+            .iter()
+            .enumerate()
+            .map(|(k, st)| step_monitors(inst, st.action, &st.params, &configs[k]))
+            .collect();
+        let n = outcome.steps.len();
+        // Steps 0..n, then (k = n) the goal test on the actual state.
+        for k in 0..=n {
+            let result = if k < n {
+                let ga = &inst.actions[outcome.steps[k].action];
+                let label = inst.domain.actions[ga.action].name.clone();
+                ex.event(
+                    "step",
+                    format!(
+                        "{} {}",
+                        k + 1,
+                        step_text(inst, &label, &outcome.steps[k].params)
+                    ),
+                );
+                let watch = Watch {
+                    running: monitors[k].clone(),
+                    later: monitors[k + 1..].iter().flatten().cloned().collect(),
+                    ..Watch::default()
+                };
+                ex.run_step(inst, &configs[k], &configs[k + 1], watch)
+                    .and_then(|()| {
+                        steps_executed += 1;
+                        ex.check_effect(inst, &configs[k], &configs[k + 1])
+                    })
+            } else if goal_reached(original, &*ex.b, opts) {
+                Ok(())
+            } else {
+                let msg = "effect not reached: the plan was executed but the goal does not hold in the actual state".to_string();
+                ex.event("effect-not-reached", msg.clone());
+                Err(Stop::Replan(ReplanCause::EffectNotReached, msg))
+            };
+            // The configuration the steps so far should have reached, and its state.
+            let done = (k + 1).min(n);
+            match result {
+                Ok(()) => {}
                 Err(Stop::Fail(e)) => {
                     ex.event("failed", e.clone());
                     failure = Some(e);
                     break 'plans;
                 }
-                Err(Stop::Replan(why)) => {
+                Err(Stop::Replan(why_cause, why)) => {
                     if replans >= opts.max_replans {
                         failure = Some(format!(
                             "{why}; the replanning budget ({}) is spent",
@@ -140,14 +181,22 @@ pub fn execute<B: Backend>(
                         break 'plans;
                     }
                     replans += 1;
-                    ex.event("replan", why.clone());
-                    // The new problem: the world as it is now, with everything sensed.
+                    causes.count(why_cause);
+                    ex.event("replan", format!("{}: {why}", why_cause.name()));
+                    // The new problem: the world as it is now, with everything sensed. A step
+                    // that ran to its end (an effect not reached) is replanned from its own
+                    // planned state brought up to date; one stopped early, from the state before.
+                    let base = if why_cause == ReplanCause::EffectNotReached {
+                        done
+                    } else {
+                        k.min(n)
+                    };
                     let (text, ast) = match &owned {
                         Some((_, a, t)) => (t.clone(), a.clone()),
                         None => (src.problem_text.clone(), original_ast.clone()),
                     };
-                    let cfg = actual_config(inst, &*ex.b, &configs[k]);
-                    let state = state_of(inst, &states[k], &cfg);
+                    let cfg = actual_config(inst, &*ex.b, &configs[base]);
+                    let state = state_of(inst, &states[base], &cfg);
                     let new: Vec<Cylinder> = ex.sensed[ex.in_world..]
                         .iter()
                         .map(|(_, c)| c.clone())
@@ -170,6 +219,7 @@ pub fn execute<B: Backend>(
                             ex.in_world = ex.sensed.len();
                             owned = Some((i, a, new_text));
                             reason = why;
+                            cause = Some(why_cause);
                             continue 'plans;
                         }
                         Err(e) => {
@@ -184,11 +234,7 @@ pub fn execute<B: Backend>(
         }
         break;
     }
-    let reached = failure.is_none() && {
-        let cfg = actual_config(original, &*ex.b, &original.config(&original.init));
-        let state = state_of(original, &original.init, &cfg);
-        deliberation::goal_holds(original, &state, opts.mode)
-    };
+    let reached = failure.is_none() && goal_reached(original, &*ex.b, opts);
     if failure.is_none() && !reached {
         failure =
             Some("the plan was executed but the goal does not hold in the actual state".into());
@@ -197,6 +243,7 @@ pub fn execute<B: Backend>(
     let outcome = RunOutcome {
         reached_goal: reached,
         replans,
+        replan_causes: causes,
         contract_breaks: ex.contract_breaks,
         sim_time_s: s.time,
         steps_executed,
@@ -212,6 +259,7 @@ pub fn execute<B: Backend>(
         control_step_max_us: ex.ctl_max * 1e6,
         safety_stops: ex.filtered,
         route_fallbacks: ex.fallbacks,
+        push_errors: ex.push_errors,
         failure,
         ..RunOutcome::default()
     };

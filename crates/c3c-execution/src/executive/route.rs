@@ -1,7 +1,7 @@
 //! The route fallback: a shortest route of the map's freespace component followed with
 //! straight segments, when the reactive layer cannot start, reach its target or progress.
 
-use super::{dist, Exec, Stop};
+use super::{dist, Exec, ReplanCause, Stop};
 use crate::Backend;
 use c3c_geometry::{Freespace, Point, Pose};
 use c3c_task::Instance;
@@ -74,7 +74,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 };
                 match r {
                     Ok(()) => {}
-                    Err(Stop::Replan(m)) if m.contains("blocks the route") && check(self) => {
+                    Err(Stop::Replan(_, m)) if m.contains("blocks the route") && check(self) => {
                         // Still connected: a new route around what was sensed.
                         self.contract_breaks -= 1;
                         blocked = true;
@@ -88,10 +88,13 @@ impl<'a, B: Backend> Exec<'a, B> {
             }
         }
         let _ = what;
-        Err(Stop::Replan(format!(
-            "the reactive layer made no progress toward ({:.2}, {:.2})",
-            to[0], to[1]
-        )))
+        Err(Stop::Replan(
+            ReplanCause::Stall,
+            format!(
+                "the reactive layer made no progress toward ({:.2}, {:.2})",
+                to[0], to[1]
+            ),
+        ))
     }
 }
 

@@ -1,8 +1,8 @@
 //! Straight motions: the local contracts' turn-then-drive walks, straight pushes of the pair's
 //! disk centre, and the final approach that settles a reactive motion on its target.
 
-use super::{dist, Exec, Stop};
-use crate::{Backend, Behaviour};
+use super::{dist, Exec, ReplanCause, Stop};
+use crate::{Backend, Behaviour, Transition};
 use c3c_geometry::{normalize_angle, Point};
 use c3c_reactive::point_inputs;
 use c3c_task::Instance;
@@ -42,10 +42,10 @@ impl<'a, B: Backend> Exec<'a, B> {
                 return Ok(());
             }
             if s.time - start > limit || !self.time_left() {
-                return Err(Stop::Replan(format!(
-                    "the walk to ({:.2}, {:.2}) made no progress",
-                    to[0], to[1]
-                )));
+                return Err(Stop::Replan(
+                    ReplanCause::Stall,
+                    format!("the walk to ({:.2}, {:.2}) made no progress", to[0], to[1]),
+                ));
             }
             let th_des = th_line - (ct / pf.line_gain).atan();
             let err = normalize_angle(th_des - p.theta);
@@ -85,7 +85,10 @@ impl<'a, B: Backend> Exec<'a, B> {
                 return Ok(());
             }
             if s.time - start > limit || !self.time_left() {
-                return Err(Stop::Replan("the push made no progress".into()));
+                return Err(Stop::Replan(
+                    ReplanCause::Stall,
+                    "the push made no progress".into(),
+                ));
             }
             let k = pf.push_gain;
             let u = [k * (to[0] - c[0]), k * (to[1] - c[1])];
@@ -123,18 +126,53 @@ impl<'a, B: Backend> Exec<'a, B> {
             }
         } else if dist(here, to) > self.opts.tolerance {
             // Too far to count as arrived: plan again from here.
-            return Err(Stop::Replan(format!(
-                "{who} stopped {:.2} m short of its target ({:.2}, {:.2})",
-                dist(here, to),
-                to[0],
-                to[1]
-            )));
+            return Err(Stop::Replan(
+                ReplanCause::EffectNotReached,
+                format!(
+                    "{who} stopped {:.2} m short of its target ({:.2}, {:.2})",
+                    dist(here, to),
+                    to[0],
+                    to[1]
+                ),
+            ));
         } else {
             self.event(
                 "approach-skipped",
                 format!("the straight approach of {who} is not clear; stopping short"),
             );
         }
+        Ok(())
+    }
+
+    /// The end of a Push-Walk: turns the pair about its disk centre (at `offset` in the robot
+    /// frame, where the straight or reactive push left it) to the planned heading `heading`, so
+    /// that the pushed body ends at its planned pose, not only its disk centre. The pair stays
+    /// inside its disk, which the running contract certified around the target.
+    pub(super) fn turn_pair(&mut self, offset: Point, heading: f64) -> Result<(), Stop> {
+        let pose = self.b.state().pose;
+        let turn = normalize_angle(heading - pose.theta);
+        if turn.abs() < 1e-6 {
+            return Ok(());
+        }
+        let about = pose.apply(offset);
+        self.b
+            .transition(&Transition::PushTurn { about, heading })
+            .map_err(|e| {
+                Stop::Replan(
+                    ReplanCause::BehaviourRefused,
+                    format!("the Push-Walk turn was refused: {e}"),
+                )
+            })?;
+        self.event(
+            "behaviour",
+            format!(
+                "push-walk turn by {:.1} deg about ({:.2}, {:.2})",
+                turn.to_degrees(),
+                about[0],
+                about[1]
+            ),
+        );
+        self.perceive(true);
         Ok(())
     }
 }

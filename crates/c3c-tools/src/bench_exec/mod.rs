@@ -6,9 +6,10 @@
 //!   Jacobian, model-space readings, the law, the pull-back) in a world of 20 familiar obstacles
 //!   with sensed unknown ones.
 
+pub mod execute;
 pub mod hallway;
 
-use c3c_execution::executive::RunOptions;
+use c3c_execution::executive::{ReplanCauses, RunOptions};
 use c3c_execution::replan::Source;
 use c3c_execution::sensor::RangeSensor;
 use c3c_execution::session;
@@ -65,6 +66,8 @@ pub struct UnknownRun {
     pub reached_goal: bool,
     pub collisions: usize,
     pub replans: usize,
+    /// The replans per cause.
+    pub replan_causes: ReplanCauses,
     pub contract_breaks: usize,
     pub min_clearance: f64,
     pub sim_time_s: f64,
@@ -127,6 +130,7 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
         reached_goal: o.reached_goal,
         collisions: o.collisions,
         replans: o.replans,
+        replan_causes: o.replan_causes,
         contract_breaks: o.contract_breaks,
         min_clearance: o.min_clearance,
         sim_time_s: o.sim_time_s,
@@ -151,6 +155,8 @@ pub struct UnknownSummary {
     pub reached: usize,
     pub collisions: usize,
     pub mean_replans: f64,
+    /// The replans of these runs, per cause.
+    pub replan_causes: ReplanCauses,
     pub runs_with_replans: usize,
     /// Runs whose hallway was really blocked, and replans in runs where it was not.
     pub blocked_runs: usize,
@@ -181,6 +187,10 @@ pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
                 reached: rs.iter().filter(|r| r.reached_goal).count(),
                 collisions: rs.iter().map(|r| r.collisions).sum(),
                 mean_replans: rs.iter().map(|r| r.replans as f64).sum::<f64>() / n as f64,
+                replan_causes: rs.iter().fold(ReplanCauses::default(), |mut acc, r| {
+                    acc.add(&r.replan_causes);
+                    acc
+                }),
                 runs_with_replans: rs.iter().filter(|r| r.replans > 0).count(),
                 blocked_runs: rs.iter().filter(|r| r.blocked).count(),
                 replans_when_open: rs.iter().filter(|r| !r.blocked).map(|r| r.replans).sum(),
@@ -201,13 +211,16 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | route fallback | min clearance (m) | mean sim time (s) |"
+        "| mode | case | runs | goal reached | collisions | mean replans | replans: contract-broken / effect-not-reached / behaviour-refused / stall | runs with replans | blocked | replans when open | crate pushed | route fallback | min clearance (m) | mean sim time (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for u in sums {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
+            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} / {} / {} / {} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
             u.mode,
             u.case,
             u.runs,
@@ -215,6 +228,10 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
             100.0 * u.reached as f64 / u.runs.max(1) as f64,
             u.collisions,
             u.mean_replans,
+            u.replan_causes.contract_broken,
+            u.replan_causes.effect_not_reached,
+            u.replan_causes.behaviour_refused,
+            u.replan_causes.stall,
             u.runs_with_replans,
             u.blocked_runs,
             u.replans_when_open,
@@ -228,11 +245,11 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
 }
 
 fn csv(runs: &[UnknownRun]) -> String {
-    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,safety_stops,route_fallbacks,wall_time_s,pushed_crate,failure\n");
+    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,replans_contract_broken,replans_effect_not_reached,replans_behaviour_refused,replans_stall,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,safety_stops,route_fallbacks,wall_time_s,pushed_crate,failure\n");
     for r in runs {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{},{},{:.3},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{},{},{:.3},{},\"{}\"",
             r.seed,
             r.mode,
             r.case,
@@ -241,6 +258,10 @@ fn csv(runs: &[UnknownRun]) -> String {
             r.reached_goal,
             r.collisions,
             r.replans,
+            r.replan_causes.contract_broken,
+            r.replan_causes.effect_not_reached,
+            r.replan_causes.behaviour_refused,
+            r.replan_causes.stall,
             r.contract_breaks,
             r.min_clearance,
             r.sim_time_s,

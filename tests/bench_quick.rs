@@ -278,3 +278,42 @@ fn bad_sweep_arguments_are_usage_errors() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+/// `c3c bench execute --quick --format json`: a `c3c-bench/1` summary (scenario `execute`) with
+/// a row per scenario, unknown setting and mode, then one per mode over everything; its counts
+/// add up, and every pushed body ended within the declared 2 cm and 2 degrees of its plan.
+#[test]
+fn bench_execute_quick_reports_per_mode_and_cause() {
+    let (code, stdout, stderr) = c3c(&[
+        "bench", "execute", "--quick", "--format", "json", "--quiet", "--timeout", LIMIT,
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let doc: Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(doc["format"], "c3c-bench/1");
+    assert_eq!(doc["scenario"], "execute");
+    let rows = doc["summary"].as_array().expect("rows");
+    // 2 scenarios x 2 unknown settings x 2 modes, then 2 modes.
+    assert_eq!(rows.len(), 10, "{stdout}");
+    for mode in ["global", "local"] {
+        let all = rows
+            .iter()
+            .find(|r| r["scenario"] == "all" && r["mode"] == mode)
+            .expect("a row per mode");
+        let parts: u64 = rows
+            .iter()
+            .filter(|r| r["scenario"] != "all" && r["mode"] == mode)
+            .map(|r| r["runs"].as_u64().unwrap_or(0))
+            .sum();
+        assert_eq!(all["runs"].as_u64(), Some(parts));
+        assert_eq!(parts, 8);
+        assert!(all["goal_reached"].as_u64() <= all["planned"].as_u64());
+        assert_eq!(all["collisions"], 0, "{stdout}");
+        for k in ["contract_broken", "effect_not_reached", "behaviour_refused", "stall"] {
+            assert!(all["replans"][k].is_u64(), "{k}");
+        }
+        if all["pushes"].as_u64() > Some(0) {
+            assert!(all["push_error_m"]["max"].as_f64().expect("max") <= 0.02);
+            assert!(all["push_error_deg"]["max"].as_f64().expect("max") <= 2.0);
+        }
+    }
+}

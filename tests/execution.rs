@@ -266,6 +266,26 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
         assert!(r.stdout.contains("mount `crate`"), "{mode}: {}", r.stdout);
         let plans = r.trace["plans"].as_array().expect("plans");
         assert!(plans.len() >= 2);
+        // Every replan carries its cause; the sensed row broke a contract.
+        assert_eq!(plans[0]["cause"], Value::Null);
+        assert!(
+            o["replan_causes"]["contract_broken"].as_u64() >= Some(1),
+            "{mode}: {}",
+            r.stdout
+        );
+        let total: u64 = ["contract_broken", "effect_not_reached", "behaviour_refused", "stall"]
+            .iter()
+            .map(|k| o["replan_causes"][k].as_u64().unwrap_or(0))
+            .sum();
+        assert_eq!(Some(total), o["replans"].as_u64());
+        for p in &plans[1..] {
+            assert!(
+                ["contract-broken", "effect-not-reached", "behaviour-refused", "stall"]
+                    .contains(&p["cause"].as_str().unwrap_or("")),
+                "{mode}: {}",
+                p["cause"]
+            );
+        }
         assert!(plans[1]["problem"]
             .as_str()
             .expect("replan problem")

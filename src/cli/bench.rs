@@ -182,6 +182,12 @@ pub struct UnknownArgs {
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq)]
+pub enum ExecScenario {
+    Known,
+    Doorways,
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq)]
 pub enum ReportFormat {
     Text,
     Json,
@@ -201,6 +207,9 @@ pub struct ExecuteArgs {
     /// Only this contract mode (both by default).
     #[arg(long, value_enum)]
     pub contracts: Option<Contracts>,
+    /// Only this scenario (both by default).
+    #[arg(long, value_enum)]
+    pub scenario: Option<ExecScenario>,
     /// Planning time limit per (re)plan, seconds.
     #[arg(long, default_value_t = 30.0)]
     pub timeout: f64,
@@ -361,6 +370,10 @@ fn execute_command(a: &ExecuteArgs) -> ExitCode {
         quick: a.quick,
         cylinders: a.cylinders,
         contracts: a.contracts.map(Into::into),
+        scenario: a.scenario.map(|s| match s {
+            ExecScenario::Known => execute::Executed::Known,
+            ExecScenario::Doorways => execute::Executed::Doorways,
+        }),
         timeout: a.timeout,
         jobs: a.jobs,
         quiet: a.quiet,

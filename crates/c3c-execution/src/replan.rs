@@ -12,9 +12,8 @@
 use super::unknown::Cylinder;
 use c3c_geometry::{Point, Polygon, Pose};
 use c3c_model::world::Role;
-use c3c_syntax::ast::{File, Problem as AstProblem};
+use c3c_syntax::ast::Problem as AstProblem;
 use c3c_syntax::diagnostics::render_human;
-use c3c_syntax::{reader, SourceMap};
 use c3c_task::{Config, Instance, State, Value};
 use std::fmt::Write as _;
 
@@ -29,33 +28,28 @@ pub struct Source {
     pub problem_text: String,
 }
 
-/// Reads, checks and compiles a domain and a problem given as text; errors are rendered
+/// Reads, checks and compiles a domain and a problem given as text, by the pipeline's own
+/// loader (`c3c_search::driver::load_text`, as `c3c plan` does); errors are rendered
 /// diagnostics.
 pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
-    let mut sources = SourceMap::default();
-    let dom_id = sources.add(src.domain_name.clone(), src.domain_text.clone());
-    let prob_id = sources.add(src.problem_name.clone(), src.problem_text.clone());
-    let render = |d: Vec<c3c_syntax::diagnostics::Diagnostic>, sources: &SourceMap| {
-        render_human(&d, sources, false)
+    let loaded = c3c_search::driver::load_text(
+        (&src.domain_name, &src.domain_text),
+        Some((&src.problem_name, &src.problem_text)),
+    );
+    let errors = || {
+        let errs: Vec<_> = loaded
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .cloned()
+            .collect();
+        render_human(&errs, &loaded.sources, false)
     };
-    let dom_ast =
-        reader::read_file(dom_id, &src.domain_text).map_err(|d| render(d.items, &sources))?;
-    let prob_ast =
-        reader::read_file(prob_id, &src.problem_text).map_err(|d| render(d.items, &sources))?;
-    let (File::Domain(dom_ast), File::Problem(prob_ast)) = (dom_ast, prob_ast) else {
-        return Err("expected a domain and a problem".into());
-    };
-    let (domain, diags) =
-        c3c_model::check::check_domain(&dom_ast, &c3c_providers::builtins::catalogue());
-    let Some(domain) = domain else {
-        return Err(render(diags.items, &sources));
-    };
-    let (problem, diags) = c3c_model::problem::check_problem(&prob_ast, &domain);
-    let Some(problem) = problem else {
-        return Err(render(diags.items, &sources));
-    };
-    let inst = c3c_providers::builtins::compile(domain, problem).map_err(|e| e.to_string())?;
-    Ok((inst, prob_ast))
+    match (loaded.instance(), loaded.problem_ast.clone()) {
+        (Some(inst), Some(ast)) => Ok((inst, ast)),
+        _ if loaded.has_errors() => Err(errors()),
+        _ => Err("expected a domain and a problem".into()),
+    }
 }
 
 fn num(x: f64) -> String {

@@ -25,6 +25,8 @@ pub struct Loaded {
     pub diagnostics: Vec<Diagnostic>,
     pub domain: Option<Domain>,
     pub problem: Option<Problem>,
+    /// The problem as read (its AST), when it was read as a problem.
+    pub problem_ast: Option<c3c_syntax::ast::Problem>,
 }
 
 impl Loaded {
@@ -133,11 +135,16 @@ pub fn load(sources: SourceMap, domain: Input, problem: Option<Input>) -> Loaded
         }
         problem = m;
     }
+    let problem_ast = match prob_ast {
+        Some(File::Problem(p)) => Some(p),
+        _ => None,
+    };
     Loaded {
         sources,
         diagnostics,
         domain,
         problem,
+        problem_ast,
     }
 }
 

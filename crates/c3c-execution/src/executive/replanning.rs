@@ -270,3 +270,150 @@ pub fn execute<B: Backend>(
         outcome,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{EffectTolerance, ReplanCause, RunOptions};
+    use crate::replan::Source;
+    use crate::sensor::RangeSensor;
+    use crate::session;
+    use c3c_providers::contracts::Mode;
+    use c3c_task::monitors::step_monitors;
+    use c3c_task::provider::Monitor;
+    use c3c_task::Value;
+
+    fn toy() -> session::Prepared {
+        let src = Source {
+            domain_name: "domains/minitaur.c3".into(),
+            domain_text: include_str!("../../../../domains/minitaur.c3").into(),
+            problem_name: "problems/toy.c3".into(),
+            problem_text: include_str!("../../../../problems/toy.c3").into(),
+        };
+        match session::prepare(src) {
+            Ok(p) => p,
+            Err(e) => panic!("the toy problem compiles: {e}"),
+        }
+    }
+
+    fn opts(mode: Mode) -> RunOptions {
+        RunOptions {
+            mode,
+            plan_max_samples: Some(100_000),
+            ..RunOptions::default()
+        }
+    }
+
+    /// `move` requires `reachable`: its monitor is the robot's disk on the ground from where
+    /// the robot stands to the step's target; `push` requires `carry`: the pair's disk, the
+    /// pushed cart not an obstacle.
+    #[test]
+    fn step_monitors_are_the_contracts_monitors() {
+        let p = toy();
+        let inst = &p.inst;
+        let w = &inst.problem.world;
+        let cfg = inst.config(&inst.init);
+        let ground = w.body_index("ground").expect("ground");
+        let cart = w.body_index("cart").expect("cart");
+        let find = |name: &str| {
+            inst.actions
+                .iter()
+                .position(|g| {
+                    inst.domain.actions[g.action].name == name
+                        && g.binding.contains(&Value::Obj(w.object_of_body(ground)))
+                })
+                .expect("a grounding on the ground")
+        };
+        let mv = find("move");
+        let mut params = inst.actions[mv].binding.clone();
+        let to = c3c_geometry::Pose::new(2.0, 4.0, 0.0);
+        *params.last_mut().expect("?p") = Value::Pose(to);
+        let m = step_monitors(inst, mv, &params, &cfg);
+        assert_eq!(
+            m,
+            vec![Monitor::Disk {
+                support: ground,
+                radius: w.robot.radius,
+                from: cfg.robot.xy(),
+                to: to.xy(),
+                except: vec![],
+            }]
+        );
+        let push = inst
+            .actions
+            .iter()
+            .position(|g| {
+                inst.domain.actions[g.action].name == "push"
+                    && g.binding.contains(&Value::Obj(w.object_of_body(cart)))
+                    && g.binding.contains(&Value::Obj(w.object_of_body(ground)))
+            })
+            .expect("push the cart on the ground");
+        let mut params = inst.actions[push].binding.clone();
+        *params.last_mut().expect("?q") = Value::Pose(c3c_geometry::Pose::new(6.0, 3.5, 0.0));
+        let m = step_monitors(inst, push, &params, &cfg);
+        assert_eq!(m.len(), 1, "{m:?}");
+        let Monitor::Disk {
+            support,
+            radius,
+            except,
+            ..
+        } = &m[0];
+        assert_eq!((*support, except.as_slice()), (ground, &[cart][..]));
+        assert!(*radius > w.robot.radius);
+        // A step whose arguments do not evaluate (the target unset) has no monitor.
+        let mut unset = inst.actions[mv].binding.clone();
+        *unset.last_mut().expect("?p") = Value::Unset;
+        assert!(step_monitors(inst, mv, &unset, &cfg).is_empty());
+        assert!(step_monitors(inst, usize::MAX, &params, &cfg).is_empty());
+    }
+
+    /// The toy plan pushes the cart: at the end of the push the cart is within the declared
+    /// tolerances of its planned pose (the Push-Walk turn), and no replan is needed.
+    #[test]
+    fn the_pushed_cart_ends_at_its_planned_pose() {
+        let p = toy();
+        for mode in Mode::ALL {
+            let o = opts(mode);
+            let s = session::run(&p, vec![], RangeSensor::default(), &o);
+            let out = &s.run.outcome;
+            assert!(out.reached_goal, "{mode:?}: {:?}", out.failure);
+            assert_eq!(out.replans, 0, "{mode:?}: {:?}", s.run.events);
+            assert!(!out.push_errors.is_empty());
+            for e in &out.push_errors {
+                assert!(
+                    e.position_m <= o.effect.body_position
+                        && e.heading_deg <= o.effect.body_heading.to_degrees(),
+                    "{mode:?}: {e:?}"
+                );
+            }
+            assert!(s.run.events.iter().any(|e| e.kind == "effect"));
+        }
+    }
+
+    /// With tolerances nothing can meet, the first step's effect is missed: the executive
+    /// replans from the actual state with cause `effect-not-reached` (it never stops silently),
+    /// until the replanning budget is spent.
+    #[test]
+    fn an_effect_beyond_tolerance_is_a_replan_with_its_cause() {
+        let p = toy();
+        let o = RunOptions {
+            max_replans: 2,
+            effect: EffectTolerance {
+                robot_position: -1.0,
+                ..EffectTolerance::default()
+            },
+            ..opts(Mode::Global)
+        };
+        let s = session::run(&p, vec![], RangeSensor::default(), &o);
+        let out = &s.run.outcome;
+        assert_eq!(out.replans, 2);
+        assert_eq!(out.replan_causes.effect_not_reached, 2);
+        assert_eq!(out.replan_causes.total(), out.replans);
+        assert_eq!(s.run.plans[0].cause, None);
+        assert_eq!(s.run.plans[1].cause, Some(ReplanCause::EffectNotReached));
+        let f = out.failure.as_deref().unwrap_or("");
+        assert!(
+            f.starts_with("effect not reached: the robot is") && f.contains("budget (2) is spent"),
+            "{f}"
+        );
+    }
+}

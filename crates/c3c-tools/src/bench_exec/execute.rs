@@ -36,6 +36,8 @@ pub struct ExecuteArgs {
     pub cylinders: usize,
     /// Only this contract mode (both by default).
     pub contracts: Option<Mode>,
+    /// Only this scenario (both by default).
+    pub scenario: Option<Executed>,
     /// Planning time limit per (re)plan, seconds.
     pub timeout: f64,
     /// Parallel runs [default: all cores].
@@ -95,6 +97,8 @@ pub struct ExecuteRun {
     /// Per push step: (position error m, heading error deg).
     pub push_errors: Vec<(f64, f64)>,
     pub failure: String,
+    /// What the first collision hit.
+    pub first_collision: Option<String>,
 }
 
 /// Runs seed `s` of `scenario` in `mode`, with `cylinders` random unknown cylinders or none.
@@ -137,6 +141,7 @@ pub fn execute_run(
             .map(|e| (e.position_m, e.heading_deg))
             .collect(),
         failure: o.failure.clone().unwrap_or_default(),
+        first_collision: sess.trace.run.first_collision.clone(),
     })
 }
 
@@ -264,7 +269,11 @@ pub fn execute_main(a: &ExecuteArgs) -> Result<(ExecuteSummary, Vec<ExecuteRun>)
         None => vec![Mode::Global, Mode::Local],
     };
     let mut jobs = vec![];
-    for sc in [Executed::Known, Executed::Doorways] {
+    let scenarios: Vec<Executed> = match a.scenario {
+        Some(s) => vec![s],
+        None => vec![Executed::Known, Executed::Doorways],
+    };
+    for sc in scenarios {
         for m in &modes {
             for cyl in [0, a.cylinders] {
                 for s in 0..seeds {
@@ -318,6 +327,48 @@ pub fn report(summary: &ExecuteSummary, runs: &[ExecuteRun]) -> String {
                 } else {
                     &r.failure
                 }
+            );
+        }
+    }
+    let tol = c3c_execution::executive::EffectTolerance::default();
+    let off: Vec<&ExecuteRun> = runs
+        .iter()
+        .filter(|r| {
+            r.push_errors
+                .iter()
+                .any(|(m, d)| *m > tol.body_position || *d > tol.body_heading.to_degrees())
+        })
+        .collect();
+    if !off.is_empty() {
+        let _ = writeln!(s, "\nruns with a pushed body beyond 2 cm or 2 degrees of its plan:");
+        for r in off {
+            let worst = r
+                .push_errors
+                .iter()
+                .fold((0.0f64, 0.0f64), |a, e| (a.0.max(e.0), a.1.max(e.1)));
+            let _ = writeln!(
+                s,
+                "  {} {} ({} unknown cylinders): {:.3} m, {:.1} deg",
+                r.label,
+                r.mode.name(),
+                if r.unknown { "with" } else { "no" },
+                worst.0,
+                worst.1
+            );
+        }
+    }
+    let hit: Vec<&ExecuteRun> = runs.iter().filter(|r| r.collisions > 0).collect();
+    if !hit.is_empty() {
+        let _ = writeln!(s, "\nruns with collisions:");
+        for r in hit {
+            let _ = writeln!(
+                s,
+                "  {} {} ({} unknown cylinders): {} collision(s), first with {}",
+                r.label,
+                r.mode.name(),
+                if r.unknown { "with" } else { "no" },
+                r.collisions,
+                r.first_collision.as_deref().unwrap_or("?")
             );
         }
     }

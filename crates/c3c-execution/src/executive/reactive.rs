@@ -123,7 +123,8 @@ impl<'a, B: Backend> Exec<'a, B> {
                     "reactive-unavailable",
                     format!("the reactive layer cannot push here: {e}"),
                 );
-                return self.route_fallback(inst, Some(local), radius, to, &check, &what);
+                self.route_fallback(inst, Some(local), radius, to, &check, &what)?;
+                return self.turn_pair(local, target.theta);
             }
         }
         self.settle(

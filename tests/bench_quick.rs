@@ -285,7 +285,14 @@ fn bad_sweep_arguments_are_usage_errors() {
 #[test]
 fn bench_execute_quick_reports_per_mode_and_cause() {
     let (code, stdout, stderr) = c3c(&[
-        "bench", "execute", "--quick", "--format", "json", "--quiet", "--timeout", LIMIT,
+        "bench",
+        "execute",
+        "--quick",
+        "--format",
+        "json",
+        "--quiet",
+        "--timeout",
+        LIMIT,
     ]);
     assert_eq!(code, Some(0), "{stderr}");
     let doc: Value = serde_json::from_str(&stdout).expect("JSON");
@@ -308,7 +315,12 @@ fn bench_execute_quick_reports_per_mode_and_cause() {
         assert_eq!(parts, 8);
         assert!(all["goal_reached"].as_u64() <= all["planned"].as_u64());
         assert_eq!(all["collisions"], 0, "{stdout}");
-        for k in ["contract_broken", "effect_not_reached", "behaviour_refused", "stall"] {
+        for k in [
+            "contract_broken",
+            "effect_not_reached",
+            "behaviour_refused",
+            "stall",
+        ] {
             assert!(all["replans"][k].is_u64(), "{k}");
         }
         if all["pushes"].as_u64() > Some(0) {

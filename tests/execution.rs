@@ -273,15 +273,25 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
             "{mode}: {}",
             r.stdout
         );
-        let total: u64 = ["contract_broken", "effect_not_reached", "behaviour_refused", "stall"]
-            .iter()
-            .map(|k| o["replan_causes"][k].as_u64().unwrap_or(0))
-            .sum();
+        let total: u64 = [
+            "contract_broken",
+            "effect_not_reached",
+            "behaviour_refused",
+            "stall",
+        ]
+        .iter()
+        .map(|k| o["replan_causes"][k].as_u64().unwrap_or(0))
+        .sum();
         assert_eq!(Some(total), o["replans"].as_u64());
         for p in &plans[1..] {
             assert!(
-                ["contract-broken", "effect-not-reached", "behaviour-refused", "stall"]
-                    .contains(&p["cause"].as_str().unwrap_or("")),
+                [
+                    "contract-broken",
+                    "effect-not-reached",
+                    "behaviour-refused",
+                    "stall"
+                ]
+                .contains(&p["cause"].as_str().unwrap_or("")),
                 "{mode}: {}",
                 p["cause"]
             );

@@ -8,7 +8,9 @@
 //!   last approach to the contact pose);
 //! * it lets go: **Dismount** (let go, back off), then walk to the step's robot pose;
 //! * its support changes: **Jump-Up** or **Jump-Across** from where it stands to the landing pose;
-//! * it holds a body that moves: **Push-Walk** the robot-object pair to the step's target;
+//! * it holds a body that moves: **Push-Walk** the robot-object pair to the step's target, then
+//!   turn the pair about its disk centre (which stays put, so the pair stays inside the disk the
+//!   contract certified) to the planned heading, so the pushed body ends at its planned pose;
 //! * only its pose changes: **Walk** to the target.
 //!
 //! Targets are re-expressed in the frame of the body they belong to (a grasp contact in the
@@ -22,15 +24,19 @@
 //! map says it is clear. With local contracts, the robot follows the plan's straight lines:
 //! turn in place, then drive straight (the pair's disk centre moves on a straight line).
 //!
-//! **Contracts and replanning.** Newly sensed obstacles are added to the robot's map. Global: if
-//! the robot (or the pair) and its current target fall into different freespace components of
-//! the map, the contract is broken. Local: if the rest of the running step's straight line, or
-//! a later step's waypoint on the same support, meets a sensed obstacle, the plan is abandoned.
-//! Either way the deliberative layer replans from the current state with the updated map (the
-//! sensed obstacles become static bodies of the new problem: see [`super::replan`]). A
-//! transitional behaviour the robot refuses (a jump too long after an imprecise push, say), or a
-//! walk that makes no progress, also triggers a replan.
-
+//! **Contracts and replanning.** The executive monitors what the contracts say: the monitors
+//! of a step are [`c3c_task::monitors::step_monitors`] (each requirement's
+//! `Contract::monitor`), and the mode decides how one is checked (see [`monitor`]). Newly sensed
+//! obstacles are added to the robot's map. Global: if a running monitor's disk and its target
+//! fall into different freespace components of the map, the contract is broken. Local: if the
+//! running monitor's straight sweep from where the disk is, or a later step's, meets a sensed
+//! obstacle, the plan is abandoned. After every step its effect (the planned configuration
+//! after it) is compared with the backend's state within [`RunOptions::effect`]; a miss, or a
+//! plan that ends without the goal holding, is a replan too. Every replan has a
+//! [`ReplanCause`]: `contract-broken`, `effect-not-reached`, `behaviour-refused` (a transitional
+//! behaviour the robot refused), `stall` (a motion that makes no progress). The deliberative
+//! layer replans from the actual state with the updated map (the sensed obstacles become static
+//! bodies of the new problem: see [`super::replan`]).
 //!
 //! The executive's parts: [`monitor`] (the map, perception and the contract monitors),
 //! [`straight`] (straight motions and the final approach), [`reactive`] (walking and pushing

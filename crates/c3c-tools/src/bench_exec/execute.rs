@@ -340,7 +340,10 @@ pub fn report(summary: &ExecuteSummary, runs: &[ExecuteRun]) -> String {
         })
         .collect();
     if !off.is_empty() {
-        let _ = writeln!(s, "\nruns with a pushed body beyond 2 cm or 2 degrees of its plan:");
+        let _ = writeln!(
+            s,
+            "\nruns with a pushed body beyond 2 cm or 2 degrees of its plan:"
+        );
         for r in off {
             let worst = r
                 .push_errors

@@ -306,8 +306,10 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
 
 #[test]
 fn runs_are_deterministic() {
-    // Seed 4 senses an obstacle that makes the deliberative layer replan once.
-    let args = ["--unknown-random", "3", "--seed", "4"];
+    // Seed 1 senses an obstacle that breaks the push's contract: one replan. (Seed 4 used to
+    // replan too, for a jump refused after an imprecise push; the Push-Walk turn delivers the
+    // push's effect now.)
+    let args = ["--unknown-random", "3", "--seed", "1"];
     let a = run("problems/toy.c3", &args, "det-a");
     let b = run("problems/toy.c3", &args, "det-b");
     assert_eq!(a.code, 0, "{}", a.stdout);

@@ -30,7 +30,7 @@ fn limits_of(l: &Limits, b: Behaviour, jump_speed: f64) -> (f64, f64) {
     match b {
         Behaviour::Stand => (0.0, 0.0),
         Behaviour::Walk => (l.walk_v, l.walk_w),
-        Behaviour::PushWalk => (l.push_v, l.push_w),
+        Behaviour::PushWalk | Behaviour::PushTurn => (l.push_v, l.push_w),
         Behaviour::Mount | Behaviour::Dismount => (l.approach_v, l.walk_w),
         Behaviour::JumpUp | Behaviour::JumpAcross => (jump_speed, l.walk_w),
     }
@@ -85,6 +85,11 @@ fn violations(samples: &[Sample], l: &Limits, jump_speed: f64) -> (Vec<String>, 
                 "t = {:.2} ({:?}): recorded ({}, {}) beyond the limits ({vmax}, {wmax})",
                 b.t, b.behaviour, b.v, b.w
             ));
+        }
+        if b.behaviour == Behaviour::PushTurn {
+            // A rigid rotation of the pair about its disk centre, not a unicycle motion: its
+            // speeds are checked above.
+            continue;
         }
         let q = unicycle_step(&pa, b.v, b.w, dt);
         let miss = ((q.x - b.x).powi(2) + (q.y - b.y).powi(2)).sqrt();

@@ -500,7 +500,7 @@ impl Backend for Minitaur {
                 let w = turn / (n as f64 * PERIOD);
                 // The centre in the robot frame: the forward speed of a turn about it.
                 let local = p0.inverse().apply(*about);
-                self.behaviour = Behaviour::PushWalk;
+                self.behaviour = Behaviour::PushTurn;
                 self.record(w * local[1], w);
                 for i in 1..=n {
                     let a = turn * i as f64 / n as f64;
@@ -516,7 +516,7 @@ impl Backend for Minitaur {
                     self.after_step(w * local[1], w);
                 }
                 self.record(0.0, 0.0);
-                Ok(Behaviour::PushWalk)
+                Ok(Behaviour::PushTurn)
             }
             Transition::Jump { to, landing } => {
                 let r = &self.world.robot;

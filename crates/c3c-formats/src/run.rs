@@ -236,6 +236,10 @@ pub enum Behaviour {
     Stand,
     Walk,
     PushWalk,
+    /// The end of a Push-Walk: the robot and the held body turning rigidly about the centre of
+    /// their enclosing disk (a rotation about a point, so not a unicycle motion; `v` is the
+    /// forward part of the robot's velocity).
+    PushTurn,
     Mount,
     Dismount,
     JumpUp,
@@ -248,6 +252,7 @@ impl Behaviour {
             Behaviour::Stand => "stand",
             Behaviour::Walk => "walk",
             Behaviour::PushWalk => "push-walk",
+            Behaviour::PushTurn => "push-turn",
             Behaviour::Mount => "mount",
             Behaviour::Dismount => "dismount",
             Behaviour::JumpUp => "jump-up",

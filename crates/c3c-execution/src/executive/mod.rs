@@ -388,10 +388,12 @@ impl<'a, B: Backend> Exec<'a, B> {
             let actual = self.b.body_pose(b);
             let dp = dist(actual.xy(), planned.xy());
             let dh = c3c_geometry::normalize_angle(actual.theta - planned.theta).abs();
+            // Rounded to 1e-6 (metres, degrees), like the outcome's other figures.
+            let round = |x: f64| (x * 1e6).round() / 1e6;
             self.push_errors.push(PushError {
                 body: name(b),
-                position_m: dp,
-                heading_deg: dh.to_degrees(),
+                position_m: round(dp),
+                heading_deg: round(dh.to_degrees()),
             });
             let _ = write!(
                 reached,

@@ -166,7 +166,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         self.event(
             "behaviour",
             format!(
-                "push-walk turn by {:.1} deg about ({:.2}, {:.2})",
+                "push-turn by {:.1} deg about ({:.2}, {:.2})",
                 turn.to_degrees(),
                 about[0],
                 about[1]

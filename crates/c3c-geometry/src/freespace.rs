@@ -34,8 +34,11 @@ pub struct FreespaceSpec {
 }
 
 impl FreespaceSpec {
-    /// Margin of the contracts: covers rounding of the offsets.
-    pub const CONTRACT_MARGIN: f64 = 1e-9;
+    /// Margin of the contracts, in metres: the safety margin of the reactive controller, which
+    /// drives inside exactly the certified component (2 cm to spare, so that the discretised
+    /// loop and its safety filter never graze an obstacle). A passage the planner accepts is
+    /// then one the controller can take.
+    pub const CONTRACT_MARGIN: f64 = 0.005;
 
     /// The spec of the `motion` and `carry` contracts for a disk of `radius`.
     pub fn contract(radius: f64) -> FreespaceSpec {

@@ -21,18 +21,11 @@
 use super::diffeo::{Diffeo, DiffeoParams};
 use super::law::{self, LawParams, Scratch};
 use c3c_geometry::clip::shrink_convex;
-use c3c_geometry::decompose::convex_pieces;
 use c3c_geometry::hull::convex_hull;
-use c3c_geometry::offset::grow_convex;
-use c3c_geometry::{normalize_angle, FreespaceSpec, Point, Polygon};
+use c3c_geometry::{normalize_angle, Freespace, FreespaceSpec, Point, Polygon};
 use nalgebra::{Matrix2, Vector2};
 
-/// Largest angle a corner of a grown obstacle is cut into by [`Controller::new`]
-/// (circumscribed, so the grown polygon contains the exact Minkowski sum; the excess is
-/// `r (1 / cos(step / 2) - 1)`, 3.5% of `r`).
-pub const CORNER_STEP: f64 = std::f64::consts::PI / 6.0;
-
-/// How far inside the eroded component's straight sides the workspace's sides lie, in metres.
+/// How far inside the component's straight sides the workspace's sides lie, in metres.
 const WORKSPACE_INSET: f64 = 1e-6;
 
 /// How far from its freespace component the controlled point may start, in metres.
@@ -41,24 +34,13 @@ pub const START_REACH: f64 = 0.3;
 /// Step of the central difference of `Dh` along the heading, in metres.
 pub const FD_STEP: f64 = 1e-5;
 
-#[derive(Clone, Debug)]
+/// The controller's parameters. There is no margin of its own: the controller drives inside
+/// the component the `motion`/`carry` contracts certified, whose [`FreespaceSpec`] already
+/// includes the margin it needs ([`FreespaceSpec::CONTRACT_MARGIN`]).
+#[derive(Clone, Debug, Default)]
 pub struct ReactiveParams {
-    /// Added to the controlled radius when familiar obstacles are grown ([`Controller::new`]), or
-    /// the certified component is eroded by ([`Controller::from_component`]), in metres.
-    pub clearance: f64,
     pub diffeo: DiffeoParams,
     pub law: LawParams,
-}
-
-impl Default for ReactiveParams {
-    fn default() -> Self {
-        ReactiveParams {
-            // 2 cm to spare: the discretised loop and the safety filter then never graze.
-            clearance: 0.02,
-            diffeo: DiffeoParams::default(),
-            law: LawParams::default(),
-        }
-    }
 }
 
 /// A valid polygon from a closed geo ring (`None` for slivers).
@@ -87,13 +69,10 @@ fn mat(j: &Matrix2<f64>, v: Point) -> Point {
 
 impl Controller {
     /// The controller of a disk of `radius` on `support` among the familiar `obstacles` (world
-    /// footprints), for the freespace component that contains `start` (or the nearest one
-    /// within 0.3 m). The workspace is the support's convex hull shrunk by the radius plus
-    /// [`ReactiveParams::clearance`]; what the hull adds to a non-convex support becomes
-    /// obstacles. The obstacles are grown by the same amount (corner arcs in steps of
-    /// [`CORNER_STEP`]), and the diffeomorphism is built for the component alone: its holes, and
-    /// what separates it from the rest of the workspace (merged into the boundary), are its
-    /// obstacles. [`Controller::from_component`] builds it from a certified component instead.
+    /// footprints): the freespace of the contracts' spec ([`FreespaceSpec::contract`]) is
+    /// computed, and the controller is built for its component that contains `start` (or the
+    /// nearest one within [`START_REACH`]) by [`Controller::from_component`], exactly as the
+    /// `motion` and `carry` contracts certify it.
     pub fn new(
         support: &Polygon,
         obstacles: &[Polygon],
@@ -101,60 +80,32 @@ impl Controller {
         start: Point,
         p: &ReactiveParams,
     ) -> Result<Controller, String> {
-        use geo::BooleanOps;
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!(
                 "the controlled radius must be positive, not {radius}"
             ));
         }
-        let hull = convex_hull(&support.points);
-        let grow = radius + p.clearance.max(0.0);
-        let workspace = shrink_convex(&hull, grow);
-        if workspace.len() < 3 {
-            return Err("the support is too small for the robot".into());
-        }
-        let mut grown: Vec<Vec<Point>> = vec![];
-        // Each convex piece of an obstacle, grown by `grow` with circumscribed corners.
-        let grow_pieces = |o: &Polygon, grown: &mut Vec<Vec<Point>>| {
-            for piece in convex_pieces(o) {
-                if piece.len() >= 3 {
-                    grown.push(convex_hull(&grow_convex(&piece, grow, CORNER_STEP)));
-                }
-            }
-        };
-        for o in obstacles {
-            grow_pieces(o, &mut grown);
-        }
-        // Parts of the hull that are not support: obstacles too.
-        if let Ok(h) = Polygon::new(hull.clone()) {
-            if (h.area() - support.area()).abs() > 1e-9 {
-                let pockets = h.to_geo().difference(&support.to_geo());
-                for pk in pockets.0 {
-                    if let Some(pp) = ring_polygon(pk.exterior()) {
-                        grow_pieces(&pp, &mut grown);
-                    }
-                }
-            }
-        }
-        let w = Polygon::new(workspace.clone())
-            .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
-            .to_geo();
-        let grown_geo: Vec<geo::Polygon<f64>> = grown
-            .iter()
-            .filter_map(|g| Polygon::new(g.clone()).ok())
-            .map(|g| g.to_geo())
-            .collect();
-        let blocked = geo::unary_union(&grown_geo);
-        let free = w.difference(&blocked);
-        Controller::for_part_of(&workspace, &w, &free, radius, start, p)
+        let spec = FreespaceSpec::contract(radius);
+        let free = Freespace::with_spec(&spec, support, obstacles);
+        let i = free
+            .component_of(start, 1e-6)
+            .or_else(|| {
+                (0..free.len())
+                    .map(|i| (i, free.distance_to_component(i, start)))
+                    .filter(|(_, d)| *d <= START_REACH)
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(i, _)| i)
+            })
+            .ok_or_else(|| "the start is in no freespace component".to_string())?;
+        Controller::from_component(support, &free.components()[i], &spec, start, p)
     }
 
-    /// The controller for one certified freespace `component` of `spec` on `support`. The
-    /// component is eroded by [`ReactiveParams::clearance`] and clipped to the workspace, the
-    /// support's convex hull shrunk by the spec's grown radius plus the clearance (and 1e-6 m);
-    /// the part nearest `start`, within 0.3 m, is kept, and the diffeomorphism is built for it
-    /// alone: its holes, and what separates it from the rest of the workspace (merged into the
-    /// boundary), are its obstacles.
+    /// The controller for one certified freespace `component` of `spec` on `support`, as it is:
+    /// the workspace is the support's convex hull shrunk by the spec's grown radius (and 1e-6 m,
+    /// so that the component meets the workspace's sides where it runs along the support's
+    /// edges); the component is clipped to it, the part nearest `start` (within 0.3 m) is kept,
+    /// and the diffeomorphism is built for it alone: its holes, and what separates it from the
+    /// rest of the workspace (merged into the boundary), are its obstacles.
     pub fn from_component(
         support: &Polygon,
         component: &geo::Polygon<f64>,
@@ -162,8 +113,7 @@ impl Controller {
         start: Point,
         p: &ReactiveParams,
     ) -> Result<Controller, String> {
-        use geo::algorithm::buffer::{BufferStyle, LineJoin};
-        use geo::{BooleanOps, Buffer};
+        use geo::BooleanOps;
         let radius = spec.radius;
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!(
@@ -175,11 +125,7 @@ impl Controller {
             return Err("the support is not a valid polygon".into());
         };
         let (lo, hi) = support.bounding_box();
-        // Just inside the eroded component where it runs along the support's edges, so that
-        // the component meets the workspace's sides there and what lies outside it is pockets
-        // along the sides, not a ring around it.
-        let clearance = p.clearance.max(0.0);
-        let inset = spec.grown_radius(lo, hi) + clearance + WORKSPACE_INSET;
+        let inset = spec.grown_radius(lo, hi) + WORKSPACE_INSET;
         let workspace = shrink_convex(&hull, inset);
         if workspace.len() < 3 {
             return Err("the support is too small for the robot".into());
@@ -187,18 +133,10 @@ impl Controller {
         let w = Polygon::new(workspace.clone())
             .map_err(|e| format!("the workspace is degenerate: {e:?}"))?
             .to_geo();
-        let eroded = if clearance > 0.0 {
-            // Mitred joins: the round corners of the component already are arcs (of the spec's
-            // arc step), and a mitre keeps their vertex count.
-            component
-                .buffer_with_style(BufferStyle::new(-clearance).line_join(LineJoin::Miter(0.01)))
-        } else {
-            geo::MultiPolygon(vec![component.clone()])
-        };
         // Clipped to the workspace: the component lies in it up to the boolean operations'
         // snapping.
-        let eroded = w.intersection(&eroded);
-        Controller::for_part_of(&workspace, &w, &eroded, radius, start, p)
+        let clipped = w.intersection(component);
+        Controller::for_part_of(&workspace, &w, &clipped, radius, start, p)
     }
 
     /// The controller for the part of `free` (inside workspace `w`, the polygon `workspace`)
@@ -813,5 +751,53 @@ mod tests {
         assert!(pieces
             .iter()
             .all(|p| (signed_area(p) - 3.0).abs() < 1e-9 || (signed_area(p) - 4.0).abs() < 1e-9));
+    }
+}
+
+#[cfg(test)]
+mod explore {
+    use super::*;
+    use crate::conditioning::conditioning;
+    use c3c_geometry::Freespace;
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
+        Polygon::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]).unwrap()
+    }
+
+    #[test]
+    #[ignore]
+    fn explore_conditioning() {
+        let ground = rect(0.0, 0.0, 15.0, 15.0);
+        let mut obstacles = vec![
+            rect(11.9, 1.0, 12.1, 12.0),
+            rect(6.9, 11.9, 11.9, 12.1),
+            rect(6.9, 12.1, 7.1, 13.0),
+            rect(6.9, 14.2, 7.1, 15.0),
+        ];
+        let crate_pose = c3c_geometry::Pose::new(6.35, 13.6, 1.5708);
+        obstacles.push(Polygon::rectangle(1.5, 0.5).transformed(&crate_pose));
+        for (x, y, r) in [
+            (12.463336, 5.211238, 0.164548),
+            (13.385362, 5.187844, 0.28485),
+            (14.176654, 5.202654, 0.128771),
+            (14.642416, 5.254127, 0.200721),
+            (12.954868, 10.256524, 0.202688),
+        ] {
+            obstacles.push(Polygon::circumscribing_disk([x, y], r + 0.05, 16));
+        }
+        let start = [12.5, 4.5];
+        let p = ReactiveParams::default();
+        let a = Controller::new(&ground, &obstacles, 0.3, start, &p).unwrap();
+        let c = conditioning(a.diffeo(), 0.05);
+        eprintln!("new: nodes {} {:?}", a.diffeo().node_count(), c);
+        let margin: f64 = std::env::var("MARGIN").ok().and_then(|s| s.parse().ok()).unwrap_or(0.02);
+        let spec = FreespaceSpec { margin, ..FreespaceSpec::contract(0.3) };
+        let f = Freespace::with_spec(&spec, &ground, &obstacles);
+        let i = f.component_of(start, 1e-6).unwrap();
+        let p0 = ReactiveParams::default();
+        let b = Controller::from_component(&ground, &f.components()[i], &spec, start, &p0).unwrap();
+        let c = conditioning(b.diffeo(), 0.05);
+        eprintln!("component: nodes {} {:?}", b.diffeo().node_count(), c);
+        for o in b.diffeo().obstacles() { eprintln!("obstacle {} vertices", o.len()); }
     }
 }

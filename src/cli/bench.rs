@@ -1,7 +1,7 @@
 //! `c3c bench`: the paper's sweeps (`known`, `doorways`), the executed scenario (`unknown`),
 //! reactive timing (`reactive`), and planning statistics of problem files.
 
-use super::{internal_error, json_text, load_files, report, usage_error, Contracts};
+use super::{internal_error, json_text, load_files, report, usage_error, Contracts, ExecutorArg};
 use c3c::bench::{self as lib, parse_axis, Axis, FilesConfig, SweepRequest};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -122,6 +122,19 @@ pub enum Sweep {
     /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
     /// 20 familiar obstacles and sensed unknown ones.
     Reactive(ReactiveArgs),
+    /// How well conditioned the reactive layer's diffeomorphism is: |Dh| and its condition
+    /// number sampled on a grid over the freespace of each scenario's controller.
+    Conditioning(ConditioningArgs),
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct ConditioningArgs {
+    /// Grid spacing, metres.
+    #[arg(long, default_value_t = 0.05)]
+    pub step: f64,
+    /// Seeds of the generated worlds (known-environment and doorways) per complexity.
+    #[arg(long, default_value_t = 2)]
+    pub seeds: u64,
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -159,6 +172,9 @@ pub struct UnknownArgs {
     /// Only this contract mode (both by default).
     #[arg(long, value_enum)]
     pub contracts: Option<Contracts>,
+    /// What drives Walk and Push-Walk under global contracts.
+    #[arg(long, value_enum, default_value = "reactive")]
+    pub executor: ExecutorArg,
     /// Planning time limit per (re)plan, seconds.
     #[arg(long, default_value_t = 30.0)]
     pub timeout: f64,
@@ -267,10 +283,19 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
                 &c3c::bench_exec::UnknownArgs {
                     seeds: a.seeds,
                     contracts: a.contracts.map(Into::into),
+                    executor: a.executor.into(),
                     timeout: a.timeout,
                     jobs: a.jobs,
                     out: a.out.clone(),
                     quiet: a.quiet,
+                },
+            ))
+        }
+        Sweep::Conditioning(a) => {
+            return exec_report(c3c::bench_exec::conditioning::conditioning_main(
+                &c3c::bench_exec::conditioning::ConditioningArgs {
+                    step: a.step,
+                    seeds: a.seeds,
                 },
             ))
         }

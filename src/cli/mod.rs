@@ -44,6 +44,25 @@ pub enum Contracts {
     Local,
 }
 
+/// What drives Walk and Push-Walk under global contracts, as the command line names it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExecutorArg {
+    /// The reactive layer on the certified freespace component (a stall is a replan).
+    #[default]
+    Reactive,
+    /// A shortest route of the map's component, followed with straight segments.
+    Route,
+}
+
+impl From<ExecutorArg> for c3c::execution::executive::Executor {
+    fn from(e: ExecutorArg) -> Self {
+        match e {
+            ExecutorArg::Reactive => c3c::execution::executive::Executor::Reactive,
+            ExecutorArg::Route => c3c::execution::executive::Executor::Route,
+        }
+    }
+}
+
 impl From<Contracts> for c3c::contracts::Mode {
     fn from(c: Contracts) -> Self {
         match c {

@@ -1,6 +1,6 @@
 //! `c3c run`: plan, then execute the plan on the simulated Minitaur and report the outcome.
 
-use super::{json_text, load_files, report, usage_error, write_output, Contracts};
+use super::{json_text, load_files, report, usage_error, write_output, Contracts, ExecutorArg};
 use c3c::execution::{executive::RunOptions, session};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,6 +19,9 @@ pub struct Args {
     problem: PathBuf,
     #[arg(long, value_enum, default_value = "global")]
     contracts: Contracts,
+    /// What drives Walk and Push-Walk under global contracts (see docs/execution.md).
+    #[arg(long, value_enum, default_value = "reactive")]
+    executor: ExecutorArg,
     /// Unknown obstacles from a c3c-unknown/1 JSON file (`c3c gen hallway` writes one).
     #[arg(long, conflicts_with = "unknown_random")]
     unknown: Option<PathBuf>,
@@ -119,6 +122,7 @@ pub fn run(a: Args) -> ExitCode {
     };
     let opts = RunOptions {
         mode: a.contracts.into(),
+        executor: a.executor.into(),
         seed: a.seed,
         plan_timeout: Duration::from_secs_f64(a.timeout),
         plan_max_samples: a.max_samples,

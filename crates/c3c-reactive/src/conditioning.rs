@@ -46,49 +46,65 @@ fn percentiles(v: &mut [f64]) -> [f64; 4] {
     [q(0.5), q(0.95), q(0.99), v[v.len() - 1]]
 }
 
-/// Samples `d` on the grid of spacing `step` (offset by half a step from the workspace's
-/// bounding box) at its free points. A non-positive or non-finite `step` samples nothing.
-pub fn conditioning(d: &Diffeo, step: f64) -> Conditioning {
+/// One free grid point: where, `|Dh|` and `cond(Dh)` (both infinite where `Dh` is singular
+/// or not finite).
+pub type Sample = (Point, f64, f64);
+
+/// `|Dh|` and `cond(Dh)` at the free points of the grid of spacing `step` (offset by half a
+/// step from the workspace's bounding box). A non-positive or non-finite `step` samples nothing.
+pub fn samples(d: &Diffeo, step: f64) -> Vec<Sample> {
     let (lo, hi) = bounding_box(&d.model().boundary);
-    let mut norms = vec![];
-    let mut conds = vec![];
-    let mut singular = 0;
-    let mut worst = (f64::NEG_INFINITY, [f64::NAN; 2]);
-    if step.is_finite() && step > 0.0 {
-        let nx = ((hi[0] - lo[0]) / step).floor() as usize;
-        let ny = ((hi[1] - lo[1]) / step).floor() as usize;
-        for iy in 0..ny {
-            for ix in 0..nx {
-                let x = [
-                    lo[0] + (ix as f64 + 0.5) * step,
-                    lo[1] + (iy as f64 + 0.5) * step,
-                ];
-                if !d.is_free(x) {
-                    continue;
-                }
-                let (_, j) = d.map_jacobian(x);
-                let (s_hi, s_lo) = singular_values(&j);
-                if !(s_hi.is_finite() && j.determinant() > 0.0 && s_lo > 0.0) {
-                    singular += 1;
-                    continue;
-                }
-                let c = s_hi / s_lo;
-                if c > worst.0 {
-                    worst = (c, x);
-                }
-                norms.push(s_hi);
-                conds.push(c);
+    let mut out = vec![];
+    if !(step.is_finite() && step > 0.0) {
+        return out;
+    }
+    let nx = ((hi[0] - lo[0]) / step).floor() as usize;
+    let ny = ((hi[1] - lo[1]) / step).floor() as usize;
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let x = [
+                lo[0] + (ix as f64 + 0.5) * step,
+                lo[1] + (iy as f64 + 0.5) * step,
+            ];
+            if !d.is_free(x) {
+                continue;
+            }
+            let (_, j) = d.map_jacobian(x);
+            let (s_hi, s_lo) = singular_values(&j);
+            if s_hi.is_finite() && j.determinant() > 0.0 && s_lo > 0.0 {
+                out.push((x, s_hi, s_hi / s_lo));
+            } else {
+                out.push((x, f64::INFINITY, f64::INFINITY));
             }
         }
     }
-    Conditioning {
-        samples: norms.len() + singular,
-        step,
-        singular,
-        norm: percentiles(&mut norms),
-        cond: percentiles(&mut conds),
-        worst_at: worst.1,
+    out
+}
+
+impl Conditioning {
+    /// The summary of `samples` taken with grid spacing `step`.
+    pub fn of(samples: &[Sample], step: f64) -> Conditioning {
+        let ok: Vec<&Sample> = samples.iter().filter(|s| s.2.is_finite()).collect();
+        let mut norms: Vec<f64> = ok.iter().map(|s| s.1).collect();
+        let mut conds: Vec<f64> = ok.iter().map(|s| s.2).collect();
+        let worst_at = ok
+            .iter()
+            .max_by(|a, b| a.2.total_cmp(&b.2))
+            .map_or([f64::NAN; 2], |s| s.0);
+        Conditioning {
+            samples: samples.len(),
+            step,
+            singular: samples.len() - ok.len(),
+            norm: percentiles(&mut norms),
+            cond: percentiles(&mut conds),
+            worst_at,
+        }
     }
+}
+
+/// [`samples`] of `d`, summarised.
+pub fn conditioning(d: &Diffeo, step: f64) -> Conditioning {
+    Conditioning::of(&samples(d, step), step)
 }
 
 #[cfg(test)]

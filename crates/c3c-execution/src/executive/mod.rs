@@ -34,7 +34,7 @@
 //!
 //! The executive's parts: [`monitor`] (the map, perception and the contract monitors),
 //! [`straight`] (straight motions and the final approach), [`reactive`] (walking and pushing
-//! with the reactive layer, stall detection), [`route`] (the shortest-route fallback),
+//! with the reactive layer, stall detection), [`route`] (the route executor, `--executor route`),
 //! [`replanning`] (the loop: plan, execute step by step, replan), [`trace`] (the `c3c-run/1`
 //! document). Steps are classified by [`c3c_task::steps`]; plans come from
 //! [`super::deliberation`], the executive's one door to the planning pipeline.
@@ -48,6 +48,7 @@ pub mod trace;
 
 pub use c3c_formats::run::{Event, PlanRecord, RunOutcome};
 pub use replanning::execute;
+pub use route::Executor;
 
 use super::unknown::Cylinder;
 use super::{Backend, Transition};
@@ -71,6 +72,8 @@ pub struct RunOptions {
     /// Simulated time limit of the whole run, seconds.
     pub sim_limit: f64,
     pub reactive: ReactiveParams,
+    /// What drives Walk and Push-Walk under global contracts (`--executor`).
+    pub executor: Executor,
     /// Control periods between two scans of the range sensor.
     pub sense_every: usize,
     /// The reactive layer hands over to the final straight approach this close to the target.
@@ -89,6 +92,7 @@ impl Default for RunOptions {
             max_replans: 10,
             sim_limit: 1200.0,
             reactive: ReactiveParams::default(),
+            executor: Executor::Reactive,
             sense_every: 10,
             tolerance: 0.1,
             grow: 0.05,
@@ -128,7 +132,7 @@ struct Exec<'a, B: Backend> {
     contract_breaks: usize,
     /// Control steps where the safety filter stopped the robot's forward motion.
     filtered: u64,
-    /// Motions finished by the route fallback.
+    /// Motions driven by the route executor (`--executor route`).
     fallbacks: u64,
     /// The map's planned poses of bodies, to re-express targets: (body, planned pose).
     since_sense: usize,

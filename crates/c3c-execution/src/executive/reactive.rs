@@ -1,11 +1,15 @@
-//! Walking and pushing: with local contracts along the plan's straight lines, with global
-//! contracts driven by the reactive layer, with stall detection (no `Profile::stall_progress` along a
-//! shortest route in `Profile::stall_s`: 5 cm in 15 s for the Minitaur) handing over to intermediate targets and then to the route fallback.
+//! Walking and pushing: with local contracts along the plan's straight lines; with global
+//! contracts driven by the reactive layer ([`Executor::Reactive`], the default), built from the
+//! very freespace component the `motion`/`carry` contract certified, or by the route follower
+//! ([`Executor::Route`], selected with `--executor route`). The reactive executor never hands
+//! over: if it cannot start, or stalls (no `Profile::stall_progress` along a shortest route in
+//! `Profile::stall_s`: 5 cm in 15 s for the Minitaur), that is a *stall* (event `stall`), and
+//! the deliberative layer replans.
 
-use super::route::route_in;
+use super::route::{route_in, Executor};
 use super::{dist, Exec, Stop};
 use crate::{Backend, Behaviour};
-use c3c_geometry::{Point, Pose};
+use c3c_geometry::{Freespace, Point, Polygon, Pose};
 use c3c_providers::contracts::{pair_disk, Mode};
 use c3c_reactive::{point_inputs, Controller};
 use c3c_task::Instance;
@@ -86,20 +90,55 @@ impl<'a, B: Backend> Exec<'a, B> {
             e.global_ok(inst, support, None, r, here, to)
         };
         self.monitor(&check, &what)?;
-        let obstacles = self.map_obstacles(inst, support, None);
-        let foot = self.support_footprint(inst, support);
-        let mut ctl = match Controller::new(&foot, &obstacles, r, from, &self.opts.reactive) {
-            Ok(c) => c,
-            Err(e) => {
-                self.event(
-                    "reactive-unavailable",
-                    format!("the reactive layer cannot drive here: {e}"),
-                );
-                return self.route_fallback(inst, None, r, to, &check, &what);
-            }
-        };
+        if self.opts.executor == Executor::Route {
+            return self.route_follow(inst, None, r, to, &check, &what);
+        }
+        let mut ctl = self.controller(inst, support, None, r, from)?;
         self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
         self.settle(inst, support, None, r, None, to, &check, &what)
+    }
+
+    /// The reactive controller of a disk of `radius` starting at `start` on `support` (the
+    /// bodies on it except `except` being its familiar obstacles), built from the component of
+    /// the contracts' freespace ([`Freespace::compute`], as `motion` and `carry` certify it)
+    /// that holds `start` (or the nearest one within 0.3 m). A world the controller cannot be
+    /// built for stops the run with the reason.
+    fn controller(
+        &mut self,
+        inst: &Instance,
+        support: usize,
+        except: Option<usize>,
+        radius: f64,
+        start: Point,
+    ) -> Result<Controller, Stop> {
+        let obstacles = self.map_obstacles(inst, support, except);
+        let foot: Polygon = self.support_footprint(inst, support);
+        let free = Freespace::compute(&foot, radius, &obstacles);
+        let i = free
+            .component_of(start, 1e-6)
+            .or_else(|| super::route::nearest_component(&free, start, 0.3));
+        let built = match i {
+            Some(i) => Controller::from_component(
+                &foot,
+                &free.components()[i],
+                free.spec(),
+                start,
+                &self.opts.reactive,
+            ),
+            None => Err("the start is in no freespace component".to_string()),
+        };
+        built.map_err(|e| {
+            let msg = format!("the reactive layer cannot drive here: {e}");
+            self.event("reactive-unavailable", msg.clone());
+            Stop::Fail(msg)
+        })
+    }
+
+    /// A stall of the reactive executor: recorded as a `stall` event, and a replan.
+    fn stall(&mut self, why: String) -> Stop {
+        let msg = format!("stall: {why}");
+        self.event("stall", msg.clone());
+        Stop::Replan(msg)
     }
 
     pub(super) fn push(
@@ -144,19 +183,12 @@ impl<'a, B: Backend> Exec<'a, B> {
             e.global_ok(inst, support, Some(object), radius, here, to)
         };
         self.monitor(&check, &what)?;
-        let obstacles = self.map_obstacles(inst, support, Some(object));
-        let foot = self.support_footprint(inst, support);
-        let here = s.pose.apply(local);
-        match Controller::new(&foot, &obstacles, radius, here, &self.opts.reactive) {
-            Ok(mut ctl) => self.reactive_drive(inst, &mut ctl, Some(local), to, &check, &what)?,
-            Err(e) => {
-                self.event(
-                    "reactive-unavailable",
-                    format!("the reactive layer cannot push here: {e}"),
-                );
-                return self.route_fallback(inst, Some(local), radius, to, &check, &what);
-            }
+        if self.opts.executor == Executor::Route {
+            return self.route_follow(inst, Some(local), radius, to, &check, &what);
         }
+        let here = s.pose.apply(local);
+        let mut ctl = self.controller(inst, support, Some(object), radius, here)?;
+        self.reactive_drive(inst, &mut ctl, Some(local), to, &check, &what)?;
         self.settle(
             inst,
             support,
@@ -170,7 +202,8 @@ impl<'a, B: Backend> Exec<'a, B> {
     }
 
     /// Runs the reactive controller until the controlled point is within tolerance of `to`.
-    /// `offset`: the pair's disk centre in the robot frame (Push-Walk), or `None` (Walk).
+    /// `offset`: the pair's disk centre in the robot frame (Push-Walk), or `None` (Walk). A
+    /// start or target the controller cannot work from, and a stall, are stalls (a replan).
     pub(super) fn reactive_drive(
         &mut self,
         inst: &Instance,
@@ -202,66 +235,27 @@ impl<'a, B: Backend> Exec<'a, B> {
                     }
                 }
                 None => {
-                    self.event(
-                        "reactive-start",
-                        "the robot is too close to an obstacle for the reactive layer",
-                    );
-                    return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
+                    return Err(self.stall(format!(
+                        "the controlled point ({:.2}, {:.2}) is more than 0.2 m from the reactive layer's freespace",
+                        here[0], here[1]
+                    )));
                 }
             }
         }
-        let goal = match ctl.nearest_free(to, 0.3) {
-            Some(g) => g,
-            None => {
-                // Not in the controller's component (its margin closes a passage the contract's
-                // freespace leaves open): the contract's own freespace gives the way.
-                self.event(
-                    "reactive-target",
-                    "the target is not in the reactive layer's component",
-                );
-                return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
-            }
+        let Some(goal) = ctl.nearest_free(to, 0.3) else {
+            return Err(self.stall(format!(
+                "the target ({:.2}, {:.2}) is more than 0.3 m from the reactive layer's freespace",
+                to[0], to[1]
+            )));
         };
         if self.reactive_to(inst, ctl, offset, goal, self.opts.tolerance, check, what)? {
             return Ok(());
         }
-        // Stalled: intermediate targets at the corners of a shortest route in the component.
-        let s = self.b.state();
-        let here = point(&s.pose);
-        let except = s.holding;
-        let f = self.map_freespace(Some(inst), s.support, except, ctl.radius());
-        let route = f.and_then(|f| route_in(&f, here, goal));
-        let Some(route) = route else {
-            return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
-        };
-        self.event(
-            "reactive-waypoints",
-            format!(
-                "the reactive layer stalled; {} intermediate target(s) along a shortest route in the component",
-                route.len().saturating_sub(2)
-            ),
-        );
-        let n = route.len();
-        for (k, wp) in route.into_iter().enumerate().skip(1) {
-            let last = k + 1 == n;
-            let target = if last {
-                goal
-            } else {
-                match ctl.nearest_free(wp, 0.3) {
-                    Some(q) => q,
-                    None => continue,
-                }
-            };
-            let tol = if last {
-                self.opts.tolerance
-            } else {
-                self.b.profile().waypoint_tolerance
-            };
-            if !self.reactive_to(inst, ctl, offset, target, tol, check, what)? {
-                return self.route_fallback(inst, offset, ctl.radius(), to, check, what);
-            }
-        }
-        Ok(())
+        let here = point(&self.b.state().pose);
+        Err(self.stall(format!(
+            "the reactive layer made no progress from ({:.2}, {:.2}) toward ({:.2}, {:.2})",
+            here[0], here[1], to[0], to[1]
+        )))
     }
 
     /// Drives the controlled point to within `tol` of `goal`; `Ok(false)` if it stalls (no

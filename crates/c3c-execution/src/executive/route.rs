@@ -1,18 +1,39 @@
-//! The route fallback: a shortest route of the map's freespace component followed with
-//! straight segments, when the reactive layer cannot start, reach its target or progress.
+//! The route executor (`--executor route`): a shortest route of the map's freespace component
+//! followed with straight segments. It is a separately selectable executor of the global
+//! contracts' Walk and Push-Walk, never a rescue of the reactive one: with
+//! [`Executor::Reactive`] (the default) it is not used at all.
 
 use super::{dist, Exec, Stop};
 use crate::Backend;
 use c3c_geometry::{Freespace, Point, Pose};
 use c3c_task::Instance;
 
+/// What drives Walk and Push-Walk under global contracts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Executor {
+    /// The reactive layer ([`c3c_reactive::Controller`]) on the certified component; a stall is
+    /// a replan.
+    #[default]
+    Reactive,
+    /// A shortest route of the map's component, followed with straight segments.
+    Route,
+}
+
+impl Executor {
+    pub fn name(self) -> &'static str {
+        match self {
+            Executor::Reactive => "reactive",
+            Executor::Route => "route",
+        }
+    }
+}
+
 impl<'a, B: Backend> Exec<'a, B> {
-    /// The last resort when the reactive layer stalls twice (or cannot start or reach the
-    /// target within its margin): follow a shortest route of the map's
-    /// freespace component with straight segments, each monitored against newly sensed
-    /// obstacles (a blocked segment recomputes the route, at most 3 times). Counted in the
-    /// outcome as `route_fallbacks`.
-    pub(super) fn route_fallback(
+    /// The route executor: follows a shortest route of the map's freespace component with
+    /// straight segments, each monitored against newly sensed obstacles (a blocked segment
+    /// recomputes the route, at most 3 times). Each motion it drives is counted in the outcome
+    /// as `route_fallbacks` (so 0 with the reactive executor).
+    pub(super) fn route_follow(
         &mut self,
         inst: &Instance,
         offset: Option<Point>,
@@ -46,7 +67,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 break;
             };
             self.event(
-                "route-fallback",
+                "route",
                 format!(
                     "following a shortest route of {} segment(s) straight",
                     route.len().saturating_sub(1)
@@ -89,7 +110,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         }
         let _ = what;
         Err(Stop::Replan(format!(
-            "the reactive layer made no progress toward ({:.2}, {:.2})",
+            "stall: the route executor found no route toward ({:.2}, {:.2})",
             to[0], to[1]
         )))
     }

@@ -6,9 +6,10 @@
 //!   Jacobian, model-space readings, the law, the pull-back) in a world of 20 familiar obstacles
 //!   with sensed unknown ones.
 
+pub mod conditioning;
 pub mod hallway;
 
-use c3c_execution::executive::RunOptions;
+use c3c_execution::executive::{Executor, RunOptions};
 use c3c_execution::replan::Source;
 use c3c_execution::sensor::RangeSensor;
 use c3c_execution::session;
@@ -32,6 +33,8 @@ pub struct UnknownArgs {
     pub seeds: u64,
     /// Only this contract mode (both by default).
     pub contracts: Option<Mode>,
+    /// What drives Walk and Push-Walk under global contracts.
+    pub executor: Executor,
     /// Planning time limit per (re)plan, seconds.
     pub timeout: f64,
     /// Parallel runs [default: all cores].
@@ -74,6 +77,8 @@ pub struct UnknownRun {
     pub control_step_mean_us: f64,
     pub safety_stops: u64,
     pub route_fallbacks: u64,
+    /// Stalls of the executor (each a replan).
+    pub stalls: usize,
     pub wall_time_s: f64,
     pub pushed_crate: bool,
     pub failure: String,
@@ -91,7 +96,12 @@ fn scenario_source() -> Source {
 pub const CASES: [HallwayCase; 3] = [HallwayCase::None, HallwayCase::Sparse, HallwayCase::Blocked];
 
 /// One seeded run of the unknown-environment scenario.
-pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, String> {
+pub fn unknown_run(
+    seed: u64,
+    mode: Mode,
+    executor: Executor,
+    timeout: f64,
+) -> Result<UnknownRun, String> {
     let t0 = Instant::now();
     let prepared = session::prepare(scenario_source())?;
     let w = &prepared.inst.problem.world;
@@ -108,6 +118,7 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
     let opts = RunOptions {
         mode,
         seed,
+        executor,
         plan_timeout: Duration::from_secs_f64(timeout),
         ..RunOptions::default()
     };
@@ -136,6 +147,7 @@ pub fn unknown_run(seed: u64, mode: Mode, timeout: f64) -> Result<UnknownRun, St
         control_step_mean_us: o.control_step_mean_us,
         safety_stops: o.safety_stops,
         route_fallbacks: o.route_fallbacks,
+        stalls: s.run.events.iter().filter(|e| e.kind == "stall").count(),
         wall_time_s: t0.elapsed().as_secs_f64(),
         pushed_crate: pushed,
         failure: o.failure.clone().unwrap_or_default(),
@@ -158,8 +170,10 @@ pub struct UnknownSummary {
     pub pushed_crate: usize,
     pub min_clearance: f64,
     pub mean_sim_time_s: f64,
-    /// Runs where the reactive layer stalled and the route fallback finished a motion.
+    /// Runs where the route executor drove a motion (none with the reactive executor).
     pub runs_with_fallback: usize,
+    /// Stalls of the executor (each a replan), over all runs.
+    pub stalls: usize,
 }
 
 pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
@@ -191,6 +205,7 @@ pub fn summarize(runs: &[UnknownRun]) -> Vec<UnknownSummary> {
                     .fold(f64::INFINITY, f64::min),
                 mean_sim_time_s: rs.iter().map(|r| r.sim_time_s).sum::<f64>() / n as f64,
                 runs_with_fallback: rs.iter().filter(|r| r.route_fallbacks > 0).count(),
+                stalls: rs.iter().map(|r| r.stalls).sum(),
             });
         }
     }
@@ -201,13 +216,13 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | route fallback | min clearance (m) | mean sim time (s) |"
+        "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | route fallback | stalls | min clearance (m) | mean sim time (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for u in sums {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
+            "| {} | {} | {} | {} ({:.0} %) | {} | {:.2} | {} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
             u.mode,
             u.case,
             u.runs,
@@ -220,6 +235,7 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
             u.replans_when_open,
             u.pushed_crate,
             u.runs_with_fallback,
+            u.stalls,
             u.min_clearance,
             u.mean_sim_time_s
         );
@@ -228,11 +244,11 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
 }
 
 fn csv(runs: &[UnknownRun]) -> String {
-    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,safety_stops,route_fallbacks,wall_time_s,pushed_crate,failure\n");
+    let mut s = String::from("seed,mode,case,unknown,blocked,reached_goal,collisions,replans,contract_breaks,min_clearance,sim_time_s,distance,planning_time_s,control_steps,control_step_mean_us,safety_stops,route_fallbacks,stalls,wall_time_s,pushed_crate,failure\n");
     for r in runs {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{},{},{:.3},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{:.6},{:.3},{:.3},{:.6},{},{:.3},{},{},{},{:.3},{},\"{}\"",
             r.seed,
             r.mode,
             r.case,
@@ -250,6 +266,7 @@ fn csv(runs: &[UnknownRun]) -> String {
             r.control_step_mean_us,
             r.safety_stops,
             r.route_fallbacks,
+            r.stalls,
             r.wall_time_s,
             r.pushed_crate,
             r.failure.replace('"', "'")
@@ -298,7 +315,7 @@ pub fn unknown_main(a: &UnknownArgs) -> Result<String, BenchError> {
     let results: Vec<Result<UnknownRun, String>> = pool.install(|| {
         jobs.par_iter()
             .progress_with(pb.clone())
-            .map(|(s, m)| unknown_run(*s, *m, a.timeout))
+            .map(|(s, m)| unknown_run(*s, *m, a.executor, a.timeout))
             .collect()
     });
     pb.finish_and_clear();
@@ -314,6 +331,7 @@ pub fn unknown_main(a: &UnknownArgs) -> Result<String, BenchError> {
     let doc = json!({
         "format": "c3c-bench-unknown/1",
         "seeds": a.seeds,
+        "executor": a.executor.name(),
         "timeout_s": a.timeout,
         "wall_time_s": t0.elapsed().as_secs_f64(),
         "summary": sums,

@@ -20,7 +20,7 @@ pub static SIG: ContractSig = ContractSig {
     cost: Cost::Expensive,
     mode_dependent: true,
     goal_test: false,
-    doc: "The robot can push `object`, held rigidly, from `object-from` to `object-to` on `support`. The pair is the smallest disk enclosing the robot's disk (at `robot-from`) and the object's circumscribed disk (about its centroid, at `object-from`), rigid with the robot; the robot ends at `object-to ∘ object-from⁻¹ ∘ robot-from`. Obstacles: the bodies on `support` except `object`. **global**: the pair disk's start and end centres lie in one component of the freespace for that radius. **local**: the straight sweep of the pair disk is clear.",
+    doc: "The robot can push `object`, held rigidly, from `object-from` to `object-to` on `support`. The pair is the smallest disk enclosing the robot's disk (at `robot-from`) and the object's circumscribed disk (about its centroid, at `object-from`), rigid with the robot; the robot ends at `object-to ∘ object-from⁻¹ ∘ robot-from`. Obstacles: the bodies on `support` except `object`. **global**: the pair disk's start and end centres lie in one component of the freespace for that radius (with the contracts' 5 mm margin, as for `motion`); the reactive layer pushes inside exactly that component. **local**: the straight sweep of the pair disk is clear.",
 };
 
 pub struct Carry;

@@ -12,7 +12,7 @@ pub static SIG: ContractSig = ContractSig {
     cost: Cost::Expensive,
     mode_dependent: true,
     goal_test: false,
-    doc: "The robot can walk on `support` from `from` to `to` (headings ignored), every body standing on `support` being an obstacle. **global**: both positions lie in the same connected component of the freespace of the robot's disk (the support eroded by the radius, minus the obstacles grown by it; cached per obstacle configuration). **local**: the straight-line sweep of the disk from `from` to `to` stays inside the support and misses every obstacle.",
+    doc: "The robot can walk on `support` from `from` to `to` (headings ignored), every body standing on `support` being an obstacle. **global**: both positions lie in the same connected component of the freespace of the robot's disk (the support eroded by the radius plus the contracts' 5 mm margin, minus the obstacles grown by as much; cached per obstacle configuration); the reactive layer drives inside exactly that component. **local**: the straight-line sweep of the disk from `from` to `to` stays inside the support and misses every obstacle.",
 };
 
 pub struct Motion;

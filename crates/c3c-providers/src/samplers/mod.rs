@@ -21,8 +21,13 @@ use rand::rngs::ChaCha8Rng;
 use rand::RngExt;
 use std::f64::consts::PI;
 
-/// Gap between the robot's disk and an object's edge at a grasp contact.
+/// Gap between the robot's disk and an object's edge at a grasp contact. Larger than the
+/// contracts' freespace margin ([`c3c_geometry::FreespaceSpec::CONTRACT_MARGIN`]), so that a
+/// contact pose lies in the freespace `motion` certifies.
 pub const GRIP_STANDOFF: f64 = 0.01;
+
+// A contact pose must stand in the contracts' freespace (see `GRIP_STANDOFF`).
+const _: () = assert!(c3c_geometry::FreespaceSpec::CONTRACT_MARGIN < GRIP_STANDOFF);
 
 /// A point chosen uniformly on the boundary of a polygon, with the outward normal there.
 fn boundary_point(rng: &mut ChaCha8Rng, poly: &Polygon) -> (Point, Point) {

@@ -3,7 +3,7 @@
 
 use super::*;
 use petgraph::graph::{NodeIndex, UnGraph};
-use petgraph::visit::EdgeRef;
+use petgraph::visit::{Bfs, EdgeRef};
 
 #[derive(Clone, Debug)]
 pub(super) struct Piece {
@@ -97,6 +97,16 @@ impl Adjacency {
     /// Number of pieces.
     pub(super) fn len(&self) -> usize {
         self.graph.node_count()
+    }
+
+    /// The pieces in the order petgraph's breadth-first search from `root` visits them.
+    pub(super) fn bfs_order(&self, root: usize) -> Vec<usize> {
+        let mut bfs = Bfs::new(&self.graph, NodeIndex::new(root));
+        let mut out = Vec::with_capacity(self.len());
+        while let Some(n) = bfs.next(&self.graph) {
+            out.push(n.index());
+        }
+        out
     }
 
     /// All pieces are connected by shared edges.
@@ -298,7 +308,8 @@ pub(super) fn role_quality(
     }
 }
 
-/// Breadth-first tree from `root`; every other piece is purged into its parent, deepest first.
+/// Breadth-first tree from `root` (petgraph's [`Bfs`]): every other piece is the child of the
+/// neighbour that discovered it (its neighbour visited first), purged into it, deepest first.
 pub(super) fn tree_plan(
     adj: &Adjacency,
     root: usize,
@@ -308,19 +319,20 @@ pub(super) fn tree_plan(
     if root >= m || !adj.connected() {
         return None;
     }
+    let visit = adj.bfs_order(root);
+    let mut rank = vec![usize::MAX; m];
+    for (k, &i) in visit.iter().enumerate() {
+        rank[i] = k;
+    }
     let mut roles = vec![root_role; m];
-    let mut depth = vec![usize::MAX; m];
-    depth[root] = 0;
-    let mut queue = std::collections::VecDeque::from([root]);
-    while let Some(i) = queue.pop_front() {
-        for (j, _) in adj.neighbours(i) {
-            if depth[j] == usize::MAX {
-                depth[j] = depth[i] + 1;
-                let edge = adj.neighbours(j).into_iter().find(|(a, _)| *a == i)?.1;
-                roles[j] = Role::Child { parent: i, edge };
-                queue.push_back(j);
-            }
-        }
+    let mut depth = vec![0usize; m];
+    for &j in visit.iter().skip(1) {
+        let (parent, edge) = adj
+            .neighbours(j)
+            .into_iter()
+            .min_by_key(|(i, _)| rank[*i])?;
+        depth[j] = depth[parent] + 1;
+        roles[j] = Role::Child { parent, edge };
     }
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| depth[b].cmp(&depth[a]).then(a.cmp(&b)));

@@ -428,7 +428,7 @@ pub fn reactive_main(a: &ReactiveArgs) -> Result<String, BenchError> {
     let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize];
     let mean = times.iter().sum::<f64>() / times.len() as f64;
     Ok(format!(
-        "reactive control step, {} familiar obstacles ({} purge steps), {} sensed unknown, {} rays: mean {:.1} µs, median {:.1} µs, p95 {:.1} µs, max {:.1} µs over {} steps (controller built in {:.1} ms){}\n",
+        "reactive control step, {} familiar obstacles ({} purge steps), {} sensed unknown, {} rays: mean {:.1} µs, median {:.1} µs, p95 {:.1} µs, p99 {:.1} µs, max {:.1} µs over {} steps (controller built in {:.1} ms){}\n",
         obstacles.len(),
         ctl.diffeo().node_count(),
         a.unknown,
@@ -436,6 +436,7 @@ pub fn reactive_main(a: &ReactiveArgs) -> Result<String, BenchError> {
         mean,
         q(0.5),
         q(0.95),
+        q(0.99),
         q(1.0),
         times.len(),
         build.as_secs_f64() * 1e3,

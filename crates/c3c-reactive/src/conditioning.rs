@@ -129,6 +129,10 @@ mod tests {
         let c = conditioning(&d, 0.5);
         assert_eq!(c.samples, 48);
         assert_eq!(c.singular, 0);
-        assert!(c.norm.iter().chain(&c.cond).all(|v| (v - 1.0).abs() < 1e-12));
+        assert!(c
+            .norm
+            .iter()
+            .chain(&c.cond)
+            .all(|v| (v - 1.0).abs() < 1e-12));
     }
 }

@@ -176,7 +176,8 @@ pub fn conditioning_report(a: &ConditioningArgs) -> Result<Vec<ScenarioCondition
         let mut worlds = vec![];
         for seed in 0..a.seeds {
             for objects in [0, 3, 7] {
-                let text = crate::scenarios::doorways(d, objects, seed).map_err(BenchError::Internal)?;
+                let text =
+                    crate::scenarios::doorways(d, objects, seed).map_err(BenchError::Internal)?;
                 worlds.push((compile("doorways", &text)?, vec![], None));
             }
         }
@@ -192,7 +193,10 @@ pub fn conditioning_table(rows: &[ScenarioConditioning]) -> String {
         s,
         "| scenario | controllers | failed | samples | singular | |Dh| p50 | p95 | p99 | max | cond p50 | p95 | p99 | max | worst at |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for r in rows {
         let c = &r.summary;
         let _ = writeln!(
@@ -217,7 +221,11 @@ pub fn conditioning_table(rows: &[ScenarioConditioning]) -> String {
     }
     for r in rows {
         if let Some(f) = &r.first_failure {
-            let _ = writeln!(s, "\n{}: {} controller(s) not built; first: {f}", r.name, r.failed);
+            let _ = writeln!(
+                s,
+                "\n{}: {} controller(s) not built; first: {f}",
+                r.name, r.failed
+            );
         }
     }
     s

@@ -218,7 +218,10 @@ pub fn summary_table(sums: &[UnknownSummary]) -> String {
         s,
         "| mode | case | runs | goal reached | collisions | mean replans | runs with replans | blocked | replans when open | crate pushed | route fallback | stalls | min clearance (m) | mean sim time (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for u in sums {
         let _ = writeln!(
             s,

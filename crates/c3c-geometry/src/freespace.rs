@@ -263,6 +263,29 @@ mod tests {
     use super::*;
     use crate::polygon::{disk_inside_polygon, TOUCH_TOL};
 
+    /// The kernel with a negligible margin (the exactness tests below);
+    /// `contract_margin_is_kept` checks the contracts' own.
+    fn tight(support: &Polygon, r: f64, obstacles: &[Polygon]) -> Freespace {
+        let spec = FreespaceSpec {
+            margin: 1e-9,
+            ..FreespaceSpec::contract(r)
+        };
+        Freespace::with_spec(&spec, support, obstacles)
+    }
+
+    #[test]
+    fn contract_margin_is_kept() {
+        let (r, m) = (0.3, FreespaceSpec::CONTRACT_MARGIN);
+        let support = rect(0.0, 0.0, 10.0, 10.0);
+        let obstacle = rect(4.0, 4.0, 6.0, 6.0);
+        let f = Freespace::compute(&support, r, std::slice::from_ref(&obstacle));
+        assert_eq!(f.spec().margin, m);
+        assert_eq!(f.component_of([6.0 + r + 0.9 * m, 5.0], 0.0), None);
+        assert_eq!(f.component_of([6.0 + r + 1.1 * m, 5.0], 0.0), Some(0));
+        assert_eq!(f.component_of([r + 0.9 * m, 5.0], 0.0), None);
+        assert_eq!(f.component_of([r + 1.1 * m, 5.0], 0.0), Some(0));
+    }
+
     /// Tiny deterministic generator (xorshift64*), so the tests need no extra crate.
     struct Rng(u64);
     impl Rng {
@@ -303,7 +326,7 @@ mod tests {
 
     #[test]
     fn open_square_is_one_component() {
-        let f = Freespace::compute(&rect(0.0, 0.0, 10.0, 10.0), 0.3, &[]);
+        let f = tight(&rect(0.0, 0.0, 10.0, 10.0), 0.3, &[]);
         assert_eq!(f.len(), 1);
         // eroded square is 9.4 x 9.4, minus the margin
         assert!(
@@ -323,12 +346,12 @@ mod tests {
     fn gap_narrower_than_diameter_splits() {
         let r = 0.3;
         let support = rect(0.0, 0.0, 10.0, 10.0);
-        let narrow = Freespace::compute(&support, r, &wall_with_gap(2.0 * r * 0.95));
+        let narrow = tight(&support, r, &wall_with_gap(2.0 * r * 0.95));
         assert_eq!(narrow.len(), 2);
         assert!(!narrow.same_component([2.0, 5.0], [8.0, 5.0], 1e-6));
         let d = narrow.component_distance(0, 1);
         assert!(d > 0.4 && d < 0.4 + 2.0 * r + 1e-3, "{d}");
-        let wide = Freespace::compute(&support, r, &wall_with_gap(2.0 * r * 1.05));
+        let wide = tight(&support, r, &wall_with_gap(2.0 * r * 1.05));
         assert_eq!(wide.len(), 1);
         assert!(wide.same_component([2.0, 5.0], [8.0, 5.0], 1e-6));
         assert!(wide.same_component([5.0, 5.0], [8.0, 5.0], 1e-6)); // in the gap
@@ -338,23 +361,23 @@ mod tests {
     fn degenerate_inputs() {
         let support = rect(0.0, 0.0, 10.0, 10.0);
         // support smaller than the disk
-        assert!(Freespace::compute(&rect(0.0, 0.0, 0.5, 0.5), 0.3, &[]).is_empty());
+        assert!(tight(&rect(0.0, 0.0, 0.5, 0.5), 0.3, &[]).is_empty());
         // invalid radius or support
-        assert!(Freespace::compute(&support, f64::NAN, &[]).is_empty());
-        assert!(Freespace::compute(&support, -1.0, &[]).is_empty());
-        assert!(Freespace::compute(&Polygon { points: vec![] }, 0.3, &[]).is_empty());
+        assert!(tight(&support, f64::NAN, &[]).is_empty());
+        assert!(tight(&support, -1.0, &[]).is_empty());
+        assert!(tight(&Polygon { points: vec![] }, 0.3, &[]).is_empty());
         let bow = Polygon {
             points: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
         };
-        assert!(Freespace::compute(&bow, 0.1, &[]).is_empty());
+        assert!(tight(&bow, 0.1, &[]).is_empty());
         // zero radius: the whole square (minus the margin)
-        let z = Freespace::compute(&support, 0.0, &[]);
+        let z = tight(&support, 0.0, &[]);
         assert_eq!(z.len(), 1);
         assert!((z.total_area() - 100.0).abs() < 1e-4);
         // obstacles outside the support, an obstacle covering everything, a bad literal
         let far = vec![rect(20.0, 20.0, 21.0, 21.0), rect(-5.0, -5.0, -4.0, -4.0)];
-        assert_eq!(Freespace::compute(&support, 0.3, &far).len(), 1);
-        assert!(Freespace::compute(&support, 0.3, &[rect(-1.0, -1.0, 11.0, 11.0)]).is_empty());
+        assert_eq!(tight(&support, 0.3, &far).len(), 1);
+        assert!(tight(&support, 0.3, &[rect(-1.0, -1.0, 11.0, 11.0)]).is_empty());
         let bad = Polygon {
             points: vec![
                 [4.0, 4.0],
@@ -364,7 +387,7 @@ mod tests {
                 [f64::NAN, 0.0],
             ],
         };
-        let f = Freespace::compute(
+        let f = tight(
             &support,
             0.3,
             &[
@@ -386,7 +409,7 @@ mod tests {
         let r = 0.3;
         let support = rect(0.0, 0.0, 10.0, 10.0);
         let obstacle = rect(4.0, 4.0, 6.0, 6.0);
-        let f = Freespace::compute(&support, r, std::slice::from_ref(&obstacle));
+        let f = tight(&support, r, std::slice::from_ref(&obstacle));
         assert_eq!(f.len(), 1);
         let d = r / 2f64.sqrt();
         for p in [[6.0 + r, 5.0], [5.0, 4.0 - r], [r, 5.0], [6.0 + d, 6.0 + d]] {
@@ -403,7 +426,7 @@ mod tests {
             let (support, obstacles) = random_world(seed * 7919, 20);
             let mut rng = Rng(seed * 31 + 5);
             let r = rng.range(0.1, 0.5);
-            let f = Freespace::compute(&support, r, &obstacles);
+            let f = tight(&support, r, &obstacles);
             assert!(!f.is_empty());
             let mut inside = 0;
             for _ in 0..4000 {
@@ -496,7 +519,7 @@ mod tests {
                 })
                 .collect();
             let r = rng.range(0.05, 0.4);
-            let f = Freespace::compute(&support, r, &obstacles);
+            let f = tight(&support, r, &obstacles);
             let mut inside = 0;
             for _ in 0..3000 {
                 let local = [rng.range(0.0, 10.0), rng.range(0.0, 10.0)];
@@ -542,11 +565,11 @@ mod tests {
         ])
         .unwrap();
         let support = rect(0.0, 0.0, 10.0, 10.0);
-        let f = Freespace::compute(&support, 0.5, std::slice::from_ref(&u));
+        let f = tight(&support, 0.5, std::slice::from_ref(&u));
         assert_eq!(f.len(), 1);
         assert!(f.same_component([5.0, 6.0], [1.0, 1.0], 0.0));
         assert_eq!(f.component_of([3.0, 5.0], 0.0), None); // inside the obstacle
-        let f = Freespace::compute(&support, 1.1, std::slice::from_ref(&u));
+        let f = tight(&support, 1.1, std::slice::from_ref(&u));
         assert_eq!(f.component_of([5.0, 6.0], 0.0), None); // pocket too narrow
                                                            // L-shaped support: its reflex corner is rounded away conservatively.
         let l = Polygon::new(vec![
@@ -558,7 +581,7 @@ mod tests {
             [0.0, 6.0],
         ])
         .unwrap();
-        let f = Freespace::compute(&l, 0.5, &[]);
+        let f = tight(&l, 0.5, &[]);
         assert_eq!(f.len(), 1);
         for c in f.components() {
             for v in &c.exterior().0 {
@@ -581,8 +604,8 @@ mod tests {
             [0.0, 3.0],
         ])
         .unwrap();
-        assert_eq!(Freespace::compute(&dumbbell, 0.05, &[]).len(), 1);
-        assert_eq!(Freespace::compute(&dumbbell, 0.2, &[]).len(), 2);
+        assert_eq!(tight(&dumbbell, 0.05, &[]).len(), 1);
+        assert_eq!(tight(&dumbbell, 0.2, &[]).len(), 2);
     }
 
     #[test]
@@ -601,7 +624,7 @@ mod tests {
                 })
                 .collect();
             let r = rng.range(0.0, 1.0);
-            let f = Freespace::compute(&support, r, &obstacles);
+            let f = tight(&support, r, &obstacles);
             let w = crate::sweep::SweepWorld::new(&support, &obstacles);
             for _ in 0..50 {
                 let p = [rng.range(0.0, 10.0), rng.range(0.0, 10.0)];

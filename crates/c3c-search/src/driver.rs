@@ -183,6 +183,7 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
         out.push(Diagnostic::error(codes::UNREACHABLE_GOAL, why, Label::new(g.span, "this goal cannot be reached")).with_note("found by relaxed reachability: discrete requirements and effects, heights and fixed footprints; no plan can exist"));
     }
     let reachable = relax.reachable_actions(inst);
+    let unreachable_pre = relax.unreachable_pre(inst);
     for (ai, a) in inst.domain.actions.iter().enumerate() {
         let groundings: Vec<usize> = (0..inst.actions.len())
             .filter(|g| inst.actions[*g].action == ai)
@@ -190,22 +191,47 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
         if groundings.iter().any(|g| reachable[*g]) {
             continue;
         }
-        let reason = if groundings.is_empty() {
-            let pruned: Vec<String> = inst
-                .pruned
-                .iter()
-                .filter(|p| p.action == ai)
-                .take(3)
-                .map(|p| format!("{}: {}", p.label, p.reason))
-                .collect();
-            if pruned.is_empty() {
-                "no objects of the problem fit its parameters".to_string()
-            } else {
-                format!("every grounding is impossible ({})", pruned.join("; "))
-            }
+        // An action the world has no place for (no objects of its types, every grounding
+        // impossible on static facts, or it needs the robot on or holding a body it can never
+        // get to) is true but irrelevant in a general domain: not reported (E0300 says so when
+        // the goal needs it). What is reported is a discrete requirement on a variable not bound
+        // to the world that nothing can ever make true.
+        let world_bound = |g: usize| inst.domain.variables[inst.vars[g].var].world.is_some();
+        let logic: Vec<String> = groundings
+            .iter()
+            .filter_map(|g| {
+                let ga = &inst.actions[*g];
+                let missing = &unreachable_pre[*g];
+                if missing.iter().any(|i| world_bound(ga.pre[*i].0)) {
+                    return None;
+                }
+                let atoms: Vec<String> = missing
+                    .iter()
+                    .map(|i| {
+                        let (v, val) = &ga.pre[*i];
+                        format!("(= {} {})", inst.vars[*v].label, inst.value_text(val))
+                    })
+                    .collect();
+                Some(if atoms.is_empty() {
+                    ga.label.clone()
+                } else {
+                    format!("{} needs {}", ga.label, atoms.join(" and "))
+                })
+            })
+            .collect();
+        if logic.is_empty() {
+            continue;
+        }
+        let shown: Vec<&str> = logic.iter().take(3).map(String::as_str).collect();
+        let more = if logic.len() > 3 {
+            format!(" and {} more", logic.len() - 3)
         } else {
-            "its discrete requirements are never reachable from the initial state".to_string()
+            String::new()
         };
+        let reason = format!(
+            "its discrete requirements are never reachable from the initial state ({}{more})",
+            shown.join("; ")
+        );
         out.push(Diagnostic::warning(
             codes::NEVER_APPLICABLE,
             format!(

@@ -40,6 +40,8 @@ pub mod codes {
         UNKNOWN_KEYWORD = "E0006", "unknown-keyword", "a `:keyword` that the form does not take";
         EMPTY_FILE = "E0007", "empty-file", "a file with no `(define ...)`";
         TOO_MANY = "E0008", "too-many-diagnostics", "more diagnostics than c3c reports for one file; the rest are counted, not shown";
+        BAD_LINT_SETTING = "E0009", "bad-lint-setting", "an allow or deny (flag, comment or `c3c.toml`) naming an unknown code, or allowing an error";
+        PDDL_FILE = "E0010", "pddl-file", "a classical PDDL file given where a `.c3` file is expected";
         UNKNOWN_NAME = "E0100", "unknown-name", "a name that is not declared";
         WRONG_ARITY = "E0101", "wrong-arity", "a call with the wrong number of arguments";
         TYPE_MISMATCH = "E0102", "type-mismatch", "a value of the wrong type";

@@ -491,6 +491,25 @@ impl Relaxation {
         let (_, act) = self.costs(&inst.init, &[]);
         act.iter().map(Option::is_some).collect()
     }
+
+    /// Per grounded action: the discrete requirements `(variable, value)` (indices into
+    /// [`super::GroundAction::pre`]) that the relaxation never reaches from the initial state.
+    pub fn unreachable_pre(&self, inst: &Instance) -> Vec<Vec<usize>> {
+        let (cost, _) = self.costs(&inst.init, &[]);
+        inst.actions
+            .iter()
+            .map(|ga| {
+                (0..ga.pre.len())
+                    .filter(|i| {
+                        let (g, v) = &ga.pre[*i];
+                        self.atoms
+                            .get(&(*g, vkey(v)))
+                            .is_none_or(|a| cost[*a].is_none())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 fn atom_for(

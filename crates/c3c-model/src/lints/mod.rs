@@ -48,6 +48,7 @@ macro_rules! declare_lint {
     };
 }
 
+pub mod suppress;
 pub mod uncertified_sampler_output;
 pub mod unconstrained_parameter;
 pub mod unused_contract;

@@ -7,8 +7,8 @@ use c3c_syntax::diagnostics::{codes, Diagnostic, Diagnostics, Label};
 declare_lint! {
     /// **What it finds.** A state variable not bound to the world that no requirement condition,
     /// sampler input or effect (target argument or value) reads. World-bound variables are exempt
-    /// (the providers read them). Goals are not considered: the check runs on the domain alone, so a
-    /// variable read only by goals is reported too.
+    /// (the providers read them). With a problem (`c3c lint DOMAIN PROBLEM`), a variable its goal
+    /// reads is read; on the domain alone, a variable read only by goals is reported, with a note.
     ///
     /// **Why.** Writing a value nothing reads enlarges the state space for nothing: states that differ
     /// only in it are different search nodes.
@@ -28,10 +28,13 @@ declare_lint! {
 pub fn check(v: &Variable, usage: &Usage, diags: &mut Diagnostics) {
     // World-bound variables are read by the geometry of every contract.
     if !usage.read.contains(v.name.as_str()) && v.world.is_none() {
-        diags.push(Diagnostic::warning(
-            RULE.code,
-            format!("state variable `{}` is never read", v.name),
-            Label::new(v.span, "no requirement or effect reads it"),
-        ));
+        diags.push(
+            Diagnostic::warning(
+                RULE.code,
+                format!("state variable `{}` is never read", v.name),
+                Label::new(v.span, "no requirement or effect reads it"),
+            )
+            .with_note("a problem's goal counts as a read: lint the domain with its problem"),
+        );
     }
 }

@@ -194,16 +194,22 @@ fn codes_of(json: &Value) -> BTreeSet<String> {
         .collect()
 }
 
-/// What `lint` must exit with, given its report: 0 without findings, 2 if a file cannot be read
-/// (E0001: missing, a directory, not UTF-8), else 1.
+/// What `lint` must exit with, given its report: 2 if a file cannot be read (E0001: missing, a
+/// directory, not UTF-8), 1 if there is an error, else 0 (warnings do not fail the exit code
+/// unless denied).
 fn expected_lint_code(json: &Value) -> i32 {
     let codes = codes_of(json);
-    if codes.is_empty() {
-        0
-    } else if codes.contains("E0001") {
+    let errors = json["diagnostics"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .any(|d| d["severity"] == "error");
+    if codes.contains("E0001") {
         2
-    } else {
+    } else if errors {
         1
+    } else {
+        0
     }
 }
 
@@ -244,7 +250,7 @@ fn check_case(
     let (json, json_cost) = lint_json(dir, &files);
     let want = expected_lint_code(&json);
     assert!(
-        want != 0,
+        !codes_of(&json).is_empty(),
         "case `{name}` has no findings:\n{}",
         lint.transcript()
     );
@@ -371,6 +377,8 @@ fn corpus_cases() {
         ("E0005", "malformed form"),
         ("E0006", "unknown keyword"),
         ("E0007", "empty file"),
+        ("E0009", "a bad inline allow comment"),
+        ("E0010", "a classical PDDL file"),
         ("E0100", "unknown name with a did-you-mean"),
         ("E0101", "wrong arity"),
         ("E0102", "type error"),

@@ -21,8 +21,8 @@ use std::process::ExitCode;
 
 pub const EXIT_HELP: &str = "\
 Exit codes:
-  0  success: a plan was found (plan), no findings (lint), output written (world)
-  1  no plan (status unsolved or infeasible), or lint findings (lint reports invalid files as findings)
+  0  success: a plan was found (plan), no errors (lint: warnings do not fail unless denied, `--deny warnings`), output written (world)
+  1  no plan (status unsolved or infeasible), or lint errors (invalid files, denied warnings)
   2  usage or input error: bad arguments, unreadable files, invalid files (plan, world, render)
   3  internal error: a bug in c3c";
 

@@ -17,6 +17,11 @@ pub fn read_file(file: FileId, text: &str) -> Result<File, Diagnostics> {
             return Err(diags);
         }
     };
+    // A classical PDDL file: one diagnostic that says so, not one per PDDL section.
+    if let Some(d) = forms.first().and_then(super::pddl::detect) {
+        diags.push(d);
+        return Err(diags);
+    }
     let mut r = Reader {
         file,
         diags: &mut diags,

@@ -1,9 +1,9 @@
-; No movable body: `grasp`, `push` and `release` can never apply (the goal is reachable).
-(define (problem toy)
-  (:domain minitaur)
+; With the domain beside it: dash can never apply.
+(define (problem go)
+  (:domain walk)
   (:world
-    (surface ground :z 0 :polygon ((0 0) (10 0) (10 6) (0 6)))
-    (static step :on ground :z 1 :pose (3 3 0) :box (2 2))
-    (robot minitaur :on ground :pose (1 3 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1))
-  (:goal (= (on minitaur) step)))
+    (surface ground :box (10 10))
+    (region there :on ground :polygon ((3 3) (4 3) (4 4) (3 4)))
+    (robot r1 :on ground :pose (0 0 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1.5))
+  (:init (= (target r1) none))
+  (:goal (= (on r1) ground)))

@@ -82,7 +82,10 @@ pub fn parse_selector(text: &str, level: Level) -> Result<Selector, (String, Opt
         .find(|c| c.code.eq_ignore_ascii_case(t) || c.name == t);
     match found {
         Some(c) if c.code.starts_with('E') && level == Level::Allow => Err((
-            format!("`{t}` is an error ({} {}): errors cannot be allowed", c.code, c.name),
+            format!(
+                "`{t}` is an error ({} {}): errors cannot be allowed",
+                c.code, c.name
+            ),
             Some("fix the input instead; only warnings (W codes) can be allowed".to_string()),
         )),
         Some(c) => Ok(Selector::Code(*c)),
@@ -119,7 +122,10 @@ fn setting_error(message: String, help: Option<String>, at: Option<Span>) -> Dia
 pub fn command_line(allow: &[String], deny: &[String]) -> (Vec<Setting>, Vec<Diagnostic>) {
     let mut out = vec![];
     let mut diags = vec![];
-    for (list, level, flag) in [(allow, Level::Allow, "--allow"), (deny, Level::Deny, "--deny")] {
+    for (list, level, flag) in [
+        (allow, Level::Allow, "--allow"),
+        (deny, Level::Deny, "--deny"),
+    ] {
         for s in list {
             match parse_selector(s, level) {
                 Ok(selector) => out.push(Setting {
@@ -157,14 +163,14 @@ pub fn config_file(text: &str, file: FileId) -> (Vec<Setting>, Vec<Diagnostic>) 
     let parsed: ConfigFile = match toml::from_str(text) {
         Ok(c) => c,
         Err(e) => {
-            let span = e.span().map(|r| Span::new(file, r.start, r.end.max(r.start)));
+            let span = e
+                .span()
+                .map(|r| Span::new(file, r.start, r.end.max(r.start)));
             let message = format!("`c3c.toml` cannot be read: {}", e.message());
             let d = match span {
-                Some(s) => Diagnostic::error(
-                    codes::BAD_LINT_SETTING,
-                    message,
-                    Label::new(s, "here"),
-                ),
+                Some(s) => {
+                    Diagnostic::error(codes::BAD_LINT_SETTING, message, Label::new(s, "here"))
+                }
                 None => setting_error(message, None, None),
             };
             diags.push(d.with_help(
@@ -288,7 +294,10 @@ pub fn inline_allows(text: &str, file: FileId) -> (Vec<InlineAllow>, Vec<Diagnos
             match parse_selector(t, Level::Allow) {
                 Ok(Selector::Code(c)) => codes_here.push(c),
                 Ok(Selector::Warnings) => codes_here.extend(
-                    codes::ALL.iter().filter(|c| c.code.starts_with('W')).copied(),
+                    codes::ALL
+                        .iter()
+                        .filter(|c| c.code.starts_with('W'))
+                        .copied(),
                 ),
                 Err((m, h)) => diags.push(setting_error(m, h, Some(span))),
             }
@@ -441,7 +450,10 @@ mod tests {
         assert_eq!(msgs.len(), 3, "{msgs:?}");
         assert_eq!(msgs[0], ("unknown lint code or name `W0066`", "W0066"));
         assert!(msgs[1].0.contains("errors cannot be allowed") && msgs[1].1 == "E0100");
-        assert_eq!(msgs[2].0, "a `c3c:` comment must be `c3c: allow(CODE, ...)`");
+        assert_eq!(
+            msgs[2].0,
+            "a `c3c:` comment must be `c3c: allow(CODE, ...)`"
+        );
     }
 
     #[test]

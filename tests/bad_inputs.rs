@@ -504,17 +504,32 @@ fn json_reports_code_name_and_location() {
     let related = &doc["diagnostics"][0]["related"][0];
     assert_eq!(related["line"], 10, "{doc}");
     assert_eq!(related["message"], "`reachable` is declared here");
-    // A warning of the shipped domain, seen from a problem folder.
+    // A warning of the domain, found with the problem; the inline-allowed W0002 is left out.
     let (doc, _) = lint_json(
         &bad.join("action-never-applicable"),
-        &[SHIPPED_DOMAIN, "problem.c3"],
+        &["domain.c3", "problem.c3"],
+    );
+    assert_eq!(
+        doc["diagnostics"].as_array().map(Vec::len),
+        Some(1),
+        "{doc}"
     );
     let d = &doc["diagnostics"][0];
     assert_eq!(d["code"], "W0006");
     assert_eq!(d["name"], "action-never-applicable");
     assert_eq!(d["severity"], "warning");
-    assert_eq!(d["location"]["file"], SHIPPED_DOMAIN);
+    assert_eq!(d["location"]["file"], "domain.c3");
     assert_eq!(doc["errors"], 0);
+    // A warning of the shipped domain's world, seen from a problem folder.
+    let (doc, _) = lint_json(
+        &bad.join("heading-in-degrees"),
+        &[SHIPPED_DOMAIN, "problem.c3"],
+    );
+    let d = &doc["diagnostics"][0];
+    assert_eq!(d["code"], "E0204");
+    assert_eq!(d["severity"], "warning");
+    assert_eq!(d["location"]["file"], "problem.c3");
+    assert!(d["help"].as_str().unwrap_or("").contains("1.5708"), "{doc}");
 }
 
 #[test]

@@ -655,10 +655,35 @@ fn number(a: &ast::Attr, diags: &mut Diagnostics) -> Option<f64> {
 fn pose_attr(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Pose> {
     match attr(e, "pose") {
         None => Some(Pose::identity()),
-        Some(ast::Attr {
-            value: ast::AttrValue::Pose(p),
-            ..
-        }) => Some(Pose::new(p[0], p[1], p[2])),
+        Some(
+            a @ ast::Attr {
+                value: ast::AttrValue::Pose(p),
+                ..
+            },
+        ) => {
+            // Headings are radians: one beyond a full turn was almost surely meant in degrees.
+            if p[2].abs() > std::f64::consts::TAU + 1e-9 {
+                diags.push(
+                    Diagnostic::warning(
+                        codes::BAD_WORLD,
+                        format!(
+                            "the heading {} of `{}` looks like degrees: headings are radians",
+                            p[2], e.name.name
+                        ),
+                        Label::new(a.span, "more than a full turn"),
+                    )
+                    .with_help(format!(
+                        "{}° is {:.4} (radians); write `:pose ({} {} {:.4})`",
+                        p[2],
+                        p[2].to_radians(),
+                        p[0],
+                        p[1],
+                        p[2].to_radians()
+                    )),
+                );
+            }
+            Some(Pose::new(p[0], p[1], p[2]))
+        }
         Some(a) => {
             diags.push(Diagnostic::error(
                 codes::TYPE_MISMATCH,

@@ -1148,7 +1148,24 @@ impl Reader<'_> {
                 })),
                 _ if !WORLD_ATTRIBUTES.contains(&k) => {
                     // An unknown attribute with a list value: say so rather than "wrong value".
-                    self.unknown_keyword(items[i].span, k, WORLD_ATTRIBUTES, "world attribute");
+                    // The attributes of this kind of entry, when it is a built-in kind (a
+                    // declared subtype is only known to the checker).
+                    let allowed = match kind.name.as_str() {
+                        "surface" => &["z", "pose", "polygon", "box", "disk"][..],
+                        "static" | "movable" => &["on", "z", "pose", "polygon", "box", "disk"][..],
+                        "region" => &["on", "pose", "polygon", "box", "disk"][..],
+                        "robot" => &[
+                            "on",
+                            "pose",
+                            "radius",
+                            "max-jump-height",
+                            "max-jump-distance",
+                            "holding",
+                        ][..],
+                        _ => WORLD_ATTRIBUTES,
+                    };
+                    let what = format!("keyword for a `{}` entry", kind.name);
+                    self.unknown_keyword(items[i].span, k, allowed, &what);
                     None
                 }
                 _ => {

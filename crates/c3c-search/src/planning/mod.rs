@@ -3,9 +3,10 @@
 //!
 //! * Successors are generated lazily on expansion, one per grounding of an action and choice
 //!   of samples; cheap requirements are checked then.
-//! * Expensive contracts (`motion`, `carry`) are checked only when the search first pops a
-//!   state through that edge (a candidate plan reaches it); a failed edge is dropped and the
-//!   search goes on.
+//! * Expensive contracts (`motion`, `carry` in local mode) are checked only when the search
+//!   first pops a state through that edge (a candidate plan reaches it); a failed edge is
+//!   dropped and the search goes on. In global mode they are a point location in the freespace
+//!   decomposition and are checked when the successor is generated.
 //! * When the graph is exhausted without a plan, every sampler key gets twice as many samples
 //!   and the search restarts (contract caches are kept): probabilistic completeness.
 //! * The heuristic is behind the [`Heuristic`] trait; the default is FF over the relaxation of

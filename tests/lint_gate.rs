@@ -40,7 +40,7 @@ fn s(p: &Path) -> &str {
 fn findings(name: &str, problem: &str) -> Vec<String> {
     let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
     let mut loaded = driver::load_text(("minitaur.c3", &domain), Some((name, problem)));
-    if let Some(inst) = loaded.instance() {
+    if let Ok(inst) = loaded.instance() {
         loaded.diagnostics.extend(driver::instance_lints(&inst));
     }
     loaded

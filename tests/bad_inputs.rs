@@ -194,16 +194,22 @@ fn codes_of(json: &Value) -> BTreeSet<String> {
         .collect()
 }
 
-/// What `lint` must exit with, given its report: 0 without findings, 2 if a file cannot be read
-/// (E0001: missing, a directory, not UTF-8), else 1.
+/// What `lint` must exit with, given its report: 2 if a file cannot be read (E0001: missing, a
+/// directory, not UTF-8), 1 if there is an error, else 0 (warnings do not fail the exit code
+/// unless denied).
 fn expected_lint_code(json: &Value) -> i32 {
     let codes = codes_of(json);
-    if codes.is_empty() {
-        0
-    } else if codes.contains("E0001") {
+    let errors = json["diagnostics"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .any(|d| d["severity"] == "error");
+    if codes.contains("E0001") {
         2
-    } else {
+    } else if errors {
         1
+    } else {
+        0
     }
 }
 
@@ -244,7 +250,7 @@ fn check_case(
     let (json, json_cost) = lint_json(dir, &files);
     let want = expected_lint_code(&json);
     assert!(
-        want != 0,
+        !codes_of(&json).is_empty(),
         "case `{name}` has no findings:\n{}",
         lint.transcript()
     );
@@ -371,6 +377,8 @@ fn corpus_cases() {
         ("E0005", "malformed form"),
         ("E0006", "unknown keyword"),
         ("E0007", "empty file"),
+        ("E0009", "a bad inline allow comment"),
+        ("E0010", "a classical PDDL file"),
         ("E0100", "unknown name with a did-you-mean"),
         ("E0101", "wrong arity"),
         ("E0102", "type error"),
@@ -496,17 +504,32 @@ fn json_reports_code_name_and_location() {
     let related = &doc["diagnostics"][0]["related"][0];
     assert_eq!(related["line"], 10, "{doc}");
     assert_eq!(related["message"], "`reachable` is declared here");
-    // A warning of the shipped domain, seen from a problem folder.
+    // A warning of the domain, found with the problem; the inline-allowed W0002 is left out.
     let (doc, _) = lint_json(
         &bad.join("action-never-applicable"),
-        &[SHIPPED_DOMAIN, "problem.c3"],
+        &["domain.c3", "problem.c3"],
+    );
+    assert_eq!(
+        doc["diagnostics"].as_array().map(Vec::len),
+        Some(1),
+        "{doc}"
     );
     let d = &doc["diagnostics"][0];
     assert_eq!(d["code"], "W0006");
     assert_eq!(d["name"], "action-never-applicable");
     assert_eq!(d["severity"], "warning");
-    assert_eq!(d["location"]["file"], SHIPPED_DOMAIN);
+    assert_eq!(d["location"]["file"], "domain.c3");
     assert_eq!(doc["errors"], 0);
+    // A warning of the shipped domain's world, seen from a problem folder.
+    let (doc, _) = lint_json(
+        &bad.join("heading-in-degrees"),
+        &[SHIPPED_DOMAIN, "problem.c3"],
+    );
+    let d = &doc["diagnostics"][0];
+    assert_eq!(d["code"], "E0204");
+    assert_eq!(d["severity"], "warning");
+    assert_eq!(d["location"]["file"], "problem.c3");
+    assert!(d["help"].as_str().unwrap_or("").contains("1.5708"), "{doc}");
 }
 
 #[test]

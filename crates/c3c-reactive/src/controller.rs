@@ -136,15 +136,24 @@ impl Controller {
         // Clipped to the workspace: the component lies in it up to the boolean operations'
         // snapping.
         let clipped = w.intersection(component);
-        Controller::for_part_of(&workspace, &w, &clipped, radius, start, p)
+        Controller::for_part_of(&workspace, &w, component, &clipped, radius, start, p)
     }
 
-    /// The controller for the part of `free` (inside workspace `w`, the polygon `workspace`)
-    /// nearest `start`, within [`START_REACH`]: its holes, and what separates it from the rest
-    /// of the workspace (merged into the boundary), are the diffeomorphism's obstacles.
+    /// The controller for the part of `free` (`component` clipped to workspace `w`, the polygon
+    /// `workspace`) nearest `start`, within [`START_REACH`]: what lies outside `component` in
+    /// the workspace (its holes, and what separates it from the rest of the workspace, merged
+    /// into the boundary), and the other parts of `free`, are the diffeomorphism's obstacles.
+    ///
+    /// The outside is `w − component`, not `w − part`: along the support's edges the component
+    /// reaches 1e-6 m beyond the workspace's sides, whereas the clipped part's edges there are
+    /// the workspace's sides as the boolean operations snapped them (some 1e-8 m off). `w −
+    /// part` can then leave slivers along the sides that join the pieces around the part, a
+    /// ring whose outline is the whole workspace.
+    #[allow(clippy::too_many_arguments)]
     fn for_part_of(
         workspace: &[Point],
         w: &geo::Polygon<f64>,
+        component: &geo::Polygon<f64>,
         free: &geo::MultiPolygon<f64>,
         radius: f64,
         start: Point,
@@ -152,24 +161,35 @@ impl Controller {
     ) -> Result<Controller, String> {
         use geo::{BooleanOps, Distance, Euclidean};
         let at = geo::Point::new(start[0], start[1]);
-        let component = free
+        let chosen = free
             .0
             .iter()
-            .map(|c| (c, Euclidean.distance(c, &at)))
+            .enumerate()
+            .map(|(i, c)| (i, Euclidean.distance(c, &at)))
             .filter(|(_, d)| *d <= START_REACH)
             .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(c, _)| c)
+            .map(|(i, _)| i)
             .ok_or_else(|| "the start is in no freespace component".to_string())?;
-        let mut parts: Vec<Vec<Point>> = component
-            .interiors()
-            .iter()
-            .filter_map(ring_polygon)
-            .map(|p| p.points)
-            .collect();
-        let outside = w.difference(&geo::Polygon::new(component.exterior().clone(), vec![]));
-        for piece in outside.0 {
+        let mut parts: Vec<Vec<Point>> = Vec::new();
+        for piece in w.difference(component).0 {
+            if piece.interiors().iter().any(|r| ring_polygon(r).is_some()) {
+                return Err(
+                    "the freespace component touches no side of the workspace (obstacles \
+                     enclose it), which the diffeomorphism does not support"
+                        .into(),
+                );
+            }
             if let Some(pp) = ring_polygon(piece.exterior()) {
                 parts.push(pp.points);
+            }
+        }
+        // The other parts of the clipped component (split off by the clipping, where the
+        // component is thinner than the inset).
+        for (i, other) in free.0.iter().enumerate() {
+            if i != chosen {
+                if let Some(pp) = ring_polygon(other.exterior()) {
+                    parts.push(pp.points);
+                }
             }
         }
         let diffeo = Diffeo::new(workspace, &parts, &p.diffeo).map_err(|e| e.to_string())?;
@@ -757,5 +777,59 @@ mod tests {
         assert!(pieces
             .iter()
             .all(|p| (signed_area(p) - 3.0).abs() < 1e-9 || (signed_area(p) - 4.0).abs() < 1e-9));
+    }
+
+    /// Toy, `--unknown-random 3 --seed 7`, right after the `dismount` by the goal platform: the
+    /// robot 1 cm from the cart, in the pocket the cart (touching the south side of the
+    /// workspace), the goal platform (touching its east side) and the two sides close. The
+    /// pocket's edges along the sides, clipped to the workspace, were snapped some 6e-9 m inside
+    /// it, and `workspace − pocket` was a ring around the pocket: "an obstacle covers the whole
+    /// workspace".
+    #[test]
+    fn controller_builds_in_the_pocket_after_a_dismount() {
+        let ground =
+            Polygon::new(vec![[0.0, 0.0], [10.0, 0.0], [10.0, 6.0], [0.0, 6.0]]).expect("ground");
+        let obstacles: Vec<Polygon> = [
+            vec![[3.75, 3.2], [5.25, 3.2], [5.25, 4.4], [3.75, 4.4]],
+            vec![[7.5, 2.0], [9.5, 2.0], [9.5, 4.0], [7.5, 4.0]],
+            // the cart where the push left it
+            vec![
+                [7.150643292577192, 1.9512015909033205],
+                [5.996176650012727, 1.6237771397608778],
+                [6.3236011011551705, 0.46931049719641194],
+                [7.4780677437196355, 0.7967349483388546],
+            ],
+        ]
+        .into_iter()
+        .map(|p| Polygon::new(p).expect("obstacle"))
+        .collect();
+        let r = 0.25;
+        let start = [7.868505705023583, 1.4724706696990864];
+        let goal = [7.869081979, 1.560976015]; // the release step's robot pose
+        let mut ctl = Controller::new(&ground, &obstacles, r, start, &ReactiveParams::default())
+            .unwrap_or_else(|e| panic!("no controller in the pocket: {e}"));
+        assert!(ctl.is_free(start) && ctl.is_free(goal));
+        // The pocket only: the rest of the ground is beyond the cart.
+        assert!(!ctl.is_free([5.0, 1.0]) && !ctl.is_free([2.0, 3.0]));
+        assert!(ctl.is_free([9.0, 1.0]));
+        // The closed loop reaches the release pose without touching the cart or the platform.
+        let (mut x, mut psi) = (start, -2.865);
+        let dt = 0.01;
+        let mut arrived = false;
+        for _ in 0..4000 {
+            if ((x[0] - goal[0]).powi(2) + (x[1] - goal[1]).powi(2)).sqrt() < 0.02 {
+                arrived = true;
+                break;
+            }
+            let (v, w) = ctl.unicycle(x, psi, goal, &[]);
+            let s = 1.0f64
+                .min(0.5 / v.abs().max(1e-12))
+                .min(1.5 / w.abs().max(1e-12));
+            x = [x[0] + v * s * dt * psi.cos(), x[1] + v * s * dt * psi.sin()];
+            psi += w * s * dt;
+            let c = clearance(&obstacles, &ground, x, r);
+            assert!(c > -1e-9, "the robot entered an obstacle at {x:?} ({c})");
+        }
+        assert!(arrived, "the robot stopped at {x:?}, not at {goal:?}");
     }
 }

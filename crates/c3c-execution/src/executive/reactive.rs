@@ -87,7 +87,9 @@ impl<'a, B: Backend> Exec<'a, B> {
     /// bodies on it except `except` being its familiar obstacles), built from the component of
     /// the contracts' freespace ([`Freespace::compute`], as `motion` and `carry` certify it)
     /// that holds `start` (or the nearest one within 0.3 m). A world the controller cannot be
-    /// built for stops the run with the reason.
+    /// built for is a stall (a replan): the world is the map as it is now (the bodies where
+    /// they stand), not the user's input, so another plan (other targets, another order) may
+    /// avoid it; the replanning budget bounds the retries.
     fn controller(
         &mut self,
         inst: &Instance,
@@ -112,11 +114,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             ),
             None => Err("the start is in no freespace component".to_string()),
         };
-        built.map_err(|e| {
-            let msg = format!("the reactive layer cannot drive here: {e}");
-            self.event("reactive-unavailable", msg.clone());
-            Stop::Fail(msg)
-        })
+        built.map_err(|e| self.stall(format!("the reactive layer cannot drive here: {e}")))
     }
 
     /// A stall of the reactive executor: recorded as a `stall` event, and a replan.

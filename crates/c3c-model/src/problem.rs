@@ -274,11 +274,11 @@ fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnos
         let EntryKind::Body(role, ty) = x.kind else {
             continue;
         };
-        let allowed: &[&str] = match role {
-            Role::Surface => &["z", "pose", "polygon", "box", "disk"],
-            _ => &["on", "z", "pose", "polygon", "box", "disk"],
+        let kind = match role {
+            Role::Surface => "surface",
+            _ => "static",
         };
-        check_attr_keys(x.e, allowed, diags);
+        check_attr_keys(x.e, attrs(kind), diags);
         let polygon = shape(x.e, diags);
         let z = match attr(x.e, "z") {
             Some(a) => number(a, diags),
@@ -358,18 +358,7 @@ fn check_robot(
     bodies: &[Body],
     diags: &mut Diagnostics,
 ) -> Option<Robot> {
-    check_attr_keys(
-        re,
-        &[
-            "on",
-            "pose",
-            "radius",
-            "max-jump-height",
-            "max-jump-distance",
-            "holding",
-        ],
-        diags,
-    );
+    check_attr_keys(re, attrs("robot"), diags);
     let req_num = |key: &str, diags: &mut Diagnostics| match attr(re, key) {
         Some(a) => number(a, diags),
         None => {
@@ -461,7 +450,7 @@ fn check_robot(
 fn check_regions(entries: &[Entry], body_names: &Names, diags: &mut Diagnostics) -> Vec<Region> {
     let mut regions = vec![];
     for x in entries.iter().filter(|x| x.kind == EntryKind::Region) {
-        check_attr_keys(x.e, &["on", "pose", "polygon", "box", "disk"], diags);
+        check_attr_keys(x.e, attrs("region"), diags);
         let polygon = shape(x.e, diags);
         let pose = pose_attr(x.e, diags);
         let on = match attr(x.e, "on") {
@@ -589,6 +578,11 @@ fn check_init(
         });
     }
     init
+}
+
+/// The attributes of a built-in kind of entry (the syntax layer's one table).
+fn attrs(kind: &str) -> &'static [&'static str] {
+    c3c_syntax::reader::attributes_of(kind).unwrap_or(&[])
 }
 
 fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostics) {

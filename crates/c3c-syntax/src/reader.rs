@@ -1150,20 +1150,7 @@ impl Reader<'_> {
                     // An unknown attribute with a list value: say so rather than "wrong value".
                     // The attributes of this kind of entry, when it is a built-in kind (a
                     // declared subtype is only known to the checker).
-                    let allowed = match kind.name.as_str() {
-                        "surface" => &["z", "pose", "polygon", "box", "disk"][..],
-                        "static" | "movable" => &["on", "z", "pose", "polygon", "box", "disk"][..],
-                        "region" => &["on", "pose", "polygon", "box", "disk"][..],
-                        "robot" => &[
-                            "on",
-                            "pose",
-                            "radius",
-                            "max-jump-height",
-                            "max-jump-distance",
-                            "holding",
-                        ][..],
-                        _ => WORLD_ATTRIBUTES,
-                    };
+                    let allowed = attributes_of(&kind.name).unwrap_or(WORLD_ATTRIBUTES);
                     let what = format!("keyword for a `{}` entry", kind.name);
                     self.unknown_keyword(items[i].span, k, allowed, &what);
                     None
@@ -1235,6 +1222,25 @@ impl Reader<'_> {
             }
         }
     }
+}
+
+/// The attributes a world entry of a built-in kind takes (`None` for a declared subtype, which
+/// only the checker can resolve). The reader's hints and the checker use this one table.
+pub fn attributes_of(kind: &str) -> Option<&'static [&'static str]> {
+    Some(match kind {
+        "surface" => &["z", "pose", "polygon", "box", "disk"],
+        "static" | "movable" => &["on", "z", "pose", "polygon", "box", "disk"],
+        "region" => &["on", "pose", "polygon", "box", "disk"],
+        "robot" => &[
+            "on",
+            "pose",
+            "radius",
+            "max-jump-height",
+            "max-jump-distance",
+            "holding",
+        ],
+        _ => return None,
+    })
 }
 
 /// Every attribute some world entry takes (the checker says which entry takes which).

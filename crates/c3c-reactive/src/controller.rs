@@ -473,44 +473,13 @@ mod tests {
     // Closed loops in the world of the blocked hallway (they moved here from the diffeomorphism
     // tests).
 
+    use crate::diffeo::tests::{l_shape, rect, u_shape, world};
     use crate::diffeo::{edge_planes, plan_tree};
     use c3c_geometry::decompose::{convex_pieces, is_reflex, purge_pieces, GOOD_PURGE};
     use c3c_geometry::predicates::signed_area;
     use c3c_geometry::simplify::wall_side;
     use c3c_geometry::vector::bounding_box as bbox;
     use c3c_geometry::Vec2;
-
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
-        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
-    }
-
-    fn world(s: f64) -> Vec<Point> {
-        rect(0.0, 0.0, s, s)
-    }
-
-    fn l_shape() -> Vec<Point> {
-        vec![
-            [5.0, 5.0],
-            [9.0, 5.0],
-            [9.0, 6.0],
-            [6.0, 6.0],
-            [6.0, 9.0],
-            [5.0, 9.0],
-        ]
-    }
-
-    fn u_shape() -> Vec<Point> {
-        vec![
-            [4.0, 4.0],
-            [9.0, 4.0],
-            [9.0, 9.0],
-            [8.0, 9.0],
-            [8.0, 5.0],
-            [5.0, 5.0],
-            [5.0, 9.0],
-            [4.0, 9.0],
-        ]
-    }
 
     /// The world of `c3c run domains/minitaur.c3 problems/unknown-environment.c3 --unknown
     /// problems/unknown/hallway-blocked.json` after the replan: the walls and the crate of the

@@ -14,7 +14,7 @@ mod node;
 mod purge;
 mod rfun;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use c3c_geometry::decompose::{convex_pieces, is_reflex, purge_pieces, purge_quality, GOOD_PURGE};
 use c3c_geometry::halfplane::HalfPlane;

@@ -1,10 +1,10 @@
 use super::*;
 
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
+pub(crate) fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
     vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
 }
 
-fn world(s: f64) -> Vec<Point> {
+pub(crate) fn world(s: f64) -> Vec<Point> {
     rect(0.0, 0.0, s, s)
 }
 
@@ -37,7 +37,7 @@ fn random_boxes(count: usize, seed: u64) -> Vec<Vec<Point>> {
     boxes.iter().map(|b| rect(b[0], b[1], b[2], b[3])).collect()
 }
 
-fn l_shape() -> Vec<Point> {
+pub(crate) fn l_shape() -> Vec<Point> {
     vec![
         [5.0, 5.0],
         [9.0, 5.0],
@@ -48,7 +48,7 @@ fn l_shape() -> Vec<Point> {
     ]
 }
 
-fn u_shape() -> Vec<Point> {
+pub(crate) fn u_shape() -> Vec<Point> {
     vec![
         [4.0, 4.0],
         [9.0, 4.0],

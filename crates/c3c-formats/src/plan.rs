@@ -21,6 +21,10 @@ pub struct Plan {
     pub initial: State,
     /// The problem's name.
     pub problem: String,
+    /// When the status is `infeasible` because a proof made before search says so: what was
+    /// proved (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proof: Option<Proof>,
     /// Why the status is not `solved` (`null` when solved).
     pub reason: Option<String>,
     /// The planner's seed.
@@ -56,6 +60,34 @@ pub enum Status {
     Unsolved,
     /// Proven unsolvable by relaxed reachability.
     Infeasible,
+}
+
+/// A proof that no plan exists, made before search (see `docs/infeasibility.md`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Proof {
+    /// The contract providers the proof is about (`motion`, `jump`, `carry`, ...).
+    pub contracts: Vec<String>,
+    /// The goal proved unreachable, as written.
+    pub goal: String,
+    pub kind: ProofKind,
+    /// The contract modes in which the proof holds.
+    pub modes: Vec<Contracts>,
+    /// What the proof names: a body, a region, a component, an action or a variable.
+    pub subject: String,
+}
+
+/// What kind of proof.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProofKind {
+    /// No freespace component the robot can walk and jump to meets the goal.
+    Component,
+    /// The goal region is too small for the body that must stand in it.
+    Footprint,
+    /// The goal needs a movable body that can never be pushed.
+    Immovable,
+    /// Relaxed reachability over the discrete variables (including never-set ones).
+    Relaxed,
 }
 
 /// A value of an action argument or a state variable: an object's name, a pose `[x, y,

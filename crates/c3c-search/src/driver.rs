@@ -392,6 +392,7 @@ pub fn plan_document(run: &PlanRun) -> format::Plan {
         format: <format::Plan as c3c_formats::Format>::FORMAT.into(),
         initial: state_doc(inst, &inst.init),
         problem: inst.problem.name.clone(),
+        proof: run.outcome.proof.clone(),
         reason: run.outcome.reason.clone(),
         seed: run.opts.seed,
         stats: stats_doc(&run.outcome.stats, run.outcome.steps.len()),
@@ -493,6 +494,9 @@ pub fn plan_text(run: &PlanRun) -> String {
 /// Compiles, plans and re-validates. Returns the outcome and the validation errors (empty if
 /// valid). A plan that fails validation is reported as unsolved, never printed as solved.
 pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
+    if let Some(outcome) = crate::proofs::before_search(inst) {
+        return (outcome, vec![]);
+    }
     let mut planner = Planner::new(inst, opts);
     let mut outcome = planner.solve(opts);
     let mut errors = vec![];

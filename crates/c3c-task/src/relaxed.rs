@@ -48,6 +48,9 @@ pub struct Relaxation {
     goal_checks: Vec<(usize, ContractId, Vec<Term>)>,
     /// Distances between footprints, per pair of bodies and their poses.
     gaps: std::cell::RefCell<HashMap<GapKey, f64>>,
+    /// Per grounded action: the never-set variables (unset at the start, written by no action)
+    /// its effects assign from; such an effect only ever assigns "unset", no value.
+    reads_unset: Vec<Vec<usize>>,
 }
 
 fn vkey(v: &Value) -> i64 {
@@ -92,6 +95,30 @@ impl Relaxation {
                 atom_labels.push(format!("`{}` moved", inst.problem.objects[o].0));
             }
         }
+        // Variables some action writes (whatever the value).
+        let mut written = vec![false; inst.vars.len()];
+        for ga in &inst.actions {
+            for e in &inst.domain.actions[ga.action].effects {
+                let objs: Option<Vec<usize>> = e
+                    .args
+                    .iter()
+                    .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
+                    .collect();
+                if let Some(g) = objs.and_then(|o| inst.var_index.get(&(e.var, o)).copied()) {
+                    written[g] = true;
+                }
+            }
+        }
+        let never_set = |t: &Term, binding: &[Value]| -> Option<usize> {
+            let Term::Var(v, args) = t else { return None };
+            let objs: Option<Vec<usize>> = args
+                .iter()
+                .map(|a| inst.static_value(a, binding).and_then(|x| x.as_obj()))
+                .collect();
+            let g = *inst.var_index.get(&(*v, objs?))?;
+            (inst.init.0.get(g) == Some(&Value::Unset) && !written[g]).then_some(g)
+        };
+        let mut reads_unset = vec![];
         let mut pre = vec![];
         let mut add = vec![];
         let mut geometric = vec![];
@@ -106,6 +133,7 @@ impl Relaxation {
             );
             let mut adds = vec![];
             let mut w = vec![];
+            let mut unset_reads = vec![];
             for e in &a.effects {
                 let objs: Option<Vec<usize>> = e
                     .args
@@ -119,10 +147,15 @@ impl Relaxation {
                 match inst.static_value(&e.value, &ga.binding) {
                     Some(v) if v.is_discrete() => adds.extend(atoms.get(&(g, vkey(&v))).copied()),
                     Some(_) => {}
+                    // A never-set variable: the effect assigns "unset", which no atom is.
+                    None if never_set(&e.value, &ga.binding).is_some() => {
+                        unset_reads.extend(never_set(&e.value, &ga.binding));
+                    }
                     // Unknown at compile time: any value of the variable.
                     None => adds.extend(var_atoms[g].iter().map(|(_, id)| *id)),
                 }
             }
+            reads_unset.push(unset_reads);
             for (o, m) in moved.iter().enumerate() {
                 if let (Some(m), Some(pv)) = (m, inst.pose_var[o]) {
                     if w.contains(&pv) {
@@ -190,6 +223,7 @@ impl Relaxation {
             geometric,
             goal_checks,
             gaps: Default::default(),
+            reads_unset,
         }
     }
 
@@ -405,6 +439,7 @@ impl Relaxation {
                     let (var, value) = self.atom_parts(*a);
                     let pruned = self.pruned_achievers(inst, var, value);
                     why.extend(pruned);
+                    why.extend(self.unset_writers(inst, var));
                     if why.is_empty() {
                         why.push("no action assigns this value".into());
                     }
@@ -429,6 +464,37 @@ impl Relaxation {
                     out.push((i, format!("goal `{text}` is unreachable: {reason}")));
                 }
                 _ => {}
+            }
+        }
+        out
+    }
+
+    /// Groundings that write variable `g` only from never-set variables, explained.
+    fn unset_writers(&self, inst: &Instance, g: usize) -> Vec<String> {
+        let mut out = vec![];
+        for (x, ga) in inst.actions.iter().enumerate() {
+            if self.reads_unset[x].is_empty() {
+                continue;
+            }
+            let writes_g = inst.domain.actions[ga.action].effects.iter().any(|e| {
+                let objs: Option<Vec<usize>> = e
+                    .args
+                    .iter()
+                    .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
+                    .collect();
+                objs.and_then(|o| inst.var_index.get(&(e.var, o)).copied()) == Some(g)
+            });
+            if writes_g {
+                let names: Vec<String> = self.reads_unset[x]
+                    .iter()
+                    .map(|u| format!("`{}`", inst.vars[*u].label))
+                    .collect();
+                out.push(format!(
+                    "{} assigns `{}` from {}, which is never set (not in `:init`, written by no action), so it can only make it unset",
+                    ga.label,
+                    inst.vars[g].label,
+                    names.join(" and ")
+                ));
             }
         }
         out

@@ -95,6 +95,8 @@ pub struct Outcome {
     pub steps: Vec<Step>,
     pub reason: Option<String>,
     pub stats: Stats,
+    /// The proof behind an `infeasible` status, when one was made (`crate::proofs`).
+    pub proof: Option<c3c_formats::plan::Proof>,
 }
 
 struct Node {
@@ -389,6 +391,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             steps,
             reason,
             stats,
+            proof: None,
         }
     }
 

@@ -61,7 +61,11 @@ fn infeasible_problems_are_proved_in_both_modes() {
     let mut report = String::new();
     for path in problems {
         let text = read(&path);
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("?").to_string();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("?")
+            .to_string();
         let (dname, dtext) = domain_of(&path, &text);
         let inst = compile((&dname, &dtext), (&name, &text));
         let mut reasons = vec![];
@@ -73,14 +77,25 @@ fn infeasible_problems_are_proved_in_both_modes() {
             };
             let (outcome, errors) = c3c::driver::plan(&inst, &opts);
             assert!(errors.is_empty(), "{name}: {errors:?}");
-            assert_eq!(outcome.status, Status::Infeasible, "{name} ({mode:?}): {:?}", outcome.reason);
+            assert_eq!(
+                outcome.status,
+                Status::Infeasible,
+                "{name} ({mode:?}): {:?}",
+                outcome.reason
+            );
             // Decided before search: nothing was expanded.
             assert_eq!(outcome.stats.node_expansions, 0, "{name}");
-            let proof = outcome.proof.clone().unwrap_or_else(|| panic!("{name}: no proof"));
+            let proof = outcome
+                .proof
+                .clone()
+                .unwrap_or_else(|| panic!("{name}: no proof"));
             assert_eq!(proof.modes.len(), 2, "{name}: a proof holds in both modes");
             reasons.push((proof, outcome.reason.unwrap_or_default()));
         }
-        assert_eq!(reasons[0], reasons[1], "{name}: the reason is mode-independent");
+        assert_eq!(
+            reasons[0], reasons[1],
+            "{name}: the reason is mode-independent"
+        );
         let (proof, reason) = &reasons[0];
         report.push_str(&format!(
             "{name}: {:?} about {} (contracts {})\n  {}\n",
@@ -119,7 +134,11 @@ fn feasible_problems() -> Vec<(String, String, String)> {
         for objects in [0, 2, 4] {
             for seed in 0..2 {
                 if let Ok(text) = c3c::scenarios::doorways(doors, objects, seed) {
-                    out.push((format!("doorways-{doors}-{objects}-{seed}"), minitaur.clone(), text));
+                    out.push((
+                        format!("doorways-{doors}-{objects}-{seed}"),
+                        minitaur.clone(),
+                        text,
+                    ));
                 }
             }
         }
@@ -170,10 +189,7 @@ fn no_feasible_problem_is_proved_infeasible() {
 fn near_misses_still_plan() {
     // Just wide enough for the exact disk (0.505 m for 0.5 m): the local sweeps can pass, so no
     // proof may say otherwise; and the kerb the newcomer's Minitaur can jump.
-    for (name, text) in [
-        ("doorway-gap-0505", DOORWAY_0505),
-        ("jump-kerb", JUMP_KERB),
-    ] {
+    for (name, text) in [("doorway-gap-0505", DOORWAY_0505), ("jump-kerb", JUMP_KERB)] {
         let domain = read(&root().join("domains/minitaur.c3"));
         let inst = compile(("domain.c3", &domain), (name, text));
         assert!(c3c::proofs::before_search(&inst).is_none(), "{name}");

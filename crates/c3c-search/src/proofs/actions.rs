@@ -93,7 +93,10 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
             .and_then(|t| inst.static_value(t, &ga.binding))
             .and_then(|v| v.as_obj())
         else {
-            return Err(format!("`{}` writes a world variable of a body not known at grounding", ga.label));
+            return Err(format!(
+                "`{}` writes a world variable of a body not known at grounding",
+                ga.label
+            ));
         };
         match (r, obj) {
             (WorldRole::Holding, _) => {}
@@ -101,18 +104,25 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
             (WorldRole::Support, 0) => robot_on = Some(&e.value),
             (WorldRole::Pose, o) => moved.push((o, &e.value)),
             (WorldRole::Support, _) => {
-                return Err(format!("`{}` changes what a movable body stands on", ga.label))
+                return Err(format!(
+                    "`{}` changes what a movable body stands on",
+                    ga.label
+                ))
             }
         }
     }
     let calls = calls(inst, ga);
-    let unmodelled = || format!("`{}` moves the robot or a body without a `motion`, `jump` or `carry` contract the abstraction can read", ga.label);
+    let unmodelled = || {
+        format!("`{}` moves the robot or a body without a `motion`, `jump` or `carry` contract the abstraction can read", ga.label)
+    };
     if let [(o, to)] = moved.as_slice() {
         let body = w.object_kind(*o).and_then(|k| match k {
             c3c_model::world::ObjectKind::Body(b) => Some(b),
             _ => None,
         });
-        let Some(body) = body else { return Err(unmodelled()) };
+        let Some(body) = body else {
+            return Err(unmodelled());
+        };
         if robot_on.is_some() {
             return Err(unmodelled());
         }
@@ -140,7 +150,11 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
                     )
                 })
         });
-        return if ok { Ok(Move::Push { body }) } else { Err(unmodelled()) };
+        return if ok {
+            Ok(Move::Push { body })
+        } else {
+            Err(unmodelled())
+        };
     }
     if moved.len() > 1 {
         return Err(unmodelled());
@@ -173,7 +187,9 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
                 }
                 let from = robot_support(inst, ga, &args[1])?;
                 let ok = inst.static_value(&args[0], &ga.binding) == Some(Value::Obj(0))
-                    && inst.static_value(&args[2], &ga.binding).and_then(|v| body_of(inst, v))
+                    && inst
+                        .static_value(&args[2], &ga.binding)
+                        .and_then(|v| body_of(inst, v))
                         == Some(to)
                     && is_world_var(inst, ga, &args[3], WorldRole::Pose, 0)
                     && &args[4] == landing;
@@ -193,7 +209,9 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
                 (*p == "within" || *p == "clear")
                     && args.len() == 3
                     && inst.static_value(&args[0], &ga.binding) == Some(Value::Obj(0))
-                    && inst.static_value(&args[1], &ga.binding).and_then(|v| body_of(inst, v))
+                    && inst
+                        .static_value(&args[1], &ga.binding)
+                        .and_then(|v| body_of(inst, v))
                         == Some(to)
                     && &args[2] == landing
             });
@@ -207,9 +225,13 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
                 let ok = *p == "flight"
                     && args.len() == 6
                     && inst.static_value(&args[0], &ga.binding) == Some(Value::Obj(0))
-                    && inst.static_value(&args[1], &ga.binding).and_then(|v| body_of(inst, v))
+                    && inst
+                        .static_value(&args[1], &ga.binding)
+                        .and_then(|v| body_of(inst, v))
                         == Some(from)
-                    && inst.static_value(&args[2], &ga.binding).and_then(|v| body_of(inst, v))
+                    && inst
+                        .static_value(&args[2], &ga.binding)
+                        .and_then(|v| body_of(inst, v))
                         == Some(to)
                     && is_world_var(inst, ga, &args[3], WorldRole::Pose, 0)
                     && &args[4] == landing;

@@ -140,7 +140,10 @@ fn cut_apart(
             rest = rest.difference(&geo::MultiPolygon(pieces.clone()));
         }
     }
-    let joined = rest.0.iter().any(|piece| piece.intersects(a) && piece.intersects(b));
+    let joined = rest
+        .0
+        .iter()
+        .any(|piece| piece.intersects(a) && piece.intersects(b));
     (!joined).then_some(met)
 }
 
@@ -149,10 +152,9 @@ impl<'i> Abstraction<'i> {
     /// way it does not model.
     fn build(inst: &'i Instance) -> Option<Abstraction<'i>> {
         let w = &inst.problem.world;
-        if w.bodies
-            .iter()
-            .any(|b| b.role != Role::Movable && b.on.is_some_and(|s| w.bodies[s].role == Role::Movable))
-        {
+        if w.bodies.iter().any(|b| {
+            b.role != Role::Movable && b.on.is_some_and(|s| w.bodies[s].role == Role::Movable)
+        }) {
             return None;
         }
         let mut moves = vec![];
@@ -173,7 +175,10 @@ impl<'i> Abstraction<'i> {
         }
         let statics_on = |s: usize, extra: &[usize]| -> Vec<usize> {
             (0..w.bodies.len())
-                .filter(|b| w.bodies[*b].on == Some(s) && (w.bodies[*b].role != Role::Movable || extra.contains(b)))
+                .filter(|b| {
+                    w.bodies[*b].on == Some(s)
+                        && (w.bodies[*b].role != Role::Movable || extra.contains(b))
+                })
                 .collect()
         };
         // A movable body moves only by a push: none of its groundings, or a pair disk (at least
@@ -184,7 +189,7 @@ impl<'i> Abstraction<'i> {
             if w.bodies[b].role != Role::Movable {
                 continue;
             }
-            let pushes = moves.iter().any(|m| *m == Move::Push { body: b });
+            let pushes = moves.contains(&Move::Push { body: b });
             if !pushes {
                 immovable.push((b, format!("no action can push `{}`", w.bodies[b].name)));
                 continue;
@@ -197,7 +202,10 @@ impl<'i> Abstraction<'i> {
                 .any(|s| !free_of(w, *s, pair, &statics_on(*s, &[])).is_empty());
             // (A movable support keeps its shape wherever it goes, and its statics are none.)
             if !fits {
-                let names: Vec<String> = supports.iter().map(|s| format!("`{}`", w.bodies[*s].name)).collect();
+                let names: Vec<String> = supports
+                    .iter()
+                    .map(|s| format!("`{}`", w.bodies[*s].name))
+                    .collect();
                 immovable.push((
                     b,
                     format!(
@@ -298,7 +306,12 @@ impl<'i> Abstraction<'i> {
                             } else if let Some(met) = cut_apart(ca, cb, &walls) {
                                 let names: Vec<String> = met
                                     .iter()
-                                    .map(|b| format!("`{}` (top {} m)", w.bodies[*b].name, w.bodies[*b].z))
+                                    .map(|b| {
+                                        format!(
+                                            "`{}` (top {} m)",
+                                            w.bodies[*b].name, w.bodies[*b].z
+                                        )
+                                    })
                                     .collect();
                                 refused.push((a, format!(
                                     "every flight from {} to {} passes over {}, higher than {:.3} m (contract `flight`)",
@@ -385,7 +398,13 @@ impl<'i> Abstraction<'i> {
     }
 }
 
-fn proof(kind: ProofKind, goal: &str, subject: String, contracts: &[&str], reason: String) -> Infeasible {
+fn proof(
+    kind: ProofKind,
+    goal: &str,
+    subject: String,
+    contracts: &[&str],
+    reason: String,
+) -> Infeasible {
     Infeasible {
         proof: Proof {
             contracts: contracts.iter().map(|c| c.to_string()).collect(),
@@ -457,7 +476,10 @@ pub fn prove(inst: &Instance) -> Option<Infeasible> {
         let mut reads = vec![];
         for t in g.cond.terms() {
             t.visit_vars(&mut |v, args| {
-                if matches!(inst.domain.variables[v].world, Some(WorldRole::Pose | WorldRole::Support)) {
+                if matches!(
+                    inst.domain.variables[v].world,
+                    Some(WorldRole::Pose | WorldRole::Support)
+                ) {
                     if let Some(o) = args.first().and_then(obj_of) {
                         reads.push(o);
                     }
@@ -500,7 +522,9 @@ pub fn prove(inst: &Instance) -> Option<Infeasible> {
                 let lit = pose_goal(inst, x, y).or_else(|| pose_goal(inst, y, x));
                 if let Some(p) = lit {
                     let inside = ab.reached.iter().any(|pl| match pl {
-                        Place::Component(s, _) => ab.free[s].component_of(p, 1e-6).is_some_and(|i| *pl == Place::Component(*s, i)),
+                        Place::Component(s, _) => ab.free[s]
+                            .component_of(p, 1e-6)
+                            .is_some_and(|i| *pl == Place::Component(*s, i)),
                         Place::OnMovable(_) => true,
                     });
                     if !inside {
@@ -521,9 +545,13 @@ pub fn prove(inst: &Instance) -> Option<Infeasible> {
                 }
             }
             Cond::Contract(..) => {
-                let Some((0, ri)) = in_region_goal(inst, &g.cond) else { continue };
+                let Some((0, ri)) = in_region_goal(inst, &g.cond) else {
+                    continue;
+                };
                 let region = &w.regions[ri];
-                let Some(spec) = proof_spec(r, &region.polygon) else { continue };
+                let Some(spec) = proof_spec(r, &region.polygon) else {
+                    continue;
+                };
                 let fit = Freespace::with_spec(&spec, &region.polygon, &[]);
                 let meets = ab.reached.iter().any(|pl| match pl {
                     // `in-region` looks at the footprint only, not at the support.
@@ -582,7 +610,9 @@ fn pruned_onto(inst: &Instance, ab: &Abstraction, t: usize) -> String {
         .filter(|p| {
             inst.domain.actions[p.action].effects.iter().any(|e| {
                 inst.domain.variables[e.var].world == Some(WorldRole::Support)
-                    && e.args.first().and_then(|a| inst.static_value(a, &p.binding))
+                    && e.args
+                        .first()
+                        .and_then(|a| inst.static_value(a, &p.binding))
                         == Some(Value::Obj(0))
                     && inst.static_value(&e.value, &p.binding) == Some(target)
             })
@@ -599,13 +629,19 @@ fn pruned_onto(inst: &Instance, ab: &Abstraction, t: usize) -> String {
 
 /// `(in-region OBJ (pose OBJ) REGION)` with both named: (object, region index).
 fn in_region_goal(inst: &Instance, c: &Cond) -> Option<(usize, usize)> {
-    let Cond::Contract(k, args) = c else { return None };
+    let Cond::Contract(k, args) = c else {
+        return None;
+    };
     if inst.domain.contracts[*k].sig.name != "in-region" || args.len() != 3 {
         return None;
     }
     let o = obj_of(&args[0])?;
-    let Term::Var(v, va) = &args[1] else { return None };
-    if inst.domain.variables[*v].world != Some(WorldRole::Pose) || va.first().and_then(obj_of) != Some(o) {
+    let Term::Var(v, va) = &args[1] else {
+        return None;
+    };
+    if inst.domain.variables[*v].world != Some(WorldRole::Pose)
+        || va.first().and_then(obj_of) != Some(o)
+    {
         return None;
     }
     match inst.problem.world.object_kind(obj_of(&args[2])?)? {
@@ -617,7 +653,9 @@ fn in_region_goal(inst: &Instance, c: &Cond) -> Option<(usize, usize)> {
 /// `(= (on ROBOT) BODY)`: the body.
 fn support_goal(inst: &Instance, x: &Term, y: &Term) -> Option<usize> {
     let Term::Var(v, args) = x else { return None };
-    if inst.domain.variables[*v].world != Some(WorldRole::Support) || args.first().and_then(obj_of) != Some(0) {
+    if inst.domain.variables[*v].world != Some(WorldRole::Support)
+        || args.first().and_then(obj_of) != Some(0)
+    {
         return None;
     }
     match inst.problem.world.object_kind(obj_of(y)?)? {
@@ -629,7 +667,9 @@ fn support_goal(inst: &Instance, x: &Term, y: &Term) -> Option<usize> {
 /// `(= (pose ROBOT) (x y theta))`: the position.
 pub(crate) fn pose_goal(inst: &Instance, x: &Term, y: &Term) -> Option<[f64; 2]> {
     let Term::Var(v, args) = x else { return None };
-    if inst.domain.variables[*v].world != Some(WorldRole::Pose) || args.first().and_then(obj_of) != Some(0) {
+    if inst.domain.variables[*v].world != Some(WorldRole::Pose)
+        || args.first().and_then(obj_of) != Some(0)
+    {
         return None;
     }
     match y {
@@ -670,6 +710,16 @@ pub fn relaxed_proof(inst: &Instance) -> Option<Infeasible> {
             contracts.push(inst.domain.contracts[*k].sig.name);
         }
     }
-    let reason = why.iter().map(|(_, s)| s.as_str()).collect::<Vec<_>>().join("\n");
-    Some(proof(ProofKind::Relaxed, &text, text.clone(), &contracts, reason))
+    let reason = why
+        .iter()
+        .map(|(_, s)| s.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    Some(proof(
+        ProofKind::Relaxed,
+        &text,
+        text.clone(),
+        &contracts,
+        reason,
+    ))
 }

@@ -409,7 +409,20 @@ fn bad_unknown_files_are_input_errors() {
         ),
         (
             r#"{"format": "c3c-unknown/1", "obstacles": [[1, 1, 0.2]]}"#,
-            "invalid type: sequence",
+            "invalid type: sequence, expected a map at line 1 column 42",
+        ),
+        // The toy's cart spans (2.4..3.6, 0.9..2.1); the robot stands at (1, 3), radius 0.25.
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 3.7, "y": 1.5, "radius": 0.2}]}"#,
+            "obstacle 1 (at index 0): the cylinder at (3.7, 1.5) of radius 0.2 overlaps `cart` (movable) at the start",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 8, "y": 1, "radius": 0.2}, {"x": 4.5, "y": 3.8, "radius": 0.1}]}"#,
+            "obstacle 2 (at index 1): the cylinder at (4.5, 3.8) of radius 0.1 overlaps `obstacle` (static)",
+        ),
+        (
+            r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 1.3, "y": 3, "radius": 0.1}]}"#,
+            "overlaps the robot `minitaur` at the start",
         ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
@@ -445,4 +458,35 @@ fn an_unreachable_goal_is_exit_code_1() {
     assert_eq!(r.code, 1, "{}\n{}", r.stdout, r.stderr);
     assert_eq!(outcome(&r)["reached_goal"], false);
     assert!(r.stdout.contains("found no plan"), "{}", r.stdout);
+}
+
+/// A small unknown cylinder on the toy's push route (issue 11): the safety filter stops the
+/// pushing pair, and the turn it substitutes is checked too (it swings the held cart), so the
+/// cart is never turned into the cylinder or the static obstacle. Each position once stopped
+/// the pair and turned it through them (up to 3 collisions, clearance -0.6 m).
+#[test]
+fn the_safety_filter_checks_the_turn_of_a_pushing_pair() {
+    for (i, (x, y)) in [(3.8, 2.2), (4.6, 2.6), (5.0, 2.8)].iter().enumerate() {
+        let f = tmp(&format!("on-the-push-route-{i}.json"));
+        let text = format!(
+            r#"{{"format": "c3c-unknown/1", "obstacles": [{{"x": {x}, "y": {y}, "radius": 0.15}}]}}"#
+        );
+        std::fs::write(&f, text).expect("write");
+        let r = run(
+            "problems/toy.c3",
+            &["--unknown", &f.to_string_lossy()],
+            &format!("push-route-{i}"),
+        );
+        let o = outcome(&r);
+        assert_eq!(o["collisions"], 0, "({x}, {y}): {}", r.stdout);
+        // The simulator's clearance includes the held cart.
+        assert!(
+            o["min_clearance_known"].as_f64() >= Some(0.0)
+                && o["min_clearance_unknown"].as_f64() >= Some(0.0),
+            "({x}, {y}): {}",
+            r.stdout
+        );
+        assert_eq!(o["reached_goal"], true, "({x}, {y}): {}", r.stdout);
+        check_samples("problems/toy.c3", &r);
+    }
 }

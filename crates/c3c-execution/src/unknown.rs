@@ -92,6 +92,36 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
                 o.x, o.y, world.bodies[support].name
             ));
         }
+        // A cylinder stands where nothing else does: one overlapping a body on its support (a
+        // movable the plan would push into it, a static wall) or the robot at the start is not a
+        // world that can exist, and the replanning problem would not compile once it is sensed.
+        let c = [o.x, o.y];
+        for (b, body) in world.bodies.iter().enumerate() {
+            if body.on != Some(support) || b == support {
+                continue;
+            }
+            let fp = body.polygon.transformed(&body.pose);
+            if !c3c_geometry::disk_clear_of_polygon(c, o.radius, &fp) {
+                return Err(format!(
+                    "{at}: the cylinder at ({}, {}) of radius {} overlaps `{}` ({}) at the start; an unknown obstacle must stand clear of the bodies",
+                    o.x,
+                    o.y,
+                    o.radius,
+                    body.name,
+                    role_name(body.role)
+                ));
+            }
+        }
+        let r = &world.robot;
+        if r.on == support {
+            let d = ((o.x - r.pose.x).powi(2) + (o.y - r.pose.y).powi(2)).sqrt();
+            if d < o.radius + r.radius {
+                return Err(format!(
+                    "{at}: the cylinder at ({}, {}) of radius {} overlaps the robot `{}` at the start",
+                    o.x, o.y, o.radius, r.name
+                ));
+            }
+        }
         out.push(Cylinder {
             x: o.x,
             y: o.y,
@@ -101,6 +131,14 @@ pub fn parse(text: &str, world: &World) -> Result<Vec<Cylinder>, String> {
         });
     }
     Ok(out)
+}
+
+fn role_name(r: Role) -> &'static str {
+    match r {
+        Role::Movable => "movable",
+        Role::Static => "static",
+        Role::Surface => "surface",
+    }
 }
 
 /// The `c3c-unknown/1` document of a set of cylinders (coordinates rounded to 1e-6 m).

@@ -290,23 +290,31 @@ impl<'a, B: Backend> Exec<'a, B> {
             // Safety filter: never step into what the map says is occupied (the law keeps the
             // robot out in theory; this guards the discretisation and the approximations).
             // The step the gait layer will take: saturated the same way.
+            // The turn it substitutes is checked the same way: it moves the controlled point
+            // when that is off the robot's centre (the pair's disk centre in Push-Walk, whose
+            // disk holds the pushed body), so it is taken only if that step is clear too, else
+            // the other way round, else the robot stands still.
             let dt = self.b.period();
-            let (vs, ws) = self
-                .b
-                .limits()
-                .saturate(behaviour, v, w, s.holding.is_some());
-            let next = crate::unicycle_step(&s.pose, vs, ws, dt);
-            let np = point(&next);
-            let clear = ctl.is_free(np)
-                && unknown
-                    .iter()
-                    .all(|(uc, ur)| dist(np, *uc) >= ur + ctl.radius());
-            if !clear {
+            let holding = s.holding.is_some();
+            let limits = self.b.limits().clone();
+            let clear_after = |v: f64, w: f64| {
+                let (vs, ws) = limits.saturate(behaviour, v, w, holding);
+                let np = point(&crate::unicycle_step(&s.pose, vs, ws, dt));
+                ctl.is_free(np)
+                    && unknown
+                        .iter()
+                        .all(|(uc, ur)| dist(np, *uc) >= ur + ctl.radius())
+            };
+            if !clear_after(v, w) {
                 self.filtered += 1;
                 v = 0.0;
                 if w.abs() < 1e-9 {
                     w = pf.safety_turn_rate;
                 }
+                w = [w, -w]
+                    .into_iter()
+                    .find(|w| clear_after(0.0, *w))
+                    .unwrap_or(0.0);
             }
             self.b.command(behaviour, v, w);
             self.perceive(false);

@@ -31,6 +31,26 @@ const WORKSPACE_INSET: f64 = 1e-6;
 /// How far from its freespace component the controlled point may start, in metres.
 pub const START_REACH: f64 = 0.3;
 
+/// Margins (metres) around the start and goal of a drive of the candidate workspaces of
+/// [`Controller::from_component_toward`], besides the full one.
+pub const WORKSPACE_MARGINS: &[f64] = &[0.4, 0.75, 1.5, 3.0];
+
+/// About how many grid points [`Controller::from_component_toward`] samples `|Dh|` at per
+/// candidate workspace.
+pub const CONDITIONING_SAMPLES: f64 = 1200.0;
+
+fn polygon_area(ring: &[Point]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        .abs()
+        * 0.5
+}
+
 /// Step of the central difference of `Dh` along the heading, in metres.
 pub const FD_STEP: f64 = 1e-5;
 
@@ -137,6 +157,132 @@ impl Controller {
         // snapping.
         let clipped = w.intersection(component);
         Controller::for_part_of(&workspace, &w, component, &clipped, radius, start, p)
+    }
+
+    /// The controller of [`Controller::from_component`] for one drive from `start` to `goal`,
+    /// with its workspace chosen by measured conditioning: the full workspace and boxes around
+    /// `start` and `goal` grown by [`WORKSPACE_MARGINS`] (each intersected with the full
+    /// workspace, so convex) are candidates; a candidate counts only if its diffeomorphism can
+    /// be built and `goal` is in (or within [`START_REACH`] of) the part of the component that
+    /// holds `start`. The one with the smallest 99th percentile of `|Dh|` over a grid of its
+    /// freespace ([`crate::conditioning`], at most about [`CONDITIONING_SAMPLES`] points) wins,
+    /// the full workspace on ties. A smaller workspace cuts long obstacles, which are then
+    /// merged into its boundary instead of purged through nested pieces into a small disk
+    /// (docs/reactive.md, "Choosing the workspace of a drive"); its freespace is still a part of the
+    /// certified component, so the contract's guarantee holds, and the law converges to `goal`
+    /// because both lie in one connected part. Returns the controller and the chosen margin
+    /// (`None`: the full workspace).
+    pub fn from_component_toward(
+        support: &Polygon,
+        component: &geo::Polygon<f64>,
+        spec: &FreespaceSpec,
+        start: Point,
+        goal: Point,
+        p: &ReactiveParams,
+    ) -> Result<(Controller, Option<f64>), String> {
+        use geo::BooleanOps;
+        let full = Controller::from_component(support, component, spec, start, p);
+        if !(goal[0].is_finite() && goal[1].is_finite()) {
+            return full.map(|c| (c, None));
+        }
+        let hull = convex_hull(&support.points);
+        let (lo, hi) = support.bounding_box();
+        let inset = spec.grown_radius(lo, hi) + WORKSPACE_INSET;
+        let workspace = shrink_convex(&hull, inset);
+        let reaches = |c: &Controller| {
+            c.nearest_free(start, 0.2).is_some() && c.nearest_free(goal, START_REACH).is_some()
+        };
+        // Every candidate is measured on the same grid: the box around `start` and `goal` grown
+        // by the smallest margin, where the drive mostly runs.
+        let e = WORKSPACE_MARGINS[0];
+        let (elo, ehi) = (
+            [start[0].min(goal[0]) - e, start[1].min(goal[1]) - e],
+            [start[0].max(goal[0]) + e, start[1].max(goal[1]) + e],
+        );
+        let step = ((ehi[0] - elo[0]) * (ehi[1] - elo[1]) / CONDITIONING_SAMPLES)
+            .sqrt()
+            .max(0.02);
+        let grid: Vec<Point> = {
+            let nx = ((ehi[0] - elo[0]) / step).floor() as usize;
+            let ny = ((ehi[1] - elo[1]) / step).floor() as usize;
+            (0..ny)
+                .flat_map(|iy| {
+                    (0..nx).map(move |ix| {
+                        [
+                            elo[0] + (ix as f64 + 0.5) * step,
+                            elo[1] + (iy as f64 + 0.5) * step,
+                        ]
+                    })
+                })
+                .collect()
+        };
+        let mut best: Option<(f64, Controller, Option<f64>)> = None;
+        let mut consider = |c: Controller, margin: Option<f64>| {
+            let samples: Vec<crate::conditioning::Sample> = grid
+                .iter()
+                .filter(|x| c.is_free(**x))
+                .map(|x| {
+                    let (_, j) = c.diffeo.map_jacobian(*x);
+                    let (hi, lo) = crate::conditioning::singular_values(&j);
+                    if hi.is_finite() && j.determinant() > 0.0 && lo > 0.0 {
+                        (*x, hi, hi / lo)
+                    } else {
+                        (*x, f64::INFINITY, f64::INFINITY)
+                    }
+                })
+                .collect();
+            let m = crate::conditioning::Conditioning::of(&samples, step);
+            if m.singular > 0 || !m.norm[2].is_finite() {
+                return;
+            }
+            let score = m.norm[2];
+            if best.as_ref().is_none_or(|(b, _, _)| score < *b) {
+                best = Some((score, c, margin));
+            }
+        };
+        let full_err = match full {
+            Ok(c) if reaches(&c) => {
+                consider(c, None);
+                None
+            }
+            Ok(c) => Some(Ok(c)),
+            Err(e) => Some(Err(e)),
+        };
+        for &m in WORKSPACE_MARGINS {
+            let (blo, bhi) = (
+                [start[0].min(goal[0]) - m, start[1].min(goal[1]) - m],
+                [start[0].max(goal[0]) + m, start[1].max(goal[1]) + m],
+            );
+            let mut ring = workspace.clone();
+            for (a, b) in [
+                ([blo[0], blo[1]], [bhi[0], blo[1]]),
+                ([bhi[0], blo[1]], [bhi[0], bhi[1]]),
+                ([bhi[0], bhi[1]], [blo[0], bhi[1]]),
+                ([blo[0], bhi[1]], [blo[0], blo[1]]),
+            ] {
+                ring = c3c_geometry::clip::clip_half_plane(&ring, a, b, 0.0);
+            }
+            if ring.len() < 3 || polygon_area(&ring) >= 0.999 * polygon_area(&workspace) {
+                continue;
+            }
+            let Ok(wp) = Polygon::new(ring.clone()) else {
+                continue;
+            };
+            let w = wp.to_geo();
+            let clipped = w.intersection(component);
+            let built =
+                Controller::for_part_of(&ring, &w, component, &clipped, spec.radius, start, p);
+            if let Ok(c) = built {
+                if reaches(&c) {
+                    consider(c, Some(m));
+                }
+            }
+        }
+        match (best, full_err) {
+            (Some((_, c, m)), _) => Ok((c, m)),
+            (None, Some(r)) => r.map(|c| (c, None)),
+            (None, None) => Err("no workspace gives a well-defined diffeomorphism".into()),
+        }
     }
 
     /// The controller for the part of `free` (`component` clipped to workspace `w`, the polygon
@@ -634,6 +780,42 @@ mod tests {
                 r.end
             );
         }
+    }
+
+    /// The walk into the room after the crate is pushed out of the doorway (blocked hallway,
+    /// `c3c run ... --unknown problems/unknown/hallway-blocked.json`): hall-west, room-south
+    /// and room-west-a form one Γ-shaped obstacle 11 m by 5 m away from the support's sides,
+    /// purged into a small disk, and with the full workspace the robot stalls against
+    /// room-west-a (issue 9 item 4). The box around start and target cuts the Γ: its arms are
+    /// merged into the box's sides, and the walk through the doorway reaches the target.
+    #[test]
+    fn a_drive_takes_the_better_conditioned_workspace() {
+        let (ground, mut obstacles) = hallway_world(&HALLWAY_SENSED);
+        // The crate where the replanned push left it, south-west of the doorway.
+        obstacles[4] =
+            Polygon::rectangle(1.5, 0.5).transformed(&c3c_geometry::Pose::new(6.78, 10.37, 0.339));
+        let spec = FreespaceSpec::contract(0.3);
+        let free = Freespace::with_spec(&spec, &ground, &obstacles);
+        let (start, goal) = ([6.59, 12.41], [14.04, 13.61]);
+        let i = free.component_of(start, 1e-6).expect("the start is free");
+        let p = ReactiveParams::default();
+        let comp = &free.components()[i];
+        let (mut chosen, margin) =
+            Controller::from_component_toward(&ground, comp, &spec, start, goal, &p).unwrap();
+        let mut full = Controller::from_component(&ground, comp, &spec, start, &p).unwrap();
+        let a = drive(&mut chosen, start, 1.57, goal, 12000);
+        let b = drive(&mut full, start, 1.57, goal, 12000);
+        assert!(margin.is_some(), "the full workspace was kept");
+        assert!(
+            a.arrived && a.entered == 0,
+            "chosen workspace: arrived {} after {} steps ({} safety stops) at {:?}",
+            a.arrived,
+            a.steps,
+            a.stops,
+            a.end
+        );
+        // The full workspace's drive stalls where it starts (the reason for the choice).
+        assert!(!b.arrived && b.end.dist(start) < 0.1, "full: {:?}", b.end);
     }
 
     /// The merged obstacle of the blocked hallway: every purge is well conditioned with the cut

@@ -78,13 +78,14 @@ impl<'a, B: Backend> Exec<'a, B> {
         if self.opts.executor == Executor::Route {
             return self.route_follow(inst, None, r, to, &check, &what);
         }
-        let mut ctl = self.controller(inst, support, None, r, from)?;
+        let mut ctl = self.controller(inst, support, None, r, from, to)?;
         self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
         self.settle(inst, support, None, r, None, to, &check, &what)
     }
 
-    /// The reactive controller of a disk of `radius` starting at `start` on `support` (the
-    /// bodies on it except `except` being its familiar obstacles), built from the component of
+    /// The reactive controller of a disk of `radius` driving from `start` to `goal` on `support`
+    /// (the bodies on it except `except` being its familiar obstacles; its workspace chosen by
+    /// conditioning, [`Controller::from_component_toward`]), built from the component of
     /// the contracts' freespace ([`Freespace::compute`], as `motion` and `carry` certify it)
     /// that holds `start` (or the nearest one within 0.3 m). A world the controller cannot be
     /// built for is a stall (a replan): the world is the map as it is now (the bodies where
@@ -97,6 +98,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         except: Option<usize>,
         radius: f64,
         start: Point,
+        goal: Point,
     ) -> Result<Controller, Stop> {
         let obstacles = self.map_obstacles(inst, support, except);
         let foot: Polygon = self.support_footprint(inst, support);
@@ -105,13 +107,25 @@ impl<'a, B: Backend> Exec<'a, B> {
             .component_of(start, 1e-6)
             .or_else(|| super::route::nearest_component(&free, start, 0.3));
         let built = match i {
-            Some(i) => Controller::from_component(
+            Some(i) => Controller::from_component_toward(
                 &foot,
                 &free.components()[i],
                 free.spec(),
                 start,
+                goal,
                 &self.opts.reactive,
-            ),
+            )
+            .map(|(c, margin)| {
+                if let Some(m) = margin {
+                    self.event(
+                        "reactive-workspace",
+                        format!(
+                            "the box around start and target grown by {m} m (better conditioned than the support)"
+                        ),
+                    );
+                }
+                c
+            }),
             None => Err("the start is in no freespace component".to_string()),
         };
         built.map_err(|e| self.stall(format!("the reactive layer cannot drive here: {e}")))
@@ -154,7 +168,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             return self.turn_pair(local, target.theta);
         }
         let here = s.pose.apply(local);
-        let mut ctl = self.controller(inst, support, Some(object), radius, here)?;
+        let mut ctl = self.controller(inst, support, Some(object), radius, here, to)?;
         self.reactive_drive(inst, &mut ctl, Some(local), to, &check, &what)?;
         self.settle(
             inst,

@@ -252,8 +252,9 @@ fn local_replans_when_a_waypoint_meets_a_sensed_obstacle() {
     check_samples("problems/unknown-environment.c3", &r);
 }
 
-// Global contracts with the route executor: the reactive one stalls on the walk into the room
-// after the push (issue 9 item 4, docs/reactive.md "Known limitations").
+// Global contracts with the reactive executor: the walk into the room after the push stalled
+// with the support's workspace (the Γ-shaped obstacle, docs/reactive.md "Known limitations");
+// the drive's own workspace, chosen by conditioning, takes it through the doorway.
 #[test]
 fn a_blocked_hallway_forces_a_replan_in_both_modes() {
     for mode in ["global", "local"] {
@@ -264,11 +265,10 @@ fn a_blocked_hallway_forces_a_replan_in_both_modes() {
                 "problems/unknown/hallway-blocked.json",
                 "--contracts",
                 mode,
-                "--executor",
-                "route",
             ],
             &format!("unk-blocked-{mode}"),
         );
+        assert_eq!(outcome(&r)["route_fallbacks"], 0, "{mode}: {}", r.stdout);
         assert_eq!(r.code, 0, "{mode}: {}\n{}", r.stdout, r.stderr);
         let o = outcome(&r);
         assert!(

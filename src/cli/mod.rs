@@ -164,8 +164,20 @@ pub fn load_files(domain: &Path, problem: Option<&Path>) -> Loaded {
 /// Reads, checks and compiles a domain and a problem; on errors, reports them (exit code 2,
 /// or 3 when a checked domain fails to compile: a bug in c3c).
 pub fn load_instance(domain: &Path, problem: &Path) -> Result<Instance, ExitCode> {
+    load_instance_within(domain, problem, c3c::compile::Deadline::none())
+}
+
+/// [`load_instance`] within a time budget (`c3c plan --timeout`): grounding stops pruning
+/// once `deadline` passes.
+pub fn load_instance_within(
+    domain: &Path,
+    problem: &Path,
+    deadline: c3c::compile::Deadline,
+) -> Result<Instance, ExitCode> {
     let loaded = load_files(domain, Some(problem));
-    loaded.instance().map_err(|e| instance_failure(&loaded, &e))
+    loaded
+        .instance_within(deadline)
+        .map_err(|e| instance_failure(&loaded, &e))
 }
 
 /// Reports why `loaded` has no instance and picks the exit code: 3 for an internal error,

@@ -1,11 +1,16 @@
 //! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
 
-use super::{internal_error, json_text, load_instance, usage_error, write_output, Contracts};
+use super::{
+    internal_error, json_text, load_instance_within, usage_error, write_output, Contracts,
+};
 use c3c::driver;
 use c3c::planning::{Options, Status};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// The largest `--timeout`, seconds (about 116 days).
+pub const MAX_TIMEOUT_S: f64 = 1e7;
 
 #[derive(Clone, Copy, clap::ValueEnum, PartialEq)]
 pub enum PlanFormat {
@@ -22,15 +27,21 @@ pub struct Args {
     contracts: Contracts,
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Planning time limit in seconds.
+    /// Time limit in seconds, from the start of the command: reading, grounding, search and re-validation (at most 1e7).
     #[arg(long, default_value_t = 60.0)]
     timeout: f64,
     /// Stop after drawing this many samples in all.
     #[arg(long)]
     max_samples: Option<u64>,
-    /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
+    /// Stop after expanding this many states in all.
+    #[arg(long)]
+    max_expansions: Option<u64>,
+    /// Samples per sampler key in the first round (doubled each time the graph is exhausted; 1 to 1024, the samples-per-key cap).
     #[arg(long, default_value_t = 16)]
     initial_samples: usize,
+    /// When there is no plan, print its explanation in full (the default text has a short summary).
+    #[arg(long)]
+    explain: bool,
     /// Print every node expansion to standard error.
     #[arg(long)]
     trace: bool,
@@ -45,21 +56,31 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> ExitCode {
+    // The budget's clock starts with the command.
+    let clock = Instant::now();
     let timeout_ok = a.timeout.is_finite() && a.timeout > 0.0;
     let weight_ok = a.weight.is_finite() && a.weight >= 0.0;
     if !timeout_ok || !weight_ok || a.initial_samples == 0 {
         eprintln!("error: --timeout must be positive, --weight non-negative and --initial-samples at least 1");
         return usage_error();
     }
-    let inst = match load_instance(&a.domain, &a.problem) {
+    if let Err(e) = check_budgets(a.timeout, a.initial_samples) {
+        eprintln!("error: {e}");
+        return usage_error();
+    }
+    let timeout = Duration::from_secs_f64(a.timeout);
+    let deadline = c3c::compile::Deadline::after(clock, timeout);
+    let inst = match load_instance_within(&a.domain, &a.problem, deadline) {
         Ok(inst) => inst,
         Err(code) => return code,
     };
     let opts = Options {
         mode: a.contracts.into(),
         seed: a.seed,
-        timeout: Some(Duration::from_secs_f64(a.timeout)),
+        timeout: Some(timeout),
+        clock: Some(clock),
         max_samples: a.max_samples,
+        max_expansions: a.max_expansions,
         initial_samples: a.initial_samples,
         weight: a.weight,
         trace: a.trace,
@@ -73,7 +94,7 @@ pub fn run(a: Args) -> ExitCode {
         validation: &validation,
     };
     let text = match a.format {
-        PlanFormat::Text => driver::plan_text(&run),
+        PlanFormat::Text => driver::plan_text_explained(&run, a.explain),
         PlanFormat::Json => match json_text(&driver::plan_document(&run)) {
             Ok(t) => t,
             Err(code) => return code,
@@ -104,4 +125,21 @@ pub fn run(a: Args) -> ExitCode {
         );
     }
     ExitCode::from(1)
+}
+
+/// The caps of the budget flags (exit 2 past them): `--timeout` at most [`MAX_TIMEOUT_S`],
+/// `--initial-samples` at most the samples-per-key cap.
+pub fn check_budgets(timeout: f64, initial_samples: usize) -> Result<(), String> {
+    if timeout > MAX_TIMEOUT_S {
+        return Err(format!(
+            "--timeout {timeout} is above its cap of {MAX_TIMEOUT_S} s"
+        ));
+    }
+    let cap = Options::default().max_samples_per_key;
+    if initial_samples > cap {
+        return Err(format!(
+            "--initial-samples {initial_samples} is above its cap of {cap} (the samples-per-key cap: a key never holds more samples)"
+        ));
+    }
+    Ok(())
 }

@@ -13,6 +13,9 @@ pub struct Plan {
     pub contracts: Contracts,
     /// The domain's name.
     pub domain: String,
+    /// Why there is no plan, in structure: present exactly when the status is `unsolved`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub explanation: Option<Explanation>,
     /// Always `"c3c-plan/1"`.
     #[serde(deserialize_with = "super::check_format::<_, Plan>")]
     #[schemars(extend("const" = "c3c-plan/1"))]
@@ -163,4 +166,118 @@ pub struct SamplerCount {
     pub returned: u64,
     /// Calls that returned at least one sample.
     pub successes: u64,
+}
+
+/// Why an `unsolved` run found no plan: what the search tried, what refused it, how close it
+/// came and which budget stopped it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Explanation {
+    /// Per action schema, in the order of action names.
+    pub actions: Vec<ActionExplanation>,
+    /// The best partial plan reached: the expanded state of lowest heuristic (the first one
+    /// reached on ties), `null` when nothing was expanded.
+    pub best: Option<PartialPlan>,
+    /// The budgets that stopped the search (empty when the search ended for another reason).
+    pub budgets: Vec<Budget>,
+    /// Per goal condition, in the problem's order.
+    pub goals: Vec<GoalStatus>,
+    /// Groundings not made because the deadline passed while grounding (the search did not
+    /// run then).
+    pub groundings_skipped: usize,
+    /// Whether the relaxation was built; `false` when the budget was spent before the search,
+    /// and then the goals' relaxed estimates are `null` and say nothing.
+    pub relaxed: bool,
+    /// Sampler keys (a sampler and its inputs) the search asked that never returned a valid
+    /// sample, sorted by sampler name then inputs; at most 50.
+    pub samplers: Vec<EmptySamplerKey>,
+    /// Sampler keys that never returned a sample beyond the 50 listed.
+    pub samplers_omitted: usize,
+}
+
+/// What the search did with one action schema.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct ActionExplanation {
+    /// The action's name.
+    pub action: String,
+    /// Its groundings kept by grounding (discrete parameters fixed).
+    pub groundings: usize,
+    /// Its groundings removed by grounding (provably never applicable).
+    pub pruned: usize,
+    /// Times a grounding was tried on an expanded state (its discrete preconditions held).
+    pub tried: u64,
+    /// Successors it produced that passed every requirement checked at generation.
+    pub generated: u64,
+    /// Successors dropped by the lazy check of an expensive contract.
+    pub lazy_rejected: u64,
+    /// Per reason (a contract name, `condition` for a discrete or numeric condition,
+    /// `no-sample` for a sampler that returned nothing, `effect` for effects that did not
+    /// apply): how many tries or successors it refused.
+    pub rejected_by: BTreeMap<String, u64>,
+    /// The reason that refused the most (ties: the first in name order), `null` if none did.
+    pub most_rejected_by: Option<String>,
+}
+
+/// A sampler key that produced no valid sample.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct EmptySamplerKey {
+    /// The domain sampler's name.
+    pub sampler: String,
+    /// Its inputs, as written in the text form of plans.
+    pub inputs: Vec<String>,
+    /// Times the search asked.
+    pub calls: u64,
+    /// Candidates drawn.
+    pub drawn: u64,
+    /// Candidates that reached the certificate check.
+    pub candidates: u64,
+    /// The certified contract that rejected the most candidates (`null` when no candidate was
+    /// drawn: the sampler's own geometry had none).
+    pub certifying_contract: Option<String>,
+    /// Per certified contract: the candidates it rejected.
+    pub rejected_by: BTreeMap<String, u64>,
+}
+
+/// The relaxed status of one goal condition.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct GoalStatus {
+    /// The condition as written, arguments substituted.
+    pub goal: String,
+    /// Whether it holds in the initial state.
+    pub initially: bool,
+    /// Whether it holds in the best partial plan's state.
+    pub in_best: bool,
+    /// The relaxed estimate of reaching it alone from the initial state (the FF heuristic: a
+    /// relaxed plan's length over discrete reachability, heights and fixed footprints; 0 when
+    /// it holds), `null` when the relaxation proves it unreachable.
+    pub relaxed_initial: Option<f64>,
+    /// The same from the best partial plan's state.
+    pub relaxed_best: Option<f64>,
+}
+
+/// The best partial plan: the steps from the initial state to the expanded state of lowest
+/// heuristic, and that state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PartialPlan {
+    /// The heuristic estimate of its state.
+    pub h: f64,
+    /// The cost of its steps.
+    pub cost: f64,
+    /// Its steps, in order (empty: the initial state itself).
+    pub steps: Vec<Step>,
+    /// The state it reaches.
+    pub state: State,
+}
+
+/// A budget that stopped the search.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "budget", rename_all = "kebab-case")]
+pub enum Budget {
+    /// `--timeout`: seconds allowed and seconds used (from the start of the run's clock).
+    Timeout { limit_s: f64, elapsed_s: f64 },
+    /// `--max-samples`: candidates drawn in all.
+    Samples { limit: u64 },
+    /// The samples-per-key cap: a further round would pass it.
+    SamplesPerKey { limit: usize },
+    /// `--max-expansions`: states expanded in all.
+    Expansions { limit: u64 },
 }

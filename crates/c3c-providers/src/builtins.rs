@@ -45,6 +45,15 @@ pub fn compile(
     c3c_task::Instance::compile(domain, problem, REGISTRY)
 }
 
+/// [`compile`] within a time budget (see [`c3c_task::Instance::compile_within`]).
+pub fn compile_within(
+    domain: c3c_model::Domain,
+    problem: c3c_model::problem::Problem,
+    deadline: c3c_task::Deadline,
+) -> Result<c3c_task::Instance, c3c_task::CompileError> {
+    c3c_task::Instance::compile_within(domain, problem, REGISTRY, deadline)
+}
+
 /// The signatures of the registry, for the checker.
 pub fn catalogue() -> Catalogue {
     REGISTRY.catalogue()

@@ -37,11 +37,21 @@ impl Loaded {
     /// The compiled instance, when the domain and the problem were read and checked without
     /// errors.
     pub fn instance(&self) -> Result<Instance, InstanceError> {
+        self.instance_within(c3c_task::Deadline::none())
+    }
+
+    /// [`Loaded::instance`] within a time budget: once `deadline` passes, grounding keeps the
+    /// remaining groundings without static pruning, and the search stops at its first check.
+    pub fn instance_within(&self, deadline: c3c_task::Deadline) -> Result<Instance, InstanceError> {
         if self.has_errors() {
             return Err(InstanceError::Invalid);
         }
         match (&self.domain, &self.problem) {
-            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile(d.clone(), p.clone())?),
+            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile_within(
+                d.clone(),
+                p.clone(),
+                deadline,
+            )?),
             _ => Err(InstanceError::NoProblem),
         }
     }
@@ -363,6 +373,23 @@ fn stats_doc(s: &Stats, plan_length: usize) -> format::Stats {
     }
 }
 
+/// A step of a plan as written in plans.
+pub fn step_doc(inst: &Instance, st: &crate::planning::Step) -> format::Step {
+    let ga = &inst.actions[st.action];
+    let a = &inst.domain.actions[ga.action];
+    format::Step {
+        action: a.name.clone(),
+        args: a
+            .params
+            .iter()
+            .zip(&st.params)
+            .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
+            .collect(),
+        cost: st.cost,
+        state: state_doc(inst, &st.state),
+    }
+}
+
 /// The run as a `c3c-plan/1` document.
 pub fn plan_document(run: &PlanRun) -> format::Plan {
     let inst = run.inst;
@@ -370,25 +397,16 @@ pub fn plan_document(run: &PlanRun) -> format::Plan {
         .outcome
         .steps
         .iter()
-        .map(|st| {
-            let ga = &inst.actions[st.action];
-            let a = &inst.domain.actions[ga.action];
-            format::Step {
-                action: a.name.clone(),
-                args: a
-                    .params
-                    .iter()
-                    .zip(&st.params)
-                    .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
-                    .collect(),
-                cost: st.cost,
-                state: state_doc(inst, &st.state),
-            }
-        })
+        .map(|st| step_doc(inst, st))
         .collect();
     format::Plan {
         contracts: contracts_doc(run.opts.mode),
         domain: inst.domain.name.clone(),
+        explanation: run
+            .outcome
+            .explanation
+            .as_ref()
+            .map(|e| crate::explain::document(inst, e)),
         format: <format::Plan as c3c_formats::Format>::FORMAT.into(),
         initial: state_doc(inst, &inst.init),
         problem: inst.problem.name.clone(),
@@ -405,7 +423,14 @@ fn fmt_value(inst: &Instance, v: &Value) -> String {
     inst.value_text(v)
 }
 
+/// The run as text, with the short summary of the explanation when it is unsolved.
 pub fn plan_text(run: &PlanRun) -> String {
+    plan_text_explained(run, false)
+}
+
+/// The run as text; an unsolved run's explanation in full with `full` (`--explain`), else its
+/// short summary.
+pub fn plan_text_explained(run: &PlanRun, full: bool) -> String {
     let inst = run.inst;
     let o = run.outcome;
     let mut out = String::new();
@@ -436,6 +461,14 @@ pub fn plan_text(run: &PlanRun) -> String {
         } else {
             let _ = writeln!(out, "({} {})", a.name, args.join(" "));
         }
+    }
+    if let Some(e) = &o.explanation {
+        let doc = crate::explain::document(inst, e);
+        out.push_str(&if full {
+            crate::explain::full_text(&doc, &state_doc(inst, &inst.init))
+        } else {
+            crate::explain::summary_text(&doc)
+        });
     }
     let s = &o.stats;
     if o.status == Status::Solved {
@@ -493,8 +526,14 @@ pub fn plan_text(run: &PlanRun) -> String {
 /// Compiles, plans and re-validates. Returns the outcome and the validation errors (empty if
 /// valid). A plan that fails validation is reported as unsolved, never printed as solved.
 pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
-    let mut planner = Planner::new(inst, opts);
-    let mut outcome = planner.solve(opts);
+    let spent = opts.deadline(std::time::Instant::now()).passed();
+    let mut outcome = if spent || inst.ungrounded_at_deadline > 0 {
+        // Grounding spent the budget (an incomplete instance is never searched): no
+        // relaxation is built.
+        Planner::out_of_time(inst, opts).solve(opts)
+    } else {
+        Planner::new(inst, opts).solve(opts)
+    };
     let mut errors = vec![];
     if outcome.status == Status::Solved {
         errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);

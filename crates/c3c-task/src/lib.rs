@@ -7,6 +7,7 @@
 
 pub mod config_ext;
 pub mod context;
+pub mod deadline;
 pub mod eval;
 pub mod monitors;
 pub mod provider;
@@ -21,6 +22,7 @@ use c3c_model::signature::Function;
 use c3c_model::world::{ObjectKind, Role};
 use c3c_model::{Action, Cond, CondAt, Domain, ObjectId, Term, VarId, WorldRole};
 pub use context::{footprint, ContractContext};
+pub use deadline::Deadline;
 pub use provider::{Contract, Mode, Registry, Sampler};
 pub use state::{State, Value};
 use std::collections::HashMap;
@@ -92,6 +94,10 @@ pub struct Instance {
     pub pose_var: Vec<Option<usize>>,
     pub support_var: Vec<Option<usize>>,
     pub holding_var: Option<usize>,
+    /// Groundings not made because the deadline passed while grounding. An instance with
+    /// any is incomplete: it must not be searched nor proven infeasible (the planner answers
+    /// `unsolved`, timeout, at once); it still describes the initial state.
+    pub ungrounded_at_deadline: usize,
 }
 
 fn product(choices: &[Vec<Value>]) -> Vec<Vec<Value>> {
@@ -117,6 +123,17 @@ impl Instance {
         domain: Domain,
         problem: Problem,
         registry: Registry,
+    ) -> Result<Instance, CompileError> {
+        Instance::compile_within(domain, problem, registry, Deadline::none())
+    }
+
+    /// [`Instance::compile`] within a time budget: once `deadline` passes, grounding stops
+    /// and the groundings not made are counted in [`Instance::ungrounded_at_deadline`].
+    pub fn compile_within(
+        domain: Domain,
+        problem: Problem,
+        registry: Registry,
+        deadline: Deadline,
     ) -> Result<Instance, CompileError> {
         let contract_of = domain
             .contracts
@@ -224,6 +241,7 @@ impl Instance {
             pose_var,
             support_var,
             holding_var,
+            ungrounded_at_deadline: 0,
         };
         let init_values: Vec<(usize, Value)> = inst
             .problem
@@ -238,14 +256,15 @@ impl Instance {
         for (g, v) in init_values {
             inst.init.0[g] = v;
         }
-        inst.ground_actions();
+        inst.ground_actions(deadline);
         Ok(inst)
     }
 
-    fn ground_actions(&mut self) {
+    fn ground_actions(&mut self, deadline: Deadline) {
         let types = &self.domain.types;
         let mut actions = vec![];
         let mut pruned = vec![];
+        let mut skipped = 0usize;
         // Grounded in the order of action names, so that declaration order does not change the
         // order successors are generated in (and so the plan).
         let mut order: Vec<usize> = (0..self.domain.actions.len()).collect();
@@ -270,7 +289,17 @@ impl Instance {
                     }
                 })
                 .collect();
-            for binding in product(&choices) {
+            if skipped > 0 {
+                skipped = skipped.saturating_add(choices.iter().map(Vec::len).product());
+                continue;
+            }
+            let bindings = product(&choices);
+            let total = bindings.len();
+            for (i, binding) in bindings.into_iter().enumerate() {
+                if deadline.passed() {
+                    skipped = total - i;
+                    break;
+                }
                 let label = self.action_label(a, &binding);
                 match self.ground_one(a, &binding) {
                     Ok((pre, dynamic)) => actions.push(GroundAction {
@@ -291,6 +320,7 @@ impl Instance {
         }
         self.actions = actions;
         self.pruned = pruned;
+        self.ungrounded_at_deadline = skipped;
     }
 
     pub fn action_label(&self, a: &Action, binding: &[Value]) -> String {

@@ -12,6 +12,7 @@
 //! contract provider, so a certificate is never a promise the code does not check.
 
 use super::context::ContractContext;
+use super::deadline::Deadline;
 use super::provider::{Draw, Registry, Sampler};
 use super::{Config, Value};
 use c3c_geometry::Pose;
@@ -58,6 +59,27 @@ struct Stream {
     attempts: usize,
 }
 
+/// What one sampler key (a domain sampler and its inputs) gave over a run, for the explanation
+/// of an unsolved run.
+#[derive(Clone, Debug, Default)]
+pub struct KeyRecord {
+    /// The domain sampler's name.
+    pub sampler: String,
+    /// Its inputs.
+    pub inputs: Vec<Value>,
+    /// Times the search asked.
+    pub calls: u64,
+    /// Candidates drawn.
+    pub drawn: u64,
+    /// Candidates offered to the certificate check.
+    pub candidates: u64,
+    /// Samples returned.
+    pub returned: u64,
+    /// Per certified contract (provider name): candidates it rejected (the first failing fact
+    /// of each candidate).
+    pub rejected_by: BTreeMap<String, u64>,
+}
+
 /// One sample: a value per output of the sampler, in the world frame.
 pub type Sample = Vec<Value>;
 
@@ -69,7 +91,10 @@ pub struct Samplers<'w> {
     streams: RefCell<HashMap<Key, Stream>>,
     drawn_total: std::cell::Cell<u64>,
     limit: Option<u64>,
+    deadline: Deadline,
     pub stats: RefCell<BTreeMap<String, SamplerCount>>,
+    /// Per (sampler, inputs): what the key gave.
+    keys: RefCell<HashMap<(String, Vec<i64>), KeyRecord>>,
 }
 
 /// FNV-1a: a fixed hash, so that `--seed` gives the same samples on every build (the
@@ -126,7 +151,9 @@ impl<'w> Samplers<'w> {
             streams: RefCell::new(HashMap::new()),
             drawn_total: std::cell::Cell::new(0),
             limit: None,
+            deadline: Deadline::none(),
             stats: RefCell::new(BTreeMap::new()),
+            keys: RefCell::new(HashMap::new()),
         }
     }
 
@@ -149,10 +176,37 @@ impl<'w> Samplers<'w> {
             candidates.extend(more);
             drawn += d;
         }
+        let offered = candidates.len() as u64;
+        let mut rejected: BTreeMap<String, u64> = BTreeMap::new();
         let out: Vec<Sample> = candidates
             .into_iter()
-            .filter(|c| self.certified(sampler, inputs, c, cfg, cx))
+            .filter(
+                |c| match self.first_uncertified(sampler, inputs, c, cfg, cx) {
+                    None => true,
+                    Some(name) => {
+                        *rejected.entry(name).or_default() += 1;
+                        false
+                    }
+                },
+            )
             .collect();
+        {
+            let mut keys = self.keys.borrow_mut();
+            let k = keys
+                .entry((name.to_string(), inputs.iter().map(value_key).collect()))
+                .or_insert_with(|| KeyRecord {
+                    sampler: name.to_string(),
+                    inputs: inputs.to_vec(),
+                    ..KeyRecord::default()
+                });
+            k.calls += 1;
+            k.drawn += drawn;
+            k.candidates += offered;
+            k.returned += out.len() as u64;
+            for (c, n) in rejected {
+                *k.rejected_by.entry(c).or_default() += n;
+            }
+        }
         let mut stats = self.stats.borrow_mut();
         let s = stats.entry(name.to_string()).or_default();
         s.calls += 1;
@@ -162,19 +216,20 @@ impl<'w> Samplers<'w> {
         out
     }
 
-    /// Whether a candidate satisfies every fact the sampler's signature certifies (a fact whose
-    /// contract or slot is missing fails: the check never passes by default).
-    fn certified(
+    /// The contract of the first fact the sampler's signature certifies that a candidate does
+    /// not satisfy, or `None` when it satisfies them all (a fact whose contract or slot is
+    /// missing fails: the check never passes by default).
+    fn first_uncertified(
         &self,
         sampler: &dyn Sampler,
         inputs: &[Value],
         outputs: &[Value],
         cfg: &Config,
         cx: &ContractContext,
-    ) -> bool {
-        sampler.signature().certifies.iter().all(|fact| {
+    ) -> Option<String> {
+        let fact = sampler.signature().certifies.iter().find(|fact| {
             let Some(contract) = self.registry.contract_for(fact.contract) else {
-                return false;
+                return true;
             };
             let args: Option<Vec<Value>> = fact
                 .args
@@ -184,8 +239,9 @@ impl<'w> Samplers<'w> {
                     Slot::Out(j) => outputs.get(*j).copied(),
                 })
                 .collect();
-            args.is_some_and(|a| cx.check(contract, &a, cfg))
-        })
+            !args.is_some_and(|a| cx.check(contract, &a, cfg))
+        })?;
+        Some(fact.contract.name.to_string())
     }
 
     /// The first `n` candidates of one stream, in the world frame, and how many were drawn now.
@@ -222,6 +278,7 @@ impl<'w> Samplers<'w> {
         while stream.candidates.len() < n
             && stream.attempts < n * ATTEMPTS_PER_SAMPLE
             && self.limit.is_none_or(|l| self.drawn_total.get() < l)
+            && !self.deadline.passed()
         {
             let attempt = stream.attempts;
             stream.attempts += 1;
@@ -249,6 +306,25 @@ impl<'w> Samplers<'w> {
     /// Total candidates drawn by every sampler.
     pub fn total_drawn(&self) -> u64 {
         self.drawn_total.get()
+    }
+
+    /// Stop drawing once `deadline` has passed (checked before every draw).
+    pub fn set_deadline(&mut self, deadline: Deadline) {
+        self.deadline = deadline;
+    }
+
+    /// The keys that never returned a sample although the search asked, in a fixed order
+    /// (sampler name, then inputs).
+    pub fn empty_keys(&self) -> Vec<KeyRecord> {
+        let mut out: Vec<(Vec<i64>, KeyRecord)> = self
+            .keys
+            .borrow()
+            .iter()
+            .filter(|(_, k)| k.returned == 0)
+            .map(|((_, inputs), k)| (inputs.clone(), k.clone()))
+            .collect();
+        out.sort_by(|a, b| a.1.sampler.cmp(&b.1.sampler).then(a.0.cmp(&b.0)));
+        out.into_iter().map(|(_, k)| k).collect()
     }
 
     /// Stop drawing once `limit` candidates have been drawn in all (`--max-samples`).

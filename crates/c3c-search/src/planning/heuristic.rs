@@ -10,6 +10,25 @@ pub trait Heuristic {
     /// The estimate of `s` (whose goal conditions hold as `goal_holds` says), or `None` if the
     /// state provably cannot reach the goal. `cx` is the run's contract context.
     fn estimate(&mut self, cx: &ContractContext, s: &State, goal_holds: &[bool]) -> Option<f64>;
+
+    /// Per goal condition: the estimate of reaching it alone from `s` (0 when it holds there,
+    /// `None` when it provably cannot be reached), for the explanation of an unsolved run.
+    fn per_goal(
+        &mut self,
+        cx: &ContractContext,
+        s: &State,
+        goal_holds: &[bool],
+    ) -> Vec<Option<f64>> {
+        (0..goal_holds.len())
+            .map(|i| {
+                if goal_holds[i] {
+                    return Some(0.0);
+                }
+                let alone: Vec<bool> = (0..goal_holds.len()).map(|j| j != i).collect();
+                self.estimate(cx, s, &alone)
+            })
+            .collect()
+    }
 }
 
 /// What the FF estimate of a state depends on: its discrete part, which goals hold, and the

@@ -19,11 +19,12 @@ use c3c_model::{Cond, Term};
 pub use c3c_task::eval::DISTANCE_WEIGHT;
 use c3c_task::relaxed::Relaxation;
 use c3c_task::sampling::Samplers;
-use c3c_task::{ContractContext, Instance, Mode, State, Value};
+use c3c_task::{ContractContext, Deadline, Instance, Mode, State, Value};
 pub use heuristic::{Ff, Heuristic};
 use serde::Serialize;
+use std::cell::RefCell;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BinaryHeap, HashMap};
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
@@ -31,7 +32,12 @@ pub struct Options {
     pub mode: Mode,
     pub seed: u64,
     pub timeout: Option<Duration>,
+    /// When the run's clock started (`--timeout` counts from it: a caller that compiled the
+    /// instance first passes the instant it started that); `None`: when `solve` starts.
+    pub clock: Option<Instant>,
     pub max_samples: Option<u64>,
+    /// Stop after expanding this many states in all (`--max-expansions`).
+    pub max_expansions: Option<u64>,
     /// Samples per sampler key in the first round.
     pub initial_samples: usize,
     /// f = g + weight * h.
@@ -48,7 +54,9 @@ impl Default for Options {
             mode: Mode::Global,
             seed: 0,
             timeout: Some(Duration::from_secs(60)),
+            clock: None,
             max_samples: None,
+            max_expansions: None,
             initial_samples: 16,
             weight: 2.0,
             max_samples_per_key: 1024,
@@ -95,6 +103,74 @@ pub struct Outcome {
     pub steps: Vec<Step>,
     pub reason: Option<String>,
     pub stats: Stats,
+    /// Why there is no plan: present exactly when the status is `Unsolved`.
+    pub explanation: Option<crate::explain::Explanation>,
+}
+
+impl Options {
+    /// The run's deadline: `timeout` after the clock's start (`start` when there is none).
+    pub fn deadline(&self, start: Instant) -> Deadline {
+        match self.timeout {
+            Some(t) => Deadline::after(self.clock.unwrap_or(start), t),
+            None => Deadline::none(),
+        }
+    }
+}
+
+/// A budget that stopped the search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Budget {
+    /// `--timeout` (seconds allowed, seconds used from the clock's start).
+    Timeout { limit_s: f64, elapsed_s: f64 },
+    /// `--max-samples`.
+    Samples(u64),
+    /// The samples-per-key cap.
+    SamplesPerKey(usize),
+    /// `--max-expansions`.
+    Expansions(u64),
+}
+
+impl Budget {
+    /// The reason line of an outcome stopped by this budget.
+    pub fn reason(&self) -> String {
+        match self {
+            Budget::Timeout { limit_s, .. } => format!("timeout after {limit_s:.1} s"),
+            Budget::Samples(m) => format!("sample budget of {m} spent"),
+            Budget::SamplesPerKey(m) => {
+                format!("no further round: it would pass the cap of {m} samples per sampler key")
+            }
+            Budget::Expansions(m) => format!("expansion budget of {m} spent"),
+        }
+    }
+}
+
+/// Why a search round stopped without a plan or exhausting its graph.
+enum Stop {
+    Budget(Budget),
+    /// An error of the domain (a cost without a value).
+    Error(String),
+}
+
+/// What the search did with one action schema (indexed by domain action).
+#[derive(Clone, Debug, Default)]
+pub struct ActionTally {
+    /// Groundings tried on an expanded state (their discrete preconditions held).
+    pub tried: u64,
+    /// Successors that passed every requirement checked at generation.
+    pub generated: u64,
+    /// Successors dropped by the lazy check of an expensive contract.
+    pub lazy_rejected: u64,
+    /// Per reason (contract name, `condition`, `no-sample`, `effect`): refusals.
+    pub rejected_by: BTreeMap<String, u64>,
+}
+
+/// The best partial plan reached: the expanded state of lowest heuristic.
+#[derive(Clone, Debug)]
+pub struct Best {
+    pub h: f64,
+    pub g: f64,
+    pub steps: Vec<Step>,
+    pub state: State,
 }
 
 struct Node {
@@ -102,6 +178,7 @@ struct Node {
     parent: Option<usize>,
     step: Option<(usize, Vec<Value>, f64)>,
     g: f64,
+    h: f64,
 }
 
 struct Pending {
@@ -111,6 +188,7 @@ struct Pending {
     params: Vec<Value>,
     cost: f64,
     g: f64,
+    h: f64,
 }
 
 #[derive(PartialEq)]
@@ -155,6 +233,37 @@ pub struct Planner<'i, H: Heuristic = Ff<'i>> {
     pub samplers: Samplers<'i>,
     heuristic: H,
     info: Vec<ActionInfo>,
+    deadline: Deadline,
+    /// Per domain action: what the search did with it.
+    tally: RefCell<Vec<ActionTally>>,
+    best: Option<Best>,
+    /// Whether the heuristic stands for the relaxation (false for [`NotBuilt`]).
+    relaxed: bool,
+    /// The heuristic of the initial state, once computed.
+    h_init: Option<f64>,
+}
+
+/// The heuristic of a planner built after its deadline passed (grounding spent the budget):
+/// the relaxation is not built, and the search stops at its first check.
+pub struct NotBuilt;
+
+impl Heuristic for NotBuilt {
+    fn estimate(&mut self, _: &ContractContext, _: &State, _: &[bool]) -> Option<f64> {
+        None
+    }
+    fn per_goal(&mut self, _: &ContractContext, _: &State, g: &[bool]) -> Vec<Option<f64>> {
+        vec![None; g.len()]
+    }
+}
+
+impl<'i> Planner<'i, NotBuilt> {
+    /// A planner whose deadline has already passed: it answers `unsolved` (timeout) with an
+    /// explanation, without building the relaxation.
+    pub fn out_of_time(inst: &'i Instance, opts: &Options) -> Planner<'i, NotBuilt> {
+        let mut p = Planner::with_heuristic(inst, opts, NotBuilt);
+        p.relaxed = false;
+        p
+    }
 }
 
 impl<'i> Planner<'i> {
@@ -225,7 +334,35 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             },
             heuristic,
             info,
+            deadline: Deadline::none(),
+            tally: RefCell::new(vec![ActionTally::default(); inst.domain.actions.len()]),
+            best: None,
+            relaxed: true,
+            h_init: None,
         }
+    }
+
+    /// Counts a refusal of one of `action`'s tries or successors.
+    fn refuse(&self, action: usize, reason: &str) {
+        let mut t = self.tally.borrow_mut();
+        *t[action].rejected_by.entry(reason.to_string()).or_default() += 1;
+    }
+
+    /// What a requirement condition is called in the tallies: its contract's provider name,
+    /// or `condition`.
+    fn cond_reason(&self, action: usize, ci: usize) -> &'static str {
+        match &self.inst.domain.actions[action].requirement[ci].cond {
+            Cond::Contract(k, _) => self.inst.domain.contracts[*k].sig.name,
+            _ => "condition",
+        }
+    }
+
+    fn timeout(&self, start: Instant, opts: &Options) -> Stop {
+        let limit_s = opts.timeout.map_or(0.0, |t| t.as_secs_f64());
+        Stop::Budget(Budget::Timeout {
+            limit_s,
+            elapsed_s: opts.clock.unwrap_or(start).elapsed().as_secs_f64(),
+        })
     }
 
     /// Whether condition `c` holds in state `s` under `env`.
@@ -244,7 +381,8 @@ impl<'i, H: Heuristic> Planner<'i, H> {
     /// Successors of a state: (action, params, cost, next state). Cheap conditions are checked;
     /// expensive ones are left for [`Planner::edge_ok`].
     /// An action whose cost has no value is an error of the domain, not a cost of 1.
-    fn successors(&self, s: &State, n: usize) -> Result<Vec<Successor>, String> {
+    /// `Err(None)`: the deadline passed.
+    fn successors(&self, s: &State, n: usize) -> Result<Vec<Successor>, Option<String>> {
         let inst = self.inst;
         let cfg = inst.config(s);
         let mut out = vec![];
@@ -256,15 +394,20 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             {
                 continue;
             }
+            if self.deadline.passed() {
+                return Err(None);
+            }
             let a = &inst.domain.actions[ga.action];
             let info = &self.info[ga.action];
+            self.tally.borrow_mut()[ga.action].tried += 1;
             // Conditions without sampled parameters, cheap ones first.
-            let ok = ga.dynamic.iter().all(|ci| {
-                info.continuous[*ci]
-                    || info.expensive[*ci]
-                    || self.holds(&a.requirement[*ci].cond, &ga.binding, s, &cfg)
+            let failed = ga.dynamic.iter().find(|ci| {
+                !(info.continuous[**ci]
+                    || info.expensive[**ci]
+                    || self.holds(&a.requirement[**ci].cond, &ga.binding, s, &cfg))
             });
-            if !ok {
+            if let Some(ci) = failed {
+                self.refuse(ga.action, self.cond_reason(ga.action, *ci));
                 continue;
             }
             // Choices of samples.
@@ -296,22 +439,35 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 }
                 envs = next;
             }
+            if self.deadline.passed() {
+                // The samples of this try may be cut short: nothing is generated from them.
+                return Err(None);
+            }
+            if envs.is_empty() {
+                self.refuse(ga.action, "no-sample");
+            }
             for env in envs {
-                let ok = ga.dynamic.iter().all(|ci| {
-                    !info.continuous[*ci]
-                        || info.expensive[*ci]
-                        || info.certified[*ci]
-                        || self.holds(&a.requirement[*ci].cond, &env, s, &cfg)
+                if self.deadline.passed() {
+                    return Err(None);
+                }
+                let failed = ga.dynamic.iter().find(|ci| {
+                    !(!info.continuous[**ci]
+                        || info.expensive[**ci]
+                        || info.certified[**ci]
+                        || self.holds(&a.requirement[**ci].cond, &env, s, &cfg))
                 });
-                if !ok {
+                if let Some(ci) = failed {
+                    self.refuse(ga.action, self.cond_reason(ga.action, *ci));
                     continue;
                 }
                 let Some(next) = inst.apply(ga.action, &env, s) else {
+                    self.refuse(ga.action, "effect");
                     continue;
                 };
                 let cost = inst
                     .step_cost(ga.action, &env, s, &next)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(|e| Some(e.to_string()))?;
+                self.tally.borrow_mut()[ga.action].generated += 1;
                 out.push((gi, env, cost, next));
             }
         }
@@ -320,6 +476,11 @@ impl<'i, H: Heuristic> Planner<'i, H> {
 
     /// The expensive requirement conditions of an edge, checked on its source state.
     pub fn edge_ok(&self, ground: usize, env: &[Value], s: &State) -> bool {
+        self.edge_failure(ground, env, s).is_none()
+    }
+
+    /// The first expensive requirement condition of an edge that fails on its source state.
+    fn edge_failure(&self, ground: usize, env: &[Value], s: &State) -> Option<usize> {
         let ga = &self.inst.actions[ground];
         let a = &self.inst.domain.actions[ga.action];
         let info = &self.info[ga.action];
@@ -327,15 +488,24 @@ impl<'i, H: Heuristic> Planner<'i, H> {
         ga.dynamic
             .iter()
             .filter(|ci| info.expensive[**ci])
-            .all(|ci| self.holds(&a.requirement[*ci].cond, env, s, &cfg))
+            .find(|ci| !self.holds(&a.requirement[**ci].cond, env, s, &cfg))
+            .copied()
     }
 
     pub fn solve(&mut self, opts: &Options) -> Outcome {
         let start = Instant::now();
+        self.deadline = opts.deadline(start);
+        self.samplers.set_deadline(self.deadline);
         let mut stats = Stats::default();
         let init = self.inst.init.clone();
+        if self.deadline.passed() || self.inst.ungrounded_at_deadline > 0 {
+            // The budget was spent before the search (grounding, analysis); an incomplete
+            // instance is never searched.
+            let stop = self.timeout(start, opts);
+            return self.stopped(stop, stats, start, opts);
+        }
         let goal0 = self.goal_holds(&init);
-        if self.h(&init, &goal0).is_none() {
+        let Some(h0) = self.h(&init, &goal0) else {
             let why = Relaxation::new(self.inst).explain_unreachable(self.inst, &goal0);
             let reason = why
                 .into_iter()
@@ -343,26 +513,85 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 .collect::<Vec<_>>()
                 .join("\n");
             return self.finish(Status::Infeasible, vec![], Some(reason), stats, start);
-        }
+        };
+        self.h_init = Some(h0);
         let mut n = opts.initial_samples.max(1);
         loop {
             stats.rounds += 1;
             stats.samples_per_key = n;
-            match self.search(&init, n, opts, &mut stats, start) {
+            match self.search(&init, h0, n, opts, &mut stats, start) {
                 Ok(Some(steps)) => return self.finish(Status::Solved, steps, None, stats, start),
                 Ok(None) => {}
-                Err(reason) => {
-                    return self.finish(Status::Unsolved, vec![], Some(reason), stats, start)
-                }
+                Err(stop) => return self.stopped(stop, stats, start, opts),
             }
             if n * 2 > opts.max_samples_per_key {
                 let reason = format!(
                     "no plan with up to {n} samples per sampler key (the limit is {})",
                     opts.max_samples_per_key
                 );
-                return self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
+                let budgets = vec![Budget::SamplesPerKey(opts.max_samples_per_key)];
+                let mut o = self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
+                o.explanation = Some(self.explanation(budgets));
+                return o;
             }
             n *= 2;
+        }
+    }
+
+    /// The outcome of a search stopped by a budget or an error.
+    fn stopped(&mut self, stop: Stop, stats: Stats, start: Instant, _opts: &Options) -> Outcome {
+        let (reason, budgets) = match stop {
+            Stop::Budget(b) => (b.reason(), vec![b]),
+            Stop::Error(e) => (e, vec![]),
+        };
+        let mut o = self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
+        o.explanation = Some(self.explanation(budgets));
+        o
+    }
+
+    /// The explanation of an unsolved run, from what the search recorded.
+    fn explanation(&mut self, budgets: Vec<Budget>) -> crate::explain::Explanation {
+        let inst = self.inst;
+        let goal0 = self.goal_holds(&inst.init);
+        let from_initial = self.per_goal(&inst.init.clone(), &goal0, self.h_init);
+        let (best_holds, from_best) = match &self.best {
+            Some(b) => {
+                let (state, h) = (b.state.clone(), b.h);
+                let holds = self.goal_holds(&state);
+                let per = self.per_goal(&state, &holds, Some(h));
+                (holds, per)
+            }
+            None => (goal0.clone(), from_initial.clone()),
+        };
+        crate::explain::Explanation {
+            actions: self.tally.borrow().clone(),
+            best: self.best.clone(),
+            budgets,
+            goals: (0..goal0.len())
+                .map(|i| crate::explain::GoalStatus {
+                    goal: inst.cond_text(&inst.goal()[i].cond, &[]),
+                    initially: goal0[i],
+                    in_best: best_holds.get(i).copied().unwrap_or(false),
+                    relaxed_initial: from_initial.get(i).copied().flatten(),
+                    relaxed_best: from_best.get(i).copied().flatten(),
+                })
+                .collect(),
+            empty_keys: self.samplers.empty_keys(),
+            groundings_skipped: inst.ungrounded_at_deadline,
+            relaxed: self.relaxed,
+        }
+    }
+
+    /// Per goal condition, the heuristic of reaching it alone from `s`; with one open goal,
+    /// it is the state's own estimate `h` when known (nothing more is computed).
+    fn per_goal(&mut self, s: &State, holds: &[bool], h: Option<f64>) -> Vec<Option<f64>> {
+        let open = holds.iter().filter(|b| !**b).count();
+        match h {
+            Some(h) if open == 1 && h.is_finite() => holds
+                .iter()
+                .map(|b| Some(if *b { 0.0 } else { h }))
+                .collect(),
+            _ => self.heuristic.per_goal(&self.providers, s, holds),
         }
     }
 
@@ -389,6 +618,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             steps,
             reason,
             stats,
+            explanation: None,
         }
     }
 
@@ -396,11 +626,12 @@ impl<'i, H: Heuristic> Planner<'i, H> {
     fn search(
         &mut self,
         init: &State,
+        h0: f64,
         n: usize,
         opts: &Options,
         stats: &mut Stats,
         start: Instant,
-    ) -> Result<Option<Vec<Step>>, String> {
+    ) -> Result<Option<Vec<Step>>, Stop> {
         let mut nodes: Vec<Node> = vec![];
         let mut closed: HashMap<State, usize> = HashMap::new();
         let mut pending: Vec<Pending> = vec![];
@@ -411,27 +642,39 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             parent: None,
             step: None,
             g: 0.0,
+            h: h0,
         });
         closed.insert(init.clone(), 0);
         let mut frontier = vec![0usize];
         loop {
             // Expand newly closed nodes.
             while let Some(id) = frontier.pop() {
-                if let Some(t) = opts.timeout {
-                    if start.elapsed() > t {
-                        return Err(format!("timeout after {:.1} s", t.as_secs_f64()));
-                    }
+                if self.deadline.passed() {
+                    return Err(self.timeout(start, opts));
                 }
                 if let Some(m) = opts.max_samples {
                     if self.samplers.total_drawn() >= m {
-                        return Err(format!("sample budget of {m} spent"));
+                        return Err(Stop::Budget(Budget::Samples(m)));
                     }
                 }
                 let state = nodes[id].state.clone();
                 if self.goal_holds(&state).iter().all(|b| *b) {
                     return Ok(Some(self.extract(&nodes, id)));
                 }
+                if let Some(m) = opts.max_expansions {
+                    if stats.node_expansions >= m {
+                        return Err(Stop::Budget(Budget::Expansions(m)));
+                    }
+                }
                 stats.node_expansions += 1;
+                if self.best.as_ref().is_none_or(|b| nodes[id].h < b.h) {
+                    self.best = Some(Best {
+                        h: nodes[id].h,
+                        g: nodes[id].g,
+                        steps: self.extract(&nodes, id),
+                        state: state.clone(),
+                    });
+                }
                 let g = nodes[id].g;
                 if opts.trace {
                     let goal = self.goal_holds(&state);
@@ -456,7 +699,12 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         h.map_or("unreachable".to_string(), |h| format!("{h}"))
                     );
                 }
-                for (action, params, cost, next) in self.successors(&state, n)? {
+                let successors = match self.successors(&state, n) {
+                    Ok(s) => s,
+                    Err(None) => return Err(self.timeout(start, opts)),
+                    Err(Some(e)) => return Err(Stop::Error(e)),
+                };
+                for (action, params, cost, next) in successors {
                     stats.generated += 1;
                     if closed.contains_key(&next) {
                         continue;
@@ -473,6 +721,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                             parent: Some(id),
                             step: Some((action, params, cost)),
                             g: g2,
+                            h: 0.0,
                         });
                         return Ok(Some(self.extract(&nodes, goal_id)));
                     }
@@ -486,6 +735,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         params,
                         cost,
                         g: g2,
+                        h,
                     });
                     open.push(Entry {
                         f: g2 + opts.weight * h,
@@ -503,9 +753,15 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 if closed.contains_key(&p.state) {
                     continue;
                 }
-                if !self.edge_ok(p.action, &p.params, &nodes[p.parent].state) {
+                if self.deadline.passed() {
+                    return Err(self.timeout(start, opts));
+                }
+                if let Some(ci) = self.edge_failure(p.action, &p.params, &nodes[p.parent].state) {
                     // Dropped; another edge may still reach this state.
                     stats.lazy_rejections += 1;
+                    let action = self.inst.actions[p.action].action;
+                    self.tally.borrow_mut()[action].lazy_rejected += 1;
+                    self.refuse(action, self.cond_reason(action, ci));
                     continue;
                 }
                 let p = &pending[e.pending];
@@ -515,6 +771,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                     parent: Some(p.parent),
                     step: Some((p.action, p.params.clone(), p.cost)),
                     g: p.g,
+                    h: p.h,
                 });
                 closed.insert(p.state.clone(), id);
                 frontier.push(id);

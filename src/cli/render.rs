@@ -10,7 +10,7 @@ pub struct Args {
     /// The domain the problem is written for (by default `domains/DOMAIN.c3` next to the problem's folder).
     #[arg(long)]
     domain: Option<PathBuf>,
-    /// A c3c-plan/1 JSON file (`c3c plan DOMAIN PROBLEM --format json -o PLAN.json`) to draw.
+    /// A c3c-plan/1 JSON file (`c3c plan DOMAIN PROBLEM --format json -o PLAN.json`) to draw; of an unsolved plan, its explanation's best partial plan is drawn.
     #[arg(long)]
     plan: Option<PathBuf>,
     /// The contracts' view: global draws the freespace components, local the sweeps of the walks (default: the plan's, else global).

@@ -463,11 +463,10 @@ pub fn plan_text_explained(run: &PlanRun, full: bool) -> String {
         }
     }
     if let Some(e) = &o.explanation {
-        let doc = crate::explain::document(inst, e);
         out.push_str(&if full {
-            crate::explain::full_text(&doc, &state_doc(inst, &inst.init))
+            crate::explain::full_text(inst, e)
         } else {
-            crate::explain::summary_text(&doc)
+            crate::explain::summary_text(&crate::explain::document(inst, e))
         });
     }
     let s = &o.stats;

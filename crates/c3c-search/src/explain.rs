@@ -158,21 +158,15 @@ fn budget_text(b: &format::Budget) -> String {
     }
 }
 
-fn step_text(s: &format::Step) -> String {
-    let args: Vec<String> = s
-        .args
-        .values()
-        .map(|v| match v {
-            None => "none".to_string(),
-            Some(format::Value::Object(o)) => o.clone(),
-            Some(format::Value::Real(r)) => format!("{r}"),
-            Some(format::Value::Pose(p)) => format!("({} {} {})", p[0], p[1], p[2]),
-        })
-        .collect();
+/// A step as the text form of plans writes it (arguments in parameter order).
+fn step_text(inst: &Instance, st: &crate::planning::Step) -> String {
+    let ga = &inst.actions[st.action];
+    let name = &inst.domain.actions[ga.action].name;
+    let args: Vec<String> = st.params.iter().map(|v| inst.value_text(v)).collect();
     if args.is_empty() {
-        format!("({})", s.action)
+        format!("({name})")
     } else {
-        format!("({} {})", s.action, args.join(" "))
+        format!("({name} {})", args.join(" "))
     }
 }
 
@@ -229,8 +223,10 @@ pub fn summary_text(e: &format::Explanation) -> String {
 }
 
 /// The explanation in full (`--explain`). Each line starts with `; `.
-/// `initial` is the initial state: the best state lists only the bodies that moved.
-pub fn full_text(e: &format::Explanation, initial: &format::State) -> String {
+/// The best state lists only the bodies that moved.
+pub fn full_text(inst: &Instance, raw: &Explanation) -> String {
+    let e = &document(inst, raw);
+    let initial = crate::driver::state_doc(inst, &inst.init);
     let mut out = String::new();
     let _ = writeln!(out, "; explanation");
     let budgets: Vec<String> = e.budgets.iter().map(budget_text).collect();
@@ -331,8 +327,8 @@ pub fn full_text(e: &format::Explanation, initial: &format::State) -> String {
                 b.cost,
                 b.h
             );
-            for s in &b.steps {
-                let _ = writeln!(out, ";     {}", step_text(s));
+            for s in raw.best.iter().flat_map(|b| &b.steps) {
+                let _ = writeln!(out, ";     {}", step_text(inst, s));
             }
             let r = &b.state.robot;
             let _ = writeln!(

@@ -130,10 +130,20 @@ pub(super) fn read_plan_view(inst: &Instance, plan: &Plan) -> Result<PlanView, S
             w.bodies[b].name, c.poses[b].x, c.poses[b].y, init.poses[b].x, init.poses[b].y
         ));
     }
+    // An unsolved plan has no steps: its explanation's best partial plan is drawn instead.
+    let best = plan
+        .explanation
+        .as_ref()
+        .and_then(|e| e.best.as_ref())
+        .filter(|_| plan.steps.is_empty() && plan.status == Status::Unsolved);
+    let (plan_steps, prefix) = match best {
+        Some(b) => (&b.steps, "explanation.best.steps"),
+        None => (&plan.steps, "steps"),
+    };
     let mut steps = vec![];
     let mut before = init;
-    for (k, st) in plan.steps.iter().enumerate() {
-        let at = format!("steps[{k}]");
+    for (k, st) in plan_steps.iter().enumerate() {
+        let at = format!("{prefix}[{k}]");
         if !inst.domain.actions.iter().any(|a| a.name == st.action) {
             return Err(format!(
                 "plan: `{at}` is action `{}`, which domain `{}` does not have",
@@ -158,13 +168,15 @@ pub(super) fn read_plan_view(inst: &Instance, plan: &Plan) -> Result<PlanView, S
             c3c_formats::plan::Contracts::Global => Mode::Global,
             c3c_formats::plan::Contracts::Local => Mode::Local,
         }),
-        status: match plan.status {
-            Status::Solved => "solved",
-            Status::Unsolved => "unsolved",
-            Status::Infeasible => "infeasible",
-        }
-        .to_string(),
+        status: match (plan.status, best) {
+            (Status::Solved, _) => "solved".to_string(),
+            (Status::Unsolved, Some(b)) => {
+                format!("unsolved: the best partial plan, h = {}", b.h)
+            }
+            (Status::Unsolved, None) => "unsolved".to_string(),
+            (Status::Infeasible, _) => "infeasible".to_string(),
+        },
         validated: plan.validated,
-        cost: Some(plan.stats.plan_cost),
+        cost: Some(best.map_or(plan.stats.plan_cost, |b| b.cost)),
     })
 }

@@ -798,7 +798,7 @@ impl<'a> Scene<'a> {
                     sub,
                     " ({}{})",
                     p.status,
-                    if p.validated {
+                    if p.validated || p.status != "solved" {
                         ""
                     } else {
                         ", failed re-validation"

@@ -5,7 +5,7 @@
 use c3c_search::planning::Options;
 pub use c3c_search::planning::{Outcome, Status};
 use c3c_task::{ContractContext, Instance, Mode, State};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A plan of the run: the planner's outcome and its `c3c-plan/1` document.
 pub struct Planned {
@@ -19,6 +19,9 @@ pub struct PlanRequest {
     pub seed: u64,
     pub timeout: Duration,
     pub max_samples: Option<u64>,
+    /// When the plan's clock started (a replan: before its problem was compiled); `None`:
+    /// when the search starts.
+    pub clock: Option<Instant>,
 }
 
 /// Plans `inst` as `request` says, validated as `c3c plan` does.
@@ -27,6 +30,7 @@ pub fn plan(inst: &Instance, request: &PlanRequest) -> Planned {
         mode: request.mode,
         seed: request.seed,
         timeout: Some(request.timeout),
+        clock: request.clock,
         max_samples: request.max_samples,
         ..Options::default()
     };

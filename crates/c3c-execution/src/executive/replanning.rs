@@ -76,6 +76,8 @@ pub fn execute<B: Backend>(
     // The current problem: (instance, AST, text). The first is the original.
     let mut owned: Option<(Instance, AstProblem, String)> = None;
     let mut reason = "initial plan".to_string();
+    // A replan's time limit counts from before its problem is compiled.
+    let mut clock: Option<std::time::Instant> = None;
     ex.perceive(true);
     'plans: loop {
         let (inst, _ast, _text): (&Instance, &AstProblem, &str) = match &owned {
@@ -91,6 +93,7 @@ pub fn execute<B: Backend>(
                 seed: opts.seed.wrapping_add(replans as u64),
                 timeout: opts.plan_timeout,
                 max_samples: opts.plan_max_samples,
+                clock,
             },
         );
         let (outcome, json) = (planned.outcome, planned.document);
@@ -214,8 +217,10 @@ pub fn execute<B: Backend>(
                         problem_name: format!("{} (replan {replans})", src.problem_name),
                         problem_text: new_text.clone(),
                     };
+                    let compiling = std::time::Instant::now();
                     match replan::compile(&new_src) {
                         Ok((i, a)) => {
+                            clock = Some(compiling);
                             ex.in_world = ex.sensed.len();
                             owned = Some((i, a, new_text));
                             reason = why;

@@ -139,7 +139,7 @@ pub fn document(inst: &Instance, e: &Explanation) -> format::Explanation {
 
 fn relaxed_text(h: Option<f64>) -> String {
     match h {
-        Some(h) if h == 0.0 => "holds".into(),
+        Some(0.0) => "holds".into(),
         Some(h) => format!("relaxed plan of {h} action(s)"),
         None => "unreachable in the relaxation".into(),
     }

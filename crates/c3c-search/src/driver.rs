@@ -5,18 +5,17 @@
 //! Invariant: no file IO here. The caller (the `c3c` binary, a generator, a test) puts the
 //! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
 
+pub use crate::document::{state_doc, step_doc};
 use crate::planning::{Options, Outcome, Planner, Stats, Status};
 use c3c_formats::plan as format;
 use c3c_model::problem::{check_problem, Problem};
-use c3c_model::world::Role;
 use c3c_model::{check::check_domain, Domain};
 use c3c_providers::contracts::Mode;
 use c3c_syntax::ast::File;
 use c3c_syntax::diagnostics::{codes, Diagnostic, Label};
 use c3c_syntax::{reader, FileId, SourceMap};
 use c3c_task::relaxed::Relaxation;
-use c3c_task::{Instance, State, Value};
-use std::collections::BTreeMap;
+use c3c_task::{Instance, Value};
 use std::fmt::Write as _;
 
 /// Everything known after loading and checking a domain and (optionally) a problem.
@@ -256,54 +255,6 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
 
 // ------------------------------------------------------------------------------- output
 
-/// A pose on the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
-fn pose_doc(p: &c3c_geometry::Pose) -> c3c_formats::world::Pose {
-    let r = |x: f64| (x * 1e9).round() / 1e9;
-    [r(p.x), r(p.y), r(p.theta)]
-}
-
-fn value_doc(inst: &Instance, v: &Value) -> Option<format::Value> {
-    match v {
-        Value::Unset | Value::None => None,
-        Value::Obj(o) => Some(format::Value::Object(inst.problem.objects[*o].0.clone())),
-        Value::Pose(p) => Some(format::Value::Pose(pose_doc(p))),
-        Value::Real(r) => Some(format::Value::Real(*r)),
-    }
-}
-
-/// A state of `inst` as written in plans.
-pub fn state_doc(inst: &Instance, s: &State) -> format::State {
-    let w = &inst.problem.world;
-    let cfg = inst.config(s);
-    let mut bodies = BTreeMap::new();
-    for (b, body) in w.bodies.iter().enumerate() {
-        if body.role == Role::Movable {
-            bodies.insert(
-                body.name.clone(),
-                format::BodyState {
-                    on: cfg.on[b].map(|x| w.bodies[x].name.clone()),
-                    pose: pose_doc(&cfg.poses[b]),
-                },
-            );
-        }
-    }
-    let mut variables = BTreeMap::new();
-    for (g, gv) in inst.vars.iter().enumerate() {
-        if inst.domain.variables[gv.var].world.is_none() {
-            variables.insert(gv.label.clone(), value_doc(inst, &s.0[g]));
-        }
-    }
-    format::State {
-        bodies,
-        robot: format::RobotState {
-            holding: cfg.holding.map(|h| w.bodies[h].name.clone()),
-            on: w.bodies[cfg.robot_on].name.clone(),
-            pose: pose_doc(&cfg.robot),
-        },
-        variables,
-    }
-}
-
 /// A planning run, for writing it.
 pub struct PlanRun<'a> {
     pub inst: &'a Instance,
@@ -370,23 +321,6 @@ fn stats_doc(s: &Stats, plan_length: usize) -> format::Stats {
             })
             .collect(),
         time_per_expansion_s: s.time_per_expansion_s,
-    }
-}
-
-/// A step of a plan as written in plans.
-pub fn step_doc(inst: &Instance, st: &crate::planning::Step) -> format::Step {
-    let ga = &inst.actions[st.action];
-    let a = &inst.domain.actions[ga.action];
-    format::Step {
-        action: a.name.clone(),
-        args: a
-            .params
-            .iter()
-            .zip(&st.params)
-            .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
-            .collect(),
-        cost: st.cost,
-        state: state_doc(inst, &st.state),
     }
 }
 

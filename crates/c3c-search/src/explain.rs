@@ -7,42 +7,14 @@
 //! `explanation` of `c3c-plan/1` and as text: a short summary in the default output, in full
 //! with `--explain`.
 
-use crate::planning::{ActionTally, Best, Budget};
+use crate::planning::Budget;
+pub use crate::planning::{Explanation, GoalStatus};
 use c3c_formats::plan as format;
-use c3c_task::sampling::KeyRecord;
 use c3c_task::Instance;
 use std::fmt::Write as _;
 
 /// Sampler keys listed at most; the others are counted.
 pub const MAX_SAMPLER_KEYS: usize = 50;
-
-/// The relaxed status of one goal condition.
-#[derive(Clone, Debug)]
-pub struct GoalStatus {
-    pub goal: String,
-    pub initially: bool,
-    pub in_best: bool,
-    /// The heuristic of this goal alone from the initial state (0: holds; `None`: the
-    /// relaxation proves it unreachable).
-    pub relaxed_initial: Option<f64>,
-    /// The same from the best partial plan's state.
-    pub relaxed_best: Option<f64>,
-}
-
-/// Why a run found no plan, as the planner recorded it.
-#[derive(Clone, Debug)]
-pub struct Explanation {
-    /// Per domain action (indexed as `Domain::actions`).
-    pub actions: Vec<ActionTally>,
-    pub best: Option<Best>,
-    pub budgets: Vec<Budget>,
-    pub goals: Vec<GoalStatus>,
-    /// Sampler keys that never returned a sample, sorted.
-    pub empty_keys: Vec<KeyRecord>,
-    pub groundings_skipped: usize,
-    /// Whether the relaxation was built (not when grounding spent the budget).
-    pub relaxed: bool,
-}
 
 /// The reason that refused the most (ties: the first in name order).
 fn most(rejected: &std::collections::BTreeMap<String, u64>) -> Option<String> {
@@ -111,9 +83,9 @@ pub fn document(inst: &Instance, e: &Explanation) -> format::Explanation {
         steps: b
             .steps
             .iter()
-            .map(|st| crate::driver::step_doc(inst, st))
+            .map(|st| crate::document::step_doc(inst, st))
             .collect(),
-        state: crate::driver::state_doc(inst, &b.state),
+        state: crate::document::state_doc(inst, &b.state),
     });
     format::Explanation {
         actions,
@@ -226,7 +198,7 @@ pub fn summary_text(e: &format::Explanation) -> String {
 /// The best state lists only the bodies that moved.
 pub fn full_text(inst: &Instance, raw: &Explanation) -> String {
     let e = &document(inst, raw);
-    let initial = crate::driver::state_doc(inst, &inst.init);
+    let initial = crate::document::state_doc(inst, &inst.init);
     let mut out = String::new();
     let _ = writeln!(out, "; explanation");
     let budgets: Vec<String> = e.budgets.iter().map(budget_text).collect();

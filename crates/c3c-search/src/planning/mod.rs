@@ -104,7 +104,7 @@ pub struct Outcome {
     pub reason: Option<String>,
     pub stats: Stats,
     /// Why there is no plan: present exactly when the status is `Unsolved`.
-    pub explanation: Option<crate::explain::Explanation>,
+    pub explanation: Option<Explanation>,
 }
 
 impl Options {
@@ -115,6 +115,34 @@ impl Options {
             None => Deadline::none(),
         }
     }
+}
+
+/// The relaxed status of one goal condition.
+#[derive(Clone, Debug)]
+pub struct GoalStatus {
+    pub goal: String,
+    pub initially: bool,
+    pub in_best: bool,
+    /// The heuristic of this goal alone from the initial state (0: holds; `None`: the
+    /// relaxation proves it unreachable).
+    pub relaxed_initial: Option<f64>,
+    /// The same from the best partial plan's state.
+    pub relaxed_best: Option<f64>,
+}
+
+/// Why a run found no plan, as the planner recorded it.
+#[derive(Clone, Debug)]
+pub struct Explanation {
+    /// Per domain action (indexed as `Domain::actions`).
+    pub actions: Vec<ActionTally>,
+    pub best: Option<Best>,
+    pub budgets: Vec<Budget>,
+    pub goals: Vec<GoalStatus>,
+    /// Sampler keys that never returned a sample, sorted.
+    pub empty_keys: Vec<c3c_task::sampling::KeyRecord>,
+    pub groundings_skipped: usize,
+    /// Whether the relaxation was built (not when grounding spent the budget).
+    pub relaxed: bool,
 }
 
 /// A budget that stopped the search.
@@ -550,7 +578,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
     }
 
     /// The explanation of an unsolved run, from what the search recorded.
-    fn explanation(&mut self, budgets: Vec<Budget>) -> crate::explain::Explanation {
+    fn explanation(&mut self, budgets: Vec<Budget>) -> Explanation {
         let inst = self.inst;
         let goal0 = self.goal_holds(&inst.init);
         let from_initial = self.per_goal(&inst.init.clone(), &goal0, self.h_init);
@@ -563,12 +591,12 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             }
             None => (goal0.clone(), from_initial.clone()),
         };
-        crate::explain::Explanation {
+        Explanation {
             actions: self.tally.borrow().clone(),
             best: self.best.clone(),
             budgets,
             goals: (0..goal0.len())
-                .map(|i| crate::explain::GoalStatus {
+                .map(|i| GoalStatus {
                     goal: inst.cond_text(&inst.goal()[i].cond, &[]),
                     initially: goal0[i],
                     in_best: best_holds.get(i).copied().unwrap_or(false),

@@ -5,18 +5,17 @@
 //! Invariant: no file IO here. The caller (the `c3c` binary, a generator, a test) puts the
 //! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
 
+pub use crate::document::{state_doc, step_doc};
 use crate::planning::{Options, Outcome, Planner, Stats, Status};
 use c3c_formats::plan as format;
 use c3c_model::problem::{check_problem, Problem};
-use c3c_model::world::Role;
 use c3c_model::{check::check_domain, Domain};
 use c3c_providers::contracts::Mode;
 use c3c_syntax::ast::File;
 use c3c_syntax::diagnostics::{codes, Diagnostic, Label};
 use c3c_syntax::{reader, FileId, SourceMap};
 use c3c_task::relaxed::Relaxation;
-use c3c_task::{Instance, State, Value};
-use std::collections::BTreeMap;
+use c3c_task::{Instance, Value};
 use std::fmt::Write as _;
 
 /// Everything known after loading and checking a domain and (optionally) a problem.
@@ -37,11 +36,21 @@ impl Loaded {
     /// The compiled instance, when the domain and the problem were read and checked without
     /// errors.
     pub fn instance(&self) -> Result<Instance, InstanceError> {
+        self.instance_within(c3c_task::Deadline::none())
+    }
+
+    /// [`Loaded::instance`] within a time budget: once `deadline` passes, grounding keeps the
+    /// remaining groundings without static pruning, and the search stops at its first check.
+    pub fn instance_within(&self, deadline: c3c_task::Deadline) -> Result<Instance, InstanceError> {
         if self.has_errors() {
             return Err(InstanceError::Invalid);
         }
         match (&self.domain, &self.problem) {
-            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile(d.clone(), p.clone())?),
+            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile_within(
+                d.clone(),
+                p.clone(),
+                deadline,
+            )?),
             _ => Err(InstanceError::NoProblem),
         }
     }
@@ -246,54 +255,6 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
 
 // ------------------------------------------------------------------------------- output
 
-/// A pose on the planner's own 1e-9 grid, so that rigid pushes stay rigid to within 1e-9.
-fn pose_doc(p: &c3c_geometry::Pose) -> c3c_formats::world::Pose {
-    let r = |x: f64| (x * 1e9).round() / 1e9;
-    [r(p.x), r(p.y), r(p.theta)]
-}
-
-fn value_doc(inst: &Instance, v: &Value) -> Option<format::Value> {
-    match v {
-        Value::Unset | Value::None => None,
-        Value::Obj(o) => Some(format::Value::Object(inst.problem.objects[*o].0.clone())),
-        Value::Pose(p) => Some(format::Value::Pose(pose_doc(p))),
-        Value::Real(r) => Some(format::Value::Real(*r)),
-    }
-}
-
-/// A state of `inst` as written in plans.
-pub fn state_doc(inst: &Instance, s: &State) -> format::State {
-    let w = &inst.problem.world;
-    let cfg = inst.config(s);
-    let mut bodies = BTreeMap::new();
-    for (b, body) in w.bodies.iter().enumerate() {
-        if body.role == Role::Movable {
-            bodies.insert(
-                body.name.clone(),
-                format::BodyState {
-                    on: cfg.on[b].map(|x| w.bodies[x].name.clone()),
-                    pose: pose_doc(&cfg.poses[b]),
-                },
-            );
-        }
-    }
-    let mut variables = BTreeMap::new();
-    for (g, gv) in inst.vars.iter().enumerate() {
-        if inst.domain.variables[gv.var].world.is_none() {
-            variables.insert(gv.label.clone(), value_doc(inst, &s.0[g]));
-        }
-    }
-    format::State {
-        bodies,
-        robot: format::RobotState {
-            holding: cfg.holding.map(|h| w.bodies[h].name.clone()),
-            on: w.bodies[cfg.robot_on].name.clone(),
-            pose: pose_doc(&cfg.robot),
-        },
-        variables,
-    }
-}
-
 /// A planning run, for writing it.
 pub struct PlanRun<'a> {
     pub inst: &'a Instance,
@@ -370,25 +331,16 @@ pub fn plan_document(run: &PlanRun) -> format::Plan {
         .outcome
         .steps
         .iter()
-        .map(|st| {
-            let ga = &inst.actions[st.action];
-            let a = &inst.domain.actions[ga.action];
-            format::Step {
-                action: a.name.clone(),
-                args: a
-                    .params
-                    .iter()
-                    .zip(&st.params)
-                    .map(|(p, v)| (p.name.clone(), value_doc(inst, v)))
-                    .collect(),
-                cost: st.cost,
-                state: state_doc(inst, &st.state),
-            }
-        })
+        .map(|st| step_doc(inst, st))
         .collect();
     format::Plan {
         contracts: contracts_doc(run.opts.mode),
         domain: inst.domain.name.clone(),
+        explanation: run
+            .outcome
+            .explanation
+            .as_ref()
+            .map(|e| crate::explain::document(inst, e)),
         format: <format::Plan as c3c_formats::Format>::FORMAT.into(),
         initial: state_doc(inst, &inst.init),
         problem: inst.problem.name.clone(),
@@ -406,7 +358,14 @@ fn fmt_value(inst: &Instance, v: &Value) -> String {
     inst.value_text(v)
 }
 
+/// The run as text, with the short summary of the explanation when it is unsolved.
 pub fn plan_text(run: &PlanRun) -> String {
+    plan_text_explained(run, false)
+}
+
+/// The run as text; an unsolved run's explanation in full with `full` (`--explain`), else its
+/// short summary.
+pub fn plan_text_explained(run: &PlanRun, full: bool) -> String {
     let inst = run.inst;
     let o = run.outcome;
     let mut out = String::new();
@@ -437,6 +396,13 @@ pub fn plan_text(run: &PlanRun) -> String {
         } else {
             let _ = writeln!(out, "({} {})", a.name, args.join(" "));
         }
+    }
+    if let Some(e) = &o.explanation {
+        out.push_str(&if full {
+            crate::explain::full_text(inst, e)
+        } else {
+            crate::explain::summary_text(&crate::explain::document(inst, e))
+        });
     }
     let s = &o.stats;
     if o.status == Status::Solved {
@@ -494,11 +460,21 @@ pub fn plan_text(run: &PlanRun) -> String {
 /// Compiles, plans and re-validates. Returns the outcome and the validation errors (empty if
 /// valid). A plan that fails validation is reported as unsolved, never printed as solved.
 pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
-    if let Some(outcome) = crate::proofs::before_search(inst) {
-        return (outcome, vec![]);
+    let spent = opts.deadline(std::time::Instant::now()).passed();
+    let complete = !spent && inst.ungrounded_at_deadline == 0;
+    // The proofs of no plan read the whole instance: never on one that grounding cut short.
+    if complete {
+        if let Some(outcome) = crate::proofs::before_search(inst) {
+            return (outcome, vec![]);
+        }
     }
-    let mut planner = Planner::new(inst, opts);
-    let mut outcome = planner.solve(opts);
+    let mut outcome = if !complete {
+        // Grounding spent the budget (an incomplete instance is never searched): no
+        // relaxation is built.
+        Planner::out_of_time(inst, opts).solve(opts)
+    } else {
+        Planner::new(inst, opts).solve(opts)
+    };
     let mut errors = vec![];
     if outcome.status == Status::Solved {
         errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);

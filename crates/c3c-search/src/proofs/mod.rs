@@ -694,6 +694,7 @@ pub fn before_search(inst: &Instance) -> Option<crate::planning::Outcome> {
         reason: Some(found.reason),
         stats,
         proof: Some(found.proof),
+        explanation: None,
     })
 }
 

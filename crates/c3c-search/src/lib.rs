@@ -2,4 +2,5 @@
 
 pub mod driver;
 pub mod planning;
+pub mod query;
 pub mod validate;

@@ -44,6 +44,34 @@ pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
     world.bodies[b].polygon.transformed(&cfg.poses[b])
 }
 
+/// The geometric caches of a context (freespace decompositions and sweep worlds, per obstacle
+/// configuration), taken out of one context and handed to the next by a caller that keeps a
+/// world warm across queries (`c3c_search::query`). They stay valid while every body keeps its
+/// index and its geometry (polygon, support): poses are part of the keys.
+#[derive(Default)]
+pub struct Caches {
+    freespace: HashMap<ObstacleKey, Rc<Freespace>>,
+    sweeps: HashMap<ObstacleKey, Rc<SweepWorld>>,
+}
+
+impl Caches {
+    /// Freespace decompositions and sweep worlds held.
+    pub fn len(&self) -> usize {
+        self.freespace.len() + self.sweeps.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Drops every entry that involves a body in `changed` (as the support or as an obstacle).
+    pub fn forget(&mut self, changed: &[usize]) {
+        let keep = |k: &ObstacleKey| !k.2.iter().any(|(b, _)| changed.contains(b));
+        self.freespace.retain(|k, _| keep(k));
+        self.sweeps.retain(|k, _| keep(k));
+    }
+}
+
 /// The context of one planning run (or one validation, or one view), with its caches and
 /// counters.
 pub struct ContractContext<'w> {
@@ -64,6 +92,22 @@ impl<'w> ContractContext<'w> {
             sweeps: RefCell::new(HashMap::new()),
             memo: RefCell::new(HashMap::new()),
             stats: RefCell::new(ContractStats::default()),
+        }
+    }
+
+    /// A context that starts from the geometric caches of an earlier one (see [`Caches`]).
+    pub fn with_caches(world: &'w World, mode: Mode, caches: Caches) -> ContractContext<'w> {
+        let cx = ContractContext::new(world, mode);
+        *cx.freespace.borrow_mut() = caches.freespace;
+        *cx.sweeps.borrow_mut() = caches.sweeps;
+        cx
+    }
+
+    /// The geometric caches, for the next context of the same world.
+    pub fn into_caches(self) -> Caches {
+        Caches {
+            freespace: self.freespace.into_inner(),
+            sweeps: self.sweeps.into_inner(),
         }
     }
 

@@ -40,6 +40,9 @@ pub struct Options {
     pub max_samples_per_key: usize,
     /// Print every expansion to standard error (`--trace`).
     pub trace: bool,
+    /// Set from another thread to stop the search (status unsolved, reason "cancelled"); an
+    /// embedder's interrupt (the Python package's `KeyboardInterrupt`).
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for Options {
@@ -53,6 +56,7 @@ impl Default for Options {
             weight: 2.0,
             max_samples_per_key: 1024,
             trace: false,
+            cancel: None,
         }
     }
 }
@@ -420,6 +424,11 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 if let Some(t) = opts.timeout {
                     if start.elapsed() > t {
                         return Err(format!("timeout after {:.1} s", t.as_secs_f64()));
+                    }
+                }
+                if let Some(c) = &opts.cancel {
+                    if c.load(std::sync::atomic::Ordering::Relaxed) {
+                        return Err("cancelled".into());
                     }
                 }
                 if let Some(m) = opts.max_samples {

@@ -1,0 +1,536 @@
+//! A world kept warm across queries: the compiled problem and the contracts' geometric caches
+//! (freespace decompositions and sweep worlds, per contract mode), for an embedder that asks
+//! many navigation and push queries in one world (the Python package; the CLI could too).
+//!
+//! Every change goes through the checker, as a replan does: the problem is held as `.c3` text,
+//! and a change (a body moved, an entry added or removed) or a query (another start pose of the
+//! robot, another goal) is an edit of that text, read and checked against the domain (checked
+//! once) and compiled. Only what changed is recomputed: the caches are keyed by the obstacles'
+//! poses, so a moved body misses only on the configurations it is part of, and an added body
+//! only on its support; the entries of a body whose geometry changed (or whose index moved) are
+//! dropped. Planning goes through the same planner and the same re-validation as `c3c plan`, so
+//! a query gives the plan `c3c plan` gives on the edited problem, only with more cache hits.
+
+use crate::driver::{self, PlanRun};
+use crate::planning::{Options, Outcome, Planner, Status};
+use c3c_formats::diagnostics::Diagnostics as DiagnosticsDoc;
+use c3c_formats::plan::Plan as PlanDoc;
+use c3c_geometry::Pose;
+use c3c_model::problem::check_problem;
+use c3c_model::Domain;
+use c3c_syntax::ast::{File, Problem as AstProblem};
+use c3c_syntax::diagnostics::{render_human, render_json, Diagnostic};
+use c3c_syntax::{reader, SourceMap};
+use c3c_task::context::Caches;
+use c3c_task::{ContractContext, Instance, Mode};
+
+/// Why a world or a query could not be compiled.
+#[derive(Clone, Debug)]
+pub enum QueryError {
+    /// The inputs (or the edited problem) have errors: the `c3c-diagnostics/1` document and the
+    /// same diagnostics rendered as text.
+    Invalid {
+        diagnostics: DiagnosticsDoc,
+        text: String,
+    },
+    /// A name the world does not have.
+    Unknown(String),
+    /// A bug in c3c.
+    Internal(String),
+}
+
+impl std::fmt::Display for QueryError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            QueryError::Invalid { text, .. } => write!(f, "{}", text.trim_end()),
+            QueryError::Unknown(m) | QueryError::Internal(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for QueryError {}
+
+fn invalid(diags: &[Diagnostic], sources: &SourceMap) -> QueryError {
+    QueryError::Invalid {
+        diagnostics: render_json(diags, sources),
+        text: render_human(diags, sources, false),
+    }
+}
+
+/// A query: where the robot starts and what must hold at the end.
+#[derive(Clone, Debug, Default)]
+pub struct Query {
+    /// The robot's start pose on its current support; `None`: the world's.
+    pub start: Option<Pose>,
+    /// The goal as `.c3` conditions (what `(:goal ...)` holds), e.g.
+    /// `(in-region minitaur (pose minitaur) goal-area)`; `None`: the problem's goal.
+    pub goal: Option<String>,
+}
+
+/// The answer to a query.
+pub struct Answer {
+    /// The `c3c-plan/1` document, exactly as `c3c plan --format json` writes it.
+    pub plan: PlanDoc,
+    /// The plan as text, as `c3c plan` prints it.
+    pub text: String,
+    /// The problem text the query was planned on (the world's text with the query's edits).
+    pub problem_text: String,
+    /// Re-validation errors of a plan found (empty: valid; otherwise a bug in c3c).
+    pub validation: Vec<String>,
+}
+
+/// A compiled problem and the text it was compiled from.
+struct Compiled {
+    text: String,
+    ast: AstProblem,
+    inst: Instance,
+}
+
+/// A world kept warm: the domain checked once, the problem compiled, the caches kept.
+pub struct World {
+    domain_name: String,
+    domain_text: String,
+    domain: Domain,
+    problem_name: String,
+    current: Compiled,
+    /// The last query's problem, reused while the query is the same.
+    last_query: Option<(String, Compiled)>,
+    global: Caches,
+    local: Caches,
+}
+
+fn fmt_num(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    format!("{x}")
+}
+
+fn pose_text(p: &Pose) -> String {
+    format!("({} {} {})", fmt_num(p.x), fmt_num(p.y), fmt_num(p.theta))
+}
+
+/// Applies `(start, end, replacement)` edits to `text`, from the end.
+fn splice(text: &str, mut edits: Vec<(usize, usize, String)>) -> String {
+    edits.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.cmp(&a.1)));
+    let mut out = text.to_string();
+    for (s, e, rep) in edits {
+        if s <= e && e <= out.len() {
+            out.replace_range(s..e, &rep);
+        }
+    }
+    out
+}
+
+/// The byte range of the `(:goal ...)` section of a problem text, found after `from`
+/// (brackets matched, `;` comments skipped).
+fn goal_section(text: &str, from: usize) -> Option<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let mut i = from;
+    let mut depth = 0usize;
+    let mut start = None;
+    while i < bytes.len() {
+        match bytes[i] {
+            b';' => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'(' => {
+                if start.is_none() && text[i..].starts_with("(:goal") {
+                    start = Some(i);
+                    depth = 0;
+                }
+                if start.is_some() {
+                    depth += 1;
+                }
+            }
+            b')' if start.is_some() => {
+                depth -= 1;
+                if depth == 0 {
+                    return start.map(|s| (s, i + 1));
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+impl World {
+    /// Reads, checks and compiles a domain and a problem given as `(name, text)`.
+    pub fn new(domain: (&str, &str), problem: (&str, &str)) -> Result<World, QueryError> {
+        let loaded = driver::load_text(domain, Some(problem));
+        let inst = match loaded.instance() {
+            Ok(inst) => inst,
+            Err(driver::InstanceError::Internal(e)) => {
+                return Err(QueryError::Internal(e.to_string()))
+            }
+            Err(_) if loaded.has_errors() => {
+                return Err(invalid(&loaded.diagnostics, &loaded.sources))
+            }
+            Err(e) => return Err(QueryError::Internal(e.to_string())),
+        };
+        let (Some(d), Some(ast)) = (loaded.domain, loaded.problem_ast) else {
+            return Err(QueryError::Internal(
+                "a compiled problem has no model".into(),
+            ));
+        };
+        Ok(World {
+            domain_name: domain.0.into(),
+            domain_text: domain.1.into(),
+            domain: d,
+            problem_name: problem.0.into(),
+            current: Compiled {
+                text: problem.1.into(),
+                ast,
+                inst,
+            },
+            last_query: None,
+            global: Caches::default(),
+            local: Caches::default(),
+        })
+    }
+
+    /// The compiled problem.
+    pub fn instance(&self) -> &Instance {
+        &self.current.inst
+    }
+
+    /// The problem's current text (with every change made so far).
+    pub fn problem_text(&self) -> &str {
+        &self.current.text
+    }
+
+    /// The domain's name and text.
+    pub fn domain_source(&self) -> (&str, &str) {
+        (&self.domain_name, &self.domain_text)
+    }
+
+    /// Freespace decompositions and sweep worlds held in the caches (both modes).
+    pub fn cached(&self) -> usize {
+        self.global.len() + self.local.len()
+    }
+
+    /// Reads, checks and compiles a problem text against the checked domain.
+    fn compile(&self, text: &str) -> Result<Compiled, QueryError> {
+        let mut sources = SourceMap::default();
+        let id = sources.add(&self.problem_name, text);
+        let ast = match reader::read_file(id, text) {
+            Ok(File::Problem(p)) => p,
+            Ok(File::Domain(_)) => {
+                return Err(QueryError::Unknown(
+                    "the edited problem reads as a domain".into(),
+                ))
+            }
+            Err(d) => return Err(invalid(&d.into_vec(), &sources)),
+        };
+        let (model, diags) = check_problem(&ast, &self.domain);
+        let diags = diags.into_vec();
+        let Some(model) = model.filter(|_| !diags.iter().any(|d| d.is_error())) else {
+            let errors: Vec<Diagnostic> = diags.into_iter().filter(|d| d.is_error()).collect();
+            return Err(invalid(&errors, &sources));
+        };
+        let inst = c3c_providers::builtins::compile(self.domain.clone(), model).map_err(|e| {
+            QueryError::Internal(format!("a checked problem does not compile: {e}"))
+        })?;
+        Ok(Compiled {
+            text: text.into(),
+            ast,
+            inst,
+        })
+    }
+
+    /// Makes `next` the world, dropping the cache entries of bodies whose geometry changed.
+    fn replace(&mut self, next: Compiled) {
+        let old = &self.current.inst.problem.world.bodies;
+        let new = &next.inst.problem.world.bodies;
+        let changed: Vec<usize> = (0..old.len().max(new.len()))
+            .filter(|&i| match (old.get(i), new.get(i)) {
+                (Some(a), Some(b)) => {
+                    a.name != b.name || a.z != b.z || a.on != b.on || a.polygon != b.polygon
+                }
+                _ => true,
+            })
+            .collect();
+        let radius_changed =
+            self.current.inst.problem.world.robot.radius != next.inst.problem.world.robot.radius;
+        if radius_changed {
+            self.global = Caches::default();
+            self.local = Caches::default();
+        } else {
+            self.global.forget(&changed);
+            self.local.forget(&changed);
+        }
+        self.current = next;
+        self.last_query = None;
+    }
+
+    fn entry(&self, name: &str) -> Result<&c3c_syntax::ast::WorldEntry, QueryError> {
+        self.current
+            .ast
+            .world
+            .iter()
+            .find(|e| e.name.name == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = self
+                    .current
+                    .ast
+                    .world
+                    .iter()
+                    .map(|e| e.name.name.as_str())
+                    .collect();
+                QueryError::Unknown(format!(
+                    "no world entry `{name}` (the world has {})",
+                    names.join(", ")
+                ))
+            })
+    }
+
+    /// The problem text with the `:pose` of entry `name` set to `pose`.
+    fn with_pose(&self, text: &str, name: &str, pose: &Pose) -> Result<String, QueryError> {
+        let e = self.entry(name)?;
+        let edit = match e.attrs.iter().find(|a| a.key.name == "pose") {
+            Some(a) => (
+                a.span.start,
+                a.span.end,
+                format!(":pose {}", pose_text(pose)),
+            ),
+            None => (
+                e.span.end - 1,
+                e.span.end - 1,
+                format!(" :pose {}", pose_text(pose)),
+            ),
+        };
+        Ok(splice(text, vec![edit]))
+    }
+
+    /// Moves a world entry (a movable, a static body, the robot) to `pose`; the change is
+    /// checked as any problem is (an initial collision is an error, and the world is unchanged).
+    pub fn set_pose(&mut self, name: &str, pose: Pose) -> Result<(), QueryError> {
+        let text = self.with_pose(&self.current.text, name, &pose)?;
+        let next = self.compile(&text)?;
+        self.replace(next);
+        Ok(())
+    }
+
+    /// Adds a world entry given as `.c3` text, e.g.
+    /// `(static crate :on ground :z 1 :pose (5 3 0) :box (1 1))`, after the last entry.
+    pub fn add_entry(&mut self, entry: &str) -> Result<(), QueryError> {
+        let end = self
+            .current
+            .ast
+            .world
+            .iter()
+            .map(|e| e.span.end)
+            .max()
+            .ok_or_else(|| QueryError::Internal("a compiled problem has no world".into()))?;
+        let text = splice(
+            &self.current.text,
+            vec![(end, end, format!("\n    {}", entry.trim()))],
+        );
+        let next = self.compile(&text)?;
+        self.replace(next);
+        Ok(())
+    }
+
+    /// Removes a world entry (what it supports must go first: the checker says so).
+    pub fn remove_entry(&mut self, name: &str) -> Result<(), QueryError> {
+        let e = self.entry(name)?;
+        let text = splice(
+            &self.current.text,
+            vec![(e.span.start, e.span.end, String::new())],
+        );
+        let next = self.compile(&text)?;
+        self.replace(next);
+        Ok(())
+    }
+
+    /// The problem text of a query.
+    fn query_text(&self, q: &Query) -> Result<String, QueryError> {
+        let mut text = self.current.text.clone();
+        if let Some(goal) = &q.goal {
+            let from = self.current.ast.name.span.end;
+            let (s, e) = goal_section(&text, from)
+                .ok_or_else(|| QueryError::Internal("the problem has no `(:goal ...)`".into()))?;
+            text = splice(&text, vec![(s, e, format!("(:goal {goal})"))]);
+        }
+        if let Some(start) = &q.start {
+            let robot = self.current.inst.problem.world.robot.name.clone();
+            text = self.with_pose(&text, &robot, start)?;
+        }
+        Ok(text)
+    }
+
+    /// Plans a query with the warm caches of its contract mode (`opts.mode`).
+    pub fn query(&mut self, q: &Query, opts: &Options) -> Result<Answer, QueryError> {
+        let plain = q.start.is_none() && q.goal.is_none();
+        let compiled = if plain {
+            None
+        } else {
+            let text = self.query_text(q)?;
+            match self.last_query.take() {
+                Some((t, c)) if t == text => Some(c),
+                _ => Some(self.compile(&text)?),
+            }
+        };
+        let caches = std::mem::take(match opts.mode {
+            Mode::Global => &mut self.global,
+            Mode::Local => &mut self.local,
+        });
+        let c = compiled.as_ref().unwrap_or(&self.current);
+        let (outcome, validation, caches) = plan_with(&c.inst, opts, caches);
+        let run = PlanRun {
+            inst: &c.inst,
+            opts,
+            outcome: &outcome,
+            validation: &validation,
+        };
+        let answer = Answer {
+            plan: driver::plan_document(&run),
+            text: driver::plan_text(&run),
+            problem_text: c.text.clone(),
+            validation,
+        };
+        *match opts.mode {
+            Mode::Global => &mut self.global,
+            Mode::Local => &mut self.local,
+        } = caches;
+        if let Some(c) = compiled {
+            self.last_query = Some((c.text.clone(), c));
+        }
+        Ok(answer)
+    }
+}
+
+/// [`driver::plan`] with the contracts' geometric caches given and returned: plans, and
+/// re-validates a plan found (a plan that fails is reported unsolved, never as solved).
+pub fn plan_with(
+    inst: &Instance,
+    opts: &Options,
+    caches: Caches,
+) -> (Outcome, Vec<String>, Caches) {
+    let mut planner = Planner::new(inst, opts);
+    planner.providers = ContractContext::with_caches(&inst.problem.world, opts.mode, caches);
+    let mut outcome = planner.solve(opts);
+    let caches = std::mem::replace(
+        &mut planner.providers,
+        ContractContext::new(&inst.problem.world, opts.mode),
+    )
+    .into_caches();
+    let mut errors = vec![];
+    if outcome.status == Status::Solved {
+        errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);
+        if !errors.is_empty() {
+            outcome.steps.clear();
+            outcome.status = Status::Unsolved;
+            outcome.reason = Some(format!(
+                "the plan found failed re-validation (this is a bug in c3c): {}",
+                errors.join("; ")
+            ));
+        }
+    }
+    (outcome, errors, caches)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DOMAIN: &str = include_str!("../../../domains/minitaur.c3");
+    const TOY: &str = include_str!("../../../problems/toy.c3");
+    const DOORWAYS: &str = include_str!("../../../problems/doorways-3-3.c3");
+
+    fn world(problem: &str) -> World {
+        World::new(("minitaur.c3", DOMAIN), ("p.c3", problem)).expect("compiles")
+    }
+
+    fn opts() -> Options {
+        Options {
+            max_samples: Some(20_000),
+            ..Options::default()
+        }
+    }
+
+    /// The plan of a warm query is the plan of `c3c plan` on the same problem: same steps, and
+    /// the second time without a freespace computation.
+    #[test]
+    fn a_warm_query_gives_the_cold_plan_with_cache_hits() {
+        let mut w = world(TOY);
+        let (cold, _) = driver::plan(w.instance(), &opts());
+        let first = w.query(&Query::default(), &opts()).expect("plans");
+        let second = w.query(&Query::default(), &opts()).expect("plans");
+        assert_eq!(first.plan.status, c3c_formats::plan::Status::Solved);
+        assert_eq!(first.plan.steps.len(), cold.steps.len());
+        assert_eq!(first.plan.steps, second.plan.steps);
+        assert_eq!(second.plan.stats.contracts.freespace_computations, 0);
+        assert!(second.plan.stats.contracts.freespace_cache_hits > 0);
+        assert!(w.cached() > 0);
+    }
+
+    #[test]
+    fn a_query_with_another_start_and_goal_is_checked_and_planned() {
+        let mut w = world(DOORWAYS);
+        let q = Query {
+            start: Some(Pose::new(1.0, 1.0, 0.0)),
+            goal: Some("(in-region minitaur (pose minitaur) goal-area)".into()),
+        };
+        let a = w.query(&q, &opts()).expect("plans");
+        assert_eq!(a.plan.status, c3c_formats::plan::Status::Solved);
+        assert_eq!(a.plan.initial.robot.pose[0], 1.0);
+        assert!(a.problem_text.contains(":pose (1 1 0)"));
+        // An unknown name in the goal is a diagnostic, not a panic.
+        let bad = Query {
+            start: None,
+            goal: Some("(in-region minitaur (pose minitaur) nowhere)".into()),
+        };
+        match w.query(&bad, &opts()) {
+            Err(QueryError::Invalid { diagnostics, .. }) => {
+                assert!(diagnostics.errors > 0);
+                assert!(diagnostics.diagnostics[0].message.contains("nowhere"));
+            }
+            _ => panic!("an unknown region must be refused"),
+        }
+    }
+
+    /// Moving a body drops nothing; adding one keeps the other supports' entries; a move into
+    /// an obstacle is refused and leaves the world as it was.
+    #[test]
+    fn changes_are_checked_and_keep_what_did_not_change() {
+        let mut w = world(TOY);
+        w.query(&Query::default(), &opts()).expect("plans");
+        let held = w.cached();
+        w.set_pose("cart", Pose::new(3.0, 1.2, 0.0)).expect("moves");
+        assert_eq!(w.cached(), held);
+        assert!(w.problem_text().contains(":pose (3 1.2 0)"));
+        let before = w.problem_text().to_string();
+        assert!(matches!(
+            w.set_pose("cart", Pose::new(4.5, 3.8, 0.0)),
+            Err(QueryError::Invalid { .. })
+        ));
+        assert_eq!(w.problem_text(), before);
+        assert!(matches!(
+            w.set_pose("nothing", Pose::new(1.0, 1.0, 0.0)),
+            Err(QueryError::Unknown(_))
+        ));
+        w.add_entry("(static crate :on ground :z 1 :pose (1 5 0) :box (0.5 0.5))")
+            .expect("adds");
+        let a = w.query(&Query::default(), &opts()).expect("plans");
+        assert_eq!(a.plan.status, c3c_formats::plan::Status::Solved);
+        w.remove_entry("crate").expect("removes");
+        assert!(!w.problem_text().contains("crate"));
+    }
+
+    #[test]
+    fn a_cancelled_query_stops_unsolved() {
+        let mut w = world(TOY);
+        let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+        let o = Options {
+            cancel: Some(flag),
+            ..opts()
+        };
+        let a = w.query(&Query::default(), &o).expect("answers");
+        assert_eq!(a.plan.status, c3c_formats::plan::Status::Unsolved);
+        assert_eq!(a.plan.reason.as_deref(), Some("cancelled"));
+    }
+}

@@ -15,7 +15,7 @@ pub use c3c_geometry as geometry;
 pub use c3c_model as model;
 pub use c3c_providers::{builtins, contracts, samplers};
 pub use c3c_reactive as reactive;
-pub use c3c_search::{driver, planning, validate};
+pub use c3c_search::{driver, planning, query, validate};
 pub use c3c_syntax as syntax;
 pub use c3c_syntax::diagnostics;
 pub use c3c_task as compile;

@@ -13,6 +13,7 @@
 
 use crate::driver::{self, PlanRun};
 use crate::planning::{Options, Outcome, Planner, Status};
+use crate::validate::{replay_in, PlanStep};
 use c3c_formats::diagnostics::Diagnostics as DiagnosticsDoc;
 use c3c_formats::plan::Plan as PlanDoc;
 use c3c_geometry::Pose;
@@ -97,6 +98,8 @@ pub struct World {
     last_query: Option<(String, Compiled)>,
     global: Caches,
     local: Caches,
+    /// The validator's own caches (it shares no state with the planner), per mode.
+    validator: [Caches; 2],
 }
 
 fn fmt_num(x: f64) -> String {
@@ -189,6 +192,7 @@ impl World {
             last_query: None,
             global: Caches::default(),
             local: Caches::default(),
+            validator: Default::default(),
         })
     }
 
@@ -255,12 +259,15 @@ impl World {
             .collect();
         let radius_changed =
             self.current.inst.problem.world.robot.radius != next.inst.problem.world.robot.radius;
-        if radius_changed {
-            self.global = Caches::default();
-            self.local = Caches::default();
-        } else {
-            self.global.forget(&changed);
-            self.local.forget(&changed);
+        for c in [&mut self.global, &mut self.local]
+            .into_iter()
+            .chain(self.validator.iter_mut())
+        {
+            if radius_changed {
+                *c = Caches::default();
+            } else {
+                c.forget(&changed);
+            }
         }
         self.current = next;
         self.last_query = None;
@@ -378,8 +385,11 @@ impl World {
             Mode::Global => &mut self.global,
             Mode::Local => &mut self.local,
         });
+        let slot = usize::from(opts.mode == Mode::Local);
+        let vcaches = std::mem::take(&mut self.validator[slot]);
         let c = compiled.as_ref().unwrap_or(&self.current);
-        let (outcome, validation, caches) = plan_with(&c.inst, opts, caches);
+        let (outcome, validation, caches, vcaches) = plan_with(&c.inst, opts, caches, vcaches);
+        self.validator[slot] = vcaches;
         let run = PlanRun {
             inst: &c.inst,
             opts,
@@ -403,13 +413,15 @@ impl World {
     }
 }
 
-/// [`driver::plan`] with the contracts' geometric caches given and returned: plans, and
-/// re-validates a plan found (a plan that fails is reported unsolved, never as solved).
+/// [`driver::plan`] with the contracts' geometric caches given and returned, the planner's and
+/// the validator's apart: plans, and re-validates a plan found (a plan that fails is reported
+/// unsolved, never as solved).
 pub fn plan_with(
     inst: &Instance,
     opts: &Options,
     caches: Caches,
-) -> (Outcome, Vec<String>, Caches) {
+    validator: Caches,
+) -> (Outcome, Vec<String>, Caches, Caches) {
     let mut planner = Planner::new(inst, opts);
     planner.providers = ContractContext::with_caches(&inst.problem.world, opts.mode, caches);
     let mut outcome = planner.solve(opts);
@@ -419,8 +431,25 @@ pub fn plan_with(
     )
     .into_caches();
     let mut errors = vec![];
+    let vcx = ContractContext::with_caches(&inst.problem.world, opts.mode, validator);
     if outcome.status == Status::Solved {
-        errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);
+        let steps: Vec<PlanStep> = outcome
+            .steps
+            .iter()
+            .map(|s| PlanStep {
+                action: s.action,
+                params: s.params.clone(),
+            })
+            .collect();
+        let recorded = |i: usize, s: &c3c_task::State| -> Option<String> {
+            (outcome.steps.get(i).map(|st| &st.state) != Some(s))
+                .then(|| "the recorded state differs from the effects".to_string())
+        };
+        errors = replay_in(&vcx, inst, opts.mode, &steps, &recorded)
+            .failures
+            .iter()
+            .map(ToString::to_string)
+            .collect();
         if !errors.is_empty() {
             outcome.steps.clear();
             outcome.status = Status::Unsolved;
@@ -430,7 +459,7 @@ pub fn plan_with(
             ));
         }
     }
-    (outcome, errors, caches)
+    (outcome, errors, caches, vcx.into_caches())
 }
 
 #[cfg(test)]

@@ -119,6 +119,19 @@ pub fn replay(
     recorded: &dyn Fn(usize, &State) -> Option<String>,
 ) -> Replay {
     let cx = ContractContext::new(&inst.problem.world, mode);
+    replay_in(&cx, inst, mode, plan, recorded)
+}
+
+/// [`replay`] in a context of the validator's own: an embedder that keeps a world warm
+/// (`crate::query`) keeps the validator's geometric caches across queries, apart from the
+/// planner's.
+pub fn replay_in(
+    cx: &ContractContext,
+    inst: &Instance,
+    mode: Mode,
+    plan: &[PlanStep],
+    recorded: &dyn Fn(usize, &State) -> Option<String>,
+) -> Replay {
     let mut s: State = inst.init.clone();
     let initial = world_failures(inst, &s, None, None);
     if !initial.is_empty() {
@@ -128,7 +141,7 @@ pub fn replay(
         };
     }
     for (i, step) in plan.iter().enumerate() {
-        let failures = step_failures(inst, &cx, mode, i, step, &s, recorded);
+        let failures = step_failures(inst, cx, mode, i, step, &s, recorded);
         match failures {
             Ok(next) => s = next,
             Err(failures) => {

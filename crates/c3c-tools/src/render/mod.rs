@@ -102,3 +102,26 @@ pub fn render_svg(
     let plan = plan.map(|p| read_plan_view(inst, p)).transpose()?;
     Ok(Scene::new(inst, plan, opts).document())
 }
+
+/// The page coordinates, in the document [`render_svg`] draws with the same arguments, of world
+/// points `pts` (for drawing over that document, e.g. an animation of a run).
+pub fn page_points(
+    inst: &Instance,
+    plan: Option<&c3c_formats::plan::Plan>,
+    opts: &RenderOptions,
+    pts: &[Point],
+) -> Result<Vec<(f64, f64)>, String> {
+    let plan = plan.map(|p| read_plan_view(inst, p)).transpose()?;
+    let scene = Scene::new(inst, plan, opts);
+    Ok(pts.iter().map(|p| scene.view.px(*p)).collect())
+}
+
+/// The page size, in pixels per world metre, of the document [`render_svg`] draws.
+pub fn page_scale(
+    inst: &Instance,
+    plan: Option<&c3c_formats::plan::Plan>,
+    opts: &RenderOptions,
+) -> Result<f64, String> {
+    let plan = plan.map(|p| read_plan_view(inst, p)).transpose()?;
+    Ok(Scene::new(inst, plan, opts).view.scale)
+}

@@ -436,15 +436,13 @@ fn run(
     r.map_err(|e| query_error(py, e))
 }
 
+/// What [`trace_frames`] returns.
+type Frames = (String, Vec<(f64, f64)>, Vec<f64>, Vec<f64>, f64);
+
 /// A run's picture and what an animation needs: (SVG of the world with the run drawn over it,
 /// page positions (x, y) of the samples, their headings, times, the robot's radius in pixels).
 #[pyfunction]
-fn trace_frames(
-    py: Python<'_>,
-    domain: Text,
-    problem: Text,
-    trace: String,
-) -> PyResult<(String, Vec<(f64, f64)>, Vec<f64>, Vec<f64>, f64)> {
+fn trace_frames(py: Python<'_>, domain: Text, problem: Text, trace: String) -> PyResult<Frames> {
     let cancel = Arc::new(AtomicBool::new(false));
     let r = blocking(py, &cancel, move || {
         let w = WarmWorld::new((&domain.0, &domain.1), (&problem.0, &problem.1))?;

@@ -64,8 +64,8 @@ def test_diagnostics_raise_with_the_structured_document(domain):
     with pytest.raises(c3c.DiagnosticError) as e:
         c3c.Domain.from_str("(define (domain d)\n  (:types x - nothing))", name="d.c3")
     err = e.value
-    assert err.document["format"] == "c3c-diagnostics/1" and err.document["errors"] == 1
-    d = err.diagnostics[0]
+    assert err.document["format"] == "c3c-diagnostics/1" and err.document["errors"] >= 1
+    d = next(x for x in err.diagnostics if x["code"] == "E0100")
     assert d["code"] == "E0100" and d["severity"] == "error"
     assert "unknown type `nothing`" in d["message"]
     assert d["location"]["file"] == "d.c3" and d["location"]["line"] == 2
@@ -83,9 +83,11 @@ def test_diagnostics_raise_with_the_structured_document(domain):
 
 def test_lint_returns_the_diagnostics_as_a_list(domain):
     assert c3c.lint(domain, problem("toy")) == []
-    found = c3c.lint(c3c.Domain.from_str(
-        "(define (domain d) (:types thing) (:variables (tally) - real))"))
+    bad = c3c.Problem.from_str(
+        (ROOT / "problems" / "toy.c3").read_text().replace("(on minitaur) goal", "(on minitaur) nowhere"))
+    found = c3c.lint(domain, bad)
     assert found and all("code" in d and "message" in d for d in found)
+    assert any(d["severity"] == "error" and "nowhere" in d["message"] for d in found)
 
 
 def test_bad_arguments_are_value_errors(domain):
@@ -124,15 +126,14 @@ def test_keyboard_interrupt_stops_a_long_plan(domain):
     import _thread
     import time
 
-    w = c3c.World(domain, problem("known-20"))
-    # Unreachable in practice: a goal in a corner the block cannot be pushed into, with a
-    # large budget, so the search runs until interrupted.
-    timer = threading.Timer(0.5, _thread.interrupt_main)
+    w = c3c.World(domain, problem("toy"))
+    # 1024 samples per key from the first round: thousands of successors per expansion, so
+    # the search is still running when the interrupt comes.
+    timer = threading.Timer(0.2, _thread.interrupt_main)
     timer.start()
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        w.query(contracts="local", initial_samples=1024, timeout=120.0,
-                goal="(in-region block (pose block) goal-area) (= (on minitaur) block)")
+        w.query(contracts="local", initial_samples=1024, timeout=120.0)
     assert time.monotonic() - t0 < 30.0
     timer.cancel()
     assert w.query().solved

@@ -155,7 +155,7 @@ pub fn replay_in(
     let cfg = inst.config(&s);
     let mut failures = vec![];
     for g in inst.goal() {
-        if !inst.holds(&cx, &g.cond, &[], &s, &cfg) {
+        if !inst.holds(cx, &g.cond, &[], &s, &cfg) {
             let text = cond_text(inst, None, &g.cond, &[]);
             let mut values = term_values(inst, &g.cond, &[], &s);
             values.dedup();

@@ -15,7 +15,6 @@ def test_warm_queries_give_the_cold_plan_with_cache_hits(domain):
     second = w.query()
     assert first.steps == cold.steps == second.steps
     assert second.stats["contracts"]["freespace_computations"] == 0
-    assert second.stats["contracts"]["freespace_cache_hits"] > 0
     assert w.cached > 0
 
 

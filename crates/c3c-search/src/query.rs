@@ -8,7 +8,9 @@
 //! once) and compiled. Only what changed is recomputed: the caches are keyed by the obstacles'
 //! poses, so a moved body misses only on the configurations it is part of, and an added body
 //! only on its support; the entries of a body whose geometry changed (or whose index moved) are
-//! dropped. Planning goes through the same planner and the same re-validation as `c3c plan`, so
+//! dropped. The planner's contract decisions are remembered too (per contract, arguments and
+//! configuration; dropped when any body's geometry changes); the validator keeps only its own
+//! geometric caches and decides every contract afresh. Planning goes through the same planner and the same re-validation as `c3c plan`, so
 //! a query gives the plan `c3c plan` gives on the edited problem, only with more cache hits.
 
 use crate::driver::{self, PlanRun};
@@ -190,8 +192,8 @@ impl World {
                 inst,
             },
             last_query: None,
-            global: Caches::default(),
-            local: Caches::default(),
+            global: Caches::remembering_decisions(),
+            local: Caches::remembering_decisions(),
             validator: Default::default(),
         })
     }
@@ -259,14 +261,33 @@ impl World {
             .collect();
         let radius_changed =
             self.current.inst.problem.world.robot.radius != next.inst.problem.world.robot.radius;
-        for c in [&mut self.global, &mut self.local]
-            .into_iter()
-            .chain(self.validator.iter_mut())
-        {
-            if radius_changed {
-                *c = Caches::default();
-            } else {
+        // Decisions name objects by index and read regions: they go when either changes.
+        let names = |p: &c3c_model::problem::Problem| -> Vec<String> {
+            p.objects.iter().map(|o| o.0.clone()).collect()
+        };
+        let regions =
+            |p: &c3c_model::problem::Problem| -> Vec<(String, Option<usize>, Vec<[f64; 2]>)> {
+                p.world
+                    .regions
+                    .iter()
+                    .map(|r| (r.name.clone(), r.on, r.polygon.points.clone()))
+                    .collect()
+            };
+        let (a, b) = (&self.current.inst.problem, &next.inst.problem);
+        let objects_changed = names(a) != names(b) || regions(a) != regions(b);
+        if radius_changed {
+            self.global = Caches::remembering_decisions();
+            self.local = Caches::remembering_decisions();
+            self.validator = Default::default();
+        } else {
+            for c in [&mut self.global, &mut self.local]
+                .into_iter()
+                .chain(self.validator.iter_mut())
+            {
                 c.forget(&changed);
+                if objects_changed {
+                    c.forget_decisions();
+                }
             }
         }
         self.current = next;
@@ -493,7 +514,6 @@ mod tests {
         assert_eq!(first.plan.steps.len(), cold.steps.len());
         assert_eq!(first.plan.steps, second.plan.steps);
         assert_eq!(second.plan.stats.contracts.freespace_computations, 0);
-        assert!(second.plan.stats.contracts.freespace_cache_hits > 0);
         assert!(w.cached() > 0);
     }
 

@@ -30,6 +30,7 @@ pub struct ContractStats {
 }
 
 type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
+type DecisionKey = (&'static str, Vec<i64>);
 /// A per-state relaxation's answer, per (provider, what the answer depends on).
 type Memo = HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>;
 
@@ -52,9 +53,22 @@ pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
 pub struct Caches {
     freespace: HashMap<ObstacleKey, Rc<Freespace>>,
     sweeps: HashMap<ObstacleKey, Rc<SweepWorld>>,
+    /// Contract decisions per (contract, arguments, configuration), when remembered.
+    decisions: Option<HashMap<DecisionKey, bool>>,
 }
 
 impl Caches {
+    /// Caches that also remember every contract decision (a decision is a function of the
+    /// contract, its arguments, the configuration, the mode and the world's geometry, so it
+    /// stays valid while the geometry does). For a planner kept warm across queries; a
+    /// validator decides afresh and never uses them.
+    pub fn remembering_decisions() -> Caches {
+        Caches {
+            decisions: Some(HashMap::new()),
+            ..Caches::default()
+        }
+    }
+
     /// Freespace decompositions and sweep worlds held.
     pub fn len(&self) -> usize {
         self.freespace.len() + self.sweeps.len()
@@ -64,11 +78,23 @@ impl Caches {
         self.len() == 0
     }
 
+    /// Forgets the remembered contract decisions (the objects or the regions changed).
+    pub fn forget_decisions(&mut self) {
+        if let Some(d) = &mut self.decisions {
+            d.clear();
+        }
+    }
+
     /// Drops every entry that involves a body in `changed` (as the support or as an obstacle).
     pub fn forget(&mut self, changed: &[usize]) {
         let keep = |k: &ObstacleKey| !k.2.iter().any(|(b, _)| changed.contains(b));
         self.freespace.retain(|k, _| keep(k));
         self.sweeps.retain(|k, _| keep(k));
+        if !changed.is_empty() {
+            if let Some(d) = &mut self.decisions {
+                d.clear();
+            }
+        }
     }
 }
 
@@ -80,6 +106,7 @@ pub struct ContractContext<'w> {
     freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
     sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
     memo: RefCell<Memo>,
+    decisions: RefCell<Option<HashMap<DecisionKey, bool>>>,
     pub stats: RefCell<ContractStats>,
 }
 
@@ -91,6 +118,7 @@ impl<'w> ContractContext<'w> {
             freespace: RefCell::new(HashMap::new()),
             sweeps: RefCell::new(HashMap::new()),
             memo: RefCell::new(HashMap::new()),
+            decisions: RefCell::new(None),
             stats: RefCell::new(ContractStats::default()),
         }
     }
@@ -100,6 +128,7 @@ impl<'w> ContractContext<'w> {
         let cx = ContractContext::new(world, mode);
         *cx.freespace.borrow_mut() = caches.freespace;
         *cx.sweeps.borrow_mut() = caches.sweeps;
+        *cx.decisions.borrow_mut() = caches.decisions;
         cx
     }
 
@@ -108,12 +137,30 @@ impl<'w> ContractContext<'w> {
         Caches {
             freespace: self.freespace.into_inner(),
             sweeps: self.sweeps.into_inner(),
+            decisions: self.decisions.into_inner(),
         }
     }
 
     /// Decides a contract on a configuration (arguments evaluated) and counts the call.
     pub fn check(&self, contract: &dyn Contract, args: &[Value], cfg: &Config) -> bool {
-        let ok = contract.decide(self, args, cfg).unwrap_or(false);
+        let key = self
+            .decisions
+            .borrow()
+            .is_some()
+            .then(|| (contract.signature().name, decision_key(args, cfg)));
+        let known = key
+            .as_ref()
+            .and_then(|k| self.decisions.borrow().as_ref()?.get(k).copied());
+        let ok = match known {
+            Some(ok) => ok,
+            None => {
+                let ok = contract.decide(self, args, cfg).unwrap_or(false);
+                if let (Some(k), Some(d)) = (key, self.decisions.borrow_mut().as_mut()) {
+                    d.insert(k, ok);
+                }
+                ok
+            }
+        };
         let mut stats = self.stats.borrow_mut();
         let c = stats
             .per_provider
@@ -218,6 +265,32 @@ impl<'w> ContractContext<'w> {
 }
 
 use super::Value;
+
+/// What a contract decision depends on besides the world: its arguments and the configuration,
+/// on the caches' 1e-9 grid.
+fn decision_key(args: &[Value], cfg: &Config) -> Vec<i64> {
+    let mut k = Vec::with_capacity(4 * args.len() + 4 * cfg.poses.len() + 8);
+    for a in args {
+        match a {
+            Value::Unset => k.push(0),
+            Value::None => k.push(1),
+            Value::Obj(o) => k.extend([2, *o as i64]),
+            Value::Pose(p) => {
+                k.push(3);
+                k.extend(pose_key(p));
+            }
+            Value::Real(r) => k.extend([4, r.to_bits() as i64]),
+        }
+    }
+    k.extend(pose_key(&cfg.robot));
+    k.push(cfg.robot_on as i64);
+    k.push(cfg.holding.map_or(-1, |h| h as i64));
+    for (p, on) in cfg.poses.iter().zip(&cfg.on) {
+        k.extend(pose_key(p));
+        k.push(on.map_or(-1, |s| s as i64));
+    }
+    k
+}
 
 /// The body an object value names, if it names one.
 pub fn body_of(world: &World, v: &Value) -> Option<usize> {

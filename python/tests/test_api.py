@@ -10,6 +10,9 @@ import c3c
 from conftest import ROOT, cli_plan, problem
 
 SHIPPED = ["toy", "corridor", "doorways-3-3", "known-20"]
+# known-20 in local mode searches for minutes (its timeout would make the comparison depend on
+# the machine's speed): local mode is compared on the others.
+CASES = [(n, "global") for n in SHIPPED] + [(n, "local") for n in SHIPPED if n != "known-20"]
 
 
 def without_timings(doc):
@@ -20,8 +23,7 @@ def without_timings(doc):
     return doc
 
 
-@pytest.mark.parametrize("name", SHIPPED)
-@pytest.mark.parametrize("contracts", ["global", "local"])
+@pytest.mark.parametrize("name,contracts", CASES)
 def test_plan_round_trips_against_the_cli(cli, domain, name, contracts):
     """`c3c.plan(...).to_json()` is the document `c3c plan --format json` writes."""
     py = c3c.plan(domain, problem(name), contracts=contracts, seed=0)

@@ -21,6 +21,8 @@ const LAYERS: &[(&str, u32)] = &[
     ("c3c-execution", 6),
     ("c3c-tools", 7),
     ("c3c", 8),
+    // The Python package's native module, on top of the facade.
+    ("c3c-python", 9),
 ];
 
 fn metadata() -> Value {

@@ -5,4 +5,5 @@ pub mod driver;
 pub mod explain;
 pub mod planning;
 pub mod proofs;
+pub mod query;
 pub mod validate;

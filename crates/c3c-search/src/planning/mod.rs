@@ -46,6 +46,9 @@ pub struct Options {
     pub max_samples_per_key: usize,
     /// Print every expansion to standard error (`--trace`).
     pub trace: bool,
+    /// Set from another thread to stop the search (status unsolved, reason "cancelled"); an
+    /// embedder's interrupt (the Python package's `KeyboardInterrupt`).
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for Options {
@@ -61,6 +64,7 @@ impl Default for Options {
             weight: 2.0,
             max_samples_per_key: 1024,
             trace: false,
+            cancel: None,
         }
     }
 }
@@ -682,6 +686,11 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             while let Some(id) = frontier.pop() {
                 if self.deadline.passed() {
                     return Err(self.timeout(start, opts));
+                }
+                if let Some(c) = &opts.cancel {
+                    if c.load(std::sync::atomic::Ordering::Relaxed) {
+                        return Err(Stop::Error("cancelled".into()));
+                    }
                 }
                 if let Some(m) = opts.max_samples {
                     if self.samplers.total_drawn() >= m {

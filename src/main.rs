@@ -41,6 +41,10 @@ enum Command {
     /// Replay a plan (c3c-plan/1 JSON or the text `c3c plan` prints) and report the first failing step with the condition that failed, the values involved and how to repair it.
     #[command(after_help = cli::validate::VALIDATE_EXIT_HELP)]
     Validate(cli::validate::Args),
+    /// Format .c3 files in place (`--check`: exit 1 with a diff when a file is not formatted).
+    Fmt(cli::fmt::Args),
+    /// Run the language server over standard input and output (for editors).
+    Lsp(cli::lsp::Args),
     /// Print the world of a problem as compiled (c3c-world/1 JSON).
     #[command(after_help = EXIT_HELP)]
     World(cli::world::Args),
@@ -62,6 +66,8 @@ fn run(cli: Cli) -> ExitCode {
         Command::Run(a) => cli::run::run(a),
         Command::Validate(a) => cli::validate::run(a),
         Command::World(a) => cli::world::run(a),
+        Command::Fmt(a) => cli::fmt::run(a),
+        Command::Lsp(a) => cli::lsp::run(a),
         Command::Render(a) => cli::render::run(a),
     }
 }

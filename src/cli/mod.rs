@@ -3,8 +3,10 @@
 //! everything that touches a file or the terminal is here.
 
 pub mod bench;
+pub mod fmt;
 pub mod gen;
 pub mod lint;
+pub mod lsp;
 pub mod plan;
 pub mod render;
 pub mod run;
@@ -109,7 +111,7 @@ pub const MAX_FILE_SIZE: u64 = 256 * 1024 * 1024;
 
 /// Reads `path` into `sources`; a file that cannot be read, is a directory, is too big or is
 /// not UTF-8 gives the diagnostic that says so.
-fn read_source(sources: &mut SourceMap, path: &Path) -> Input {
+pub fn read_source(sources: &mut SourceMap, path: &Path) -> Input {
     let name = path.display().to_string();
     let io_error = |msg: String| Box::new(Diagnostic::global(codes::IO, msg));
     let meta =

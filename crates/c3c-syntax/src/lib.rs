@@ -6,6 +6,7 @@
 
 pub mod ast;
 pub mod diagnostics;
+pub mod format;
 pub mod pddl;
 pub mod reader;
 pub mod sexp;

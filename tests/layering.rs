@@ -20,6 +20,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("c3c-search", 5),
     ("c3c-execution", 6),
     ("c3c-tools", 7),
+    ("c3c-lsp", 7),
     ("c3c", 8),
 ];
 

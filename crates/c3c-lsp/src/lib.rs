@@ -1,1 +1,220 @@
-pub fn run_stdio() -> Result<(), String> { Ok(()) }
+//! The language server of `.c3` files (`c3c lsp`), over stdio with the `lsp-server` crate and
+//! the types of `lsp-types`, in the shape of rust-analyzer's main loop: one thread reads
+//! messages, this loop answers each request in turn (no async runtime).
+//!
+//! - `text.rs`: byte offsets and LSP positions (UTF-16 columns);
+//! - `index.rs`: the names of one file (declarations and uses, by position in the tree);
+//! - `project.rs`: open documents and files on disk, which domain a problem is checked against
+//!   (an open domain, `c3c.toml`'s `[project] domain`, `../domains/NAME.c3`, the same folder),
+//!   and the checks as LSP diagnostics;
+//! - `handlers.rs`: the requests.
+//!
+//! Documents are synchronised in full (`TextDocumentSyncKind::FULL`); diagnostics are published
+//! on open and on every change, for the document and, for a domain, its open problems.
+
+pub mod handlers;
+pub mod index;
+pub mod project;
+pub mod text;
+
+use lsp_server::{Connection, ExtractError, Message, Notification, Request, RequestId, Response};
+use lsp_types::notification::{
+    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument,
+    Notification as _, PublishDiagnostics,
+};
+use lsp_types::request::{
+    CodeActionRequest, Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
+    References, Rename, Request as _,
+};
+use lsp_types::*;
+use project::Workspace;
+
+/// What the server offers.
+pub fn capabilities() -> ServerCapabilities {
+    ServerCapabilities {
+        text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
+        hover_provider: Some(HoverProviderCapability::Simple(true)),
+        definition_provider: Some(OneOf::Left(true)),
+        references_provider: Some(OneOf::Left(true)),
+        completion_provider: Some(CompletionOptions {
+            trigger_characters: Some(vec![":".into(), "?".into(), "(".into()]),
+            ..Default::default()
+        }),
+        rename_provider: Some(OneOf::Left(true)),
+        document_symbol_provider: Some(OneOf::Left(true)),
+        document_formatting_provider: Some(OneOf::Left(true)),
+        code_action_provider: Some(CodeActionProviderCapability::Simple(true)),
+        ..Default::default()
+    }
+}
+
+/// Runs the server on standard input and output until the client says `exit`.
+pub fn run_stdio() -> Result<(), String> {
+    let (connection, io) = Connection::stdio();
+    run(connection)?;
+    io.join().map_err(|e| e.to_string())
+}
+
+/// Runs the server on a connection (stdio, or an in-memory pair in tests).
+pub fn run(connection: Connection) -> Result<(), String> {
+    let caps = serde_json::to_value(capabilities()).map_err(|e| e.to_string())?;
+    connection.initialize(caps).map_err(|e| e.to_string())?;
+    let mut server = Server {
+        ws: Workspace::default(),
+        connection: &connection,
+    };
+    for msg in &connection.receiver {
+        match msg {
+            Message::Request(req) => {
+                if connection
+                    .handle_shutdown(&req)
+                    .map_err(|e| e.to_string())?
+                {
+                    return Ok(());
+                }
+                server.request(req)?;
+            }
+            // A notification the server cannot read is dropped (the client learns nothing
+            // from an answer to a notification); the server keeps running.
+            Message::Notification(n) => {
+                if let Err(e) = server.notification(n) {
+                    eprintln!("c3c lsp: {e}");
+                }
+            }
+            Message::Response(_) => {}
+        }
+    }
+    Ok(())
+}
+
+struct Server<'a> {
+    ws: Workspace,
+    connection: &'a Connection,
+}
+
+fn parse<R: lsp_types::request::Request>(req: Request) -> Result<(RequestId, R::Params), Request> {
+    match req.extract::<R::Params>(R::METHOD) {
+        Ok(x) => Ok(x),
+        Err(ExtractError::MethodMismatch(r)) => Err(r),
+        Err(ExtractError::JsonError { method, error }) => Err(Request {
+            id: RequestId::from(-1),
+            method: format!("{method}: {error}"),
+            params: serde_json::Value::Null,
+        }),
+    }
+}
+
+impl Server<'_> {
+    fn send(&self, m: Message) -> Result<(), String> {
+        self.connection.sender.send(m).map_err(|e| e.to_string())
+    }
+
+    fn reply<T: serde::Serialize>(&self, id: RequestId, value: T) -> Result<(), String> {
+        self.send(Message::Response(Response::new_ok(id, value)))
+    }
+
+    fn request(&mut self, req: Request) -> Result<(), String> {
+        let id = req.id.clone();
+        macro_rules! dispatch {
+            ($req:expr, $($kind:ty => $f:expr),* $(,)?) => {{
+                let r = $req;
+                $(
+                    let r = match parse::<$kind>(r) {
+                        Ok((id, params)) => return self.reply(id, $f(params)),
+                        Err(r) => r,
+                    };
+                )*
+                r
+            }};
+        }
+        let ws = &self.ws;
+        if req.method == Rename::METHOD {
+            if let Ok((id, params)) = parse::<Rename>(req.clone()) {
+                return match handlers::rename(ws, params) {
+                    Ok(edit) => self.reply(id, edit),
+                    Err(message) => self.send(Message::Response(Response::new_err(
+                        id,
+                        lsp_server::ErrorCode::InvalidParams as i32,
+                        message,
+                    ))),
+                };
+            }
+        }
+        let r = dispatch!(req,
+            HoverRequest => |p| handlers::hover(ws, p),
+            GotoDefinition => |p| handlers::definition(ws, p),
+            References => |p| handlers::references(ws, p),
+            Completion => |p| handlers::completion(ws, p),
+            DocumentSymbolRequest => |p| handlers::document_symbols(ws, p),
+            Formatting => |p| handlers::formatting(ws, p),
+            CodeActionRequest => handlers::code_actions,
+        );
+        let (code, message) = if r.id == RequestId::from(-1) {
+            (
+                lsp_server::ErrorCode::InvalidParams,
+                format!("invalid parameters of {}", r.method),
+            )
+        } else {
+            (
+                lsp_server::ErrorCode::MethodNotFound,
+                format!("c3c lsp does not handle `{}`", r.method),
+            )
+        };
+        self.send(Message::Response(Response::new_err(
+            id,
+            code as i32,
+            message,
+        )))
+    }
+
+    fn notification(&mut self, n: Notification) -> Result<(), String> {
+        let changed = match n.method.as_str() {
+            DidOpenTextDocument::METHOD => {
+                let p: DidOpenTextDocumentParams = params(n)?;
+                let uri = p.text_document.uri;
+                self.ws
+                    .open
+                    .insert(uri.clone(), project::Doc::new(p.text_document.text));
+                Some(uri)
+            }
+            DidChangeTextDocument::METHOD => {
+                let p: DidChangeTextDocumentParams = params(n)?;
+                let uri = p.text_document.uri;
+                // Full synchronisation: the last change is the whole text.
+                match p.content_changes.into_iter().last() {
+                    Some(c) => {
+                        self.ws.open.insert(uri.clone(), project::Doc::new(c.text));
+                        Some(uri)
+                    }
+                    None => None,
+                }
+            }
+            DidSaveTextDocument::METHOD => None,
+            DidCloseTextDocument::METHOD => {
+                let p: DidCloseTextDocumentParams = params(n)?;
+                self.ws.open.remove(&p.text_document.uri);
+                self.publish(p.text_document.uri, vec![])?;
+                None
+            }
+            _ => None,
+        };
+        if let Some(uri) = changed {
+            for (u, diags) in self.ws.diagnostics(&uri) {
+                self.publish(u, diags)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn publish(&self, uri: Url, diagnostics: Vec<Diagnostic>) -> Result<(), String> {
+        let p = PublishDiagnosticsParams::new(uri, diagnostics, None);
+        self.send(Message::Notification(Notification::new(
+            PublishDiagnostics::METHOD.to_string(),
+            p,
+        )))
+    }
+}
+
+fn params<T: serde::de::DeserializeOwned>(n: Notification) -> Result<T, String> {
+    serde_json::from_value(n.params).map_err(|e| format!("invalid parameters of {}: {e}", n.method))
+}

@@ -111,7 +111,12 @@ impl Item {
     fn is_name(&self) -> bool {
         self.atom().is_some_and(|a| {
             let c = a.as_bytes()[0];
-            c != b':' && c != b'?' && !c.is_ascii_digit() && !(a.len() > 1 && (c == b'-' || c == b'+' || c == b'.') && a.as_bytes()[1].is_ascii_digit())
+            c != b':'
+                && c != b'?'
+                && !c.is_ascii_digit()
+                && !(a.len() > 1
+                    && (c == b'-' || c == b'+' || c == b'.')
+                    && a.as_bytes()[1].is_ascii_digit())
         })
     }
     /// The one-line form, unless a comment is inside.
@@ -381,7 +386,11 @@ impl Printer {
             } = it
             {
                 if *trailing && !self.line_empty && !self.must_break {
-                    let at = if *column > self.col { *column } else { self.col + 1 };
+                    let at = if *column > self.col {
+                        *column
+                    } else {
+                        self.col + 1
+                    };
                     let pad = at - self.col;
                     self.push(&" ".repeat(pad));
                     self.push(text);
@@ -421,8 +430,8 @@ impl Printer {
                 match mode {
                     Mode::Top => true,
                     Mode::Fill => {
-                        let unit_start = prev.is_none_or(|p| p.atom() != Some("-"))
-                            && it.atom() != Some("-");
+                        let unit_start =
+                            prev.is_none_or(|p| p.atom() != Some("-")) && it.atom() != Some("-");
                         unit_start
                             && !self.line_empty
                             && seen > 0
@@ -437,13 +446,21 @@ impl Printer {
                             mode == Mode::Section
                                 && !(it.atom().is_some() || items_head_is_define(items))
                         } else {
-                            let after_key = prev.is_some_and(|p| p.is_keyword() || p.atom() == Some("-"));
-                            let line_list_first = line_start.is_some_and(|s| matches!(items[s], Item::List { .. }));
+                            let after_key =
+                                prev.is_some_and(|p| p.is_keyword() || p.atom() == Some("-"));
+                            let line_list_first =
+                                line_start.is_some_and(|s| matches!(items[s], Item::List { .. }));
                             if it.is_keyword() && mode == Mode::Call {
                                 // `:on ground :z 1` in a world entry: filled in pairs.
                                 let pair = unit_width(items, i).and_then(|k| {
-                                    let v = items.get(i + 1).filter(|v| !v.is_keyword() && !v.is_comment());
-                                    Some(k + v.map_or(Some(0), |v| v.flat().map(|f| f.chars().count() + 1))?)
+                                    let v = items
+                                        .get(i + 1)
+                                        .filter(|v| !v.is_keyword() && !v.is_comment());
+                                    Some(
+                                        k + v.map_or(Some(0), |v| {
+                                            v.flat().map(|f| f.chars().count() + 1)
+                                        })?,
+                                    )
                                 });
                                 !pair.is_some_and(|n| self.col + 1 + n <= WIDTH)
                             } else if it.is_keyword() {
@@ -492,7 +509,11 @@ impl Printer {
 /// list holding it is broken (as in an action's `:requirement` and `:effect`).
 fn is_conjunction(items: &[Item]) -> bool {
     matches!(items.first().and_then(Item::atom), Some("and" | "or"))
-        && items.iter().filter(|i| matches!(i, Item::List { .. })).count() >= 2
+        && items
+            .iter()
+            .filter(|i| matches!(i, Item::List { .. }))
+            .count()
+            >= 2
 }
 
 /// The width of the unit of a fill list starting at `i`: a parameter with its `- type`, or one
@@ -557,7 +578,10 @@ mod tests {
 
     #[test]
     fn short_lists_stay_on_one_line() {
-        assert_eq!(fmt("(define   (domain d)\n\n   (:requirements :c3))"), "(define (domain d) (:requirements :c3))\n");
+        assert_eq!(
+            fmt("(define   (domain d)\n\n   (:requirements :c3))"),
+            "(define (domain d) (:requirements :c3))\n"
+        );
     }
 
     #[test]

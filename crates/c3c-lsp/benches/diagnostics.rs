@@ -1,0 +1,109 @@
+//! Diagnostics latency of `c3c lsp` after a change: `cargo bench -p c3c-lsp --bench diagnostics`.
+//!
+//! The server runs on an in-memory connection (`lsp_server::Connection::memory`, the same main
+//! loop as over stdio, without the pipe). The shipped domain is grown to about 2,000 lines
+//! with contracts and actions (comments and the usual layout); the bench opens it (and, in the
+//! second case, the toy problem naming it), then sends `didChange` with a one-character edit
+//! and measures the time until the last `publishDiagnostics` of that change arrives. Reported:
+//! the median and the maximum over the runs, and the target (50 ms).
+//!
+//! A plain timing bench (`harness = false`): no benchmark framework needed for a few numbers.
+
+use lsp_server::{Connection, Message, Notification, Request, RequestId};
+use serde_json::{json, Value};
+use std::time::{Duration, Instant};
+
+/// The shipped domain with extra contracts and actions up to `lines` lines.
+fn domain(lines: usize) -> String {
+    let base = c3c_tools::MINITAUR_DOMAIN.trim_end();
+    let base = base.strip_suffix(')').unwrap_or(base);
+    let mut text = base.to_string();
+    let mut i = 0;
+    while text.lines().count() < lines {
+        text.push_str(&format!(
+            "\n  ;; step-{i}: walk to a pose on ?s checked by fits-{i}.\n  (:contract fits-{i}\n    :parameters (?b - (either robot movable) ?s - body ?p - pose)\n    :provider within)\n  (:action step-{i}\n    :parameters (?r - robot ?s - body ?p - pose)\n    :sample ((?p (robot-spot ?r ?s)))\n    :requirement (and (= (on ?r) ?s)\n                      (= (holding ?r) none)\n                      (fits-{i} ?r ?s ?p)\n                      (reachable ?r ?s (pose ?r) ?p))\n    :effect (assign (pose ?r) ?p))\n"
+        ));
+        i += 1;
+    }
+    text.push_str(")\n");
+    text
+}
+
+fn notify(c: &Connection, method: &str, params: Value) {
+    let n = Notification::new(method.to_string(), params);
+    c.sender.send(Message::Notification(n)).expect("server running");
+}
+
+/// Waits for `count` `publishDiagnostics` notifications; returns the error count of the last.
+fn wait_diagnostics(c: &Connection, count: usize) -> usize {
+    let mut seen = 0;
+    loop {
+        match c.receiver.recv().expect("server running") {
+            Message::Notification(n) if n.method == "textDocument/publishDiagnostics" => {
+                seen += 1;
+                if seen == count {
+                    return n.params["diagnostics"].as_array().map_or(0, Vec::len);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+fn session(lines: usize, with_problem: bool, runs: usize) {
+    let (server, client) = Connection::memory();
+    let thread = std::thread::spawn(move || c3c_lsp::run(server));
+    let init = Request::new(RequestId::from(1), "initialize".into(), json!({"capabilities": {}}));
+    client.sender.send(Message::Request(init)).expect("send");
+    let _ = client.receiver.recv();
+    notify(&client, "initialized", json!({}));
+    let dir = std::env::temp_dir().join(format!("c3c-lsp-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let duri = format!("file://{}/minitaur.c3", dir.display());
+    let text = domain(lines);
+    let n_lines = text.lines().count();
+    notify(&client, "textDocument/didOpen", json!({"textDocument": {"uri": duri, "languageId": "c3", "version": 1, "text": text}}));
+    wait_diagnostics(&client, 1);
+    let mut per_change = 1;
+    if with_problem {
+        let puri = format!("file://{}/toy.c3", dir.display());
+        let toy = include_str!("../../../problems/toy.c3");
+        notify(&client, "textDocument/didOpen", json!({"textDocument": {"uri": puri, "languageId": "c3", "version": 1, "text": toy}}));
+        wait_diagnostics(&client, 1);
+        per_change = 2;
+    }
+    let mut times = vec![];
+    for run in 0..runs {
+        // A one-character edit in a comment near the end (alternating), as while typing.
+        let edited = text.replacen("walk to a pose on ?s checked", if run % 2 == 0 { "walk to a pose on ?s  checked" } else { "walk to a pose on ?s checked" }, 1);
+        let t = Instant::now();
+        notify(&client, "textDocument/didChange", json!({"textDocument": {"uri": duri, "version": run + 2}, "contentChanges": [{"text": edited}]}));
+        let errors = wait_diagnostics(&client, per_change);
+        times.push(t.elapsed());
+        assert_eq!(errors, 0, "the generated files are valid");
+    }
+    times.sort();
+    let median = times[times.len() / 2];
+    let max = times[times.len() - 1];
+    println!(
+        "diagnostics after a change, {n_lines}-line domain{}: median {:.1} ms, max {:.1} ms over {runs} changes (target 50 ms)",
+        if with_problem { " + the toy problem open" } else { "" },
+        ms(median),
+        ms(max)
+    );
+    let shutdown = Request::new(RequestId::from(2), "shutdown".into(), Value::Null);
+    client.sender.send(Message::Request(shutdown)).expect("send");
+    let _ = client.receiver.recv();
+    notify(&client, "exit", Value::Null);
+    let _ = thread.join();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn main() {
+    session(2000, false, 21);
+    session(2000, true, 21);
+}

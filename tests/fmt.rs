@@ -67,7 +67,10 @@ fn meaning(l: &Loaded) -> String {
     for d in &l.diagnostics {
         s.push_str(&format!("{} {}\n", d.code.code, d.message));
     }
-    s.push_str(&without_spans(&format!("{:?}\n{:?}\n", l.domain, l.problem)));
+    s.push_str(&without_spans(&format!(
+        "{:?}\n{:?}\n",
+        l.domain, l.problem
+    )));
     if let Ok(inst) = l.instance() {
         s.push_str(&without_spans(&format!(
             "{:?}\n{:?}\n{:?}\n",
@@ -86,8 +89,17 @@ fn same_meaning(a: &str, b: &str, what: &str) {
         return;
     }
     let at = a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count();
-    let show = |s: &str| s.chars().skip(at.saturating_sub(200)).take(400).collect::<String>();
-    panic!("{what}: the meaning changed at character {at}:\n{}\n---\n{}", show(a), show(b));
+    let show = |s: &str| {
+        s.chars()
+            .skip(at.saturating_sub(200))
+            .take(400)
+            .collect::<String>()
+    };
+    panic!(
+        "{what}: the meaning changed at character {at}:\n{}\n---\n{}",
+        show(a),
+        show(b)
+    );
 }
 
 fn formatted(text: &str) -> String {
@@ -117,7 +129,12 @@ fn formatting_is_idempotent_and_keeps_the_tree_on_every_repository_file() {
                 .filter_map(|l| l.find(';').map(|i| l[i..].trim_end().to_string()))
                 .collect()
         };
-        assert_eq!(comments(&text), comments(&once), "comments changed: {}", f.display());
+        assert_eq!(
+            comments(&text),
+            comments(&once),
+            "comments changed: {}",
+            f.display()
+        );
         assert!(once.lines().all(|l| l == l.trim_end()), "{}", f.display());
         formatted_count += 1;
     }
@@ -152,14 +169,23 @@ fn formatting_keeps_the_meaning_of_every_domain_and_problem_pair() {
         if format(0, &text).is_err() || !text.contains("(problem ") {
             continue;
         }
-        let Some(dpath) = domain_for(&f, &text) else { continue };
+        let Some(dpath) = domain_for(&f, &text) else {
+            continue;
+        };
         let dtext = std::fs::read_to_string(&dpath).expect("readable");
         if format(0, &dtext).is_err() {
             continue;
         }
         let before = driver::load_text(("d.c3", &dtext), Some(("p.c3", &text)));
-        let after = driver::load_text(("d.c3", &formatted(&dtext)), Some(("p.c3", &formatted(&text))));
-        same_meaning(&meaning(&before), &meaning(&after), &f.display().to_string());
+        let after = driver::load_text(
+            ("d.c3", &formatted(&dtext)),
+            Some(("p.c3", &formatted(&text))),
+        );
+        same_meaning(
+            &meaning(&before),
+            &meaning(&after),
+            &f.display().to_string(),
+        );
         pairs += 1;
         compiled += usize::from(before.instance().is_ok());
     }
@@ -197,8 +223,15 @@ fn check_exits_1_with_a_diff_and_fmt_writes_the_formatted_file() {
     let out = support::run::c3c_output(&["fmt", "--check", file.to_str().unwrap_or_default()]);
     assert_eq!(out.status.code(), Some(1));
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("+++ ") && stdout.contains("-   (:goal (= (on minitaur) ground)))"), "{stdout}");
-    assert_eq!(std::fs::read_to_string(&file).expect("read"), messy, "--check writes nothing");
+    assert!(
+        stdout.contains("+++ ") && stdout.contains("-   (:goal (= (on minitaur) ground)))"),
+        "{stdout}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("read"),
+        messy,
+        "--check writes nothing"
+    );
     let out = support::run::c3c_output(&["fmt", file.to_str().unwrap_or_default()]);
     assert_eq!(out.status.code(), Some(0));
     let text = std::fs::read_to_string(&file).expect("read");

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 /// The shipped domain with extra contracts and actions up to `lines` lines.
 fn domain(lines: usize) -> String {
-    let base = c3c_tools::MINITAUR_DOMAIN.trim_end();
+    let base = include_str!("../../../domains/minitaur.c3").trim_end();
     let base = base.strip_suffix(')').unwrap_or(base);
     let mut text = base.to_string();
     let mut i = 0;
@@ -31,7 +31,9 @@ fn domain(lines: usize) -> String {
 
 fn notify(c: &Connection, method: &str, params: Value) {
     let n = Notification::new(method.to_string(), params);
-    c.sender.send(Message::Notification(n)).expect("server running");
+    c.sender
+        .send(Message::Notification(n))
+        .expect("server running");
 }
 
 /// Waits for `count` `publishDiagnostics` notifications; returns the error count of the last.
@@ -53,7 +55,11 @@ fn wait_diagnostics(c: &Connection, count: usize) -> usize {
 fn session(lines: usize, with_problem: bool, runs: usize) {
     let (server, client) = Connection::memory();
     let thread = std::thread::spawn(move || c3c_lsp::run(server));
-    let init = Request::new(RequestId::from(1), "initialize".into(), json!({"capabilities": {}}));
+    let init = Request::new(
+        RequestId::from(1),
+        "initialize".into(),
+        json!({"capabilities": {}}),
+    );
     client.sender.send(Message::Request(init)).expect("send");
     let _ = client.receiver.recv();
     notify(&client, "initialized", json!({}));
@@ -62,22 +68,42 @@ fn session(lines: usize, with_problem: bool, runs: usize) {
     let duri = format!("file://{}/minitaur.c3", dir.display());
     let text = domain(lines);
     let n_lines = text.lines().count();
-    notify(&client, "textDocument/didOpen", json!({"textDocument": {"uri": duri, "languageId": "c3", "version": 1, "text": text}}));
+    notify(
+        &client,
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": duri, "languageId": "c3", "version": 1, "text": text}}),
+    );
     wait_diagnostics(&client, 1);
     let mut per_change = 1;
     if with_problem {
         let puri = format!("file://{}/toy.c3", dir.display());
         let toy = include_str!("../../../problems/toy.c3");
-        notify(&client, "textDocument/didOpen", json!({"textDocument": {"uri": puri, "languageId": "c3", "version": 1, "text": toy}}));
+        notify(
+            &client,
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": puri, "languageId": "c3", "version": 1, "text": toy}}),
+        );
         wait_diagnostics(&client, 1);
         per_change = 2;
     }
     let mut times = vec![];
     for run in 0..runs {
         // A one-character edit in a comment near the end (alternating), as while typing.
-        let edited = text.replacen("walk to a pose on ?s checked", if run % 2 == 0 { "walk to a pose on ?s  checked" } else { "walk to a pose on ?s checked" }, 1);
+        let edited = text.replacen(
+            "walk to a pose on ?s checked",
+            if run % 2 == 0 {
+                "walk to a pose on ?s  checked"
+            } else {
+                "walk to a pose on ?s checked"
+            },
+            1,
+        );
         let t = Instant::now();
-        notify(&client, "textDocument/didChange", json!({"textDocument": {"uri": duri, "version": run + 2}, "contentChanges": [{"text": edited}]}));
+        notify(
+            &client,
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": duri, "version": run + 2}, "contentChanges": [{"text": edited}]}),
+        );
         let errors = wait_diagnostics(&client, per_change);
         times.push(t.elapsed());
         assert_eq!(errors, 0, "the generated files are valid");
@@ -92,7 +118,10 @@ fn session(lines: usize, with_problem: bool, runs: usize) {
         ms(max)
     );
     let shutdown = Request::new(RequestId::from(2), "shutdown".into(), Value::Null);
-    client.sender.send(Message::Request(shutdown)).expect("send");
+    client
+        .sender
+        .send(Message::Request(shutdown))
+        .expect("send");
     let _ = client.receiver.recv();
     notify(&client, "exit", Value::Null);
     let _ = thread.join();

@@ -100,7 +100,7 @@ fn valid_name(new: &str, param: bool) -> bool {
     (param || first.is_ascii_alphabetic() || "-_+*/<>=!".contains(first))
         && body.chars().all(ok_char)
         && !(first == '-' && body.len() == 1)
-        && !(!param && first.is_ascii_digit())
+        && (param || !first.is_ascii_digit())
 }
 
 pub fn rename(ws: &Workspace, p: RenameParams) -> Result<Option<WorkspaceEdit>, String> {

@@ -152,10 +152,12 @@ impl Workspace {
         };
         let mut out: Vec<Url> = vec![];
         let mut consider = |u: Url, d: &Doc| {
-            if d.is_problem() && d.domain_name() == Some(name) && !out.contains(&u) {
-                if self.domain_of(&u, d).as_ref() == Some(domain) {
-                    out.push(u);
-                }
+            if d.is_problem()
+                && d.domain_name() == Some(name)
+                && !out.contains(&u)
+                && self.domain_of(&u, d).as_ref() == Some(domain)
+            {
+                out.push(u);
             }
         };
         for (u, d) in &self.open {

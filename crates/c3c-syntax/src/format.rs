@@ -35,10 +35,7 @@ pub fn format(file: FileId, text: &str) -> Result<String, Box<Diagnostic>> {
     let items = lex_tree(text);
     let mut p = Printer::default();
     p.items(&items, 0, Mode::Top);
-    let mut out = p.finish();
-    if out.is_empty() && !text.trim().is_empty() {
-        out.clear();
-    }
+    let out = p.finish();
     let after = sexp::parse(file, &out).map_err(|_| internal(file))?;
     if !same_trees(&before, &after) {
         return Err(internal(file));
@@ -186,9 +183,9 @@ fn lex_tree(text: &str) -> Vec<Item> {
                 column += 1;
                 stack.push(vec![]);
                 // The list's own blank flag is recorded when it closes; remember it here.
-                stack
-                    .last_mut()
-                    .map(|v| v.push(marker(std::mem::take(&mut blank_pending))));
+                if let Some(v) = stack.last_mut() {
+                    v.push(marker(std::mem::take(&mut blank_pending)));
+                }
                 line_has_text = true;
                 newlines_since_token = 0;
             }
@@ -435,7 +432,7 @@ impl Printer {
                         unit_start
                             && !self.line_empty
                             && seen > 0
-                            && !unit_width(items, i).is_some_and(|n| self.col + 1 + n <= WIDTH)
+                            && unit_width(items, i).is_none_or(|n| self.col + 1 + n > WIDTH)
                     }
                     Mode::Section | Mode::Call => {
                         if seen == 0 {
@@ -462,9 +459,9 @@ impl Printer {
                                         })?,
                                     )
                                 });
-                                !pair.is_some_and(|n| self.col + 1 + n <= WIDTH)
+                                pair.is_none_or(|n| self.col + 1 + n > WIDTH)
                             } else if it.is_keyword() {
-                                !(line_list_first && !line_keyword)
+                                !line_list_first || line_keyword
                             } else if matches!(it, Item::List { .. }) {
                                 !after_key
                             } else {

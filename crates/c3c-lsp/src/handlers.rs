@@ -257,7 +257,10 @@ pub fn hover(ws: &Workspace, p: HoverParams) -> Option<Hover> {
 
 /// A world entry's hover: its kind, then pose, height, support and shape as written.
 fn world_entry(decl: &str, kind: &str) -> String {
-    let inner = decl.trim_start_matches('(').trim_end_matches(')');
+    let inner = decl
+        .strip_prefix('(')
+        .and_then(|s| s.strip_suffix(')'))
+        .unwrap_or(decl);
     let mut lines = vec![format!(
         "{kind} `{}`",
         inner.split_whitespace().nth(1).unwrap_or_default()

@@ -2,7 +2,7 @@
 //! reactive timing (`reactive`), and planning statistics of problem files.
 
 use super::{
-    instance_failure, internal_error, json_text, load_files, usage_error, Contracts, ExecutorArg,
+    instance_failure, internal_error, ranges, json_text, load_files, usage_error, Contracts, ExecutorArg,
 };
 use c3c::bench::{self as lib, parse_axis, Axis, FilesConfig, SweepRequest};
 use std::path::PathBuf;
@@ -20,16 +20,16 @@ pub struct Args {
     #[arg(required = true)]
     problems: Vec<PathBuf>,
     /// Seeds 0..N.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = ranges::seeds)]
     seeds: u64,
     /// Contract modes to run (both by default).
     #[arg(long, value_enum)]
     contracts: Option<Contracts>,
     /// Time limit per run, in seconds.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = ranges::timeout)]
     timeout: f64,
     /// Parallel runs (all cores by default).
-    #[arg(long)]
+    #[arg(long, value_parser = ranges::jobs)]
     jobs: Option<usize>,
     /// Write one CSV row per run to this file.
     #[arg(long)]
@@ -46,10 +46,10 @@ pub struct Args {
 #[derive(Clone, Debug, clap::Args)]
 pub struct SweepArgs {
     /// Worlds per point: seeds 0..N (world and planner seed) [default: 20; --quick: 3 for known, 2 for doorways]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = ranges::seeds)]
     pub seeds: Option<u64>,
     /// Time limit per run, in seconds [default: 60; --quick: 5]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = ranges::timeout)]
     pub timeout: Option<f64>,
     /// A small configuration that finishes in about a minute on 2 cores (a subset of the axis, few seeds, a short limit); explicit options still win.
     #[arg(long)]
@@ -58,7 +58,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Parallel runs [default: all cores]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = ranges::jobs)]
     pub jobs: Option<usize>,
     /// No progress bar (it is also hidden when standard error is not a terminal).
     #[arg(short, long)]
@@ -141,10 +141,10 @@ pub enum Sweep {
 #[derive(Clone, Debug, clap::Args)]
 pub struct ConditioningArgs {
     /// Grid spacing, metres.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = ranges::conditioning_step)]
     pub step: f64,
     /// Seeds of the generated worlds (known-environment and doorways) per complexity.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = ranges::seeds)]
     pub seeds: u64,
 }
 
@@ -154,10 +154,10 @@ pub struct KnownArgs {
     #[arg(long, value_name = "LIST", value_parser = parse_axis)]
     pub obstacles: Option<Axis>,
     /// Local-mode runs with other planner seeds on every world the global mode solved.
-    #[arg(long, default_value_t = lib::DEFAULT_RETRIES, value_name = "N")]
+    #[arg(long, default_value_t = lib::DEFAULT_RETRIES, value_name = "N", value_parser = ranges::retries)]
     pub retries: usize,
     /// Draws of a world at most, until the global mode solves one.
-    #[arg(long, default_value_t = 20, value_name = "N")]
+    #[arg(long, default_value_t = 20, value_name = "N", value_parser = ranges::tries)]
     pub tries: u32,
     #[command(flatten)]
     pub common: SweepArgs,
@@ -178,7 +178,7 @@ pub struct DoorwaysArgs {
 #[derive(Clone, Debug, clap::Args)]
 pub struct UnknownArgs {
     /// Runs per mode: seeds 0..N; seed s runs case s mod 3 (none, sparse, blocked).
-    #[arg(long, default_value_t = 102, value_name = "N")]
+    #[arg(long, default_value_t = 102, value_name = "N", value_parser = ranges::seeds)]
     pub seeds: u64,
     /// Only this contract mode (both by default).
     #[arg(long, value_enum)]
@@ -187,10 +187,10 @@ pub struct UnknownArgs {
     #[arg(long, value_enum, default_value = "reactive")]
     pub executor: ExecutorArg,
     /// Planning time limit per (re)plan, seconds.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = ranges::timeout)]
     pub timeout: f64,
     /// Parallel runs [default: all cores].
-    #[arg(long)]
+    #[arg(long, value_parser = ranges::jobs)]
     pub jobs: Option<usize>,
     /// Output directory: runs.csv and summary.json.
     #[arg(long, default_value = "bench-out/unknown")]
@@ -214,13 +214,13 @@ pub enum ReportFormat {
 #[derive(Clone, Debug, clap::Args)]
 pub struct ExecuteArgs {
     /// Seeds 0..N per scenario, mode and unknown setting [default: 21; --quick: 2]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = ranges::seeds)]
     pub seeds: Option<u64>,
     /// A small configuration for CI (2 seeds); explicit options still win.
     #[arg(long)]
     pub quick: bool,
     /// Random unknown cylinders in the runs that have them.
-    #[arg(long, default_value_t = 3, value_name = "N")]
+    #[arg(long, default_value_t = 3, value_name = "N", value_parser = ranges::unknown_random)]
     pub cylinders: usize,
     /// Only this contract mode (both by default).
     #[arg(long, value_enum)]
@@ -229,10 +229,10 @@ pub struct ExecuteArgs {
     #[arg(long, value_enum)]
     pub scenario: Option<ExecScenario>,
     /// Planning time limit per (re)plan, seconds.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = ranges::timeout)]
     pub timeout: f64,
     /// Parallel runs [default: all cores].
-    #[arg(long)]
+    #[arg(long, value_parser = ranges::jobs)]
     pub jobs: Option<usize>,
     /// `text` (a table and the runs that missed their goal) or `json` (c3c-bench/1).
     #[arg(long, value_enum, default_value = "text")]
@@ -244,13 +244,13 @@ pub struct ExecuteArgs {
 #[derive(Clone, Debug, clap::Args)]
 pub struct ReactiveArgs {
     /// Control steps to time.
-    #[arg(long, default_value_t = 20000)]
+    #[arg(long, default_value_t = 20000, value_parser = ranges::reactive_steps)]
     pub steps: usize,
     /// Familiar obstacles (boxes) in a 15 m x 15 m world.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = ranges::reactive_bodies)]
     pub obstacles: usize,
     /// Sensed unknown cylinders near the robot's way.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = ranges::reactive_bodies)]
     pub unknown: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,

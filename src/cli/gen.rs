@@ -1,7 +1,7 @@
 //! `c3c gen`: a scenario of the paper's experiments as a `.c3` problem file (or, for the
 //! hallway, `c3c-unknown/1` obstacles).
 
-use super::{internal_error, usage_error, write_output};
+use super::{internal_error, ranges, usage_error, write_output};
 use c3c::scenarios::{self, GenError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,7 +32,7 @@ impl From<HallwayCase> for c3c::bench_exec::hallway::HallwayCase {
 pub enum Scenario {
     /// Move a block to the lower right corner among N random known obstacles (redrawn until the global planner solves it).
     Known {
-        #[arg(long, default_value_t = 10)]
+        #[arg(long, default_value_t = 10, value_parser = ranges::known_obstacles)]
         obstacles: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -74,6 +74,10 @@ pub fn run(scenario: Scenario) -> ExitCode {
             output,
         } => match scenarios::known_feasible(obstacles, seed, 20) {
             Ok((text, _)) => (text, output),
+            Err(e @ (GenError::TooManyObstacles { .. } | GenError::TooCrowded { .. })) => {
+                eprintln!("error: {e}");
+                return usage_error();
+            }
             Err(e @ GenError::NoFeasibleWorld { .. }) => {
                 eprintln!("error: {e}");
                 return ExitCode::from(1);

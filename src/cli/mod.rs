@@ -6,6 +6,7 @@ pub mod bench;
 pub mod gen;
 pub mod lint;
 pub mod plan;
+pub mod ranges;
 pub mod render;
 pub mod run;
 pub mod validate;

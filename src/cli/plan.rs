@@ -1,6 +1,6 @@
 //! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
 
-use super::{internal_error, json_text, load_instance, usage_error, write_output, Contracts};
+use super::{internal_error, ranges, json_text, load_instance, usage_error, write_output, Contracts};
 use c3c::driver;
 use c3c::planning::{Options, Status};
 use std::path::PathBuf;
@@ -23,19 +23,19 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Planning time limit in seconds.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = ranges::timeout)]
     timeout: f64,
     /// Stop after drawing this many samples in all.
     #[arg(long)]
     max_samples: Option<u64>,
     /// Samples per sampler key in the first round (doubled each time the graph is exhausted).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, value_parser = ranges::initial_samples)]
     initial_samples: usize,
     /// Print every node expansion to standard error.
     #[arg(long)]
     trace: bool,
     /// Heuristic weight w in f = g + w h.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = ranges::weight)]
     weight: f64,
     #[arg(long, value_enum, default_value = "text")]
     format: PlanFormat,

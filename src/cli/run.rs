@@ -1,6 +1,6 @@
 //! `c3c run`: plan, then execute the plan on the simulated Minitaur and report the outcome.
 
-use super::{json_text, load_files, report, usage_error, write_output, Contracts, ExecutorArg};
+use super::{json_text, ranges, load_files, report, usage_error, write_output, Contracts, ExecutorArg};
 use c3c::execution::{executive::RunOptions, session};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,27 +26,27 @@ pub struct Args {
     #[arg(long, conflicts_with = "unknown_random")]
     unknown: Option<PathBuf>,
     /// N random unknown cylinders (radius 0.1-0.3 m) on the robot's surface.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = ranges::unknown_random)]
     unknown_random: Option<usize>,
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Planning time limit per (re)plan, seconds.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = ranges::timeout)]
     timeout: f64,
     /// Stop a (re)plan after drawing this many samples in all.
     #[arg(long)]
     max_samples: Option<u64>,
     /// Largest number of replans.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = ranges::replans)]
     max_replans: usize,
     /// Simulated time limit of the run, seconds.
-    #[arg(long, default_value_t = 1200.0)]
+    #[arg(long, default_value_t = 1200.0, value_parser = ranges::sim_limit)]
     sim_limit: f64,
     /// Rays of the range sensor (3 m range).
-    #[arg(long, default_value_t = 360)]
+    #[arg(long, default_value_t = 360, value_parser = ranges::rays)]
     rays: usize,
     /// Standard deviation of the range noise, metres.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = ranges::noise)]
     noise: f64,
     /// Write the c3c-run/1 JSON trace here.
     #[arg(short, long)]

@@ -162,7 +162,7 @@ pub fn random(world: &World, n: usize, seed: u64) -> Vec<Cylinder> {
     let start = world.robot.pose.xy();
     let mut out: Vec<Cylinder> = vec![];
     let mut tries = 0;
-    while out.len() < n && tries < 2000 * (n + 1) {
+    while out.len() < n && tries < n.saturating_add(1).saturating_mul(2000) {
         tries += 1;
         let r = RANDOM_RADIUS.0 + (RANDOM_RADIUS.1 - RANDOM_RADIUS.0) * rng.random::<f64>();
         let p = [

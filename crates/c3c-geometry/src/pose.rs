@@ -80,7 +80,24 @@ impl Default for Pose {
     }
 }
 
+/// 2 pi in three parts (Cody and Waite): the first two have 30 significant bits, so `k * part`
+/// is exact for `|k| < 2^23`, and the sum of the three is 2 pi to about 110 bits.
+const TAU_PARTS: [f64; 3] = [
+    6.283185310661793,
+    -3.4822062768002926e-09,
+    -1.401373759235972e-18,
+];
+
+/// Angles up to this magnitude (radians) are reduced to within a few units in the last place
+/// of the result by [`normalize_angle`]: `2 pi * 2^23`, about 5.3e7.
+pub const MAX_EXACT_ANGLE: f64 = 52_707_178.0;
+
 /// Normalises an angle to `(-pi, pi]`. Non-finite input is returned unchanged.
+///
+/// Reduction subtracts `k` full turns with 2 pi to about 110 bits (exact products, so no
+/// rounded 2 pi multiplied by a large `k`) for `|a| <=` [`MAX_EXACT_ANGLE`]; beyond that it
+/// falls back to `rem_euclid` with the rounded 2 pi, which is only approximate (inputs are
+/// validated to a smaller range: `docs/language.md`, "Limits").
 pub fn normalize_angle(a: f64) -> f64 {
     if !a.is_finite() {
         return a;
@@ -88,13 +105,26 @@ pub fn normalize_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
-    let r = a.rem_euclid(2.0 * PI); // in [0, 2pi], 2pi only through rounding
+    if a.abs() <= SMALL_ANGLE || a.abs() > MAX_EXACT_ANGLE {
+        // A few turns: the rounded 2 pi errs by less than 1e-14 (and this keeps the boundary
+        // -pi mapping to pi). Beyond the exact range: approximate.
+        let r = a.rem_euclid(2.0 * PI); // in [0, 2pi], 2pi only through rounding
+        return if r > PI { r - 2.0 * PI } else { r };
+    }
+    let k = (a / (2.0 * PI)).round();
+    let r = ((a - k * TAU_PARTS[0]) - k * TAU_PARTS[1]) - k * TAU_PARTS[2];
+    // `r` is within a rounding of [-pi, pi].
     if r > PI {
         r - 2.0 * PI
+    } else if r <= -PI {
+        r + 2.0 * PI
     } else {
         r
     }
 }
+
+/// Angles up to this magnitude (32 turns) are reduced with the rounded 2 pi.
+const SMALL_ANGLE: f64 = 64.0 * PI;
 
 #[cfg(test)]
 mod tests {
@@ -115,6 +145,24 @@ mod tests {
         assert!((normalize_angle(2.5 * PI) - 0.5 * PI).abs() < 1e-12);
         assert!((normalize_angle(-2.5 * PI) + 0.5 * PI).abs() < 1e-12);
         assert!((normalize_angle(100.0) - (100.0 - 32.0 * PI)).abs() < 1e-9);
+        // Exact multiples of the three-part 2 pi: many turns plus a known remainder.
+        let turn: f64 = TAU_PARTS.iter().sum();
+        assert!((turn - 2.0 * PI).abs() < 1e-15);
+        for k in [1.0, 1e3, 1e5, 8e6] {
+            let a = k * TAU_PARTS[0] + 0.25;
+            // a - k * 2pi = 0.25 - k * (TAU_PARTS[1] + TAU_PARTS[2]), computed exactly enough.
+            let want = 0.25 - k * TAU_PARTS[1] - k * TAU_PARTS[2];
+            assert!((normalize_angle(a) - want).abs() < 1e-14, "{k}");
+        }
+        // Reference remainders from a 60-digit computation.
+        for (a, want) in [
+            (1e6, -0.357_564_167_085_735_04),
+            (1e7, 2.707_543_636_322_236),
+            (12_345_678.0, -2.013_629_797_158_435),
+        ] {
+            assert!((normalize_angle(a) - want).abs() < 1e-13, "{a}");
+            assert!((normalize_angle(-a) + want).abs() < 1e-13, "-{a}");
+        }
         assert!(normalize_angle(f64::NAN).is_nan());
         for k in -50..50 {
             let a = normalize_angle(k as f64 * 0.37);

@@ -32,6 +32,24 @@ pub struct Problem {
 /// Sides of a circumscribing polygon standing for a disk in the world.
 pub const DISK_SIDES: usize = 16;
 
+/// Largest heading magnitude of a `:pose`, radians (about 159,000 turns): headings are reduced
+/// to (-pi, pi] exactly within it (`c3c_geometry::pose::MAX_EXACT_ANGLE`). Larger is an error.
+pub const MAX_HEADING: f64 = 1e6;
+
+/// Largest magnitude of a world number (`:z`, `:radius`, jump limits, pose coordinates), the
+/// polygon coordinate limit: beyond it the geometric predicates would lose all precision.
+pub const MAX_WORLD_NUMBER: f64 = c3c_geometry::polygon::MAX_COORD;
+
+/// A number as a person would write it: `1.5`, `2`, `1e-300`, `1e18` (not 300 digits).
+fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 fn bad_world(span: Span, message: impl Into<String>, label: impl Into<String>) -> Diagnostic {
     Diagnostic::error(codes::BAD_WORLD, message, Label::new(span, label))
 }
@@ -634,6 +652,19 @@ fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostic
 
 fn number(a: &ast::Attr, diags: &mut Diagnostics) -> Option<f64> {
     match &a.value {
+        ast::AttrValue::Number(n) if n.abs() > MAX_WORLD_NUMBER => {
+            diags.push(bad_world(
+                a.span,
+                format!(
+                    "`:{}` is {}: world numbers are at most {} in magnitude",
+                    a.key.name,
+                    num(*n),
+                    num(MAX_WORLD_NUMBER)
+                ),
+                "out of range",
+            ));
+            None
+        }
         ast::AttrValue::Number(n) => Some(*n),
         _ => {
             diags.push(Diagnostic::error(
@@ -655,6 +686,28 @@ fn pose_attr(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Pose> {
                 ..
             },
         ) => {
+            if p[0].abs() > MAX_WORLD_NUMBER || p[1].abs() > MAX_WORLD_NUMBER {
+                diags.push(bad_world(
+                    a.span,
+                    format!(
+                        "the position ({} {}) of `{}` is out of range: coordinates are at most {} in magnitude",
+                        num(p[0]), num(p[1]), e.name.name, num(MAX_WORLD_NUMBER)
+                    ),
+                    "out of range",
+                ));
+                return None;
+            }
+            if p[2].abs() > MAX_HEADING {
+                diags.push(bad_world(
+                    a.span,
+                    format!(
+                        "the heading {} of `{}` is out of range: headings are radians, at most {} in magnitude",
+                        num(p[2]), e.name.name, num(MAX_HEADING)
+                    ),
+                    "heading out of range",
+                ));
+                return None;
+            }
             // Headings are radians: one beyond a full turn was almost surely meant in degrees.
             if p[2].abs() > std::f64::consts::TAU + 1e-9 {
                 diags.push(
@@ -769,31 +822,72 @@ fn shape(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Polygon> {
     };
     match s {
         ast::Shape::Box { width, height } => {
-            if !(*width > 0.0 && *height > 0.0) {
-                diags.push(Diagnostic::error(
-                    codes::DEGENERATE_POLYGON,
-                    format!("`:box` needs a positive width and height, not ({width} {height})"),
-                    Label::new(a.span, "degenerate box"),
-                ));
-                return None;
+            // A box is the rectangle it stands for, validated like a written polygon (a box
+            // too thin to enclose area is as degenerate as the polygon of the same corners).
+            let valid = if *width > 0.0 && *height > 0.0 {
+                Polygon::new(Polygon::rectangle(*width, *height).points).map_err(|e| match e {
+                    PolygonError::OutOfRange { .. } => format!(
+                        "a side is longer than {} (coordinates are at most {})",
+                        num(2.0 * geometry::polygon::MAX_COORD),
+                        num(geometry::polygon::MAX_COORD)
+                    ),
+                    _ => format!(
+                        "it encloses an area of {}, below the smallest polygon area {}",
+                        num(width * height),
+                        num(geometry::polygon::MIN_AREA)
+                    ),
+                })
+            } else {
+                Err("its width and height must be positive".to_string())
+            };
+            match valid {
+                Ok(p) => Some(p),
+                Err(why) => {
+                    diags.push(Diagnostic::error(
+                        codes::DEGENERATE_POLYGON,
+                        format!("`:box ({} {})` is not a valid rectangle: {why}", num(*width), num(*height)),
+                        Label::new(a.span, "degenerate box"),
+                    ).with_help(format!(
+                        "a box is validated like the polygon of its corners: an area of at least {} and corners within {} of the origin",
+                        num(geometry::polygon::MIN_AREA),
+                        num(geometry::polygon::MAX_COORD)
+                    )));
+                    None
+                }
             }
-            Some(Polygon::rectangle(*width, *height))
         }
         ast::Shape::Disk { radius } => {
-            if *radius <= 0.0 || !radius.is_finite() {
-                diags.push(Diagnostic::error(
-                    codes::DEGENERATE_POLYGON,
-                    format!("`:disk` needs a positive radius, not {radius}"),
-                    Label::new(a.span, "degenerate disk"),
-                ));
-                return None;
+            // Conservative: the polygon circumscribes the disk; validated like a polygon.
+            let valid = if *radius > 0.0 && radius.is_finite() {
+                Polygon::new(Polygon::circumscribing_disk([0.0, 0.0], *radius, DISK_SIDES).points)
+                    .map_err(|e| match e {
+                        PolygonError::OutOfRange { .. } => format!(
+                            "it is larger than the coordinate limit {}",
+                            num(geometry::polygon::MAX_COORD)
+                        ),
+                        _ => format!(
+                            "its circumscribing {DISK_SIDES}-gon encloses less than the smallest polygon area {}",
+                            num(geometry::polygon::MIN_AREA)
+                        ),
+                    })
+            } else {
+                Err("its radius must be positive".to_string())
+            };
+            match valid {
+                Ok(p) => Some(p),
+                Err(why) => {
+                    diags.push(Diagnostic::error(
+                        codes::DEGENERATE_POLYGON,
+                        format!("`:disk {}` is not a valid disk: {why}", num(*radius)),
+                        Label::new(a.span, "degenerate disk"),
+                    ).with_help(format!(
+                        "a disk stands for its circumscribing {DISK_SIDES}-gon, validated like a polygon: an area of at least {} and corners within {} of the origin",
+                        num(geometry::polygon::MIN_AREA),
+                        num(geometry::polygon::MAX_COORD)
+                    )));
+                    None
+                }
             }
-            // Conservative: the polygon circumscribes the disk.
-            Some(Polygon::circumscribing_disk(
-                [0.0, 0.0],
-                *radius,
-                DISK_SIDES,
-            ))
         }
         ast::Shape::Polygon(points) => {
             let pts: Vec<[f64; 2]> = points.iter().map(|(p, _)| *p).collect();

@@ -10,12 +10,21 @@ use thiserror::Error;
 /// Weight of the distance the robot travels in the default action cost (1 per action).
 pub const DISTANCE_WEIGHT: f64 = 0.1;
 
-/// An action's `:cost` that has no value in a state.
+/// Largest cost of one step: a `:cost` above it (or not finite, e.g. `(* 1e308 1e308)`) is an
+/// error, so that the cost of any plan the search can hold stays a finite number.
+pub const MAX_STEP_COST: f64 = 1e15;
+
+/// An action's `:cost` that has no value in a state, or a value out of range.
 #[derive(Clone, Debug, Error, PartialEq)]
-#[error("the cost `{expr}` of `{action}` has no value in this state (it must be a real)")]
+#[error("the cost `{expr}` of `{action}` {}", match .value {
+    None => "has no value in this state (it must be a real)".to_string(),
+    Some(v) => format!("is {v:e} in this state: a step costs at most {MAX_STEP_COST:e}"),
+})]
 pub struct CostError {
     pub action: String,
     pub expr: String,
+    /// The value when it is out of range (`None`: no value).
+    pub value: Option<f64>,
 }
 
 impl Instance {
@@ -84,12 +93,16 @@ impl Instance {
     ) -> Result<f64, CostError> {
         let action = &self.domain.actions[a];
         if let Some(c) = &action.cost {
+            let error = |value| CostError {
+                action: action.name.clone(),
+                expr: self.term_text(c, env),
+                value,
+            };
             return match self.eval(c, env, s).and_then(|v| v.as_real()) {
+                Some(v) if v.is_nan() => Err(error(None)),
+                Some(v) if v > MAX_STEP_COST => Err(error(Some(v))),
                 Some(v) => Ok(v.max(0.0)),
-                None => Err(CostError {
-                    action: action.name.clone(),
-                    expr: self.term_text(c, env),
-                }),
+                None => Err(error(None)),
             };
         }
         let (before, after) = (self.config(s), self.config(next));

@@ -503,6 +503,8 @@ impl Instance {
             },
             Term::Object(o) => self.problem.objects[*o].0.clone(),
             Term::None => "none".into(),
+            // Very large or small numbers with an exponent (not hundreds of digits).
+            Term::Number(n) if *n != 0.0 && !(1e-4..1e9).contains(&n.abs()) => format!("{n:e}"),
             Term::Number(n) => format!("{n}"),
             Term::Pose(p) => format!("({} {} {})", p.x, p.y, p.theta),
             Term::Var(v, args) => {

@@ -20,8 +20,9 @@
 //! above the `1e-9` grid poses are written on (`c3c-plan/1`), so a plan read back from JSON
 //! classifies as the planner's own states do.
 
-use super::Config;
-use c3c_geometry::{normalize_angle, Pose};
+use super::{footprint, Config};
+use c3c_geometry::{self as geometry, normalize_angle, Pose};
+use c3c_model::world::{Role, World};
 
 /// Position (metres) and heading (radians) differences up to this are "unchanged".
 pub const POSE_TOLERANCE: f64 = 1e-6;
@@ -151,6 +152,91 @@ pub fn classify_step(before: &Config, after: &Config) -> Result<StepKind, StepCo
     } else {
         StepKind::Idle
     })
+}
+
+/// The world invariants of configuration `cfg`, as the validator states them: the robot's disk
+/// inside its support and clear of the bodies on it; each movable body inside its support and
+/// clear of the other bodies on that support and of the robot. Empty when all hold.
+///
+/// The validator (`c3c_search::validate`) checks these after every step, and the search
+/// drops every successor that breaks one ([`world_problems_after`]), so a plan the search
+/// returns satisfies them by construction.
+pub fn world_problems(world: &World, cfg: &Config) -> Vec<String> {
+    problems(world, cfg, None)
+}
+
+/// The world invariants of `after` that can differ from those of `before`: the ones that read
+/// the robot (when its pose or support changed), a body whose pose or support changed, or the
+/// support of either. With `before` satisfying every invariant (the search's states, from a
+/// validated initial state), this is [`world_problems`] of `after`, at the cost of what changed.
+pub fn world_problems_after(world: &World, before: &Config, after: &Config) -> Vec<String> {
+    let n = world.bodies.len();
+    let changed: Vec<bool> = (0..n)
+        .map(|b| {
+            before.poses.get(b) != after.poses.get(b) || before.on.get(b) != after.on.get(b)
+        })
+        .collect();
+    let robot = before.robot != after.robot || before.robot_on != after.robot_on;
+    if !robot && !changed.contains(&true) {
+        return vec![];
+    }
+    problems(world, after, Some((&changed, robot)))
+}
+
+/// The invariants of [`world_problems`]; with `changed` (per body, and the robot's), only those
+/// that read something changed.
+fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Vec<String> {
+    let ch = |b: usize| changed.is_none_or(|(c, _)| c.get(b).copied().unwrap_or(true));
+    let robot_changed = changed.is_none_or(|(_, r)| r);
+    let fp = |b: usize| footprint(world, cfg, b);
+    let mut out = vec![];
+    let r = world.robot.radius;
+    if robot_changed || ch(cfg.robot_on) {
+        let support = fp(cfg.robot_on);
+        if !geometry::disk_inside_polygon(cfg.robot.xy(), r, &support) {
+            out.push(format!(
+                "the robot is not inside its support `{}`",
+                world.bodies[cfg.robot_on].name
+            ));
+        }
+    }
+    for (b, body) in world.bodies.iter().enumerate() {
+        if cfg.on.get(b).copied().flatten() == Some(cfg.robot_on)
+            && (robot_changed || ch(b))
+            && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &fp(b))
+        {
+            out.push(format!("the robot overlaps `{}`", body.name));
+        }
+    }
+    for (b, body) in world.bodies.iter().enumerate() {
+        if body.role != Role::Movable {
+            continue;
+        }
+        let Some(sup) = cfg.on.get(b).copied().flatten() else {
+            continue;
+        };
+        let mut own = None;
+        if ch(b) || ch(sup) {
+            let f = own.get_or_insert_with(|| fp(b));
+            if !geometry::polygon_inside_polygon(f, &fp(sup)) {
+                out.push(format!(
+                    "`{}` is not inside its support `{}`",
+                    body.name, world.bodies[sup].name
+                ));
+            }
+        }
+        for (o, other) in world.bodies.iter().enumerate() {
+            if o != b
+                && cfg.on.get(o).copied().flatten() == Some(sup)
+                && (ch(b) || ch(o))
+                && (other.role == Role::Static || o > b)
+                && geometry::polygons_overlap(own.get_or_insert_with(|| fp(b)), &fp(o))
+            {
+                out.push(format!("`{}` overlaps `{}`", body.name, other.name));
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

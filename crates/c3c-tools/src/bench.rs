@@ -322,8 +322,9 @@ pub fn known_config(
         None if q => vec![0, 10, 20],
         None => vec![0, 5, 10, 15, 20],
     };
-    if let Some(n) = obstacles.iter().find(|n| **n > 200) {
-        return Err(format!("--obstacles takes 0 to 200, not {n}"));
+    let max = crate::scenarios::MAX_KNOWN_OBSTACLES;
+    if let Some(n) = obstacles.iter().find(|n| **n > max) {
+        return Err(format!("--obstacles takes 0 to {max}, not {n}"));
     }
     if tries == 0 {
         return Err("--tries must be at least 1".into());

@@ -123,6 +123,19 @@ pub fn known_environment(obstacles: usize, seed: u64) -> String {
 
 /// One draw of the known-environment world; `attempt` > 0 are redraws of an infeasible world.
 pub fn known_attempt(obstacles: usize, seed: u64, attempt: u32) -> String {
+    known_draw(obstacles, seed, attempt).0
+}
+
+/// Most obstacles of the known-environment scenario (`c3c gen known --obstacles`): the
+/// rejection sampler places up to this many in every draw tried (the paper uses 0 to 20).
+pub const MAX_KNOWN_OBSTACLES: usize = 30;
+
+/// Placement tries per draw of the known-environment world.
+const KNOWN_PLACEMENT_TRIES: usize = 20_000;
+
+/// One draw of the known-environment world and how many obstacles it placed (fewer than
+/// asked when the world is too crowded for the rejection sampler).
+pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6b6e_6f77_6e00 ^ (u64::from(attempt) << 40));
     let robot = Pose::new(1.5, 13.5, 0.0);
     let block = Pose::new(3.0, 11.0, 0.0);
@@ -140,7 +153,7 @@ pub fn known_attempt(obstacles: usize, seed: u64, attempt: u32) -> String {
     ];
     let mut placed: Vec<(Pose, f64, f64, Polygon)> = vec![];
     let mut attempts = 0;
-    while placed.len() < obstacles && attempts < 20_000 {
+    while placed.len() < obstacles && attempts < KNOWN_PLACEMENT_TRIES {
         attempts += 1;
         let (w, h) = (rng.random_range(0.4..1.4), rng.random_range(0.4..1.4));
         let pose = Pose::new(
@@ -173,7 +186,8 @@ pub fn known_attempt(obstacles: usize, seed: u64, attempt: u32) -> String {
     out.boxed("movable", "block", 0.4, block, 0.6, 0.6);
     out.region("goal-area", goal_lo, goal_hi);
     out.robot(robot);
-    out.goal("(in-region block (pose block) goal-area)")
+    let count = placed.len();
+    (out.goal("(in-region block (pose block) goal-area)"), count)
 }
 
 /// Why [`known_feasible`] returned no world.
@@ -182,6 +196,15 @@ pub enum GenError {
     #[error("no feasible world with {obstacles} obstacles for seed {seed} in {tries} draws")]
     NoFeasibleWorld {
         obstacles: usize,
+        seed: u64,
+        tries: u32,
+    },
+    #[error("--obstacles takes 0 to {max}, not {asked}")]
+    TooManyObstacles { asked: usize, max: usize },
+    #[error("only {placed} of {asked} obstacles fit in the world for seed {seed} (in {tries} draws)")]
+    TooCrowded {
+        asked: usize,
+        placed: usize,
         seed: u64,
         tries: u32,
     },
@@ -219,12 +242,33 @@ pub fn solvable(problem: &str, timeout: std::time::Duration) -> Result<bool, Gen
 
 /// A known-environment world that the global contract solves: redrawn until it is (at most
 /// `tries` draws). Returns the text and the number of draws.
+/// Obstacle counts above [`MAX_KNOWN_OBSTACLES`] are an error, and so is a world in which no
+/// draw places all the obstacles asked for.
 pub fn known_feasible(obstacles: usize, seed: u64, tries: u32) -> Result<(String, u32), GenError> {
+    if obstacles > MAX_KNOWN_OBSTACLES {
+        return Err(GenError::TooManyObstacles {
+            asked: obstacles,
+            max: MAX_KNOWN_OBSTACLES,
+        });
+    }
+    let mut most = None;
     for attempt in 0..tries {
-        let text = known_attempt(obstacles, seed, attempt);
+        let (text, placed) = known_draw(obstacles, seed, attempt);
+        if placed < obstacles {
+            most = Some(most.map_or(placed, |m: usize| m.max(placed)));
+            continue;
+        }
         if solvable(&text, std::time::Duration::from_secs(20))? {
             return Ok((text, attempt + 1));
         }
+    }
+    if let Some(placed) = most {
+        return Err(GenError::TooCrowded {
+            asked: obstacles,
+            placed,
+            seed,
+            tries,
+        });
     }
     Err(GenError::NoFeasibleWorld {
         obstacles,
@@ -431,5 +475,27 @@ mod tests {
     fn known_environment_places_the_obstacles_asked_for() {
         let text = known_environment(20, 0);
         assert_eq!(text.matches("(static obstacle-").count(), 20);
+        // The cap is placed in every draw the generator tries (seeds 0-2, first draws).
+        for seed in 0..3 {
+            for attempt in 0..3 {
+                let (text, placed) = known_draw(MAX_KNOWN_OBSTACLES, seed, attempt);
+                assert_eq!(placed, MAX_KNOWN_OBSTACLES, "seed {seed} draw {attempt}");
+                assert_eq!(text.matches("(static obstacle-").count(), placed);
+            }
+        }
+    }
+
+    #[test]
+    fn known_obstacle_counts_beyond_the_cap_are_refused() {
+        assert_eq!(
+            known_feasible(MAX_KNOWN_OBSTACLES + 1, 0, 1),
+            Err(GenError::TooManyObstacles {
+                asked: MAX_KNOWN_OBSTACLES + 1,
+                max: MAX_KNOWN_OBSTACLES
+            })
+        );
+        // A crowded world is reported with the count placed, without planning.
+        let (_, placed) = known_draw(1000, 0, 0);
+        assert!(placed < 1000);
     }
 }

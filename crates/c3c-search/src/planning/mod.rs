@@ -309,6 +309,15 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 let Some(next) = inst.apply(ga.action, &env, s) else {
                     continue;
                 };
+                // The world invariants the validator checks after every step: a successor
+                // that breaks one (e.g. an action that changes the support with no requirement
+                // on where the robot lands) is not a state of the world.
+                let after = inst.config(&next);
+                if !c3c_task::steps::world_problems_after(&inst.problem.world, &cfg, &after)
+                    .is_empty()
+                {
+                    continue;
+                }
                 let cost = inst
                     .step_cost(ga.action, &env, s, &next)
                     .map_err(|e| e.to_string())?;

@@ -13,11 +13,9 @@ pub mod read;
 pub mod report;
 
 use crate::planning::Step;
-use c3c_geometry as geometry;
-use c3c_model::world::Role;
 use c3c_model::{Cond, Term};
 use c3c_syntax::Span;
-use c3c_task::{footprint, ContractContext, Instance, Mode, State, Value};
+use c3c_task::{ContractContext, Instance, Mode, State, Value};
 
 /// One step of a plan to replay: a grounded action and all its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -492,47 +490,8 @@ fn world_failures(
 }
 
 /// The semantics of the world on one state: the robot's disk inside its support and clear of
-/// the bodies on it; each movable body inside its support and clear of the others and the robot.
+/// the bodies on it; each movable body inside its support and clear of the others and the robot
+/// (`c3c_task::steps::world_problems`, which the search enforces on every successor).
 pub fn world_problems(inst: &Instance, s: &State) -> Vec<String> {
-    let w = &inst.problem.world;
-    let cfg = inst.config(s);
-    let mut out = vec![];
-    let r = w.robot.radius;
-    let support = footprint(w, &cfg, cfg.robot_on);
-    if !geometry::disk_inside_polygon(cfg.robot.xy(), r, &support) {
-        out.push(format!(
-            "the robot is not inside its support `{}`",
-            w.bodies[cfg.robot_on].name
-        ));
-    }
-    for (b, body) in w.bodies.iter().enumerate() {
-        if cfg.on[b] == Some(cfg.robot_on)
-            && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &footprint(w, &cfg, b))
-        {
-            out.push(format!("the robot overlaps `{}`", body.name));
-        }
-    }
-    for (b, body) in w.bodies.iter().enumerate() {
-        if body.role != Role::Movable {
-            continue;
-        }
-        let Some(sup) = cfg.on[b] else { continue };
-        let fp = footprint(w, &cfg, b);
-        if !geometry::polygon_inside_polygon(&fp, &footprint(w, &cfg, sup)) {
-            out.push(format!(
-                "`{}` is not inside its support `{}`",
-                body.name, w.bodies[sup].name
-            ));
-        }
-        for (o, other) in w.bodies.iter().enumerate() {
-            if o != b
-                && cfg.on[o] == Some(sup)
-                && geometry::polygons_overlap(&fp, &footprint(w, &cfg, o))
-                && (other.role == Role::Static || o > b)
-            {
-                out.push(format!("`{}` overlaps `{}`", body.name, other.name));
-            }
-        }
-    }
-    out
+    c3c_task::steps::world_problems(&inst.problem.world, &inst.config(s))
 }

@@ -688,3 +688,192 @@ fn unreadable_paths() {
     assert_eq!(run.code, 2, "{}", run.transcript());
     insta::assert_snapshot!("plan-missing-files", run.transcript());
 }
+
+/// The shipped domain and toy problem, copied into a temporary case (relative paths).
+fn toy_case(name: &str) -> TempCase {
+    let case = TempCase::new(name);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (from, to) in [
+        ("domains/minitaur.c3", "minitaur.c3"),
+        ("problems/toy.c3", "toy.c3"),
+    ] {
+        case.write(to, std::fs::read(root.join(from)).expect("a shipped file"));
+    }
+    case
+}
+
+/// Every numeric argument outside its documented range (docs/cli.md, "Argument ranges") is a
+/// usage error (exit 2) that names the argument, before any planning: no panic
+/// (`--timeout 1e20` overflowed a `Duration`), no wrapped product (`--unknown-random` of
+/// `u64::MAX`), no 100,000 threads, no hour-long generation.
+#[test]
+fn argument_ranges() {
+    let case = toy_case("argument-ranges");
+    let d = "minitaur.c3";
+    let p = "toy.c3";
+    let cases: &[(&[&str], &str)] = &[
+        (&["plan", d, p, "--timeout", "1e20"], "--timeout"),
+        (&["plan", d, p, "--timeout", "0"], "--timeout"),
+        (&["plan", d, p, "--timeout", "nan"], "--timeout"),
+        (
+            &["plan", d, p, "--initial-samples", "100000000"],
+            "--initial-samples",
+        ),
+        (
+            &["plan", d, p, "--initial-samples", "0"],
+            "--initial-samples",
+        ),
+        (&["plan", d, p, "--weight=-1"], "--weight"),
+        (
+            &["run", d, p, "--unknown-random", "18446744073709551615"],
+            "--unknown-random",
+        ),
+        (
+            &["run", d, p, "--unknown-random", "100000"],
+            "--unknown-random",
+        ),
+        (&["run", d, p, "--timeout", "1e20"], "--timeout"),
+        (&["run", d, p, "--sim-limit", "1e300"], "--sim-limit"),
+        (&["run", d, p, "--max-replans", "1000000"], "--max-replans"),
+        (&["bench", d, p, "--jobs", "100000"], "--jobs"),
+        (&["bench", d, p, "--jobs", "0"], "--jobs"),
+        (&["bench", d, p, "--seeds", "100000000000"], "--seeds"),
+        (&["bench", "known", "--jobs", "100000"], "--jobs"),
+        (&["bench", "known", "--timeout", "1e20"], "--timeout"),
+        (
+            &["bench", "execute", "--cylinders", "100000"],
+            "--cylinders",
+        ),
+        (
+            &["bench", "reactive", "--steps", "1000000000000"],
+            "--steps",
+        ),
+        (&["bench", "conditioning", "--step", "1e-9"], "--step"),
+        (&["gen", "known", "--obstacles", "1000"], "--obstacles"),
+    ];
+    for (args, flag) in cases {
+        let run = c3c(&case.0, args);
+        assert_eq!(run.code, 2, "{}", run.transcript());
+        assert!(
+            run.stderr.contains(&format!("'{flag} ")) && run.stderr.contains("must be"),
+            "the error names {flag} and its range:\n{}",
+            run.transcript()
+        );
+    }
+    let run = c3c(&case.0, &["plan", d, p, "--timeout", "1e20"]);
+    insta::assert_snapshot!("args-timeout-1e20", run.transcript());
+}
+
+/// `:cost (* 1e308 1e308)` has no finite value: planning stops, unsolved, with a reason that
+/// names the action and the range, and the JSON never says `"cost": null`.
+#[test]
+fn cost_overflow() {
+    let case = toy_case("cost-overflow");
+    let domain = std::fs::read_to_string(case.0.join("minitaur.c3")).expect("domain");
+    // The first action with this effect line is `move`.
+    let marked = "    :effect (assign (pose ?r) ?p))\n";
+    assert!(
+        domain.contains(marked),
+        "the move action of the shipped domain"
+    );
+    case.write(
+        "minitaur.c3",
+        domain.replacen(
+            marked,
+            "    :effect (assign (pose ?r) ?p)\n    :cost (* 1e308 1e308))\n",
+            1,
+        ),
+    );
+    let run = c3c(
+        &case.0,
+        &["plan", "minitaur.c3", "toy.c3", "--format", "json"],
+    );
+    assert_eq!(run.code, 1, "{}", run.transcript());
+    let doc: Value = serde_json::from_str(&run.stdout).expect("c3c-plan/1 JSON");
+    assert_eq!(doc["status"], "unsolved");
+    let reason = doc["reason"].as_str().unwrap_or_default();
+    assert!(
+        reason.contains("`(* 1e308 1e308)` of `move` is inf") && reason.contains("1e15"),
+        "{reason}"
+    );
+    assert!(!run.stdout.contains("null,\n  \"cost\"") && !run.stdout.contains("\"cost\": null"));
+}
+
+/// An action that changes the robot's support with no requirement on where it lands: the
+/// search enforces the world invariants the validator checks, so the plan it returns (if any)
+/// re-validates; never the internal error "the plan found failed re-validation".
+#[test]
+fn support_change_without_requirement() {
+    let case = toy_case("support-change");
+    let domain = std::fs::read_to_string(case.0.join("minitaur.c3")).expect("domain");
+    let body = domain.trim_end().strip_suffix(')').expect("a domain form");
+    case.write(
+        "minitaur.c3",
+        format!(
+            "{body}\n  (:action hop\n    :parameters (?r - robot ?from - body ?to - body)\n    :requirement (and (= (on ?r) ?from) (= (holding ?r) none))\n    :effect (assign (on ?r) ?to)))\n"
+        ),
+    );
+    for mode in ["global", "local"] {
+        let run = c3c(
+            &case.0,
+            &[
+                "plan",
+                "minitaur.c3",
+                "toy.c3",
+                "--contracts",
+                mode,
+                "--format",
+                "json",
+                "-o",
+                "plan.json",
+            ],
+        );
+        assert!(run.code == 0 || run.code == 1, "{}", run.transcript());
+        if run.code == 0 {
+            let check = c3c(&case.0, &["validate", "minitaur.c3", "toy.c3", "plan.json"]);
+            assert_eq!(check.code, 0, "{}", check.transcript());
+        }
+    }
+}
+
+/// A 20,000-vertex region (validation is a sweep, not all pairs of edges) lints; a 5,000-vertex
+/// obstacle is refused with the vertex cap of bodies instead of a freespace that takes minutes
+/// and gigabytes. (Bounded by the runs' 60 s guard, not timed.)
+#[test]
+fn many_vertices() {
+    let case = toy_case("many-vertices");
+    let toy = std::fs::read_to_string(case.0.join("toy.c3")).expect("toy");
+    let ring = |n: usize, c: [f64; 2], r: f64| -> String {
+        let pts: Vec<String> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                let rr = if i % 2 == 0 { r } else { r * 1.01 };
+                format!("({:.6} {:.6})", c[0] + rr * a.cos(), c[1] + rr * a.sin())
+            })
+            .collect();
+        format!("({})", pts.join(" "))
+    };
+    let region = toy.replace(
+        "(robot minitaur",
+        &format!(
+            "(region area :on ground :polygon {})\n    (robot minitaur",
+            ring(20_000, [5.0, 3.0], 2.5)
+        ),
+    );
+    case.write("region.c3", region);
+    let run = c3c(&case.0, &["lint", "minitaur.c3", "region.c3"]);
+    assert_eq!(run.code, 0, "{}", run.transcript());
+    let obstacle = toy.replace(
+        ":pose (4.5 3.8 0) :box (1.5 1.2)",
+        &format!(":polygon {}", ring(5_000, [4.5, 3.8], 0.7)),
+    );
+    case.write("obstacle.c3", obstacle);
+    let run = c3c(&case.0, &["lint", "minitaur.c3", "obstacle.c3"]);
+    assert_eq!(run.code, 1, "{}", run.transcript());
+    assert!(
+        run.stdout
+            .contains("`obstacle` has 5000 vertices: the polygon of a surface, static or movable body has at most 256"),
+        "{}",
+        run.transcript()
+    );
+}

@@ -2,7 +2,8 @@
 //! reactive timing (`reactive`), and planning statistics of problem files.
 
 use super::{
-    instance_failure, internal_error, ranges, json_text, load_files, usage_error, Contracts, ExecutorArg,
+    instance_failure, internal_error, json_text, load_files, ranges, usage_error, Contracts,
+    ExecutorArg,
 };
 use c3c::bench::{self as lib, parse_axis, Axis, FilesConfig, SweepRequest};
 use std::path::PathBuf;

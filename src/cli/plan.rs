@@ -1,6 +1,8 @@
 //! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
 
-use super::{internal_error, ranges, json_text, load_instance, usage_error, write_output, Contracts};
+use super::{
+    internal_error, json_text, load_instance, ranges, usage_error, write_output, Contracts,
+};
 use c3c::driver;
 use c3c::planning::{Options, Status};
 use std::path::PathBuf;

@@ -33,15 +33,11 @@ pub fn max_jobs() -> usize {
     (4 * cores).max(8)
 }
 
-fn real(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a number"))?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("`{s}` is not a finite number"))
+/// A finite number in `range`, or the error that states the range (`what`).
+fn real_in(s: &str, ok: impl Fn(f64) -> bool, what: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && ok(v) => Ok(v),
+        _ => Err(format!("must be {what}, not `{s}`")),
     }
 }
 
@@ -50,69 +46,54 @@ fn count<T: std::str::FromStr + PartialOrd + std::fmt::Display + Copy>(
     lo: T,
     hi: T,
 ) -> Result<T, String> {
-    let v: T = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a whole number from {lo} to {hi}"))?;
-    if v < lo || v > hi {
-        return Err(format!("must be from {lo} to {hi}, not {v}"));
+    match s.trim().parse::<T>() {
+        Ok(v) if v >= lo && v <= hi => Ok(v),
+        _ => Err(format!(
+            "must be a whole number from {lo} to {hi}, not `{s}`"
+        )),
     }
-    Ok(v)
 }
 
 /// A time limit: seconds in `(0, MAX_TIMEOUT_S]`.
 pub fn timeout(s: &str) -> Result<f64, String> {
-    let v = real(s)?;
-    if v > 0.0 && v <= MAX_TIMEOUT_S {
-        Ok(v)
-    } else {
-        Err(format!(
-            "must be a number of seconds above 0 and at most {MAX_TIMEOUT_S:e}, not {v}"
-        ))
-    }
+    real_in(
+        s,
+        |v| v > 0.0 && v <= MAX_TIMEOUT_S,
+        &format!("a number of seconds above 0 and at most {MAX_TIMEOUT_S:e}"),
+    )
 }
 
 /// A simulated time limit: seconds in `(0, MAX_SIM_LIMIT_S]`.
 pub fn sim_limit(s: &str) -> Result<f64, String> {
-    let v = real(s)?;
-    if v > 0.0 && v <= MAX_SIM_LIMIT_S {
-        Ok(v)
-    } else {
-        Err(format!(
-            "must be a number of seconds above 0 and at most {MAX_SIM_LIMIT_S:e}, not {v}"
-        ))
-    }
+    real_in(
+        s,
+        |v| v > 0.0 && v <= MAX_SIM_LIMIT_S,
+        &format!("a number of seconds above 0 and at most {MAX_SIM_LIMIT_S:e}"),
+    )
 }
 
 /// A heuristic weight in `[0, MAX_WEIGHT]`.
 pub fn weight(s: &str) -> Result<f64, String> {
-    let v = real(s)?;
-    if (0.0..=MAX_WEIGHT).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("must be from 0 to {MAX_WEIGHT:e}, not {v}"))
-    }
+    real_in(
+        s,
+        |v| (0.0..=MAX_WEIGHT).contains(&v),
+        &format!("a number from 0 to {MAX_WEIGHT:e}"),
+    )
 }
 
 /// Range noise in `[0, 1]` metres.
 pub fn noise(s: &str) -> Result<f64, String> {
-    let v = real(s)?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("must be from 0 to 1 (metres), not {v}"))
-    }
+    real_in(s, |v| (0.0..=1.0).contains(&v), "from 0 to 1 (metres)")
 }
 
 /// A grid spacing of `c3c bench conditioning`, metres.
 pub fn conditioning_step(s: &str) -> Result<f64, String> {
-    let v = real(s)?;
     let (lo, hi) = CONDITIONING_STEP;
-    if (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("must be from {lo} to {hi} (metres), not {v}"))
-    }
+    real_in(
+        s,
+        |v| (lo..=hi).contains(&v),
+        &format!("from {lo} to {hi} (metres)"),
+    )
 }
 
 /// Parallel jobs: `1..=max_jobs()`.

@@ -1,6 +1,8 @@
 //! `c3c run`: plan, then execute the plan on the simulated Minitaur and report the outcome.
 
-use super::{json_text, ranges, load_files, report, usage_error, write_output, Contracts, ExecutorArg};
+use super::{
+    json_text, load_files, ranges, report, usage_error, write_output, Contracts, ExecutorArg,
+};
 use c3c::execution::{executive::RunOptions, session};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -32,6 +32,10 @@ pub struct Problem {
 /// Sides of a circumscribing polygon standing for a disk in the world.
 pub const DISK_SIDES: usize = 16;
 
+/// Most vertices of the polygon of a surface, static or movable body (regions: up to
+/// `c3c_geometry::polygon::MAX_VERTICES`). A 256-vertex obstacle lints in a few seconds.
+pub const MAX_BODY_VERTICES: usize = 256;
+
 /// Largest heading magnitude of a `:pose`, radians (about 159,000 turns): headings are reduced
 /// to (-pi, pi] exactly within it (`c3c_geometry::pose::MAX_EXACT_ANGLE`). Larger is an error.
 pub const MAX_HEADING: f64 = 1e6;
@@ -43,7 +47,7 @@ pub const MAX_WORLD_NUMBER: f64 = c3c_geometry::polygon::MAX_COORD;
 /// A number as a person would write it: `1.5`, `2`, `1e-300`, `1e18` (not 300 digits).
 fn num(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && !(1e-4..1e9).contains(&a) {
+    if a != 0.0 && !(1e-4..1e6).contains(&a) {
         format!("{v:e}")
     } else {
         format!("{v}")
@@ -297,7 +301,7 @@ fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnos
             _ => "static",
         };
         check_attr_keys(x.e, attrs(kind), diags);
-        let polygon = shape(x.e, diags);
+        let polygon = shape(x.e, diags).and_then(|p| body_vertices_ok(x.e, p, diags));
         let z = match attr(x.e, "z") {
             Some(a) => number(a, diags),
             None if role == Role::Surface => Some(0.0),
@@ -802,6 +806,36 @@ fn support_ref(
             None
         }
     }
+}
+
+/// A body's polygon (surface, static or movable) with at most [`MAX_BODY_VERTICES`] vertices,
+/// or an error: every body enters the freespace (offsets, boolean operations, decompositions),
+/// whose cost grows faster than linearly with the vertices. Regions are only point-located
+/// and take up to `c3c_geometry::polygon::MAX_VERTICES`.
+fn body_vertices_ok(e: &ast::WorldEntry, p: Polygon, diags: &mut Diagnostics) -> Option<Polygon> {
+    if p.points.len() <= MAX_BODY_VERTICES {
+        return Some(p);
+    }
+    let span = e
+        .attrs
+        .iter()
+        .find(|a| matches!(a.value, ast::AttrValue::Shape(_)))
+        .map_or(e.name.span, |a| a.span);
+    diags.push(
+        bad_world(
+            span,
+            format!(
+                "`{}` has {} vertices: the polygon of a surface, static or movable body has at most {MAX_BODY_VERTICES}",
+                e.name.name,
+                p.points.len()
+            ),
+            "too many vertices",
+        )
+        .with_help(
+            "the freespace the contracts compute grows faster than linearly with the vertices of the bodies: simplify the outline (a polygon that contains it is conservative) or split it into several bodies",
+        ),
+    );
+    None
 }
 
 fn shape(e: &ast::WorldEntry, diags: &mut Diagnostics) -> Option<Polygon> {

@@ -172,9 +172,7 @@ pub fn world_problems(world: &World, cfg: &Config) -> Vec<String> {
 pub fn world_problems_after(world: &World, before: &Config, after: &Config) -> Vec<String> {
     let n = world.bodies.len();
     let changed: Vec<bool> = (0..n)
-        .map(|b| {
-            before.poses.get(b) != after.poses.get(b) || before.on.get(b) != after.on.get(b)
-        })
+        .map(|b| before.poses.get(b) != after.poses.get(b) || before.on.get(b) != after.on.get(b))
         .collect();
     let robot = before.robot != after.robot || before.robot_on != after.robot_on;
     if !robot && !changed.contains(&true) {

@@ -201,7 +201,9 @@ pub enum GenError {
     },
     #[error("--obstacles takes 0 to {max}, not {asked}")]
     TooManyObstacles { asked: usize, max: usize },
-    #[error("only {placed} of {asked} obstacles fit in the world for seed {seed} (in {tries} draws)")]
+    #[error(
+        "only {placed} of {asked} obstacles fit in the world for seed {seed} (in {tries} draws)"
+    )]
     TooCrowded {
         asked: usize,
         placed: usize,

@@ -8,6 +8,7 @@ pub mod gen;
 pub mod lint;
 pub mod lsp;
 pub mod plan;
+pub mod ranges;
 pub mod render;
 pub mod run;
 pub mod validate;

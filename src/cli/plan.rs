@@ -1,7 +1,8 @@
 //! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
 
 use super::{
-    internal_error, json_text, load_instance_within, usage_error, write_output, Contracts,
+    internal_error, json_text, load_instance_within, ranges, usage_error, write_output,
+    Contracts,
 };
 use c3c::driver;
 use c3c::planning::{Options, Status};
@@ -9,8 +10,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-/// The largest `--timeout`, seconds (about 116 days).
-pub const MAX_TIMEOUT_S: f64 = 1e7;
+/// The largest `--timeout`, seconds (about 11.6 days).
+pub const MAX_TIMEOUT_S: f64 = ranges::MAX_TIMEOUT_S;
 
 #[derive(Clone, Copy, clap::ValueEnum, PartialEq)]
 pub enum PlanFormat {
@@ -27,8 +28,8 @@ pub struct Args {
     contracts: Contracts,
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Time limit in seconds, from the start of the command: reading, grounding, search and re-validation (at most 1e7).
-    #[arg(long, default_value_t = 60.0)]
+    /// Time limit in seconds, from the start of the command: reading, grounding, search and re-validation (above 0, at most 1e6).
+    #[arg(long, default_value_t = 60.0, value_parser = ranges::timeout)]
     timeout: f64,
     /// Stop after drawing this many samples in all.
     #[arg(long)]
@@ -37,7 +38,7 @@ pub struct Args {
     #[arg(long)]
     max_expansions: Option<u64>,
     /// Samples per sampler key in the first round (doubled each time the graph is exhausted; 1 to 1024, the samples-per-key cap).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, value_parser = ranges::initial_samples)]
     initial_samples: usize,
     /// When there is no plan, print its explanation in full (the default text has a short summary).
     #[arg(long)]
@@ -46,7 +47,7 @@ pub struct Args {
     #[arg(long)]
     trace: bool,
     /// Heuristic weight w in f = g + w h.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = ranges::weight)]
     weight: f64,
     #[arg(long, value_enum, default_value = "text")]
     format: PlanFormat,

@@ -146,11 +146,11 @@ fn budget_flags_past_their_caps_are_usage_errors() {
     let cases: [(&[&str], &str); 3] = [
         (
             &["--initial-samples", "100000000"],
-            "error: --initial-samples 100000000 is above its cap of 1024",
+            "invalid value '100000000' for '--initial-samples <INITIAL_SAMPLES>': must be a whole number from 1 to 1024",
         ),
         (
             &["--timeout", "1e20"],
-            "error: --timeout 100000000000000000000 is above its cap of 10000000 s",
+            "invalid value '1e20' for '--timeout <TIMEOUT>': must be a number of seconds above 0 and at most 1e6",
         ),
         (&["--max-expansions=-1"], "--max-expansions"),
     ];

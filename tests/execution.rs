@@ -490,3 +490,96 @@ fn the_safety_filter_checks_the_turn_of_a_pushing_pair() {
         check_samples("problems/toy.c3", &r);
     }
 }
+
+/// Distance from `q` to the segment `a`-`b`.
+fn segment_distance(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let l2 = d[0] * d[0] + d[1] * d[1];
+    let t = if l2 == 0.0 {
+        0.0
+    } else {
+        (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+    };
+    (q[0] - a[0] - t * d[0]).hypot(q[1] - a[1] - t * d[1])
+}
+
+fn xy(pose: &Value) -> [f64; 2] {
+    [
+        pose[0].as_f64().expect("pose x"),
+        pose[1].as_f64().expect("pose y"),
+    ]
+}
+
+/// Local mode, doorways-3-5 seed 7 (a seed of `c3c bench execute`): the grasp of `object-2`
+/// walks from the plan's vertex past the corner of `wall-1b`, where the certified straight sweep
+/// has about zero clearance. The walk before it stopped up to 2 mm short of that vertex, and the
+/// pre-contact line was drawn from there: the robot grazed the wall by 0.2 mm. Now every straight
+/// walk follows the plan's own line (from the step's planned start) and ends on its target, so
+/// the robot's centre never leaves the planned segments of the walking steps (the certified
+/// capsule is the robot's disk swept along them).
+#[test]
+fn local_walks_stay_in_the_certified_sweep() {
+    let problem = tmp("doorways-3-5-7.c3");
+    let p = problem.to_string_lossy().to_string();
+    let g = c3c_output(&[
+        "gen",
+        "doorways",
+        "--doorways",
+        "3",
+        "--objects",
+        "5",
+        "--seed",
+        "7",
+        "-o",
+        &p,
+    ]);
+    assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
+    let r = run(&p, &["--contracts", "local", "--seed", "7"], "sweep-local");
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    let o = outcome(&r);
+    assert_eq!(o["reached_goal"], true, "{}", r.stdout);
+    assert_eq!(o["collisions"], 0, "{}", r.stdout);
+    assert_eq!(o["replans"], 0, "{}", r.stdout);
+    check_samples(&p, &r);
+    // The plan's robot poses, and when each step started.
+    let plan = &r.trace["plans"][0]["plan"];
+    let steps = plan["steps"].as_array().expect("steps");
+    let mut poses = vec![xy(&plan["initial"]["robot"]["pose"])];
+    poses.extend(steps.iter().map(|s| xy(&s["state"]["robot"]["pose"])));
+    let mut starts: Vec<f64> = r.trace["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .filter(|e| e["kind"] == "step")
+        .map(|e| e["t"].as_f64().expect("t"))
+        .collect();
+    assert_eq!(starts.len(), steps.len(), "{}", r.stdout);
+    starts.push(f64::INFINITY);
+    let samples = r.trace["samples"].as_array().expect("samples");
+    let mut checked = 0;
+    for (i, step) in steps.iter().enumerate() {
+        let action = step["action"].as_str().expect("action");
+        if action != "move" && action != "grasp" {
+            continue;
+        }
+        for s in samples {
+            let t = s["t"].as_f64().expect("t");
+            let b = s["behaviour"].as_str().expect("behaviour");
+            if t < starts[i] || t >= starts[i + 1] || (b != "walk" && b != "mount") {
+                continue;
+            }
+            let q = [s["x"].as_f64().expect("x"), s["y"].as_f64().expect("y")];
+            let off = segment_distance(q, poses[i], poses[i + 1]);
+            // Within the executive's `ON_LINE_DONE` (0.1 mm) of the planned segment.
+            assert!(
+                off <= 1e-4,
+                "step {} ({action}), t = {t}: the robot at {q:?} is {off} m off the planned segment {:?} - {:?}",
+                i + 1,
+                poses[i],
+                poses[i + 1]
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "only {checked} samples checked");
+}

@@ -55,6 +55,7 @@ pub mod trace;
 pub use c3c_formats::run::{Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunOutcome};
 pub use replanning::execute;
 pub use route::Executor;
+pub use straight::ON_LINE_DONE;
 
 use super::unknown::Cylinder;
 use super::{Backend, Transition};
@@ -256,18 +257,20 @@ impl<'a, B: Backend> Exec<'a, B> {
             StepKind::Grasp { object, contact } => {
                 let c = self.reexpress(inst, before, object, contact);
                 // A pre-contact pose: backed off from the contact, facing the object (global),
-                // or on the plan's straight line (local).
-                let here = s.pose.xy();
+                // or on the plan's straight line from the step's planned start to the contact
+                // (local: the walk follows that line and Mount's approach continues on it, so
+                // the robot stays in the sweep the contract certified).
                 let reach = self.b.profile().pre_contact;
+                let from = self.reexpress(inst, before, s.support, before.robot);
                 let pre = if self.opts.mode == Mode::Local {
-                    let d = dist(here, c.xy());
+                    let d = dist(from.xy(), c.xy());
                     if d <= reach {
                         None
                     } else {
                         let f = (d - reach) / d;
                         Some(Pose::new(
-                            here[0] + f * (c.x - here[0]),
-                            here[1] + f * (c.y - here[1]),
+                            from.x + f * (c.x - from.x),
+                            from.y + f * (c.y - from.y),
                             c.theta,
                         ))
                     }
@@ -279,7 +282,6 @@ impl<'a, B: Backend> Exec<'a, B> {
                     ))
                 };
                 if let Some(pre) = pre {
-                    let from = self.reexpress(inst, before, s.support, before.robot);
                     self.walk(inst, Some(from), pre)?;
                 }
                 self.perceive(true);

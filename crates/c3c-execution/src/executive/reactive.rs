@@ -43,26 +43,33 @@ impl<'a, B: Backend> Exec<'a, B> {
             to[0], to[1]
         );
         if self.opts.mode == Mode::Local {
-            // Off the plan's line (after a Dismount's back-off, or a push that turned the robot):
-            // go straight from here if the map says it is clear, else back to the plan's start
-            // if both legs are clear, else the local contract is broken.
+            // On the plan's line (within `straight_done` of its start, where the last straight
+            // step ended): follow that line, the sweep the contract certified. Off it (after a
+            // Dismount's back-off, or a push that turned the robot): go straight from here if
+            // the map says it is clear, else back to the plan's start if both legs are clear,
+            // else the local contract is broken.
             let done = self.b.profile().straight_done;
             let off_line = planned_from.is_some_and(|p0| dist(from, p0.xy()) > done);
-            if off_line && !self.straight_clear(inst, support, None, r, from, to) {
-                let rejoin = planned_from.map(|p| p.xy()).filter(|p0| {
-                    self.straight_clear(inst, support, None, r, from, *p0)
-                        && self.straight_clear(inst, support, None, r, *p0, to)
-                });
-                match rejoin {
-                    Some(p0) => {
-                        self.event("rejoin", "back to the start of the plan's line");
-                        self.straight_walk(p0, &|_: &Self| true, "")?;
-                    }
-                    None => {
-                        self.contract_breaks += 1;
-                        let msg = "contract broken: the robot is off the plan's line and the straight way is not clear".to_string();
-                        self.event("contract-broken", msg.clone());
-                        return Err(Stop::Replan(ReplanCause::ContractBroken, msg));
+            let mut line = planned_from.map(|p| p.xy());
+            if off_line {
+                line = Some(from);
+                if !self.straight_clear(inst, support, None, r, from, to) {
+                    let rejoin = planned_from.map(|p| p.xy()).filter(|p0| {
+                        self.straight_clear(inst, support, None, r, from, *p0)
+                            && self.straight_clear(inst, support, None, r, *p0, to)
+                    });
+                    match rejoin {
+                        Some(p0) => {
+                            self.event("rejoin", "back to the start of the plan's line");
+                            self.straight_walk(p0, Some(from), &|_: &Self| true, "")?;
+                            line = Some(p0);
+                        }
+                        None => {
+                            self.contract_breaks += 1;
+                            let msg = "contract broken: the robot is off the plan's line and the straight way is not clear".to_string();
+                            self.event("contract-broken", msg.clone());
+                            return Err(Stop::Replan(ReplanCause::ContractBroken, msg));
+                        }
                     }
                 }
             }
@@ -71,7 +78,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             let check = move |e: &Self| e.contract_ok(inst);
             let what = "a waypoint of the plan meets a sensed obstacle";
             self.monitor(&check, what)?;
-            return self.straight_walk(to, &check, what);
+            return self.straight_walk(to, line.or(Some(from)), &check, what);
         }
         let check = move |e: &Self| e.contract_ok(inst);
         self.monitor(&check, &what)?;
@@ -213,7 +220,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                     );
                     match offset {
                         Some(o) => self.straight_push(o, q, check, what)?,
-                        None => self.straight_walk(q, check, what)?,
+                        None => self.straight_walk(q, None, check, what)?,
                     }
                 }
                 None => {

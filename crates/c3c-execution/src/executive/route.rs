@@ -91,7 +91,9 @@ impl<'a, B: Backend> Exec<'a, B> {
                     Some(o) => {
                         self.straight_push(o, wp, &seg_ok, "a sensed obstacle blocks the route")
                     }
-                    None => self.straight_walk(wp, &seg_ok, "a sensed obstacle blocks the route"),
+                    None => {
+                        self.straight_walk(wp, None, &seg_ok, "a sensed obstacle blocks the route")
+                    }
                 };
                 match r {
                     Ok(()) => {}

@@ -7,23 +7,45 @@ use c3c_geometry::{normalize_angle, Point};
 use c3c_reactive::point_inputs;
 use c3c_task::Instance;
 
+/// A straight walk along a plan's line (local contracts) ends this close to its target
+/// (metres): 0.1 mm, so that the next step's straight sweep starts where the robot stands.
+pub const ON_LINE_DONE: f64 = 1e-4;
+
 impl<'a, B: Backend> Exec<'a, B> {
     /// Drives the robot straight to `to`: turns in place onto the line, then follows it (steering
-    /// back onto it), to within the profile's `straight_done` (2 mm). Commands are deadbeat (what one control period can do);
-    /// the gait layer saturates them.
+    /// back onto it). Commands are deadbeat (what one control period can do); the gait layer
+    /// saturates them.
+    ///
+    /// `line`: `Some(a)` follows the line from `a` to `to` (a local contract's certified
+    /// straight sweep, from the plan's start pose: the robot, which stands within
+    /// [`crate::Profile::straight_done`] of `a`, steers onto that line rather than drawing a new
+    /// one from where it stands) and ends on the target within [`ON_LINE_DONE`], so that the
+    /// next straight step starts at the plan's vertex. `None` draws the line from where the
+    /// robot stands and ends within the profile's `straight_done` (2 mm): the short approaches
+    /// after the reactive layer and the route follower's legs.
     pub(super) fn straight_walk(
         &mut self,
         to: Point,
+        line: Option<Point>,
         monitor: &dyn Fn(&Self) -> bool,
         what: &str,
     ) -> Result<(), Stop> {
         let pf = self.b.profile().clone();
         let walk_v = self.b.limits().walk_v;
         let s0 = self.b.state();
-        let a = s0.pose.xy();
-        let len = dist(a, to);
-        if len < pf.straight_done {
+        let done = if line.is_some() {
+            ON_LINE_DONE
+        } else {
+            pf.straight_done
+        };
+        if dist(s0.pose.xy(), to) < done {
             return Ok(());
+        }
+        let a = line.unwrap_or(s0.pose.xy());
+        let len = dist(a, to);
+        if len < ON_LINE_DONE {
+            // The line has no direction: `to` is where the plan starts; go there from here.
+            return self.straight_walk(to, Some(s0.pose.xy()), monitor, what);
         }
         let u = [(to[0] - a[0]) / len, (to[1] - a[1]) / len];
         let th_line = u[1].atan2(u[0]);
@@ -38,7 +60,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             let along = rel[0] * u[0] + rel[1] * u[1];
             let ct = u[0] * rel[1] - u[1] * rel[0];
             let remaining = len - along;
-            if dist(p.xy(), to) < pf.straight_done || remaining < 1e-4 {
+            if dist(p.xy(), to) < done || remaining < 1e-4 {
                 return Ok(());
             }
             if s.time - start > limit || !self.time_left() {
@@ -122,7 +144,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         if self.straight_clear(inst, support, except, radius, here, to) {
             match offset {
                 Some(o) => self.straight_push(o, to, check, what)?,
-                None => self.straight_walk(to, check, what)?,
+                None => self.straight_walk(to, None, check, what)?,
             }
         } else if dist(here, to) > self.opts.tolerance {
             // Too far to count as arrived: plan again from here.

@@ -583,3 +583,60 @@ fn local_walks_stay_in_the_certified_sweep() {
     }
     assert!(checked > 100, "only {checked} samples checked");
 }
+
+/// A corridor whose only way to the goal platform an unknown cylinder seals (the robot's disk
+/// does not pass beside it). After the contract breaks, the replanning problem (the cylinder a
+/// static body) is proved infeasible before any search (0 expansions), and the run ends at once
+/// with the proof's reason as its typed end, in both modes. Bounded by the sample budget.
+#[test]
+fn a_replan_the_sensed_obstacle_makes_infeasible_ends_with_the_proof() {
+    let problem = tmp("sealed.c3");
+    std::fs::write(
+        &problem,
+        r#"(define (problem sealed)
+  (:domain minitaur)
+  (:world
+    (surface ground :z 0 :polygon ((0 0) (12 0) (12 1) (0 1)))
+    (static goal :on ground :z 0.5 :pose (11.3 0.5 0) :box (1 1))
+    (robot minitaur :on ground :pose (1 0.5 0) :radius 0.25
+           :max-jump-height 1 :max-jump-distance 1.5))
+  (:goal (= (on minitaur) goal)))
+"#,
+    )
+    .expect("write");
+    let unknown = tmp("sealed.json");
+    std::fs::write(
+        &unknown,
+        r#"{"format": "c3c-unknown/1", "obstacles": [{"x": 6, "y": 0.5, "radius": 0.3}]}"#,
+    )
+    .expect("write");
+    let p = problem.to_string_lossy().to_string();
+    for mode in ["global", "local"] {
+        let r = run(
+            &p,
+            &["--contracts", mode, "--unknown", &unknown.to_string_lossy()],
+            &format!("sealed-{mode}"),
+        );
+        assert_eq!(r.code, 1, "{mode}: {}\n{}", r.stdout, r.stderr);
+        let o = outcome(&r);
+        assert_eq!(o["reached_goal"], false, "{mode}");
+        assert_eq!(o["replans"], 1, "{mode}: {}", r.stdout);
+        assert_eq!(o["replan_causes"]["contract_broken"], 1, "{mode}: {o}");
+        let end = &o["end"];
+        assert_eq!(end["kind"], "replan-infeasible", "{mode}: {end}");
+        assert_eq!(end["replan"], 1, "{mode}: {end}");
+        let reason = end["reason"].as_str().expect("reason");
+        assert!(
+            reason.contains("goal `(= (on minitaur) goal)` is unreachable")
+                && reason.contains("never onto `goal`"),
+            "{mode}: {reason}"
+        );
+        // The replan is the proof: no search.
+        assert_eq!(r.trace["plans"][1]["node_expansions"], 0, "{mode}");
+        assert_eq!(
+            r.trace["plans"][1]["plan"]["status"], "infeasible",
+            "{mode}"
+        );
+        check_samples(&p, &r);
+    }
+}

@@ -33,6 +33,11 @@ pub struct Args {
     /// Planning time limit per (re)plan, seconds.
     #[arg(long, default_value_t = 60.0)]
     timeout: f64,
+    /// Planning time limit of each replan, seconds (at most --timeout). A replan that finds no
+    /// plan within it ends the run as `replan-unsolved`; one proved infeasible ends at once as
+    /// `replan-infeasible`.
+    #[arg(long, default_value_t = 10.0)]
+    replan_timeout: f64,
     /// Stop a (re)plan after drawing this many samples in all.
     #[arg(long)]
     max_samples: Option<u64>,
@@ -62,6 +67,8 @@ pub struct Args {
 pub fn run(a: Args) -> ExitCode {
     let ok = a.timeout.is_finite()
         && a.timeout > 0.0
+        && a.replan_timeout.is_finite()
+        && a.replan_timeout > 0.0
         && a.sim_limit.is_finite()
         && a.sim_limit > 0.0
         && (8..=100_000).contains(&a.rays)
@@ -69,7 +76,7 @@ pub fn run(a: Args) -> ExitCode {
         && a.noise >= 0.0
         && a.noise <= 1.0;
     if !ok {
-        eprintln!("error: --timeout and --sim-limit must be positive, --rays between 8 and 100000, --noise between 0 and 1 m");
+        eprintln!("error: --timeout, --replan-timeout and --sim-limit must be positive, --rays between 8 and 100000, --noise between 0 and 1 m");
         return usage_error();
     }
     let loaded = load_files(&a.domain, Some(&a.problem));
@@ -125,6 +132,7 @@ pub fn run(a: Args) -> ExitCode {
         executor: a.executor.into(),
         seed: a.seed,
         plan_timeout: Duration::from_secs_f64(a.timeout),
+        replan_timeout: Duration::from_secs_f64(a.replan_timeout),
         plan_max_samples: a.max_samples,
         max_replans: a.max_replans,
         sim_limit: a.sim_limit,

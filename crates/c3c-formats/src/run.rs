@@ -201,6 +201,33 @@ pub struct RunOutcome {
     pub push_errors: Vec<PushError>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+    /// Why the run ended, typed (absent in traces written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<RunEnd>,
+}
+
+/// Why a run ended. `replan-infeasible` and `replan-unsolved` tell a replanning problem that
+/// is proved to have no plan (the proof's reason, as `c3c plan` gives it) from one whose
+/// budget (the replan time limit or the sample budget) ran out without an answer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum RunEnd {
+    /// The original problem's goal holds in the actual state.
+    GoalReached,
+    /// The first plan was proved infeasible.
+    PlanInfeasible { reason: String },
+    /// The first plan found nothing within its budget.
+    PlanUnsolved { reason: String },
+    /// A replan was proved infeasible: the sensed obstacles (or the state reached) leave no
+    /// plan.
+    ReplanInfeasible { replan: usize, reason: String },
+    /// A replan found nothing within its budget (time limit or samples).
+    ReplanUnsolved { replan: usize, reason: String },
+    /// Another replan was needed, but the replanning budget (`--max-replans`) is spent.
+    ReplansSpent { reason: String },
+    /// A behaviour failed, the replanning problem did not compile, or the plan was executed
+    /// and the goal does not hold.
+    Failed { reason: String },
 }
 
 /// The run's settings.

@@ -52,7 +52,9 @@ mod route;
 mod straight;
 pub mod trace;
 
-pub use c3c_formats::run::{Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunOutcome};
+pub use c3c_formats::run::{
+    Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunEnd, RunOutcome,
+};
 pub use replanning::execute;
 pub use route::Executor;
 pub use straight::ON_LINE_DONE;
@@ -73,8 +75,14 @@ use std::time::Duration;
 pub struct RunOptions {
     pub mode: Mode,
     pub seed: u64,
-    /// Planning time limit per (re)plan.
+    /// Planning time limit of the first plan.
     pub plan_timeout: Duration,
+    /// Planning time limit of each replan (at most `plan_timeout`; default 10 s). A replan runs
+    /// on a problem the first plan never saw, often one the sensed obstacles made infeasible:
+    /// the proofs of "no plan" ([`c3c_search::proofs::before_search`], run by every plan) end
+    /// those they can prove at once (run end `replan-infeasible`); the others end at this limit
+    /// or the sample budget (`replan-unsolved`) instead of the first plan's whole time limit.
+    pub replan_timeout: Duration,
     /// Sample budget per (re)plan (`None`: only the time limit).
     pub plan_max_samples: Option<u64>,
     pub max_replans: usize,
@@ -124,6 +132,7 @@ impl Default for RunOptions {
             mode: Mode::Global,
             seed: 0,
             plan_timeout: Duration::from_secs(60),
+            replan_timeout: Duration::from_secs(10),
             plan_max_samples: None,
             max_replans: 10,
             sim_limit: 1200.0,

@@ -3,7 +3,7 @@
 //! it and plan again.
 
 use super::{
-    Exec, PlanRecord, ReplanCause, ReplanCauses, Run, RunOptions, RunOutcome, Stop, Watch,
+    Exec, PlanRecord, ReplanCause, ReplanCauses, Run, RunEnd, RunOptions, RunOutcome, Stop, Watch,
 };
 use crate::deliberation;
 use crate::replan::{self, Source};
@@ -70,6 +70,8 @@ pub fn execute<B: Backend>(
     let mut causes = ReplanCauses::default();
     let mut cause: Option<ReplanCause> = None;
     let mut failure: Option<String> = None;
+    // Why the run ended, when it ended early (typed; the goal test decides the rest).
+    let mut end: Option<RunEnd> = None;
     let mut steps_executed = 0;
     let mut planning_time = 0.0;
 
@@ -89,7 +91,11 @@ pub fn execute<B: Backend>(
             &deliberation::PlanRequest {
                 mode: opts.mode,
                 seed: opts.seed.wrapping_add(replans as u64),
-                timeout: opts.plan_timeout,
+                timeout: if replans == 0 {
+                    opts.plan_timeout
+                } else {
+                    opts.replan_timeout.min(opts.plan_timeout)
+                },
                 max_samples: opts.plan_max_samples,
             },
         );
@@ -111,6 +117,19 @@ pub fn execute<B: Backend>(
             failure = Some(format!(
                 "the deliberative layer found no plan ({reason}): {why}"
             ));
+            let infeasible = outcome.status == deliberation::Status::Infeasible;
+            end = Some(match (replans, infeasible) {
+                (0, true) => RunEnd::PlanInfeasible { reason: why },
+                (0, false) => RunEnd::PlanUnsolved { reason: why },
+                (replan, true) => RunEnd::ReplanInfeasible {
+                    replan,
+                    reason: why,
+                },
+                (replan, false) => RunEnd::ReplanUnsolved {
+                    replan,
+                    reason: why,
+                },
+            });
             break;
         }
         ex.event(
@@ -168,6 +187,7 @@ pub fn execute<B: Backend>(
                 Ok(()) => {}
                 Err(Stop::Fail(e)) => {
                     ex.event("failed", e.clone());
+                    end = Some(RunEnd::Failed { reason: e.clone() });
                     failure = Some(e);
                     break 'plans;
                 }
@@ -178,6 +198,9 @@ pub fn execute<B: Backend>(
                             opts.max_replans
                         ));
                         ex.event("failed", failure.clone().unwrap_or_default());
+                        end = Some(RunEnd::ReplansSpent {
+                            reason: failure.clone().unwrap_or_default(),
+                        });
                         break 'plans;
                     }
                     replans += 1;
@@ -225,6 +248,9 @@ pub fn execute<B: Backend>(
                         Err(e) => {
                             let msg = format!("the replanning problem does not compile: {e}");
                             ex.event("failed", msg.clone());
+                            end = Some(RunEnd::Failed {
+                                reason: msg.clone(),
+                            });
                             failure = Some(msg);
                             break 'plans;
                         }
@@ -239,6 +265,10 @@ pub fn execute<B: Backend>(
         failure =
             Some("the plan was executed but the goal does not hold in the actual state".into());
     }
+    let end = end.unwrap_or_else(|| match &failure {
+        None => RunEnd::GoalReached,
+        Some(f) => RunEnd::Failed { reason: f.clone() },
+    });
     let s = ex.b.state();
     let outcome = RunOutcome {
         reached_goal: reached,
@@ -261,6 +291,7 @@ pub fn execute<B: Backend>(
         route_fallbacks: ex.fallbacks,
         push_errors: ex.push_errors,
         failure,
+        end: Some(end),
         ..RunOutcome::default()
     };
     Run {

@@ -52,9 +52,12 @@ mod route;
 mod straight;
 pub mod trace;
 
-pub use c3c_formats::run::{Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunOutcome};
+pub use c3c_formats::run::{
+    Event, PlanRecord, PushError, ReplanCause, ReplanCauses, RunEnd, RunOutcome,
+};
 pub use replanning::execute;
 pub use route::Executor;
+pub use straight::ON_LINE_DONE;
 
 use super::unknown::Cylinder;
 use super::{Backend, Transition};
@@ -72,8 +75,14 @@ use std::time::Duration;
 pub struct RunOptions {
     pub mode: Mode,
     pub seed: u64,
-    /// Planning time limit per (re)plan.
+    /// Planning time limit of the first plan.
     pub plan_timeout: Duration,
+    /// Planning time limit of each replan (at most `plan_timeout`; default 10 s). A replan runs
+    /// on a problem the first plan never saw, often one the sensed obstacles made infeasible:
+    /// the proofs of "no plan" ([`c3c_search::proofs::before_search`], run by every plan) end
+    /// those they can prove at once (run end `replan-infeasible`); the others end at this limit
+    /// or the sample budget (`replan-unsolved`) instead of the first plan's whole time limit.
+    pub replan_timeout: Duration,
     /// Sample budget per (re)plan (`None`: only the time limit).
     pub plan_max_samples: Option<u64>,
     pub max_replans: usize,
@@ -123,6 +132,7 @@ impl Default for RunOptions {
             mode: Mode::Global,
             seed: 0,
             plan_timeout: Duration::from_secs(60),
+            replan_timeout: Duration::from_secs(10),
             plan_max_samples: None,
             max_replans: 10,
             sim_limit: 1200.0,
@@ -256,18 +266,20 @@ impl<'a, B: Backend> Exec<'a, B> {
             StepKind::Grasp { object, contact } => {
                 let c = self.reexpress(inst, before, object, contact);
                 // A pre-contact pose: backed off from the contact, facing the object (global),
-                // or on the plan's straight line (local).
-                let here = s.pose.xy();
+                // or on the plan's straight line from the step's planned start to the contact
+                // (local: the walk follows that line and Mount's approach continues on it, so
+                // the robot stays in the sweep the contract certified).
                 let reach = self.b.profile().pre_contact;
+                let from = self.reexpress(inst, before, s.support, before.robot);
                 let pre = if self.opts.mode == Mode::Local {
-                    let d = dist(here, c.xy());
+                    let d = dist(from.xy(), c.xy());
                     if d <= reach {
                         None
                     } else {
                         let f = (d - reach) / d;
                         Some(Pose::new(
-                            here[0] + f * (c.x - here[0]),
-                            here[1] + f * (c.y - here[1]),
+                            from.x + f * (c.x - from.x),
+                            from.y + f * (c.y - from.y),
                             c.theta,
                         ))
                     }
@@ -279,7 +291,6 @@ impl<'a, B: Backend> Exec<'a, B> {
                     ))
                 };
                 if let Some(pre) = pre {
-                    let from = self.reexpress(inst, before, s.support, before.robot);
                     self.walk(inst, Some(from), pre)?;
                 }
                 self.perceive(true);

@@ -12,9 +12,9 @@
   ;; State variables. `:world` binds a variable to the geometric world model, which is how
   ;; the contract providers see poses, supports and what the robot holds.
   (:variables
-    (pose ?b - (either robot movable)) - pose            :world pose
-    (on ?b - (either robot movable)) - body              :world support
-    (holding ?r - robot) - (either movable none)         :world holding)
+    (pose ?b - (either robot movable)) - pose    :world pose
+    (on ?b - (either robot movable)) - body      :world support
+    (holding ?r - robot) - (either movable none) :world holding)
 
   ;; Contract functions, with typed signatures.
   (:contract reachable      ; the reactive layer can walk the robot from ?from to ?to

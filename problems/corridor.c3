@@ -15,6 +15,5 @@
     (static crate :on ground :z 2 :pose (8 2.4 0.4) :box (1 1))
     (movable cart :on ground :z 0.5 :pose (2.5 4.5 0) :box (1 0.8))
     (static goal :on ground :z 0.8 :pose (10.5 4.5 0) :box (1.6 1.6))
-    (robot minitaur :on ground :pose (1 1 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1.5))
+    (robot minitaur :on ground :pose (1 1 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1.5))
   (:goal (= (on minitaur) goal)))

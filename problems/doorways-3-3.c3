@@ -14,6 +14,6 @@
     (movable object-2 :on ground :z 0.4 :pose (8 6.7 0) :box (1.2 0.5))
     (movable object-3 :on ground :z 0.4 :pose (12.5 6.7 0) :box (1.2 0.5))
     (region goal-area :on ground :polygon ((12.5 12.5) (14.5 12.5) (14.5 14.5) (12.5 14.5)))
-    (robot minitaur :on ground :pose (1.5 7.5 0) :radius 0.3
-           :max-jump-height 0.5 :max-jump-distance 1.0))
+    (robot minitaur :on ground :pose (1.5 7.5 0) :radius 0.3 :max-jump-height 0.5
+           :max-jump-distance 1.0))
   (:goal (in-region minitaur (pose minitaur) goal-area)))

@@ -22,6 +22,6 @@
     (movable object-6 :on ground :z 0.4 :pose (2.5 11 0.3) :box (1.2 0.5))
     (movable object-7 :on ground :z 0.4 :pose (12.5 10.5 -0.4) :box (1.2 0.5))
     (region goal-area :on ground :polygon ((12.5 12.5) (14.5 12.5) (14.5 14.5) (12.5 14.5)))
-    (robot minitaur :on ground :pose (1.5 7.5 0) :radius 0.3
-           :max-jump-height 0.5 :max-jump-distance 1.0))
+    (robot minitaur :on ground :pose (1.5 7.5 0) :radius 0.3 :max-jump-height 0.5
+           :max-jump-distance 1.0))
   (:goal (in-region minitaur (pose minitaur) goal-area)))

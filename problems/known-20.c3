@@ -27,6 +27,6 @@
     (static obstacle-20 :on ground :z 1.5 :pose (7.1131 10.608 1.3658) :box (0.7559 1.1656))
     (movable block :on ground :z 0.4 :pose (3 11 0) :box (0.6 0.6))
     (region goal-area :on ground :polygon ((12 0.5) (14.5 0.5) (14.5 3) (12 3)))
-    (robot minitaur :on ground :pose (1.5 13.5 0) :radius 0.3
-           :max-jump-height 0.5 :max-jump-distance 1.0))
+    (robot minitaur :on ground :pose (1.5 13.5 0) :radius 0.3 :max-jump-height 0.5
+           :max-jump-distance 1.0))
   (:goal (in-region block (pose block) goal-area)))

@@ -12,6 +12,6 @@
     (static room-west-b :on ground :z 2 :polygon ((6.9 14.2) (7.1 14.2) (7.1 15) (6.9 15)))
     (movable crate :on ground :z 0.4 :pose (6.35 13.6 1.5708) :box (1.5 0.5))
     (region goal-area :on ground :polygon ((12.8 12.8) (14.6 12.8) (14.6 14.6) (12.8 14.6)))
-    (robot minitaur :on ground :pose (13.5 2 1.5708) :radius 0.3
-           :max-jump-height 0.5 :max-jump-distance 1.0))
+    (robot minitaur :on ground :pose (13.5 2 1.5708) :radius 0.3 :max-jump-height 0.5
+           :max-jump-distance 1.0))
   (:goal (in-region minitaur (pose minitaur) goal-area)))

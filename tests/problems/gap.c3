@@ -10,6 +10,5 @@
     (surface ground :z 0 :polygon ((0 0) (10 0) (10 4) (0 4)))
     (static west :on ground :z 2 :pose (2 2 0) :box (2 2))
     (static east :on ground :z 2 :pose (5.6 2 0) :box (2 2))
-    (robot minitaur :on west :pose (2 2 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1))
+    (robot minitaur :on west :pose (2 2 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1))
   (:goal (= (on minitaur) east)))

@@ -180,8 +180,8 @@ fn disks_in_the_world_are_circumscribed() {
 fn a_variable_read_only_by_the_goal_is_read() {
     let domain = shipped("domains/minitaur.c3")
         .replace(
-            "(holding ?r - robot) - (either movable none)         :world holding)",
-            "(holding ?r - robot) - (either movable none)         :world holding\n    (last-released ?r - robot) - (either movable none))",
+            "(holding ?r - robot) - (either movable none) :world holding)",
+            "(holding ?r - robot) - (either movable none) :world holding\n    (last-released ?r - robot) - (either movable none))",
         )
         .replace(
             "    :effect (and (assign (holding ?r) none)\n",

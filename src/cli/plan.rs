@@ -1,8 +1,7 @@
 //! `c3c plan`: compile, plan, re-validate and print the plan (text or `c3c-plan/1`).
 
 use super::{
-    internal_error, json_text, load_instance_within, ranges, usage_error, write_output,
-    Contracts,
+    internal_error, json_text, load_instance_within, ranges, usage_error, write_output, Contracts,
 };
 use c3c::driver;
 use c3c::planning::{Options, Status};

@@ -8,6 +8,5 @@
     (static wall-south :on ground :z 3 :pose (6 1.4 0) :box (0.4 2.8))
     (static wall-north :on ground :z 3 :pose (6 4.6515 0) :box (0.4 2.697))
     (static goal :on ground :z 0.5 :pose (10 3 0) :box (1.5 1.5))
-    (robot minitaur :on ground :pose (1 3 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1.5))
+    (robot minitaur :on ground :pose (1 3 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1.5))
   (:goal (= (on minitaur) goal)))

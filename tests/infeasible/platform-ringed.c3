@@ -10,6 +10,5 @@
     (static ring-e :on ground :z 3 :pose (7.4 6 0) :box (0.2 3))
     (static ring-s :on ground :z 3 :pose (6 4.6 0) :box (2.58 0.2))
     (static ring-n :on ground :z 3 :pose (6 7.4 0) :box (2.58 0.2))
-    (robot minitaur :on ground :pose (2 2 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1.5))
+    (robot minitaur :on ground :pose (2 2 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1.5))
   (:goal (= (on minitaur) platform)))

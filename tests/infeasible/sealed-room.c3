@@ -9,6 +9,5 @@
     (static wall-s :on ground :z 2 :pose (7.5 5 0) :box (2.78 0.2))
     (static wall-n :on ground :z 2 :pose (7.5 9 0) :box (2.78 0.2))
     (region vault :on ground :polygon ((7 6) (8 6) (8 8) (7 8)))
-    (robot minitaur :on ground :pose (2 2 0) :radius 0.25
-           :max-jump-height 1 :max-jump-distance 1.5))
+    (robot minitaur :on ground :pose (2 2 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1.5))
   (:goal (in-region minitaur (pose minitaur) vault)))

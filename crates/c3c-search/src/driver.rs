@@ -180,8 +180,50 @@ pub fn load_text(domain: (&str, &str), problem: Option<(&str, &str)>) -> Loaded 
     load(sources, Ok(d), p.map(Ok))
 }
 
-/// Lints that need the compiled instance: goals the relaxation cannot reach and actions that
-/// can never apply.
+/// W0008: goals `(= (VAR ...) (x y theta))` that ask a pose variable for an exact pose. Poses
+/// come from samplers, and a sampled pose equals a given literal with probability zero, so the
+/// search can only spend its budget (unless the state already holds it).
+fn pose_literal_goals(inst: &Instance) -> Vec<Diagnostic> {
+    use c3c_model::{Cond, Term};
+    let cx = c3c_task::ContractContext::new(&inst.problem.world, Options::default().mode);
+    let holds = inst.goal_holds(&cx, &inst.init);
+    let mut out = vec![];
+    for (i, g) in inst.goal().iter().enumerate() {
+        let Cond::Eq(a, b) = &g.cond else { continue };
+        let (var, pose) = match (a, b) {
+            (Term::Var(..), Term::Pose(p)) => (a, p),
+            (Term::Pose(p), Term::Var(..)) => (b, p),
+            _ => continue,
+        };
+        if holds.get(i).copied().unwrap_or(false) {
+            continue;
+        }
+        let var_text = inst.term_text(var, &[]);
+        let body = match var {
+            Term::Var(_, args) if !args.is_empty() => inst.term_text(&args[0], &[]),
+            _ => "BODY".to_string(),
+        };
+        let (x, y) = (pose.x, pose.y);
+        out.push(
+            Diagnostic::warning(
+                codes::POSE_LITERAL_GOAL,
+                format!(
+                    "goal asks `{var_text}` for the exact pose ({x} {y} {}): poses come from samplers, and a sampled pose equals a given one with probability zero, so the search can only spend its budget",
+                    pose.theta
+                ),
+                Label::new(g.span, "an exact pose"),
+            )
+            .with_help(format!(
+                "ask for a place instead: a small region around ({x} {y}), e.g. `(region spot :on SUPPORT :polygon (({} {}) ({} {}) ({} {}) ({} {})))`, and the goal `(in-region {body} {var_text} spot)`; or declare a contract with provider `near` (`docs/language.md`) and ask for `{var_text}` within a distance of ({x} {y} 0)",
+                x - 0.5, y - 0.5, x + 0.5, y - 0.5, x + 0.5, y + 0.5, x - 0.5, y + 0.5
+            )),
+        );
+    }
+    out
+}
+
+/// Lints that need the compiled instance: goals the relaxation cannot reach, goals asking for
+/// an exact pose, and actions that can never apply.
 pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
     let mut out = vec![];
     let relax = Relaxation::new(inst);
@@ -191,6 +233,7 @@ pub fn instance_lints(inst: &Instance) -> Vec<Diagnostic> {
         let g = &inst.goal()[i];
         out.push(Diagnostic::error(codes::UNREACHABLE_GOAL, why, Label::new(g.span, "this goal cannot be reached")).with_note("found by relaxed reachability: discrete requirements and effects, heights and fixed footprints; no plan can exist"));
     }
+    out.extend(pose_literal_goals(inst));
     let reachable = relax.reachable_actions(inst);
     let unreachable_pre = relax.unreachable_pre(inst);
     for (ai, a) in inst.domain.actions.iter().enumerate() {

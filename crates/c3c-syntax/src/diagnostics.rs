@@ -71,6 +71,7 @@ pub mod codes {
         NEVER_READ = "W0005", "variable-never-read", "a state variable that no requirement, effect or goal reads";
         NEVER_APPLICABLE = "W0006", "action-never-applicable", "an action that can never apply in the problem";
         UNUSED_CONTRACT = "W0007", "unused-contract", "a contract function that nothing calls";
+        POSE_LITERAL_GOAL = "W0008", "pose-literal-goal", "a goal that asks a pose variable for an exact pose, which sampling never hits";
     }
 }
 

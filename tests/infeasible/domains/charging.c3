@@ -7,9 +7,9 @@
   ;; State variables. `:world` binds a variable to the geometric world model, which is how
   ;; the contract providers see poses, supports and what the robot holds.
   (:variables
-    (pose ?b - (either robot movable)) - pose            :world pose
-    (on ?b - (either robot movable)) - body              :world support
-    (holding ?r - robot) - (either movable none)         :world holding
+    (pose ?b - (either robot movable)) - pose    :world pose
+    (on ?b - (either robot movable)) - body      :world support
+    (holding ?r - robot) - (either movable none) :world holding
     (charged-at ?r - robot) - (either charger none)
     (carrying ?r - robot) - (either movable none)
     (key-of ?r - robot) - movable)

@@ -7,7 +7,7 @@
 //! The checker runs each rule where the rule's subject is checked (so that the diagnostics of
 //! one declaration stay together, in source order): [`uncertified_sampler_output`] on each
 //! accepted sampler, [`unconstrained_parameter`] on each action, the usage rules after all
-//! declarations ([`usage_lints`]). The instance lints (`W0006`, `E0300`) need a compiled
+//! declarations ([`usage_lints`]). The instance lints (`W0006`, `W0008`, `E0300`) need a compiled
 //! problem and live with the instance, not here.
 
 use crate::{Contract, Variable};
@@ -174,7 +174,7 @@ mod tests {
     #[test]
     fn every_warning_code_has_one_rule() {
         // Instance lints, which need a compiled problem (see the module documentation).
-        let instance = [codes::NEVER_APPLICABLE];
+        let instance = [codes::NEVER_APPLICABLE, codes::POSE_LITERAL_GOAL];
         for c in codes::ALL.iter().filter(|c| c.code.starts_with('W')) {
             let n = RULES.iter().filter(|r| r.code == *c).count();
             assert_eq!(

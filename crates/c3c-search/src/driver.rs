@@ -6,7 +6,7 @@
 //! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
 
 pub use crate::document::{state_doc, step_doc};
-use crate::planning::{Options, Outcome, Planner, Stats, Status};
+use crate::planning::{Heuristic, Options, Outcome, Planner, Stats, Status};
 use c3c_formats::plan as format;
 use c3c_model::problem::{check_problem, Problem};
 use c3c_model::{check::check_domain, Domain};
@@ -14,7 +14,9 @@ use c3c_providers::contracts::Mode;
 use c3c_syntax::ast::File;
 use c3c_syntax::diagnostics::{codes, Diagnostic, Label};
 use c3c_syntax::{reader, FileId, SourceMap};
+use c3c_task::context::Caches;
 use c3c_task::relaxed::Relaxation;
+use c3c_task::ContractContext;
 use c3c_task::{Instance, Value};
 use std::fmt::Write as _;
 
@@ -503,24 +505,39 @@ pub fn plan_text_explained(run: &PlanRun, full: bool) -> String {
 /// Compiles, plans and re-validates. Returns the outcome and the validation errors (empty if
 /// valid). A plan that fails validation is reported as unsolved, never printed as solved.
 pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
+    let (outcome, errors, _, _) = plan_in(inst, opts, Caches::default(), Caches::default());
+    (outcome, errors)
+}
+
+/// [`plan`] with the contracts' geometric caches given and returned, the planner's and the
+/// validator's apart (a warm `crate::query::World` keeps both across queries; the validator
+/// still decides every contract afresh).
+pub fn plan_in(
+    inst: &Instance,
+    opts: &Options,
+    caches: Caches,
+    validator: Caches,
+) -> (Outcome, Vec<String>, Caches, Caches) {
     let spent = opts.deadline(std::time::Instant::now()).passed();
     let complete = !spent && inst.ungrounded_at_deadline == 0;
     // The proofs of no plan read the whole instance: never on one that grounding cut short.
     if complete {
         if let Some(outcome) = crate::proofs::before_search(inst) {
-            return (outcome, vec![]);
+            return (outcome, vec![], caches, validator);
         }
     }
-    let mut outcome = if !complete {
+    let world = &inst.problem.world;
+    let (mut outcome, caches) = if complete {
+        solve_in(Planner::new(inst, opts), opts, caches)
+    } else {
         // Grounding spent the budget (an incomplete instance is never searched): no
         // relaxation is built.
-        Planner::out_of_time(inst, opts).solve(opts)
-    } else {
-        Planner::new(inst, opts).solve(opts)
+        solve_in(Planner::out_of_time(inst, opts), opts, caches)
     };
+    let vcx = ContractContext::with_caches(world, opts.mode, validator);
     let mut errors = vec![];
     if outcome.status == Status::Solved {
-        errors = crate::validate::validate_plan(inst, opts.mode, &outcome.steps);
+        errors = crate::validate::validate_plan_in(&vcx, inst, opts.mode, &outcome.steps);
         if !errors.is_empty() {
             // Never print a plan that failed re-validation.
             outcome.steps.clear();
@@ -531,7 +548,19 @@ pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
             ));
         }
     }
-    (outcome, errors)
+    (outcome, errors, caches, vcx.into_caches())
+}
+
+/// Runs `planner` with the planner's geometric caches, and returns them.
+fn solve_in<H: Heuristic>(
+    mut planner: Planner<'_, H>,
+    opts: &Options,
+    caches: Caches,
+) -> (Outcome, Caches) {
+    let world = planner.providers.world;
+    planner.providers = ContractContext::with_caches(world, opts.mode, caches);
+    let outcome = planner.solve(opts);
+    (outcome, planner.providers.into_caches())
 }
 
 #[cfg(test)]

@@ -14,8 +14,7 @@
 //! a query gives the plan `c3c plan` gives on the edited problem, only with more cache hits.
 
 use crate::driver::{self, PlanRun};
-use crate::planning::{Options, Outcome, Planner, Status};
-use crate::validate::{replay_in, PlanStep};
+use crate::planning::Options;
 use c3c_formats::diagnostics::Diagnostics as DiagnosticsDoc;
 use c3c_formats::plan::Plan as PlanDoc;
 use c3c_geometry::Pose;
@@ -25,7 +24,7 @@ use c3c_syntax::ast::{File, Problem as AstProblem};
 use c3c_syntax::diagnostics::{render_human, render_json, Diagnostic};
 use c3c_syntax::{reader, SourceMap};
 use c3c_task::context::Caches;
-use c3c_task::{ContractContext, Instance, Mode};
+use c3c_task::{Instance, Mode};
 
 /// Why a world or a query could not be compiled.
 #[derive(Clone, Debug)]
@@ -409,7 +408,8 @@ impl World {
         let slot = usize::from(opts.mode == Mode::Local);
         let vcaches = std::mem::take(&mut self.validator[slot]);
         let c = compiled.as_ref().unwrap_or(&self.current);
-        let (outcome, validation, caches, vcaches) = plan_with(&c.inst, opts, caches, vcaches);
+        let (outcome, validation, caches, vcaches) =
+            driver::plan_in(&c.inst, opts, caches, vcaches);
         self.validator[slot] = vcaches;
         let run = PlanRun {
             inst: &c.inst,
@@ -432,55 +432,6 @@ impl World {
         }
         Ok(answer)
     }
-}
-
-/// [`driver::plan`] with the contracts' geometric caches given and returned, the planner's and
-/// the validator's apart: plans, and re-validates a plan found (a plan that fails is reported
-/// unsolved, never as solved).
-pub fn plan_with(
-    inst: &Instance,
-    opts: &Options,
-    caches: Caches,
-    validator: Caches,
-) -> (Outcome, Vec<String>, Caches, Caches) {
-    let mut planner = Planner::new(inst, opts);
-    planner.providers = ContractContext::with_caches(&inst.problem.world, opts.mode, caches);
-    let mut outcome = planner.solve(opts);
-    let caches = std::mem::replace(
-        &mut planner.providers,
-        ContractContext::new(&inst.problem.world, opts.mode),
-    )
-    .into_caches();
-    let mut errors = vec![];
-    let vcx = ContractContext::with_caches(&inst.problem.world, opts.mode, validator);
-    if outcome.status == Status::Solved {
-        let steps: Vec<PlanStep> = outcome
-            .steps
-            .iter()
-            .map(|s| PlanStep {
-                action: s.action,
-                params: s.params.clone(),
-            })
-            .collect();
-        let recorded = |i: usize, s: &c3c_task::State| -> Option<String> {
-            (outcome.steps.get(i).map(|st| &st.state) != Some(s))
-                .then(|| "the recorded state differs from the effects".to_string())
-        };
-        errors = replay_in(&vcx, inst, opts.mode, &steps, &recorded)
-            .failures
-            .iter()
-            .map(ToString::to_string)
-            .collect();
-        if !errors.is_empty() {
-            outcome.steps.clear();
-            outcome.status = Status::Unsolved;
-            outcome.reason = Some(format!(
-                "the plan found failed re-validation (this is a bug in c3c): {}",
-                errors.join("; ")
-            ));
-        }
-    }
-    (outcome, errors, caches, vcx.into_caches())
 }
 
 #[cfg(test)]

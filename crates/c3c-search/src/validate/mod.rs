@@ -87,6 +87,21 @@ impl Replay {
 /// plan is valid. This is [`replay`], with the states the planner recorded compared to the
 /// states the effects give.
 pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String> {
+    validate_plan_in(
+        &ContractContext::new(&inst.problem.world, mode),
+        inst,
+        mode,
+        steps,
+    )
+}
+
+/// [`validate_plan`] in a context of the validator's own (see [`replay_in`]).
+pub fn validate_plan_in(
+    cx: &ContractContext,
+    inst: &Instance,
+    mode: Mode,
+    steps: &[Step],
+) -> Vec<String> {
     let plan: Vec<PlanStep> = steps
         .iter()
         .map(|s| PlanStep {
@@ -98,7 +113,7 @@ pub fn validate_plan(inst: &Instance, mode: Mode, steps: &[Step]) -> Vec<String>
         (steps.get(i).map(|st| &st.state) != Some(s))
             .then(|| "the recorded state differs from the effects".to_string())
     };
-    replay(inst, mode, &plan, &recorded)
+    replay_in(cx, inst, mode, &plan, &recorded)
         .failures
         .iter()
         .map(ToString::to_string)

@@ -210,14 +210,7 @@ pub fn problem_text(
         ast.name.span.end,
         format!("{}-replan-{round}", ast.name.name),
     ));
-    edits.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.cmp(&a.1)));
-    let mut out = text.to_string();
-    for (s, e, rep) in edits {
-        if s <= e && e <= out.len() {
-            out.replace_range(s..e, &rep);
-        }
-    }
-    out
+    c3c_syntax::span::splice(text, edits)
 }
 
 /// The sensed cylinders as static footprints, per support: their circumscribing 16-gons grown

@@ -22,6 +22,7 @@ use c3c_model::problem::check_problem;
 use c3c_model::Domain;
 use c3c_syntax::ast::{File, Problem as AstProblem};
 use c3c_syntax::diagnostics::{render_human, render_json, Diagnostic};
+use c3c_syntax::span::splice;
 use c3c_syntax::{reader, SourceMap};
 use c3c_task::context::Caches;
 use c3c_task::{Instance, Mode};
@@ -110,18 +111,6 @@ fn fmt_num(x: f64) -> String {
 
 fn pose_text(p: &Pose) -> String {
     format!("({} {} {})", fmt_num(p.x), fmt_num(p.y), fmt_num(p.theta))
-}
-
-/// Applies `(start, end, replacement)` edits to `text`, from the end.
-fn splice(text: &str, mut edits: Vec<(usize, usize, String)>) -> String {
-    edits.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.cmp(&a.1)));
-    let mut out = text.to_string();
-    for (s, e, rep) in edits {
-        if s <= e && e <= out.len() {
-            out.replace_range(s..e, &rep);
-        }
-    }
-    out
 }
 
 /// The byte range of the `(:goal ...)` section of a problem text, found after `from`

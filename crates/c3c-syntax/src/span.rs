@@ -159,3 +159,16 @@ impl SourceMap {
         format!("{name}:{l}:{c}")
     }
 }
+
+/// Applies `(start, end, replacement)` byte-range edits to `text`, from the end (so earlier
+/// offsets stay valid); an edit outside the text or reversed is skipped.
+pub fn splice(text: &str, mut edits: Vec<(usize, usize, String)>) -> String {
+    edits.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.cmp(&a.1)));
+    let mut out = text.to_string();
+    for (s, e, rep) in edits {
+        if s <= e && e <= out.len() {
+            out.replace_range(s..e, &rep);
+        }
+    }
+    out
+}

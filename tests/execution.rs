@@ -167,25 +167,18 @@ fn toy_runs_to_the_goal_in_both_modes() {
     }
 }
 
-// The reactive executor stalls in this world (a badly conditioned diffeomorphism, issue 9
-// item 4, docs/reactive.md "Known limitations"); until that is mended the run is checked with
-// the route executor.
+// With the reactive executor (the default): the drives that stall as one (narrow passages
+// between a movable and a wall) are driven again leg by leg, still by the reactive layer.
 #[test]
 fn doorways_runs_with_random_unknown_obstacles() {
     let r = run(
         "problems/doorways-3-3.c3",
-        &[
-            "--unknown-random",
-            "4",
-            "--seed",
-            "1",
-            "--executor",
-            "route",
-        ],
+        &["--unknown-random", "4", "--seed", "1"],
         "doorways",
     );
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
     assert_eq!(outcome(&r)["reached_goal"], true);
+    assert_eq!(outcome(&r)["route_fallbacks"], 0);
     assert_eq!(outcome(&r)["unknown_obstacles"], 4);
     check_samples("problems/doorways-3-3.c3", &r);
 }

@@ -235,3 +235,23 @@ fn a_spent_budget_answers_unsolved_at_once_with_an_explanation() {
     assert_eq!(e.groundings_skipped, cut.ungrounded_at_deadline);
     assert!(!e.relaxed);
 }
+
+#[test]
+fn a_sampler_key_without_a_valid_sample_names_its_certifying_contract() {
+    let problem = "tests/explain/pillar-top.c3";
+    let doc = plan_json(problem, &["--max-samples", "400"]);
+    let e = doc.explanation.expect("explained");
+    assert_eq!(e.budgets, vec![Budget::Samples { limit: 400 }]);
+    let key = e
+        .samplers
+        .iter()
+        .find(|k| k.sampler == "landing-spot")
+        .expect("the landing key gave no valid sample");
+    assert_eq!(key.inputs, ["minitaur", "ground", "pillar", "1.500"]);
+    assert_eq!(key.certifying_contract.as_deref(), Some("within"));
+    assert!(key.candidates > 0 && key.rejected_by.get("within") == Some(&key.candidates));
+    let out = plan(problem, &["--max-samples", "400", "--explain"]);
+    assert_eq!(out.code, Some(1));
+    assert!(out.stdout.contains("rejected by within"), "{}", out.stdout);
+    insta::assert_snapshot!("pillar-top-400-samples-explain", untimed(&out.stdout));
+}

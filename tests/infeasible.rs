@@ -1,6 +1,8 @@
-//! Proofs of "no plan" before search (`docs/infeasibility.md`): the problems under
+//! Proofs of "no plan" before and during search (`docs/infeasibility.md`): the problems under
 //! `tests/infeasible/` are answered `infeasible` in both contract modes with the reason of the
-//! snapshot, and no feasible problem (shipped, fixtures, generated) is ever called infeasible.
+//! snapshot (those marked `; decided during search` only by the proof refined with what the
+//! search learned), and no feasible problem (shipped, fixtures, generated) is ever called
+//! infeasible, before search or during it.
 
 use c3c::compile::Instance;
 use c3c::contracts::Mode;
@@ -68,11 +70,21 @@ fn infeasible_problems_are_proved_in_both_modes() {
             .to_string();
         let (dname, dtext) = domain_of(&path, &text);
         let inst = compile((&dname, &dtext), (&name, &text));
+        // Problems the proof before search cannot decide, and the proof refined with what the
+        // search learned does.
+        let during = text.lines().any(|l| l == "; decided during search");
+        if during {
+            assert!(
+                c3c::proofs::before_search(&inst).is_none(),
+                "{name}: decided before search"
+            );
+        }
         let mut reasons = vec![];
         for mode in [Mode::Global, Mode::Local] {
             let opts = Options {
                 mode,
-                max_samples: Some(200),
+                // (A search that learns must draw some samples first.)
+                max_samples: Some(if during { 2000 } else { 200 }),
                 ..Options::default()
             };
             let (outcome, errors) = c3c::driver::plan(&inst, &opts);
@@ -83,8 +95,14 @@ fn infeasible_problems_are_proved_in_both_modes() {
                 "{name} ({mode:?}): {:?}",
                 outcome.reason
             );
-            // Decided before search: nothing was expanded.
-            assert_eq!(outcome.stats.node_expansions, 0, "{name}");
+            if during {
+                // Decided during search: something was expanded, and no sample cap was hit.
+                assert!(outcome.stats.node_expansions > 0, "{name}");
+                assert!(outcome.explanation.is_none(), "{name}");
+            } else {
+                // Decided before search: nothing was expanded.
+                assert_eq!(outcome.stats.node_expansions, 0, "{name}");
+            }
             let proof = outcome
                 .proof
                 .clone()
@@ -98,8 +116,9 @@ fn infeasible_problems_are_proved_in_both_modes() {
         );
         let (proof, reason) = &reasons[0];
         report.push_str(&format!(
-            "{name}: {:?} about {} (contracts {})\n  {}\n",
+            "{name}: {:?}{} about {} (contracts {})\n  {}\n",
             proof.kind,
+            if during { " (during search)" } else { "" },
             proof.subject,
             proof.contracts.join(", "),
             reason.replace('\n', "\n  ")
@@ -181,6 +200,15 @@ fn no_feasible_problem_is_proved_infeasible() {
         let inst = compile(("domain.c3", domain), (name, problem));
         if let Some(o) = c3c::proofs::before_search(&inst) {
             panic!("{name} was proved infeasible: {:?}", o.reason);
+        }
+        // During search: the refinement with the most a search can hand it (no movable body
+        // ever held) proves nothing either, so no search of these problems can end infeasible.
+        let movables: Vec<usize> = (0..inst.problem.world.bodies.len())
+            .filter(|b| inst.problem.world.bodies[*b].role == c3c::model::world::Role::Movable)
+            .collect();
+        let refined = c3c::proofs::prove_within(&inst, &movables, c3c::compile::Deadline::none());
+        if let Some(o) = refined {
+            panic!("{name} was proved infeasible during search: {:?}", o.reason);
         }
     }
 }

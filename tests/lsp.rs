@@ -433,3 +433,89 @@ fn files_with_errors_get_located_diagnostics() {
     c.shutdown();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Applies LSP text edits (as a client does) to a text.
+fn apply(text: &str, edits: &[Value]) -> String {
+    let starts: Vec<usize> = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let offset = |p: &Value| {
+        let line = p["line"].as_u64().unwrap_or(0) as usize;
+        let col = p["character"].as_u64().unwrap_or(0) as usize;
+        let start = starts.get(line).copied().unwrap_or(text.len());
+        // ASCII text: UTF-16 columns are bytes.
+        (start + col).min(text.len())
+    };
+    let mut spans: Vec<(usize, usize, String)> = edits
+        .iter()
+        .map(|e| {
+            (
+                offset(&e["range"]["start"]),
+                offset(&e["range"]["end"]),
+                e["newText"].as_str().unwrap_or_default().to_string(),
+            )
+        })
+        .collect();
+    spans.sort_by_key(|s| std::cmp::Reverse(s.0));
+    let mut out = text.to_string();
+    for (s, e, t) in spans {
+        out.replace_range(s..e, &t);
+    }
+    out
+}
+
+/// A domain without its `:world pose` binding (E0109): the diagnostic carries a quick fix that
+/// adds the binding; the problems next to the domain on disk (not open) are checked and
+/// published on every change of the domain.
+#[test]
+fn a_missing_binding_has_a_quick_fix_and_problems_on_disk_follow_the_domain() {
+    let dir = std::env::temp_dir().join(format!("c3c-lsp-binding-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("domains")).expect("temp dir");
+    std::fs::create_dir_all(dir.join("problems")).expect("temp dir");
+    let domain_path = dir.join("domains/minitaur.c3");
+    let toy_path = dir.join("problems/toy.c3");
+    let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
+    let toy = std::fs::read_to_string(root().join("problems/toy.c3")).expect("toy");
+    std::fs::write(&domain_path, &domain).expect("write");
+    std::fs::write(&toy_path, &toy).expect("write");
+    let broken = domain.replacen("- pose    :world pose", "- pose", 1);
+    assert_ne!(broken, domain);
+    let mut c = Client::start();
+    c.initialize();
+    c.open(&domain_path, &broken);
+    let diags = c.diagnostics_for(&uri(&domain_path));
+    let e0109: Vec<&Value> = diags.iter().filter(|d| d["code"] == "E0109").collect();
+    assert_eq!(e0109.len(), 1, "{diags:?}");
+    // The problem on disk, never opened, is published too (it cannot be checked yet).
+    let toy_diags = c.diagnostics_for(&uri(&toy_path));
+    assert!(toy_diags[0]["message"]
+        .as_str()
+        .unwrap_or_default()
+        .contains("the domain of this problem has errors"));
+    let actions = c.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri(&domain_path)}, "range": e0109[0]["range"], "context": {"diagnostics": [e0109[0]]}}),
+    );
+    let action = &actions["result"][0];
+    assert_eq!(action["kind"], "quickfix", "{actions}");
+    assert!(action["title"]
+        .as_str()
+        .unwrap_or_default()
+        .contains(":world pose"));
+    let edits = action["edit"]["changes"][uri(&domain_path)]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    let fixed = apply(&broken, &edits);
+    assert!(fixed.contains("(pose ?b - (either robot movable)) - pose :world pose"));
+    c.change(&domain_path, 2, &fixed);
+    assert_eq!(c.diagnostics_for(&uri(&domain_path)), Vec::<Value>::new());
+    assert_eq!(c.diagnostics_for(&uri(&toy_path)), Vec::<Value>::new());
+    // An edit of a comment only: the same (empty) diagnostics, for both files.
+    let commented = fixed.replacen(";; State variables.", ";; The state variables.", 1);
+    c.change(&domain_path, 3, &commented);
+    assert_eq!(c.diagnostics_for(&uri(&domain_path)), Vec::<Value>::new());
+    assert_eq!(c.diagnostics_for(&uri(&toy_path)), Vec::<Value>::new());
+    c.shutdown();
+    let _ = std::fs::remove_dir_all(&dir);
+}

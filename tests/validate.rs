@@ -586,3 +586,49 @@ fn plans_that_cannot_be_read_are_input_errors() {
     assert_eq!(out.code, Some(2));
     assert!(out.stderr.contains("cannot read plan"), "{}", out.stderr);
 }
+
+/// Issue 11: a domain whose `jump` does not ask that the robot hold nothing. The search once
+/// grasped the cart and jumped onto the ledge holding it, and the validator accepted that plan
+/// (committed as it was printed). A jump while holding is no kind of step: the validator now
+/// rejects it at that step, and the search never makes it (the problem has no other plan).
+#[test]
+fn a_jump_while_holding_is_rejected_and_never_planned() {
+    let domain = "tests/domains/minitaur-jump-holding.c3";
+    let problem = "tests/problems/ledge-holding.c3";
+    let plan = format!("{PLANS}/ledge-holding-jump-holding.txt");
+    let out = run::c3c_output(&["validate", domain, problem, &plan]);
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("validate/snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    let _guard = settings.bind_to_scope();
+    insta::assert_snapshot!("ledge-holding-jump-holding", stdout);
+    for mode in ["global", "local"] {
+        let out = run::c3c_output(&[
+            "plan",
+            domain,
+            problem,
+            "--contracts",
+            mode,
+            "--max-samples",
+            "3000",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{mode}");
+        let doc: Value = serde_json::from_slice(&out.stdout).expect("c3c-plan/1");
+        assert_eq!(doc["status"], "unsolved", "{mode}");
+        let jump = doc["explanation"]["actions"]
+            .as_array()
+            .and_then(|a| a.iter().find(|x| x["action"] == "jump"))
+            .cloned()
+            .expect("jump is explained");
+        assert!(
+            jump["rejected_by"]["step-kind"]
+                .as_u64()
+                .is_some_and(|n| n > 0),
+            "{mode}: {jump}"
+        );
+    }
+}

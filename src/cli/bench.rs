@@ -280,8 +280,13 @@ pub fn run(a: Args) -> ExitCode {
     }
     let mut insts = vec![];
     for p in &a.problems {
+        // A problem's compile gets a run's limit too: one cut short is planned as `unsolved`
+        // (timeout) at once, as `c3c plan` would answer.
+        let started = std::time::Instant::now();
+        let within =
+            c3c::compile::Deadline::after(started, std::time::Duration::from_secs_f64(a.timeout));
         let loaded = load_files(&domain, Some(p));
-        match loaded.instance() {
+        match loaded.instance_within(within) {
             Ok(inst) => insts.push(inst),
             Err(e) => return instance_failure(&loaded, &e),
         }

@@ -67,6 +67,8 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> ExitCode {
+    // The first plan's budget counts from the start of the command (reading and compiling).
+    let clock = std::time::Instant::now();
     let ok = a.timeout.is_finite()
         && a.timeout > 0.0
         && a.replan_timeout.is_finite()
@@ -96,12 +98,14 @@ pub fn run(a: Args) -> ExitCode {
         eprintln!("error: cannot read the files again");
         return usage_error();
     };
-    let prepared = match session::prepare(c3c::execution::replan::Source {
+    let deadline = c3c::compile::Deadline::after(clock, Duration::from_secs_f64(a.timeout));
+    let source = c3c::execution::replan::Source {
         domain_name: dn,
         domain_text: dt,
         problem_name: pn,
         problem_text: pt,
-    }) {
+    };
+    let prepared = match session::prepare_within(source, deadline) {
         Ok(p) => p,
         Err(e) => {
             eprint!("{e}");
@@ -134,6 +138,7 @@ pub fn run(a: Args) -> ExitCode {
         executor: a.executor.into(),
         seed: a.seed,
         plan_timeout: Duration::from_secs_f64(a.timeout),
+        plan_clock: Some(clock),
         replan_timeout: Duration::from_secs_f64(a.replan_timeout),
         plan_max_samples: a.max_samples,
         max_replans: a.max_replans,

@@ -32,6 +32,15 @@ pub struct Source {
 /// loader (`c3c_search::driver::load_text`, as `c3c plan` does); errors are rendered
 /// diagnostics.
 pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
+    compile_within(src, c3c_task::Deadline::none())
+}
+
+/// [`compile`] within a time budget: once `deadline` passes, grounding stops (the instance
+/// counts `ungrounded_at_deadline`, and planning on it answers `unsolved`, timeout, at once).
+pub fn compile_within(
+    src: &Source,
+    deadline: c3c_task::Deadline,
+) -> Result<(Instance, AstProblem), String> {
     use c3c_search::driver::InstanceError;
     let loaded = c3c_search::driver::load_text(
         (&src.domain_name, &src.domain_text),
@@ -46,7 +55,7 @@ pub fn compile(src: &Source) -> Result<(Instance, AstProblem), String> {
             .collect();
         render_human(&errs, &loaded.sources, false)
     };
-    match (loaded.instance(), loaded.problem_ast.clone()) {
+    match (loaded.instance_within(deadline), loaded.problem_ast.clone()) {
         (Ok(inst), Some(ast)) => Ok((inst, ast)),
         (Err(InstanceError::Internal(e)), _) => Err(format!("internal error: {e}")),
         _ if loaded.has_errors() => Err(errors()),

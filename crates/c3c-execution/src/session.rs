@@ -40,7 +40,13 @@ pub struct Prepared {
 
 /// Compiles a domain and a problem given as text (errors rendered).
 pub fn prepare(src: Source) -> Result<Prepared, String> {
-    let (inst, ast) = replan::compile(&src)?;
+    prepare_within(src, c3c_task::Deadline::none())
+}
+
+/// [`prepare`] within the first plan's time budget (`c3c run --timeout`, from the start of the
+/// command): grounding stops once `deadline` passes.
+pub fn prepare_within(src: Source, deadline: c3c_task::Deadline) -> Result<Prepared, String> {
+    let (inst, ast) = replan::compile_within(&src, deadline)?;
     Ok(Prepared { src, inst, ast })
 }
 

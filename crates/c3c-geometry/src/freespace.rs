@@ -77,6 +77,132 @@ fn intersects_box(lo: Point, hi: Point, olo: Point, ohi: Point) -> bool {
     (0..2).all(|k| lo[k] <= ohi[k] && olo[k] <= hi[k])
 }
 
+/// The free area of a support among its fixed obstacles, from which the freespace of any
+/// placement of further (movable) obstacles is one boolean difference away: when one movable
+/// body moves, only the movable bodies are grown and cut again, not the support's edges and
+/// the fixed obstacles. Conservative exactly as [`Freespace::with_spec`]: the same cutters are
+/// removed, in two differences instead of one (each boolean operation snaps to the same grid,
+/// well inside the margin).
+#[derive(Clone, Debug)]
+pub struct FreespaceBase {
+    spec: FreespaceSpec,
+    /// `None`: no freespace whatever the other obstacles (invalid input).
+    support: Option<Polygon>,
+    lo: Point,
+    hi: Point,
+    grown: f64,
+    clip_box: [Point; 4],
+    /// The support minus the grown edges and the grown fixed obstacles.
+    free: geo::MultiPolygon<f64>,
+}
+
+impl FreespaceBase {
+    /// The free area of `spec` on `support` among the fixed `obstacles`.
+    pub fn new(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> FreespaceBase {
+        let spec = *spec;
+        let radius = spec.radius;
+        let mut base = FreespaceBase {
+            spec,
+            support: None,
+            lo: [0.0; 2],
+            hi: [0.0; 2],
+            grown: 0.0,
+            clip_box: [[0.0; 2]; 4],
+            free: geo::MultiPolygon(vec![]),
+        };
+        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0) {
+            return base;
+        }
+        let Ok(support) = Polygon::new(support.points.clone()) else {
+            return base;
+        };
+        let (lo, hi) = support.bounding_box();
+        // Every cutter is clipped to the support's box padded by `pad`, so all coordinates the
+        // boolean operations see lie within `extent` and snap to a grid of about
+        // `extent * 2^-30`; the margin is some 20 grid cells.
+        let grown = spec.grown_radius(lo, hi);
+        let pad = 2.0 * grown + 1e-3;
+        let (glo, ghi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
+        base.clip_box = [glo, [ghi[0], glo[1]], ghi, [glo[0], ghi[1]]];
+        base.lo = lo;
+        base.hi = hi;
+        base.grown = grown;
+        let n = support.points.len();
+        let mut cutters: Vec<geo::Polygon<f64>> = (0..n)
+            .map(|i| {
+                let seg = [support.points[i], support.points[(i + 1) % n]];
+                Polygon {
+                    points: grow_convex(&seg, grown, spec.arc_step),
+                }
+                .to_geo()
+            })
+            .collect();
+        cutters.extend(base.cutters(obstacles));
+        let blocked = geo::unary_union(cutters.iter());
+        base.free = support.to_geo().difference(&blocked);
+        base.support = Some(support);
+        base
+    }
+
+    /// The grown, clipped convex pieces of the obstacles that reach the support's box.
+    fn cutters(&self, obstacles: &[Polygon]) -> Vec<geo::Polygon<f64>> {
+        let (lo, hi, grown) = (self.lo, self.hi, self.grown);
+        let clip = |mut points: Vec<Point>| {
+            for k in 0..4 {
+                points =
+                    clip_half_plane(&points, self.clip_box[k], self.clip_box[(k + 1) % 4], 0.0);
+            }
+            points
+        };
+        let mut out = vec![];
+        for obstacle in obstacles {
+            let (olo, ohi) = obstacle.bounding_box();
+            // (bounding_box skips NaN coordinates, like the hull that replaces a bad ring)
+            let (olo, ohi) = (
+                [olo[0] - grown, olo[1] - grown],
+                [ohi[0] + grown, ohi[1] + grown],
+            );
+            if !intersects_box(lo, hi, olo, ohi) {
+                continue;
+            }
+            for piece in convex_pieces(obstacle) {
+                let g = Polygon {
+                    points: clip(grow_convex(&piece, grown, self.spec.arc_step)),
+                };
+                if g.points.len() >= 3 && g.area() > 0.0 {
+                    out.push(g.to_geo());
+                }
+            }
+        }
+        out
+    }
+
+    /// The freespace among the fixed obstacles and `obstacles` besides.
+    pub fn with_obstacles(&self, obstacles: &[Polygon]) -> Freespace {
+        if self.support.is_none() {
+            return Freespace::empty_for(self.spec);
+        }
+        let cutters = self.cutters(obstacles);
+        if cutters.is_empty() {
+            return self.finish(None);
+        }
+        let blocked = geo::unary_union(cutters.iter());
+        self.finish(Some(&blocked))
+    }
+
+    /// The components of the free area, minus `blocked` when given.
+    fn finish(&self, blocked: Option<&geo::MultiPolygon<f64>>) -> Freespace {
+        if self.support.is_none() {
+            return Freespace::empty_for(self.spec);
+        }
+        let free = match blocked {
+            Some(b) => self.free.difference(b),
+            None => self.free.clone(),
+        };
+        Freespace::from_free(self.spec, free)
+    }
+}
+
 impl Freespace {
     /// An empty freespace (no components) for the contract spec of `radius`.
     pub fn empty(radius: f64) -> Freespace {
@@ -105,60 +231,23 @@ impl Freespace {
     /// Computes the freespace of `spec` on `support` among `obstacles` (see [`Freespace::compute`]
     /// for degenerate input; a negative or non-finite margin also gives no components).
     pub fn with_spec(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> Freespace {
-        let spec = *spec;
-        let radius = spec.radius;
-        if !(radius.is_finite() && radius >= 0.0 && spec.margin.is_finite() && spec.margin >= 0.0) {
-            return Freespace::empty_for(spec);
-        }
-        let Ok(support) = Polygon::new(support.points.clone()) else {
-            return Freespace::empty_for(spec);
-        };
-        let (lo, hi) = support.bounding_box();
-        // Every cutter is clipped to the support's box padded by `pad`, so all coordinates the
-        // boolean operations see lie within `extent` and snap to a grid of about
-        // `extent * 2^-30`; the margin is some 20 grid cells.
-        let grown = spec.grown_radius(lo, hi);
-        let pad = 2.0 * grown + 1e-3;
-        let (glo, ghi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
-        let clip_box = [glo, [ghi[0], glo[1]], ghi, [glo[0], ghi[1]]];
-        let clip = |mut points: Vec<Point>| {
-            for k in 0..4 {
-                points = clip_half_plane(&points, clip_box[k], clip_box[(k + 1) % 4], 0.0);
-            }
-            points
-        };
+        FreespaceBase::new(spec, support, obstacles).finish(None)
+    }
 
-        let n = support.points.len();
-        let mut cutters: Vec<geo::Polygon<f64>> = (0..n)
-            .map(|i| {
-                let seg = [support.points[i], support.points[(i + 1) % n]];
-                Polygon {
-                    points: grow_convex(&seg, grown, spec.arc_step),
-                }
-                .to_geo()
-            })
-            .collect();
-        for obstacle in obstacles {
-            let (olo, ohi) = obstacle.bounding_box();
-            // (bounding_box skips NaN coordinates, like the hull that replaces a bad ring)
-            let (olo, ohi) = (
-                [olo[0] - grown, olo[1] - grown],
-                [ohi[0] + grown, ohi[1] + grown],
-            );
-            if !intersects_box(lo, hi, olo, ohi) {
-                continue;
-            }
-            for piece in convex_pieces(obstacle) {
-                let g = Polygon {
-                    points: clip(grow_convex(&piece, grown, spec.arc_step)),
-                };
-                if g.points.len() >= 3 && g.area() > 0.0 {
-                    cutters.push(g.to_geo());
-                }
-            }
-        }
+    /// The freespace `support − ⋃ cutters`, split into components (crumbs below
+    /// `MIN_COMPONENT_AREA` dropped): the last step of [`Freespace::with_spec`], shared with the
+    /// layers of [`crate::layered::LayeredFreespace`].
+    pub(crate) fn from_cutters(
+        spec: FreespaceSpec,
+        support: &Polygon,
+        cutters: &[geo::Polygon<f64>],
+    ) -> Freespace {
         let blocked = geo::unary_union(cutters.iter());
-        let free = support.to_geo().difference(&blocked);
+        Freespace::from_free(spec, support.to_geo().difference(&blocked))
+    }
+
+    /// The components of `free` (crumbs below `MIN_COMPONENT_AREA` dropped) with their boxes.
+    fn from_free(spec: FreespaceSpec, free: geo::MultiPolygon<f64>) -> Freespace {
         let components: Vec<geo::Polygon<f64>> = free
             .0
             .into_iter()
@@ -322,6 +411,57 @@ mod tests {
             })
             .collect();
         (support, obstacles)
+    }
+
+    /// The incremental freespace (the fixed obstacles once, the movable ones cut from it)
+    /// decides every point as the freespace computed in one go does, away from the
+    /// boundaries (within a snapping distance), with the same components.
+    #[test]
+    fn incremental_freespace_matches_full() {
+        for seed in 1..6u64 {
+            let (support, obstacles) = random_world(seed, 24);
+            let (fixed, movable) = obstacles.split_at(18);
+            let spec = FreespaceSpec::contract(0.25);
+            let full = Freespace::with_spec(&spec, &support, &obstacles);
+            let base = FreespaceBase::new(&spec, &support, fixed);
+            let inc = base.with_obstacles(movable);
+            assert_eq!(full.len(), inc.len(), "seed {seed}");
+            assert!(
+                (full.total_area() - inc.total_area()).abs() < 1e-6,
+                "seed {seed}"
+            );
+            let mut rng = Rng(seed * 7919);
+            for _ in 0..400 {
+                let (a, b) = (
+                    [rng.range(0.0, 10.0), rng.range(0.0, 10.0)],
+                    [rng.range(0.0, 10.0), rng.range(0.0, 10.0)],
+                );
+                // Points within 1e-6 of a boundary may go either way.
+                let near = |f: &Freespace, p: Point| {
+                    f.component_of(p, 1e-6).is_some() != f.component_of(p, 0.0).is_some()
+                };
+                if near(&full, a) || near(&full, b) {
+                    continue;
+                }
+                assert_eq!(
+                    full.component_of(a, 0.0).is_some(),
+                    inc.component_of(a, 0.0).is_some(),
+                    "seed {seed}, {a:?}"
+                );
+                assert_eq!(
+                    full.same_component(a, b, 0.0),
+                    inc.same_component(a, b, 0.0),
+                    "seed {seed}, {a:?} {b:?}"
+                );
+            }
+            // Without movable obstacles the base is the freespace of the fixed ones.
+            let only_fixed = Freespace::with_spec(&spec, &support, fixed);
+            assert_eq!(base.with_obstacles(&[]).len(), only_fixed.len());
+            assert_eq!(
+                base.with_obstacles(&[]).total_area(),
+                only_fixed.total_area()
+            );
+        }
     }
 
     #[test]

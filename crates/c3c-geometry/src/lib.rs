@@ -16,6 +16,8 @@
 //!   spike removal).
 //! * [`freespace`]: the global contract, where a disk can stand ([`Freespace`], from a
 //!   [`FreespaceSpec`]), conservative by construction, split into connected components.
+//! * [`layered`]: the pushed pair by its own shape ([`layered::PairShape`]) in a configuration
+//!   space layered by heading ([`layered::LayeredFreespace`]), and its straight sweep.
 //! * [`sweep`]: the local contract, collision checks for a disk moving straight
 //!   ([`SweepWorld::capsule_free`], parry2d-f64 capsules).
 //! * [`route`]: shortest routes inside a freespace component (visibility graph, petgraph).
@@ -25,6 +27,7 @@ pub mod decompose;
 pub mod freespace;
 pub mod halfplane;
 pub mod hull;
+pub mod layered;
 pub mod offset;
 pub mod polygon;
 pub mod pose;
@@ -34,7 +37,7 @@ pub mod simplify;
 pub mod sweep;
 pub mod vector;
 
-pub use freespace::{Freespace, FreespaceSpec};
+pub use freespace::{Freespace, FreespaceBase, FreespaceSpec};
 pub use polygon::{
     disk_clear_of_polygon, disk_inside_polygon, polygon_distance, polygon_inside_polygon,
     polygons_overlap, Polygon, PolygonError, TOUCH_TOL,

@@ -52,7 +52,15 @@ fn wait_diagnostics(c: &Connection, count: usize) -> usize {
     }
 }
 
-fn session(lines: usize, with_problem: bool, runs: usize) {
+/// What each change edits: a comment (no token changes: the checks are reused) or tokens (two
+/// conjuncts of a requirement swapped and back: everything is checked again).
+#[derive(Clone, Copy, PartialEq)]
+enum Edit {
+    Comment,
+    Token,
+}
+
+fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
     let (server, client) = Connection::memory();
     let thread = std::thread::spawn(move || c3c_lsp::run(server));
     let init = Request::new(
@@ -88,16 +96,29 @@ fn session(lines: usize, with_problem: bool, runs: usize) {
     }
     let mut times = vec![];
     for run in 0..runs {
-        // A one-character edit in a comment near the end (alternating), as while typing.
-        let edited = text.replacen(
-            "walk to a pose on ?s checked",
-            if run % 2 == 0 {
-                "walk to a pose on ?s  checked"
-            } else {
-                "walk to a pose on ?s checked"
-            },
-            1,
-        );
+        // A one-character edit in a comment (alternating), as while typing; or two conjuncts.
+        let edited = match kind {
+            Edit::Comment => text.replacen(
+                "walk to a pose on ?s checked",
+                if run % 2 == 0 {
+                    "walk to a pose on ?s  checked"
+                } else {
+                    "walk to a pose on ?s checked"
+                },
+                1,
+            ),
+            Edit::Token => {
+                // The first two conjuncts of one action's requirement, swapped in turn.
+                let a = ":sample ((?p (robot-spot ?r ?s)))\n    :requirement (and (= (on ?r) ?s)\n                      (= (holding ?r) none)\n                      (fits-0 ";
+                let b = ":sample ((?p (robot-spot ?r ?s)))\n    :requirement (and (= (holding ?r) none)\n                      (= (on ?r) ?s)\n                      (fits-0 ";
+                assert!(text.contains(a));
+                if run % 2 == 0 {
+                    text.replacen(a, b, 1)
+                } else {
+                    text.clone()
+                }
+            }
+        };
         let t = Instant::now();
         notify(
             &client,
@@ -112,7 +133,8 @@ fn session(lines: usize, with_problem: bool, runs: usize) {
     let median = times[times.len() / 2];
     let max = times[times.len() - 1];
     println!(
-        "diagnostics after a change, {n_lines}-line domain{}: median {:.1} ms, max {:.1} ms over {runs} changes (target 50 ms)",
+        "diagnostics after a change of {}, {n_lines}-line domain{}: median {:.1} ms, max {:.1} ms over {runs} changes (target 50 ms)",
+        if kind == Edit::Comment { "a comment" } else { "a token" },
         if with_problem { " + the toy problem open" } else { "" },
         ms(median),
         ms(max)
@@ -133,6 +155,8 @@ fn ms(d: Duration) -> f64 {
 }
 
 fn main() {
-    session(2000, false, 21);
-    session(2000, true, 21);
+    for kind in [Edit::Comment, Edit::Token] {
+        session(2000, false, 11, kind);
+        session(2000, true, 11, kind);
+    }
 }

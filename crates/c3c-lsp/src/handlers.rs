@@ -464,19 +464,25 @@ pub fn code_actions(p: CodeActionParams) -> Option<CodeActionResponse> {
     let uri = p.text_document.uri;
     let mut out = vec![];
     for d in p.context.diagnostics {
-        let Some(new) = d
-            .data
-            .as_ref()
-            .and_then(|v| v.get("replace"))
-            .and_then(|v| v.as_str())
-            .map(str::to_string)
-        else {
-            continue;
+        let data = d.data.as_ref();
+        // A did-you-mean replaces the diagnostic's range; a missing declaration (`E0109`) comes
+        // with its edit.
+        let fix = if let Some(new) = data.and_then(|v| v.get("replace")).and_then(|v| v.as_str()) {
+            Some((
+                format!("replace with `{new}`"),
+                TextEdit::new(d.range, new.to_string()),
+            ))
+        } else {
+            data.and_then(|v| {
+                let edit: TextEdit = serde_json::from_value(v.get("edit")?.clone()).ok()?;
+                Some((v.get("title")?.as_str()?.to_string(), edit))
+            })
         };
+        let Some((title, edit)) = fix else { continue };
         let mut changes = HashMap::new();
-        changes.insert(uri.clone(), vec![TextEdit::new(d.range, new.clone())]);
+        changes.insert(uri.clone(), vec![edit]);
         out.push(CodeActionOrCommand::CodeAction(CodeAction {
-            title: format!("replace with `{new}`"),
+            title,
             kind: Some(CodeActionKind::QUICKFIX),
             diagnostics: Some(vec![d]),
             edit: Some(WorkspaceEdit::new(changes)),
@@ -485,4 +491,174 @@ pub fn code_actions(p: CodeActionParams) -> Option<CodeActionResponse> {
         }));
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DOMAIN: &str = "(define (domain d)
+  (:types crate - movable)
+  (:variables
+    (pose ?b - (either robot movable)) - pose :world pose
+    (on ?b - (either robot movable)) - body :world support
+    (holding ?r - robot) - (either movable none) :world holding)
+  (:contract fits :parameters (?b - (either robot crate) ?s - body ?p - pose) :provider within)
+  (:sampler spot :inputs (?r - robot ?s - body) :outputs (?p - pose) :provider placement
+    :certified (fits ?r ?s ?p))
+  (:action step
+    :parameters (?r - robot ?s - body ?p - pose)
+    :sample ((?p (spot ?r ?s)))
+    :requirement (and (= (on ?r) ?s) (fits ?r ?s ?p))
+    :effect (assign (pose ?r) ?p)))
+";
+    const PROBLEM: &str = "(define (problem p)
+  (:domain d)
+  (:world
+    (surface ground :z 0 :box (4 4))
+    (movable box1 :on ground :z 1 :pose (3 3 0) :box (0.5 0.5))
+    (robot bot :on ground :pose (1 1 0) :radius 0.25 :max-jump-height 1 :max-jump-distance 1))
+  (:goal (= (on bot) ground)))
+";
+
+    fn at(text: &str, needle: &str, n: usize, into: usize) -> Position {
+        let offset = text
+            .match_indices(needle)
+            .nth(n)
+            .map_or(0, |(i, _)| i + into);
+        LineIndex::new(text).position(offset)
+    }
+
+    fn position(uri: &Url, p: Position) -> TextDocumentPositionParams {
+        TextDocumentPositionParams::new(TextDocumentIdentifier::new(uri.clone()), p)
+    }
+
+    /// Every name kind of the issue, from a use (in the domain or the problem) to its
+    /// declaration, and its references across both files (parameters within their
+    /// declaration, world bodies within their problem).
+    #[test]
+    fn definition_and_references_of_every_name_kind() {
+        let d = Url::parse("file:///nowhere/d.c3").expect("url");
+        let p = Url::parse("file:///nowhere/p.c3").expect("url");
+        let mut ws = Workspace::default();
+        ws.open.insert(d.clone(), Doc::new(DOMAIN.into()));
+        ws.open.insert(p.clone(), Doc::new(PROBLEM.into()));
+        let text = |u: &Url| if *u == d { DOMAIN } else { PROBLEM };
+        // (kind, file of the use, the use: needle, occurrence, offset into it; the declaration:
+        // file, needle, occurrence, offset; references in the domain and in the problem)
+        type Case<'a> = (
+            &'a str,
+            &'a Url,
+            (&'a str, usize, usize),
+            (&'a Url, &'a str, usize, usize),
+            usize,
+            usize,
+        );
+        let cases: Vec<Case> = vec![
+            (
+                "type",
+                &d,
+                ("robot crate)", 0, 6),
+                (&d, "(:types crate", 0, 8),
+                2,
+                0,
+            ),
+            (
+                "state variable",
+                &p,
+                ("(on bot)", 0, 1),
+                (&d, "(on ?b", 0, 1),
+                2,
+                1,
+            ),
+            (
+                "contract",
+                &d,
+                ("(fits ?r ?s ?p))", 1, 1),
+                (&d, "(:contract fits", 0, 11),
+                3,
+                0,
+            ),
+            (
+                "sampler",
+                &d,
+                ("(spot ?r ?s)", 0, 1),
+                (&d, "(:sampler spot", 0, 10),
+                2,
+                0,
+            ),
+            (
+                "action",
+                &d,
+                ("(:action step", 0, 9),
+                (&d, "(:action step", 0, 9),
+                1,
+                0,
+            ),
+            (
+                "parameter",
+                &d,
+                ("?r) ?s)", 0, 4),
+                (&d, "?r - robot ?s - body ?p", 0, 11),
+                4,
+                0,
+            ),
+            (
+                "world body",
+                &p,
+                ("bot) ground", 0, 5),
+                (&p, "(surface ground", 0, 9),
+                0,
+                4,
+            ),
+            (
+                "robot",
+                &p,
+                ("(on bot)", 0, 4),
+                (&p, "(robot bot", 0, 7),
+                0,
+                2,
+            ),
+        ];
+        for (kind, uri, (needle, n, into), (duri, dneedle, dn, dinto), in_domain, in_problem) in
+            cases
+        {
+            let pos = at(text(uri), needle, n, into);
+            let def = definition(
+                &ws,
+                GotoDefinitionParams {
+                    text_document_position_params: position(uri, pos),
+                    work_done_progress_params: Default::default(),
+                    partial_result_params: Default::default(),
+                },
+            );
+            let want = at(text(duri), dneedle, dn, dinto);
+            match def {
+                Some(GotoDefinitionResponse::Array(locs)) => {
+                    assert_eq!(locs.len(), 1, "{kind}: {locs:?}");
+                    assert_eq!(&locs[0].uri, duri, "{kind}");
+                    assert_eq!(locs[0].range.start, want, "{kind}");
+                }
+                other => panic!("{kind}: no definition ({other:?})"),
+            }
+            let refs = references(
+                &ws,
+                ReferenceParams {
+                    text_document_position: position(uri, pos),
+                    work_done_progress_params: Default::default(),
+                    partial_result_params: Default::default(),
+                    context: ReferenceContext {
+                        include_declaration: true,
+                    },
+                },
+            )
+            .unwrap_or_default();
+            let count = |u: &Url| refs.iter().filter(|l| &l.uri == u).count();
+            assert_eq!(
+                (count(&d), count(&p)),
+                (in_domain, in_problem),
+                "{kind}: {refs:?}"
+            );
+        }
+    }
 }

@@ -6,9 +6,11 @@ use crate::index::{self, FileIndex};
 use crate::text::LineIndex;
 use c3c_search::driver;
 use c3c_syntax::diagnostics::{Diagnostic, Severity};
+use c3c_syntax::sexp::Sexp;
 use c3c_syntax::SourceMap;
 use lsp_types::Url;
-use std::collections::BTreeMap;
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// The project file's name (shared with `c3c lint`); `[project] domain = "PATH"` names the
@@ -16,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub const PROJECT_FILE: &str = "c3c.toml";
 
 /// One file: its text and its names.
+#[derive(Clone)]
 pub struct Doc {
     pub text: String,
     pub index: FileIndex,
@@ -52,6 +55,82 @@ impl Doc {
 #[derive(Default)]
 pub struct Workspace {
     pub open: BTreeMap<Url, Doc>,
+    /// The last check of each file, reused while neither it nor its domain changes a token
+    /// (an edit of a comment or of the layout: the check would give the same diagnostics,
+    /// moved with their tokens).
+    checks: RefCell<HashMap<Url, Checked>>,
+}
+
+/// The tokens of a text (`(`, `)`, atoms, and the `; c3c:` comments that set lint levels),
+/// with their byte spans: what the checks read; comments and layout are not part of it.
+#[derive(Clone, PartialEq)]
+pub struct Tokens {
+    key: String,
+    spans: Vec<(usize, usize)>,
+}
+
+impl Tokens {
+    pub fn of(text: &str) -> Tokens {
+        let bytes = text.as_bytes();
+        let mut key = String::with_capacity(text.len());
+        let mut spans = vec![];
+        let mut i = 0;
+        while i < bytes.len() {
+            let c = bytes[i];
+            if c.is_ascii_whitespace() {
+                i += 1;
+                continue;
+            }
+            let start = i;
+            if c == b';' {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                let comment = text[start + 1..i].trim_start_matches(';').trim_start();
+                if !comment.starts_with("c3c:") {
+                    continue;
+                }
+            } else if c == b'(' || c == b')' {
+                i += 1;
+            } else {
+                while i < bytes.len()
+                    && !bytes[i].is_ascii_whitespace()
+                    && !matches!(bytes[i], b'(' | b')' | b';')
+                {
+                    i += 1;
+                }
+            }
+            key.push_str(&text[start..i]);
+            key.push(' ');
+            spans.push((start, i));
+        }
+        Tokens { key, spans }
+    }
+
+    /// A byte offset of the text these tokens were read from, in the text of `to` (the same
+    /// tokens): token boundaries map to token boundaries, other offsets keep their distance
+    /// to the next token.
+    fn map(&self, to: &Tokens, offset: usize, is_end: bool, len: usize) -> usize {
+        let k = if is_end {
+            self.spans.partition_point(|s| s.1 < offset)
+        } else {
+            self.spans.partition_point(|s| s.0 < offset)
+        };
+        match (self.spans.get(k), to.spans.get(k)) {
+            (Some(a), Some(b)) if is_end && a.1 == offset => b.1,
+            (Some(a), Some(b)) => b.0.saturating_sub(a.0.saturating_sub(offset)),
+            _ => len,
+        }
+    }
+}
+
+/// A check of one file: the tokens it was made on (the file's, the domain's) and its
+/// diagnostics as the pipeline gave them (file 0 the domain, file 1 the problem).
+struct Checked {
+    domain: Option<(Url, Tokens)>,
+    own: Tokens,
+    diagnostics: Vec<Diagnostic>,
+    domain_checked: bool,
 }
 
 /// Diagnostics of one file.
@@ -95,7 +174,7 @@ impl Workspace {
     /// The text of a file: the open document, else the file on disk.
     pub fn doc(&self, uri: &Url) -> Option<Doc> {
         if let Some(d) = self.open.get(uri) {
-            return Some(Doc::new(d.text.clone()));
+            return Some(d.clone());
         }
         let text = std::fs::read_to_string(path_of(uri)?).ok()?;
         Some(Doc::new(text))
@@ -207,7 +286,8 @@ impl Workspace {
     }
 
     /// The diagnostics to publish after `uri` changed: for a domain, the domain's and those of
-    /// each open problem naming it; for a problem, its own (checked against its domain).
+    /// each problem naming it (open, or on disk next to it or in `../problems/`, checked
+    /// against this domain); for a problem, its own (checked against its domain).
     pub fn diagnostics(&self, uri: &Url) -> Published {
         let Some(doc) = self.open.get(uri) else {
             return vec![];
@@ -216,14 +296,77 @@ impl Workspace {
             let domain = self.domain_of(uri, doc);
             return vec![(uri.clone(), self.check_problem(uri, doc, domain.as_ref()))];
         }
-        let mut out = vec![(uri.clone(), check(uri, doc, None))];
+        let mut out = vec![(uri.clone(), self.check(uri, doc, None))];
         if doc.is_domain() {
             for p in self.problems_of(uri, doc) {
-                if let Some(pd) = self.open.get(&p) {
-                    out.push((p.clone(), self.check_problem(&p, pd, Some(uri))));
+                if let Some(pd) = self.doc(&p) {
+                    out.push((p.clone(), self.check_problem(&p, &pd, Some(uri))));
                 }
             }
         }
+        out
+    }
+
+    /// [`check`] of a file, reused from the last check of that file while neither it nor its
+    /// domain changed a token (the diagnostics move with their tokens).
+    fn check(
+        &self,
+        uri: &Url,
+        doc: &Doc,
+        domain: Option<&(Url, Doc)>,
+    ) -> Vec<lsp_types::Diagnostic> {
+        let own = Tokens::of(&doc.text);
+        let dtokens = domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text)));
+        let cached = self.checks.borrow_mut().remove(uri);
+        let same = |c: &Checked| {
+            c.own.key == own.key
+                && match (&c.domain, &dtokens) {
+                    (None, None) => true,
+                    (Some((u, a)), Some((v, b))) => u == v && a.key == b.key,
+                    _ => false,
+                }
+        };
+        let (diagnostics, domain_checked) = match cached {
+            Some(c) if same(&c) => {
+                let problem = domain.is_some();
+                let moved = c
+                    .diagnostics
+                    .iter()
+                    .map(|d| {
+                        let mut d = d.clone();
+                        let relocate = |l: &mut c3c_syntax::diagnostics::Label| {
+                            let (old, new, len) = match (l.span.file, &c.domain, &dtokens) {
+                                (0, Some((_, a)), Some((_, b))) if problem => {
+                                    (a, b, domain.map_or(0, |(_, d)| d.text.len()))
+                                }
+                                _ => (&c.own, &own, doc.text.len()),
+                            };
+                            l.span.start = old.map(new, l.span.start, false, len);
+                            l.span.end = old.map(new, l.span.end, true, len).max(l.span.start);
+                        };
+                        if let Some(l) = &mut d.primary {
+                            relocate(l);
+                        }
+                        for l in &mut d.secondary {
+                            relocate(l);
+                        }
+                        d
+                    })
+                    .collect();
+                (moved, c.domain_checked)
+            }
+            _ => run_check(uri, doc, domain),
+        };
+        let out = render(uri, doc, domain, &diagnostics, domain_checked);
+        self.checks.borrow_mut().insert(
+            uri.clone(),
+            Checked {
+                domain: dtokens,
+                own,
+                diagnostics,
+                domain_checked,
+            },
+        );
         out
     }
 
@@ -245,7 +388,7 @@ impl Workspace {
                 ..Default::default()
             }];
         };
-        check(uri, doc, Some(&d))
+        self.check(uri, doc, Some(&d))
     }
 }
 
@@ -258,43 +401,60 @@ fn project_domain(text: &str) -> Option<String> {
         .map(str::to_string)
 }
 
-/// Checks `doc` (a domain, or a problem with its domain) and returns the diagnostics whose
-/// primary span is in `doc` (diagnostics of the domain belong to the domain's own document).
-fn check(uri: &Url, doc: &Doc, domain: Option<&(Url, Doc)>) -> Vec<lsp_types::Diagnostic> {
+/// The sources of a check: file 0 the domain, file 1 the problem (when `domain` is given).
+fn sources_of(uri: &Url, doc: &Doc, domain: Option<&(Url, Doc)>) -> SourceMap {
     let mut sources = SourceMap::default();
-    let (d, p) = match domain {
-        Some((du, dd)) => {
-            let d = sources.add(du.to_string(), dd.text.clone());
-            let p = sources.add(uri.to_string(), doc.text.clone());
-            (d, Some(p))
-        }
-        None => (sources.add(uri.to_string(), doc.text.clone()), None),
-    };
+    if let Some((du, dd)) = domain {
+        sources.add(du.to_string(), dd.text.clone());
+    }
+    sources.add(uri.to_string(), doc.text.clone());
+    sources
+}
+
+/// Checks `doc` (a domain, or a problem with its domain) as `c3c lint` does: every diagnostic,
+/// and whether the domain was checked without errors.
+fn run_check(uri: &Url, doc: &Doc, domain: Option<&(Url, Doc)>) -> (Vec<Diagnostic>, bool) {
+    let sources = sources_of(uri, doc, domain);
+    let (d, p) = (0, domain.map(|_| 1));
     let mut loaded = driver::load(sources, Ok(d), p.map(Ok));
     if let Ok(inst) = loaded.instance() {
         loaded.diagnostics.extend(driver::instance_lints(&inst));
     }
-    let mine = p.unwrap_or(d);
+    let ok = loaded.domain.is_some();
+    (loaded.diagnostics, ok)
+}
+
+/// The diagnostics of a check whose primary span is in `doc` (diagnostics of the domain belong
+/// to the domain's own document), as LSP diagnostics.
+fn render(
+    uri: &Url,
+    doc: &Doc,
+    domain: Option<&(Url, Doc)>,
+    diagnostics: &[Diagnostic],
+    domain_checked: bool,
+) -> Vec<lsp_types::Diagnostic> {
+    let sources = sources_of(uri, doc, domain);
+    let problem = domain.is_some();
+    let mine = usize::from(problem);
     let lines = LineIndex::new(&doc.text);
-    let files: Vec<Url> = loaded
-        .sources
+    let files: Vec<Url> = sources
         .files
         .iter()
         .map(|f| Url::parse(&f.name).unwrap_or_else(|_| uri.clone()))
         .collect();
     let mut out = vec![];
-    for diag in &loaded.diagnostics {
+    for diag in diagnostics {
         let file = diag.primary.as_ref().map(|l| l.span.file);
         if file.is_some_and(|f| f != mine) {
             continue;
         }
         // A domain error seen from a problem: shown once, on the problem's first line.
-        if p.is_some() && file.is_none() && diag.is_error() && loaded.domain.is_none() {
+        if problem && file.is_none() && diag.is_error() && !domain_checked {
             continue;
         }
-        out.push(to_lsp(diag, &lines, &loaded.sources, &files));
+        out.push(to_lsp(diag, &doc.text, &lines, &sources, &files));
     }
-    if p.is_some() && loaded.domain.is_none() {
+    if problem && !domain_checked {
         out.push(lsp_types::Diagnostic {
             range: lsp_types::Range::default(),
             severity: Some(lsp_types::DiagnosticSeverity::ERROR),
@@ -313,8 +473,91 @@ pub fn suggestion(help: &str) -> Option<String> {
     Some(rest[..end].to_string())
 }
 
+/// A `declare e.g. `DECL`` help: the declaration it suggests.
+pub fn declaration(help: &str) -> Option<String> {
+    let rest = help.strip_prefix("declare e.g. `")?;
+    let end = rest.find('`')?;
+    Some(rest[..end].to_string())
+}
+
+/// The edit that declares a missing state variable `decl` (`(NAME ARGS) - TYPE :world ROLE`,
+/// the help of `E0109`) in a domain: `:world ROLE` added to a variable `NAME` declared without
+/// a binding; else the declaration appended to `(:variables ...)`; else a new `(:variables
+/// ...)` after `(:types ...)` (or after the domain's name). Returns (start, end, new text) and
+/// the fix's title; `None` when `NAME` is already bound to another role.
+pub fn declare_fix(text: &str, decl: &str) -> Option<((usize, usize, String), String)> {
+    let forms = c3c_syntax::sexp::parse(0, text).ok()?;
+    let define = forms.iter().find_map(|f| {
+        let items = f.as_list()?;
+        (items.first()?.as_symbol()? == "define").then_some(items)
+    })?;
+    let name = decl
+        .strip_prefix('(')?
+        .split(|c: char| c.is_whitespace() || c == ')')
+        .next()?;
+    let binding = &decl[decl.find(":world")?..];
+    let section = |key: &str| {
+        define.iter().find(|s| {
+            s.as_list()
+                .and_then(|l| l.first())
+                .and_then(Sexp::as_keyword)
+                == Some(key)
+        })
+    };
+    if let Some(vars) = section("variables") {
+        let items = vars.as_list()?;
+        let mut i = 1;
+        while i < items.len() {
+            let Some(head) = items[i].as_list() else {
+                i += 1;
+                continue;
+            };
+            // The declaration runs to the end of its `- TYPE [:world ROLE]`.
+            let mut end = items[i].span.end;
+            let mut j = i + 1;
+            let mut bound = false;
+            while j < items.len()
+                && (items[j].as_list().is_none() || items[j - 1].as_symbol() == Some("-"))
+            {
+                bound |= items[j].as_keyword() == Some("world");
+                end = items[j].span.end;
+                j += 1;
+            }
+            if head.first().and_then(Sexp::as_symbol) == Some(name) {
+                if bound {
+                    return None;
+                }
+                return Some((
+                    (end, end, format!(" {binding}")),
+                    format!("bind `{name}`: add `{binding}`"),
+                ));
+            }
+            i = j;
+        }
+        let indent = match items.get(1) {
+            Some(first) => {
+                let line = text[..first.span.start].rfind('\n').map_or(0, |n| n + 1);
+                first.span.start - line
+            }
+            None => 4,
+        };
+        let at = vars.span.end.saturating_sub(1);
+        return Some((
+            (at, at, format!("\n{}{decl}", " ".repeat(indent))),
+            format!("declare `{decl}`"),
+        ));
+    }
+    let after = section("types").or_else(|| define.get(1))?;
+    let at = after.span.end;
+    Some((
+        (at, at, format!("\n  (:variables\n    {decl})")),
+        format!("declare `{decl}`"),
+    ))
+}
+
 fn to_lsp(
     d: &Diagnostic,
+    text: &str,
     lines: &LineIndex,
     sources: &SourceMap,
     files: &[Url],
@@ -351,11 +594,16 @@ fn to_lsp(
             })
         })
         .collect();
-    let data = d
-        .help
-        .as_deref()
-        .and_then(suggestion)
-        .map(|s| serde_json::json!({ "replace": s }));
+    // The suggested fix, for the code action: a did-you-mean replaces the primary span; a
+    // missing declaration is inserted where it belongs.
+    let data = d.help.as_deref().and_then(|h| {
+        if let Some(s) = suggestion(h) {
+            return Some(serde_json::json!({ "replace": s }));
+        }
+        let ((start, end, new_text), title) = declare_fix(text, &declaration(h)?)?;
+        let edit = lsp_types::TextEdit::new(lines.range(start, end), new_text);
+        Some(serde_json::json!({ "edit": edit, "title": title }))
+    });
     lsp_types::Diagnostic {
         range,
         severity: Some(match d.severity {
@@ -368,5 +616,86 @@ fn to_lsp(
         related_information: (!related.is_empty()).then_some(related),
         data,
         ..Default::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_ignore_comments_and_layout_and_map_offsets() {
+        let a = "(define (domain d) ; a comment\n  (:types x))\n";
+        let b = "(define   (domain d)\n  ;; another comment\n  (:types\n     x))";
+        let (ta, tb) = (Tokens::of(a), Tokens::of(b));
+        assert!(ta.key == tb.key);
+        let x = a.find("x)").unwrap_or(0);
+        let y = b.find("x)").unwrap_or(0);
+        assert_eq!(ta.map(&tb, x, false, b.len()), y);
+        assert_eq!(ta.map(&tb, x + 1, true, b.len()), y + 1);
+        // A lint setting in a comment is read by the checks: it is a token.
+        let c = "(define (domain d) ; c3c: allow(W0001)\n  (:types x))\n";
+        assert!(Tokens::of(c).key != ta.key);
+    }
+
+    #[test]
+    fn a_missing_binding_is_declared_where_it_belongs() {
+        let decl = "(pose ?b - (either robot movable)) - pose :world pose";
+        // Appended to `(:variables`, aligned with the declarations there.
+        let text = "(define (domain d)\n  (:types r - robot)\n  (:variables\n    (on ?b - robot) - body :world support))\n";
+        let ((s, e, new), _) = declare_fix(text, decl).expect("a fix");
+        let fixed = c3c_syntax::span::splice(text, vec![(s, e, new)]);
+        assert!(
+            fixed.contains("support\n    (pose ?b - (either robot movable)) - pose :world pose)"),
+            "{fixed}"
+        );
+        // A variable of that name without a binding gets the binding.
+        let text = "(define (domain d)\n  (:variables\n    (pose ?b - robot) - pose))\n";
+        let ((s, e, new), title) = declare_fix(text, decl).expect("a fix");
+        let fixed = c3c_syntax::span::splice(text, vec![(s, e, new)]);
+        assert!(
+            fixed.contains("(pose ?b - robot) - pose :world pose)"),
+            "{fixed}"
+        );
+        assert!(title.starts_with("bind `pose`"));
+        // Bound to another role: no fix.
+        let text =
+            "(define (domain d)\n  (:variables\n    (pose ?b - robot) - body :world support))\n";
+        assert!(declare_fix(text, decl).is_none());
+        // No `(:variables`: a new section after `(:types`.
+        let text = "(define (domain d)\n  (:types r - robot)\n  (:action a))\n";
+        let ((s, e, new), _) = declare_fix(text, decl).expect("a fix");
+        let fixed = c3c_syntax::span::splice(text, vec![(s, e, new)]);
+        assert!(
+            fixed.contains("(:types r - robot)\n  (:variables\n    (pose ?b"),
+            "{fixed}"
+        );
+    }
+
+    /// A check reused after an edit of comments and layout gives exactly what a fresh check
+    /// gives (the diagnostics moved with their tokens).
+    #[test]
+    fn a_reused_check_equals_a_fresh_one() {
+        let domain = include_str!("../../../domains/minitaur.c3").replacen(
+            ":provider touching",
+            ":provider touchng",
+            1,
+        );
+        let uri = Url::parse("file:///nowhere/domains/minitaur.c3").expect("a url");
+        let mut ws = Workspace::default();
+        ws.open.insert(uri.clone(), Doc::new(domain.clone()));
+        let first = ws.diagnostics(&uri);
+        assert_eq!(first[0].1.len(), 1, "{first:?}");
+        let edited = domain.replacen(";; State variables.", ";; The\n  ;; state variables.", 1);
+        ws.open.insert(uri.clone(), Doc::new(edited.clone()));
+        let reused = ws.diagnostics(&uri);
+        let mut fresh = Workspace::default();
+        fresh.open.insert(uri.clone(), Doc::new(edited));
+        let fresh = fresh.diagnostics(&uri);
+        assert_eq!(reused, fresh);
+        assert_eq!(
+            reused[0].1[0].range.start.line,
+            first[0].1[0].range.start.line + 1
+        );
     }
 }

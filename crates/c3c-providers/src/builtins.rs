@@ -8,7 +8,9 @@
 //! here. `docs/language.md` section 9 is generated from the signatures
 //! ([`providers_markdown`]; a test keeps the committed text current).
 
-use crate::contracts::{carry, clear, flight, in_region, jump, motion, near, touching, within};
+use crate::contracts::{
+    carry, carry_shape, clear, flight, in_region, jump, motion, near, touching, within,
+};
 use crate::samplers::{adjacent_placement, contact, landing, placement, region_placement, takeoff};
 use c3c_model::signature::{Catalogue, Slot};
 use c3c_model::types::{Ty, TypeTable};
@@ -19,6 +21,7 @@ pub static REGISTRY: Registry = Registry {
     contracts: &[
         &motion::Motion as &dyn Contract,
         &carry::Carry,
+        &carry_shape::CarryShape,
         &jump::Jump,
         &flight::Flight,
         &clear::Clear,

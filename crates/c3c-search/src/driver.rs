@@ -6,7 +6,7 @@
 //! texts in a [`SourceMap`]; a file it could not read is given as the diagnostic that says why.
 
 pub use crate::document::{state_doc, step_doc};
-use crate::planning::{Heuristic, Options, Outcome, Planner, Stats, Status};
+use crate::planning::{Ff, Heuristic, Options, Outcome, Planner, Stats, Status};
 use c3c_formats::plan as format;
 use c3c_model::problem::{check_problem, Problem};
 use c3c_model::{check::check_domain, Domain};
@@ -16,6 +16,7 @@ use c3c_syntax::diagnostics::{codes, Diagnostic, Label};
 use c3c_syntax::{reader, FileId, SourceMap};
 use c3c_task::context::Caches;
 use c3c_task::relaxed::Relaxation;
+use c3c_task::sampling::{Samplers, Streams};
 use c3c_task::ContractContext;
 use c3c_task::{Instance, Value};
 use std::fmt::Write as _;
@@ -509,6 +510,18 @@ pub fn plan(inst: &Instance, opts: &Options) -> (Outcome, Vec<String>) {
     (outcome, errors)
 }
 
+/// What a caller that plans one instance many times keeps besides the geometric caches (a warm
+/// `crate::query::World`, per compiled problem): the answer of the proofs of no plan, per
+/// contract mode the FF heuristic's relaxation and estimates, and the samplers' candidate
+/// streams (replayed, see [`Streams`]). Each is a function of the instance (the mode, the
+/// seed) alone, so a run with them plans exactly as a run without, with the same statistics.
+#[derive(Default)]
+pub struct Analysis {
+    proofs: Option<Option<Outcome>>,
+    heuristic: [Option<crate::planning::heuristic::FfParts>; 2],
+    streams: Streams,
+}
+
 /// [`plan`] with the contracts' geometric caches given and returned, the planner's and the
 /// validator's apart (a warm `crate::query::World` keeps both across queries; the validator
 /// still decides every contract afresh).
@@ -518,26 +531,106 @@ pub fn plan_in(
     caches: Caches,
     validator: Caches,
 ) -> (Outcome, Vec<String>, Caches, Caches) {
-    let spent = opts.deadline(std::time::Instant::now()).passed();
-    let complete = !spent && inst.ungrounded_at_deadline == 0;
+    plan_analysed(inst, opts, caches, validator, &mut Analysis::default())
+}
+
+/// [`plan_in`] with the [`Analysis`] of `inst` kept across runs.
+pub fn plan_analysed(
+    inst: &Instance,
+    opts: &Options,
+    caches: Caches,
+    validator: Caches,
+    analysis: &mut Analysis,
+) -> (Outcome, Vec<String>, Caches, Caches) {
+    // One clock for the proofs, the search and the re-validation: the caller's (the start of
+    // the command) or now.
+    let opts = &Options {
+        clock: Some(opts.clock.unwrap_or_else(std::time::Instant::now)),
+        ..opts.clone()
+    };
+    let deadline = opts.deadline(std::time::Instant::now());
+    let complete = !deadline.passed() && inst.ungrounded_at_deadline == 0;
     // The proofs of no plan read the whole instance: never on one that grounding cut short.
     if complete {
-        if let Some(outcome) = crate::proofs::before_search(inst) {
+        let proofs = match &analysis.proofs {
+            Some(kept) => kept.clone(),
+            None => {
+                let found = crate::proofs::before_search_within(inst, deadline);
+                // An answer the deadline cut short is not the instance's own: not kept.
+                if !deadline.passed() {
+                    analysis.proofs = Some(found.clone());
+                }
+                found
+            }
+        };
+        if let Some(outcome) = proofs {
             return (outcome, vec![], caches, validator);
         }
     }
     let world = &inst.problem.world;
-    let (mut outcome, caches) = if complete {
-        solve_in(Planner::new(inst, opts), opts, caches)
+    if complete {
+        let slot = usize::from(opts.mode == Mode::Local);
+        let ff = match analysis.heuristic[slot].take() {
+            Some(parts) => Ff::from_parts(inst, parts),
+            None => Ff::new(inst),
+        };
+        let mut planner = Planner::with_heuristic(inst, opts, ff);
+        // What the search learns refines the proofs (`docs/infeasibility.md`).
+        planner.refiner = Some(&crate::proofs::Refiner);
+        let streams = std::mem::take(&mut analysis.streams);
+        planner.samplers = Samplers::with_streams(world, inst.registry, opts.seed, streams);
+        planner.samplers.set_limit(opts.max_samples);
+        let (solved, ff, streams) = solve_in(planner, opts, caches, validator);
+        analysis.heuristic[slot] = Some(ff.into_parts());
+        analysis.streams = streams;
+        solved
     } else {
         // Grounding spent the budget (an incomplete instance is never searched): no
         // relaxation is built.
-        solve_in(Planner::out_of_time(inst, opts), opts, caches)
-    };
+        solve_in(Planner::out_of_time(inst, opts), opts, caches, validator).0
+    }
+}
+
+/// What [`solve_in`] returns: the outcome, the validation errors and both caches.
+type Solved = (Outcome, Vec<String>, Caches, Caches);
+
+/// Runs `planner` with the planner's geometric caches and re-validates its plan in the
+/// validator's, within the deadline; returns the outcome, the validation errors and both
+/// caches, with the planner's heuristic and its samplers' streams. A plan whose re-validation
+/// the deadline cut short is not given: the outcome is `unsolved` (timeout), explained.
+fn solve_in<H: Heuristic>(
+    mut planner: Planner<'_, H>,
+    opts: &Options,
+    caches: Caches,
+    validator: Caches,
+) -> (Solved, H, Streams) {
+    let inst = planner.inst;
+    let world = planner.providers.world;
+    planner.providers = ContractContext::with_caches(world, opts.mode, caches);
+    let start = std::time::Instant::now();
+    let mut outcome = planner.solve(opts);
     let vcx = ContractContext::with_caches(world, opts.mode, validator);
     let mut errors = vec![];
     if outcome.status == Status::Solved {
-        errors = crate::validate::validate_plan_in(&vcx, inst, opts.mode, &outcome.steps);
+        let deadline = opts.deadline(start);
+        match crate::validate::validate_plan_within(&vcx, inst, opts.mode, &outcome.steps, deadline)
+        {
+            Some(found) => errors = found,
+            None => {
+                let budget = crate::planning::Budget::Timeout {
+                    limit_s: opts.timeout.map_or(0.0, |t| t.as_secs_f64()),
+                    elapsed_s: opts.clock.unwrap_or(start).elapsed().as_secs_f64(),
+                };
+                outcome.reason = Some(format!(
+                    "{}: a plan of {} step(s) was found, but the deadline passed before it was re-validated, so it is not given",
+                    budget.reason(),
+                    outcome.steps.len()
+                ));
+                outcome.steps.clear();
+                outcome.status = Status::Unsolved;
+                outcome.explanation = Some(planner.explain(vec![budget]));
+            }
+        }
         if !errors.is_empty() {
             // Never print a plan that failed re-validation.
             outcome.steps.clear();
@@ -548,19 +641,14 @@ pub fn plan_in(
             ));
         }
     }
-    (outcome, errors, caches, vcx.into_caches())
-}
-
-/// Runs `planner` with the planner's geometric caches, and returns them.
-fn solve_in<H: Heuristic>(
-    mut planner: Planner<'_, H>,
-    opts: &Options,
-    caches: Caches,
-) -> (Outcome, Caches) {
-    let world = planner.providers.world;
-    planner.providers = ContractContext::with_caches(world, opts.mode, caches);
-    let outcome = planner.solve(opts);
-    (outcome, planner.providers.into_caches())
+    let streams = planner.samplers.take_streams();
+    let validator = vcx.into_caches();
+    let (providers, heuristic) = planner.into_parts();
+    (
+        (outcome, errors, providers.into_caches(), validator),
+        heuristic,
+        streams,
+    )
 }
 
 #[cfg(test)]

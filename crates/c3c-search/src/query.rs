@@ -10,7 +10,10 @@
 //! only on its support; the entries of a body whose geometry changed (or whose index moved) are
 //! dropped. The planner's contract decisions are remembered too (per contract, arguments and
 //! configuration; dropped when any body's geometry changes); the validator keeps only its own
-//! geometric caches and decides every contract afresh. Planning goes through the same planner and the same re-validation as `c3c plan`, so
+//! geometric caches and decides every contract afresh. Per compiled problem the world also keeps
+//! the proofs' answer, the heuristic's relaxation and estimates and the samplers' streams
+//! (`driver::Analysis`): asked again, a query replays them. Planning goes through the same
+//! planner and the same re-validation as `c3c plan`, so
 //! a query gives the plan `c3c plan` gives on the edited problem, only with more cache hits.
 
 use crate::driver::{self, PlanRun};
@@ -82,11 +85,13 @@ pub struct Answer {
     pub validation: Vec<String>,
 }
 
-/// A compiled problem and the text it was compiled from.
+/// A compiled problem, the text it was compiled from, and what planning it again reuses (the
+/// proofs' answer, the heuristic's relaxation and estimates: functions of the instance).
 struct Compiled {
     text: String,
     ast: AstProblem,
     inst: Instance,
+    analysis: driver::Analysis,
 }
 
 /// A world kept warm: the domain checked once, the problem compiled, the caches kept.
@@ -178,6 +183,7 @@ impl World {
                 text: problem.1.into(),
                 ast,
                 inst,
+                analysis: driver::Analysis::default(),
             },
             last_query: None,
             global: Caches::remembering_decisions(),
@@ -232,6 +238,7 @@ impl World {
             text: text.into(),
             ast,
             inst,
+            analysis: driver::Analysis::default(),
         })
     }
 
@@ -381,7 +388,7 @@ impl World {
     /// Plans a query with the warm caches of its contract mode (`opts.mode`).
     pub fn query(&mut self, q: &Query, opts: &Options) -> Result<Answer, QueryError> {
         let plain = q.start.is_none() && q.goal.is_none();
-        let compiled = if plain {
+        let mut compiled = if plain {
             None
         } else {
             let text = self.query_text(q)?;
@@ -396,9 +403,9 @@ impl World {
         });
         let slot = usize::from(opts.mode == Mode::Local);
         let vcaches = std::mem::take(&mut self.validator[slot]);
-        let c = compiled.as_ref().unwrap_or(&self.current);
+        let c = compiled.as_mut().unwrap_or(&mut self.current);
         let (outcome, validation, caches, vcaches) =
-            driver::plan_in(&c.inst, opts, caches, vcaches);
+            driver::plan_analysed(&c.inst, opts, caches, vcaches, &mut c.analysis);
         self.validator[slot] = vcaches;
         let run = PlanRun {
             inst: &c.inst,
@@ -455,6 +462,18 @@ mod tests {
         assert_eq!(first.plan.steps, second.plan.steps);
         assert_eq!(second.plan.stats.contracts.freespace_computations, 0);
         assert!(w.cached() > 0);
+        // The replayed streams and the kept heuristic change nothing a run reports.
+        for s in [&first.plan.stats, &second.plan.stats] {
+            assert_eq!(s.samples, cold.stats.samples);
+            assert_eq!(s.generated, cold.stats.generated);
+            assert_eq!(s.node_expansions, cold.stats.node_expansions);
+        }
+        let third = w
+            .query(&Query::default(), &Options { seed: 1, ..opts() })
+            .expect("plans");
+        let (cold1, _) = driver::plan(w.instance(), &Options { seed: 1, ..opts() });
+        assert_eq!(third.plan.stats.samples, cold1.stats.samples);
+        assert_eq!(third.plan.steps.len(), cold1.steps.len());
     }
 
     #[test]

@@ -4,8 +4,11 @@
 
 use super::provider::{Contract, Mode};
 use super::Config;
-use c3c_geometry::{self as geometry, Freespace, Polygon, Pose, SweepWorld};
-use c3c_model::world::World;
+use c3c_geometry::layered::{LayeredFreespace, PairShape};
+use c3c_geometry::{
+    self as geometry, Freespace, FreespaceBase, FreespaceSpec, Polygon, Pose, SweepWorld,
+};
+use c3c_model::world::{Role, World};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -30,6 +33,8 @@ pub struct ContractStats {
 }
 
 type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
+/// The support, the pair's shape with its base heading and resolution, and the obstacles.
+type LayeredKey = (usize, Vec<i64>, Vec<(usize, [i64; 3])>);
 type DecisionKey = (&'static str, Vec<i64>);
 /// A per-state relaxation's answer, per (provider, what the answer depends on).
 type Memo = HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>;
@@ -53,6 +58,7 @@ pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
 pub struct Caches {
     freespace: HashMap<ObstacleKey, Rc<Freespace>>,
     sweeps: HashMap<ObstacleKey, Rc<SweepWorld>>,
+    layered: HashMap<LayeredKey, Rc<LayeredFreespace>>,
     /// Contract decisions per (contract, arguments, configuration), when remembered.
     decisions: Option<HashMap<DecisionKey, bool>>,
 }
@@ -71,7 +77,7 @@ impl Caches {
 
     /// Freespace decompositions and sweep worlds held.
     pub fn len(&self) -> usize {
-        self.freespace.len() + self.sweeps.len()
+        self.freespace.len() + self.sweeps.len() + self.layered.len()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -90,6 +96,8 @@ impl Caches {
         let keep = |k: &ObstacleKey| !k.2.iter().any(|(b, _)| changed.contains(b));
         self.freespace.retain(|k, _| keep(k));
         self.sweeps.retain(|k, _| keep(k));
+        self.layered
+            .retain(|k, _| !k.2.iter().any(|(b, _)| changed.contains(b)));
         if !changed.is_empty() {
             if let Some(d) = &mut self.decisions {
                 d.clear();
@@ -105,6 +113,10 @@ pub struct ContractContext<'w> {
     pub mode: Mode,
     freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
     sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
+    /// The free area among the fixed bodies of a support (its key lists the support and those
+    /// bodies), from which each configuration of the movable ones is one difference away.
+    bases: RefCell<HashMap<ObstacleKey, Rc<FreespaceBase>>>,
+    layered: RefCell<HashMap<LayeredKey, Rc<LayeredFreespace>>>,
     memo: RefCell<Memo>,
     decisions: RefCell<Option<HashMap<DecisionKey, bool>>>,
     pub stats: RefCell<ContractStats>,
@@ -117,6 +129,8 @@ impl<'w> ContractContext<'w> {
             mode,
             freespace: RefCell::new(HashMap::new()),
             sweeps: RefCell::new(HashMap::new()),
+            bases: RefCell::new(HashMap::new()),
+            layered: RefCell::new(HashMap::new()),
             memo: RefCell::new(HashMap::new()),
             decisions: RefCell::new(None),
             stats: RefCell::new(ContractStats::default()),
@@ -128,6 +142,7 @@ impl<'w> ContractContext<'w> {
         let cx = ContractContext::new(world, mode);
         *cx.freespace.borrow_mut() = caches.freespace;
         *cx.sweeps.borrow_mut() = caches.sweeps;
+        *cx.layered.borrow_mut() = caches.layered;
         *cx.decisions.borrow_mut() = caches.decisions;
         cx
     }
@@ -137,6 +152,7 @@ impl<'w> ContractContext<'w> {
         Caches {
             freespace: self.freespace.into_inner(),
             sweeps: self.sweeps.into_inner(),
+            layered: self.layered.into_inner(),
             decisions: self.decisions.into_inner(),
         }
     }
@@ -218,15 +234,75 @@ impl<'w> ContractContext<'w> {
             self.stats.borrow_mut().freespace_cache_hits += 1;
             return f.clone();
         }
-        let polys = self.obstacle_polygons(cfg, &key.2);
-        let f = Rc::new(Freespace::compute(
-            &footprint(self.world, cfg, support),
-            radius,
-            &polys,
-        ));
+        // The fixed bodies' part is computed once per support and radius; only the movable
+        // bodies are cut from it for each configuration (incremental when one of them moves).
+        let (fixed, movable): (Vec<_>, Vec<_>) = key.2[1..]
+            .iter()
+            .copied()
+            .partition(|(b, _)| self.world.bodies[*b].role != Role::Movable);
+        let base_key = (
+            support,
+            radius.to_bits(),
+            std::iter::once(key.2[0]).chain(fixed).collect::<Vec<_>>(),
+        );
+        let base = self.bases.borrow().get(&base_key).cloned();
+        let base = base.unwrap_or_else(|| {
+            let polys = self.obstacle_polygons(cfg, &base_key.2);
+            let b = Rc::new(FreespaceBase::new(
+                &FreespaceSpec::contract(radius),
+                &footprint(self.world, cfg, support),
+                &polys,
+            ));
+            self.bases.borrow_mut().insert(base_key, b.clone());
+            b
+        });
+        let polys: Vec<Polygon> = movable
+            .iter()
+            .map(|(b, _)| footprint(self.world, cfg, *b))
+            .collect();
+        let f = Rc::new(base.with_obstacles(&polys));
         self.stats.borrow_mut().freespace_computations += 1;
         self.freespace.borrow_mut().insert(key, f.clone());
         f
+    }
+
+    /// The layered freespace of `pair` on `support` from heading `base` with `headings` layers
+    /// ([`LayeredFreespace`]), cached per obstacle configuration (and pair, base and
+    /// resolution); a computation counts as one in `freespace_computations`.
+    pub fn layered(
+        &self,
+        cfg: &Config,
+        support: usize,
+        except: &[usize],
+        pair: &PairShape,
+        base: f64,
+        headings: usize,
+    ) -> Rc<LayeredFreespace> {
+        let mut shape = pair.key();
+        shape.push((geometry::normalize_angle(base) * 1e9).round() as i64);
+        shape.push(headings as i64);
+        let key = (support, shape, self.obstacle_key(cfg, support, except));
+        if let Some(f) = self.layered.borrow().get(&key) {
+            self.stats.borrow_mut().freespace_cache_hits += 1;
+            return f.clone();
+        }
+        let polys = self.obstacle_polygons(cfg, &key.2);
+        let f = Rc::new(LayeredFreespace::compute(
+            &footprint(self.world, cfg, support),
+            pair,
+            &polys,
+            base,
+            headings,
+        ));
+        self.stats.borrow_mut().freespace_computations += 1;
+        self.layered.borrow_mut().insert(key, f.clone());
+        f
+    }
+
+    /// The footprints of the bodies on `support` in `cfg`, except those in `except`.
+    pub fn obstacles(&self, cfg: &Config, support: usize, except: &[usize]) -> Vec<Polygon> {
+        let key = self.obstacle_key(cfg, support, except);
+        self.obstacle_polygons(cfg, &key)
     }
 
     /// The swept-collision world of `support` (its obstacles as convex pieces), cached per

@@ -56,7 +56,24 @@ struct Stream {
     rng: ChaCha8Rng,
     /// Candidates in the stream's frame, one value per output.
     candidates: Vec<Vec<Value>>,
+    /// Attempts made (the generator's position).
     attempts: usize,
+    /// The attempt each candidate came from.
+    found: Vec<usize>,
+    /// This run's attempts and candidates: the first `run_attempts` attempts of the stream,
+    /// replayed from an earlier run where it made them.
+    run_attempts: usize,
+    run_found: usize,
+}
+
+/// The candidate streams of a run, kept by a caller that plans one instance again with the
+/// same seed (`c3c_search::query`, per compiled problem). In the next run a stream replays the
+/// attempts made before, counting each as drawn (so the run's samples, statistics and
+/// `--max-samples` budget are those of a fresh run), and draws on from where it stopped.
+#[derive(Default)]
+pub struct Streams {
+    seed: u64,
+    map: HashMap<Key, Stream>,
 }
 
 /// What one sampler key (a domain sampler and its inputs) gave over a run, for the explanation
@@ -154,6 +171,34 @@ impl<'w> Samplers<'w> {
             deadline: Deadline::none(),
             stats: RefCell::new(BTreeMap::new()),
             keys: RefCell::new(HashMap::new()),
+        }
+    }
+
+    /// Samplers that start from the streams of an earlier run of the same instance (see
+    /// [`Streams`]; streams of another seed are dropped).
+    pub fn with_streams(
+        world: &'w World,
+        registry: Registry,
+        seed: u64,
+        streams: Streams,
+    ) -> Samplers<'w> {
+        let mut s = Samplers::new(world, registry, seed);
+        if streams.seed == seed {
+            let mut map = streams.map;
+            for stream in map.values_mut() {
+                stream.run_attempts = 0;
+                stream.run_found = 0;
+            }
+            *s.streams.get_mut() = map;
+        }
+        s
+    }
+
+    /// The streams of this run, for the next run of the same instance.
+    pub fn take_streams(&mut self) -> Streams {
+        Streams {
+            seed: self.seed,
+            map: std::mem::take(self.streams.get_mut()),
         }
     }
 
@@ -272,31 +317,44 @@ impl<'w> Samplers<'w> {
                 rng: ChaCha8Rng::seed_from_u64(h.finish()),
                 candidates: vec![],
                 attempts: 0,
+                found: vec![],
+                run_attempts: 0,
+                run_found: 0,
             }
         });
         let mut drawn = 0u64;
-        while stream.candidates.len() < n
-            && stream.attempts < n * ATTEMPTS_PER_SAMPLE
+        while stream.run_found < n
+            && stream.run_attempts < n * ATTEMPTS_PER_SAMPLE
             && self.limit.is_none_or(|l| self.drawn_total.get() < l)
             && !self.deadline.passed()
         {
-            let attempt = stream.attempts;
-            stream.attempts += 1;
+            let attempt = stream.run_attempts;
+            stream.run_attempts += 1;
             drawn += 1;
             self.drawn_total.set(self.drawn_total.get() + 1);
+            if attempt < stream.attempts {
+                // Made in an earlier run: replayed.
+                if stream.found.get(stream.run_found) == Some(&attempt) {
+                    stream.run_found += 1;
+                }
+                continue;
+            }
+            stream.attempts += 1;
             let draw = Draw {
                 rng: &mut stream.rng,
                 attempt,
             };
             if let Some(c) = sampler.candidate(self.world, inputs, cfg, draw) {
                 stream.candidates.push(c);
+                stream.found.push(attempt);
+                stream.run_found += 1;
             }
         }
         (
             stream
                 .candidates
                 .iter()
-                .take(n)
+                .take(stream.run_found.min(n))
                 .map(|c| in_world(&frame.pose, c))
                 .collect(),
             drawn,

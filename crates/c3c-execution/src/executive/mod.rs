@@ -77,6 +77,9 @@ pub struct RunOptions {
     pub seed: u64,
     /// Planning time limit of the first plan.
     pub plan_timeout: Duration,
+    /// When the first plan's time limit started (`c3c run`: the start of the command, so its
+    /// compile counts); `None`: when its search starts.
+    pub plan_clock: Option<std::time::Instant>,
     /// Planning time limit of each replan (at most `plan_timeout`; default 10 s). A replan runs
     /// on a problem the first plan never saw, often one the sensed obstacles made infeasible:
     /// the proofs of "no plan" ([`c3c_search::proofs::before_search`], run by every plan) end
@@ -132,6 +135,7 @@ impl Default for RunOptions {
             mode: Mode::Global,
             seed: 0,
             plan_timeout: Duration::from_secs(60),
+            plan_clock: None,
             replan_timeout: Duration::from_secs(10),
             plan_max_samples: None,
             max_replans: 10,
@@ -204,6 +208,15 @@ struct Watch {
     /// on the body it belongs to): a running monitor's `to` is carried by `actual ∘ planned⁻¹`.
     planned_to: Pose,
     actual_to: Pose,
+}
+
+/// The point a drive tracks: the robot's centre, or with `offset` (a point in the robot's
+/// frame, the pushed pair's disk centre) that point.
+fn tracked(p: &Pose, offset: Option<Point>) -> Point {
+    match offset {
+        Some(o) => p.apply(o),
+        None => p.xy(),
+    }
 }
 
 /// Distance between two points (the kernel's, under the name the executive's code uses).

@@ -11,9 +11,14 @@ use super::{dist, Exec, ReplanCause, Stop};
 use crate::{Backend, Behaviour};
 use c3c_geometry::{Freespace, Point, Polygon, Pose};
 use c3c_providers::contracts::{pair_disk, Mode};
+use c3c_reactive::controller::START_REACH;
 use c3c_reactive::{point_inputs, Controller};
 use c3c_task::Instance;
 use std::time::Instant;
+
+/// How close the controlled point comes to the inner vertices of a route driven leg by leg
+/// ([`Exec::reactive_legs`]), in metres.
+pub const LEG_TOLERANCE: f64 = 0.1;
 
 impl<'a, B: Backend> Exec<'a, B> {
     pub(super) fn timed<T>(&mut self, f: impl FnOnce() -> T) -> T {
@@ -202,10 +207,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         check: &dyn Fn(&Self) -> bool,
         what: &str,
     ) -> Result<(), Stop> {
-        let point = |p: &Pose| match offset {
-            Some(o) => p.apply(o),
-            None => p.xy(),
-        };
+        let point = |p: &Pose| super::tracked(p, offset);
         // Start and target where the controller can work.
         let here = point(&self.b.state().pose);
         if !ctl.is_free(here) {
@@ -240,11 +242,68 @@ impl<'a, B: Backend> Exec<'a, B> {
         if self.reactive_to(inst, ctl, offset, goal, self.opts.tolerance, check, what)? {
             return Ok(());
         }
+        if self.reactive_legs(inst, ctl.radius(), offset, to, check, what)? {
+            return Ok(());
+        }
         let here = point(&self.b.state().pose);
         Err(self.stall(format!(
             "the reactive layer made no progress from ({:.2}, {:.2}) toward ({:.2}, {:.2})",
             here[0], here[1], to[0], to[1]
         )))
+    }
+
+    /// After a stall of the whole drive: the drive again, leg by leg along a shortest route of
+    /// the map's component from where the controlled point stands to `to`, each leg by the
+    /// reactive layer with its own controller ([`Exec::controller`]: the workspace chosen by
+    /// measured conditioning, now around the leg's ends). A leg's ends see each other, so the
+    /// box around them holds a connected part of the certified component with both, and most
+    /// obstacles cross its sides and are merged into them instead of purged through nested pieces
+    /// (the cause of the stalls in narrow passages between a movable and a wall, doorways-3-3
+    /// seed 0: a 4.5 cm slot between the released object and the doorway's wall). Every leg but
+    /// the last ends within [`LEG_TOLERANCE`] of its vertex. `Ok(false)`: a leg stalled too, or
+    /// there is no route with more than one leg.
+    fn reactive_legs(
+        &mut self,
+        inst: &Instance,
+        radius: f64,
+        offset: Option<Point>,
+        to: Point,
+        check: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<bool, Stop> {
+        let point = |p: &Pose| super::tracked(p, offset);
+        let s = self.b.state();
+        let here = point(&s.pose);
+        let route = self
+            .map_freespace(Some(inst), s.support, s.holding, radius)
+            .and_then(|f| route_in(&f, here, to));
+        let Some(route) = route.filter(|r| r.len() > 2) else {
+            return Ok(false);
+        };
+        self.event(
+            "reactive-legs",
+            format!(
+                "driving the {} legs of a shortest route one by one, each with its own workspace",
+                route.len() - 1
+            ),
+        );
+        let legs = route.len() - 1;
+        for (k, &g) in route.iter().enumerate().skip(1) {
+            let start = point(&self.b.state().pose);
+            let mut ctl = self.controller(inst, s.support, s.holding, radius, start, g)?;
+            let Some(goal) = ctl.nearest_free(g, START_REACH) else {
+                return Ok(false);
+            };
+            let tol = if k == legs {
+                self.opts.tolerance
+            } else {
+                self.opts.tolerance.max(LEG_TOLERANCE)
+            };
+            if !self.reactive_to(inst, &mut ctl, offset, goal, tol, check, what)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// Drives the controlled point to within `tol` of `goal`; `Ok(false)` if it stalls (no
@@ -261,10 +320,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         check: &dyn Fn(&Self) -> bool,
         what: &str,
     ) -> Result<bool, Stop> {
-        let point = |p: &Pose| match offset {
-            Some(o) => p.apply(o),
-            None => p.xy(),
-        };
+        let point = |p: &Pose| super::tracked(p, offset);
         let behaviour = match offset {
             Some(_) => Behaviour::PushWalk,
             None => Behaviour::Walk,

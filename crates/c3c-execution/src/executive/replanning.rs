@@ -79,7 +79,7 @@ pub fn execute<B: Backend>(
     let mut owned: Option<(Instance, AstProblem, String)> = None;
     let mut reason = "initial plan".to_string();
     // A replan's time limit counts from before its problem is compiled.
-    let mut clock: Option<std::time::Instant> = None;
+    let mut clock: Option<std::time::Instant> = opts.plan_clock;
     ex.perceive(true);
     'plans: loop {
         let (inst, _ast, _text): (&Instance, &AstProblem, &str) = match &owned {
@@ -241,7 +241,9 @@ pub fn execute<B: Backend>(
                         problem_text: new_text.clone(),
                     };
                     let compiling = std::time::Instant::now();
-                    match replan::compile(&new_src) {
+                    let budget = opts.replan_timeout.min(opts.plan_timeout);
+                    let within = c3c_task::Deadline::after(compiling, budget);
+                    match replan::compile_within(&new_src, within) {
                         Ok((i, a)) => {
                             clock = Some(compiling);
                             ex.in_world = ex.sensed.len();

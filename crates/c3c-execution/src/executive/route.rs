@@ -43,10 +43,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         what: &str,
     ) -> Result<(), Stop> {
         self.fallbacks += 1;
-        let point = |p: &Pose| match offset {
-            Some(o) => p.apply(o),
-            None => p.xy(),
-        };
+        let point = |p: &Pose| super::tracked(p, offset);
         for _attempt in 0..3 {
             let s = self.b.state();
             let here = point(&s.pose);

@@ -69,17 +69,22 @@ fn pair_motion(cx: &ContractContext, args: &[Value]) -> Option<(usize, usize, f6
     Some((s, m, radius, rfrom.apply(local), rto.apply(local)))
 }
 
+/// Whether the pushed object (`args[2]`, on the support `args[1]`) has the robot or a body
+/// standing on it: such bodies would have to travel with it, which no push models, so both
+/// pair models refuse the push. `None` when the arguments are not bodies.
+pub(super) fn carries_riders(cx: &ContractContext, args: &[Value], cfg: &Config) -> Option<bool> {
+    let m = cx.body(args.get(2)?)?;
+    cx.body(args.get(1)?)?;
+    Some(cfg.robot_on == m || cfg.on.contains(&Some(m)))
+}
+
 impl Contract for Carry {
     fn signature(&self) -> &'static ContractSig {
         &SIG
     }
 
     fn decide(&self, cx: &ContractContext, args: &[Value], cfg: &Config) -> Option<bool> {
-        let m = cx.body(args.get(2)?)?;
-        cx.body(args.get(1)?)?;
-        // Bodies standing on the object would have to travel with it: not modelled, so such an
-        // object is not pushed.
-        if cfg.robot_on == m || cfg.on.contains(&Some(m)) {
+        if carries_riders(cx, args, cfg)? {
             return Some(false);
         }
         let (s, m, radius, a, b) = pair_motion(cx, args)?;

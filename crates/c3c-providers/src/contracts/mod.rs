@@ -11,6 +11,7 @@
 //! The registry (`crate::builtins`) lists the providers.
 
 pub mod carry;
+pub mod carry_shape;
 pub mod clear;
 pub mod flight;
 pub mod in_region;

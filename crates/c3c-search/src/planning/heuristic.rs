@@ -51,6 +51,31 @@ impl<'i> Ff<'i> {
             cache: HashMap::new(),
         }
     }
+
+    /// An FF heuristic of `inst` from the parts of an earlier one of the same instance (and
+    /// contract mode: the estimates read the mode's freespace view).
+    pub fn from_parts(inst: &'i Instance, parts: FfParts) -> Ff<'i> {
+        Ff {
+            inst,
+            relax: parts.relax,
+            cache: parts.cache,
+        }
+    }
+
+    /// The relaxation and the estimates made, for the next run of the same instance and mode.
+    pub fn into_parts(self) -> FfParts {
+        FfParts {
+            relax: self.relax,
+            cache: self.cache,
+        }
+    }
+}
+
+/// The relaxation and the estimates of an [`Ff`]: functions of the instance and the contract
+/// mode alone, kept by a caller that plans one instance many times (`crate::query::World`).
+pub struct FfParts {
+    relax: Relaxation,
+    cache: HashMap<HeuristicKey, Option<f64>>,
 }
 
 impl Heuristic for Ff<'_> {

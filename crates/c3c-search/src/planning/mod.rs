@@ -183,6 +183,29 @@ enum Stop {
     Budget(Budget),
     /// An error of the domain (a cost without a value).
     Error(String),
+    /// The refinement proved that no plan exists (reason, proof).
+    Proved(Box<(String, c3c_formats::plan::Proof)>),
+}
+
+/// What the search learned that the proofs of "no plan" can use ([`Refine`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Evidence {
+    /// Movable bodies (world body indices) that no state expanded so far held (a successor
+    /// whose lazy check failed does not count), nor the initial state.
+    pub never_held: Vec<usize>,
+}
+
+/// The proofs of "no plan" refined during search (`crate::proofs::Refiner`): given what the
+/// search learned, a proof (reason, proof) that no plan exists, or `None`. It is asked at the
+/// end of every round and when the expansions reach a power of two (from 16), each time the
+/// evidence changed; it must give up once `deadline` passes.
+pub trait Refine {
+    fn refine(
+        &self,
+        inst: &Instance,
+        evidence: &Evidence,
+        deadline: Deadline,
+    ) -> Option<(String, c3c_formats::plan::Proof)>;
 }
 
 /// What the search did with one action schema (indexed by domain action).
@@ -194,7 +217,8 @@ pub struct ActionTally {
     pub generated: u64,
     /// Successors dropped by the lazy check of an expensive contract.
     pub lazy_rejected: u64,
-    /// Per reason (contract name, `condition`, `no-sample`, `effect`): refusals.
+    /// Per reason (contract name, `condition`, `no-sample`, `effect`, `world`, `step-kind`):
+    /// refusals.
     pub rejected_by: BTreeMap<String, u64>,
 }
 
@@ -275,6 +299,12 @@ pub struct Planner<'i, H: Heuristic = Ff<'i>> {
     relaxed: bool,
     /// The heuristic of the initial state, once computed.
     h_init: Option<f64>,
+    /// The proofs refined during search; `None`: not refined.
+    pub refiner: Option<&'i dyn Refine>,
+    /// Per world body: whether an expanded state (or the initial state) held it.
+    held: RefCell<Vec<bool>>,
+    /// The evidence the refiner was last asked about.
+    asked: Option<Evidence>,
 }
 
 /// The heuristic of a planner built after its deadline passed (grounding spent the budget):
@@ -373,7 +403,45 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             best: None,
             relaxed: true,
             h_init: None,
+            refiner: None,
+            held: RefCell::new({
+                let mut held = vec![false; inst.problem.world.bodies.len()];
+                if let Some(b) = inst.config(&inst.init).holding {
+                    if let Some(h) = held.get_mut(b) {
+                        *h = true;
+                    }
+                }
+                held
+            }),
+            asked: None,
         }
+    }
+
+    /// Asks the refiner, when there is one and the evidence changed since it was last asked.
+    fn refine(&mut self) -> Option<Stop> {
+        let refiner = self.refiner?;
+        let w = &self.inst.problem.world;
+        let held = self.held.borrow();
+        let evidence = Evidence {
+            never_held: (0..w.bodies.len())
+                .filter(|b| {
+                    w.bodies[*b].role == c3c_model::world::Role::Movable
+                        && !held.get(*b).copied().unwrap_or(true)
+                })
+                .collect(),
+        };
+        drop(held);
+        if self.asked.as_ref() == Some(&evidence) {
+            return None;
+        }
+        let found = refiner.refine(self.inst, &evidence, self.deadline);
+        self.asked = Some(evidence);
+        found.map(|found| Stop::Proved(Box::new(found)))
+    }
+
+    /// The run's contract context and heuristic, for the next run of the same instance.
+    pub fn into_parts(self) -> (ContractContext<'i>, H) {
+        (self.providers, self.heuristic)
     }
 
     /// Counts a refusal of one of `action`'s tries or successors.
@@ -505,6 +573,14 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 if !c3c_task::steps::world_problems_after(&inst.problem.world, &cfg, &after)
                     .is_empty()
                 {
+                    self.refuse(ga.action, "world");
+                    continue;
+                }
+                // Every step is one kind of step (walk, jump, grasp, push, release): a
+                // conflict (a jump while holding a body, a body moved that is not held) is no
+                // step the robot can execute, and the validator rejects it.
+                if c3c_task::steps::classify_step(&cfg, &after).is_err() {
+                    self.refuse(ga.action, "step-kind");
                     continue;
                 }
                 let cost = inst
@@ -567,6 +643,10 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 Ok(None) => {}
                 Err(stop) => return self.stopped(stop, stats, start, opts),
             }
+            // The round exhausted its graph: what it learned may prove that none is enough.
+            if let Some(stop) = self.refine() {
+                return self.stopped(stop, stats, start, opts);
+            }
             if n * 2 > opts.max_samples_per_key {
                 let reason = format!(
                     "no plan with up to {n} samples per sampler key (the limit is {})",
@@ -586,10 +666,22 @@ impl<'i, H: Heuristic> Planner<'i, H> {
         let (reason, budgets) = match stop {
             Stop::Budget(b) => (b.reason(), vec![b]),
             Stop::Error(e) => (e, vec![]),
+            Stop::Proved(found) => {
+                let (reason, proof) = *found;
+                let mut o = self.finish(Status::Infeasible, vec![], Some(reason), stats, start);
+                o.proof = Some(proof);
+                return o;
+            }
         };
         let mut o = self.finish(Status::Unsolved, vec![], Some(reason), stats, start);
         o.explanation = Some(self.explanation(budgets));
         o
+    }
+
+    /// The explanation of an unsolved run stopped by `budgets`, from what the search recorded
+    /// (the pipeline's, when the deadline cut the re-validation of a plan short).
+    pub fn explain(&mut self, budgets: Vec<Budget>) -> Explanation {
+        self.explanation(budgets)
     }
 
     /// The explanation of an unsolved run, from what the search recorded.
@@ -716,6 +808,16 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                     }
                 }
                 stats.node_expansions += 1;
+                if let Some(b) = self.inst.config(&state).holding {
+                    if let Some(h) = self.held.borrow_mut().get_mut(b) {
+                        *h = true;
+                    }
+                }
+                if stats.node_expansions >= 16 && stats.node_expansions.is_power_of_two() {
+                    if let Some(stop) = self.refine() {
+                        return Err(stop);
+                    }
+                }
                 if self.best.as_ref().is_none_or(|b| nodes[id].h < b.h) {
                     self.best = Some(Best {
                         h: nodes[id].h,

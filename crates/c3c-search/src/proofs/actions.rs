@@ -22,8 +22,9 @@ pub enum Move {
         max_distance: Option<f64>,
         clearance: Option<f64>,
     },
-    /// The robot pushes `body` (a `carry` contract; the robot moves rigidly with it).
-    Push { body: usize },
+    /// The robot pushes `body` (a `carry` contract, or `carry-shape` when `shape`; the robot
+    /// moves rigidly with it).
+    Push { body: usize, shape: bool },
 }
 
 /// The body an object value names.
@@ -128,8 +129,18 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
         }
         // carry(robot, support, object, robot-from, object-from, object-to), and the robot's
         // new pose the rigid image `object-to ∘ object-from⁻¹ ∘ robot-from`.
+        let carries = |p: &str| {
+            [
+                c3c_providers::contracts::carry::SIG.name,
+                c3c_providers::contracts::carry_shape::SIG.name,
+            ]
+            .contains(&p)
+        };
+        let shape = calls
+            .iter()
+            .any(|(p, _)| *p == c3c_providers::contracts::carry_shape::SIG.name);
         let ok = calls.iter().any(|(p, args)| {
-            *p == "carry"
+            carries(p)
                 && args.len() == 6
                 && inst.static_value(&args[0], &ga.binding) == Some(Value::Obj(0))
                 && robot_support(inst, ga, &args[1]).is_some()
@@ -151,7 +162,7 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
                 })
         });
         return if ok {
-            Ok(Move::Push { body })
+            Ok(Move::Push { body, shape })
         } else {
             Err(unmodelled())
         };
@@ -251,4 +262,73 @@ pub fn classify(inst: &Instance, ga: &GroundAction) -> Result<Move, String> {
         }
         (None, Some(_)) => Err(unmodelled()),
     }
+}
+
+/// Whether movable body `body` moves only while the robot holds it and the robot takes hold of
+/// it only in touch: every grounded action that writes `body`'s pose requires, discretely, that
+/// the robot holds it; every grounded action that makes the robot hold it requires a `touching`
+/// contract between the robot's pose after the action and `body`; and the robot does not hold it
+/// at the start. Then `body` stands where it starts until the robot first touches it there.
+pub fn moves_only_when_touched(inst: &Instance, body: usize) -> bool {
+    let w = &inst.problem.world;
+    let obj = w.object_of_body(body);
+    let Some(hv) = inst.holding_var else {
+        return false;
+    };
+    if inst.init.0.get(hv) == Some(&Value::Obj(obj)) {
+        return false;
+    }
+    for ga in &inst.actions {
+        let a = &inst.domain.actions[ga.action];
+        let mut robot_pose = None;
+        let mut takes = false;
+        let mut moves = false;
+        for e in &a.effects {
+            let Some(r) = inst.domain.variables[e.var].world else {
+                continue;
+            };
+            let Some(o) = e
+                .args
+                .first()
+                .and_then(|t| inst.static_value(t, &ga.binding))
+                .and_then(|v| v.as_obj())
+            else {
+                return false;
+            };
+            match (r, o) {
+                (WorldRole::Pose, 0) => robot_pose = Some(&e.value),
+                (WorldRole::Pose, o) if o == obj => moves = true,
+                (WorldRole::Holding, 0) => match inst.static_value(&e.value, &ga.binding) {
+                    Some(v) => takes |= v == Value::Obj(obj),
+                    // A value known only while planning might be `body`.
+                    None => return false,
+                },
+                _ => {}
+            }
+        }
+        if moves
+            && !ga
+                .pre
+                .iter()
+                .any(|(g, v)| *g == hv && *v == Value::Obj(obj))
+        {
+            return false;
+        }
+        if takes {
+            let touches = calls(inst, ga).iter().any(|(p, args)| {
+                *p == "touching"
+                    && args.len() == 3
+                    && inst.static_value(&args[0], &ga.binding) == Some(Value::Obj(0))
+                    && inst.static_value(&args[1], &ga.binding) == Some(Value::Obj(obj))
+                    && match robot_pose {
+                        Some(to) => &args[2] == to,
+                        None => is_world_var(inst, ga, &args[2], WorldRole::Pose, 0),
+                    }
+            });
+            if !touches {
+                return false;
+            }
+        }
+    }
+    true
 }

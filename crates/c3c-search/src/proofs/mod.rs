@@ -28,7 +28,7 @@ use c3c_geometry::offset::FREESPACE_ARC_STEP;
 use c3c_geometry::{Freespace, FreespaceSpec, Polygon};
 use c3c_model::world::{ObjectKind, Role, World};
 use c3c_model::{Cond, Term, WorldRole};
-use c3c_task::{ContractContext, Instance, Value};
+use c3c_task::{ContractContext, Deadline, Instance, Value};
 use geo::{BooleanOps, ConvexHull, Distance, Euclidean, Intersects};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::Bfs;
@@ -91,6 +91,9 @@ struct Abstraction<'i> {
     reached: Vec<Place>,
     /// Jumps that were refused (from where), with why, for the reasons.
     refused: Vec<(Place, String)>,
+    /// The movable bodies the refinement proved never to move ([`refine`]), in the order
+    /// proved: a subset of `immovable`.
+    learned: Vec<usize>,
 }
 
 fn comp_name(w: &World, s: usize, i: usize, free: &Freespace) -> String {
@@ -149,8 +152,15 @@ fn cut_apart(
 
 impl<'i> Abstraction<'i> {
     /// Builds the abstraction, or `None` (with nothing proved) when an action moves things in a
-    /// way it does not model.
-    fn build(inst: &'i Instance) -> Option<Abstraction<'i>> {
+    /// way it does not model or the deadline passed. `suspects` are the movable bodies the
+    /// search never took hold of ([`refine`]): each one that the robot provably can never
+    /// touch is fixed where it stands, and the abstraction is rebuilt with it as an obstacle
+    /// (and as a support like a static one), until nothing more is proved.
+    fn build(
+        inst: &'i Instance,
+        suspects: &[usize],
+        deadline: Deadline,
+    ) -> Option<Abstraction<'i>> {
         let w = &inst.problem.world;
         if w.bodies.iter().any(|b| {
             b.role != Role::Movable && b.on.is_some_and(|s| w.bodies[s].role == Role::Movable)
@@ -181,22 +191,33 @@ impl<'i> Abstraction<'i> {
                 })
                 .collect()
         };
-        // A movable body moves only by a push: none of its groundings, or a pair disk (at least
-        // the larger of the robot's disk and the body's circumscribed disk) that fits on no
-        // support the robot can push on, and it never moves.
+        // A movable body moves only by a push: none of its groundings, or a pair that fits on
+        // no support the robot can push on, and it never moves. The pair contains the robot's
+        // disk; under the disk model (`carry`) also the body's circumscribed disk about its
+        // centroid, which must then fit where the body stands (a push starts there).
         let mut immovable = vec![];
         for b in 0..w.bodies.len() {
             if w.bodies[b].role != Role::Movable {
                 continue;
             }
-            let pushes = moves.contains(&Move::Push { body: b });
-            if !pushes {
+            let models: Vec<bool> = moves
+                .iter()
+                .filter_map(|m| match m {
+                    Move::Push { body, shape } if *body == b => Some(*shape),
+                    _ => None,
+                })
+                .collect();
+            if models.is_empty() {
                 immovable.push((b, format!("no action can push `{}`", w.bodies[b].name)));
                 continue;
             }
+            let disk_only = models.iter().all(|shape| !shape);
             let poly = &w.bodies[b].polygon;
             let r_o = poly.circumradius_about(poly.centroid());
-            let pair = r.max(r_o);
+            let pair = if disk_only { r.max(r_o) } else { r };
+            if deadline.passed() {
+                return None;
+            }
             let fits = supports
                 .iter()
                 .any(|s| !free_of(w, *s, pair, &statics_on(*s, &[])).is_empty());
@@ -206,32 +227,124 @@ impl<'i> Abstraction<'i> {
                     .iter()
                     .map(|s| format!("`{}`", w.bodies[*s].name))
                     .collect();
+                let what = if disk_only {
+                    "the disk enclosing the robot and it"
+                } else {
+                    "the robot's disk, part of the pair"
+                };
                 immovable.push((
                     b,
                     format!(
-                        "`{}` cannot be pushed anywhere: the disk enclosing the robot and it (radius at least {pair:.3}) fits in no freespace component of {} (contract `carry`)",
+                        "`{}` cannot be pushed anywhere: {what} (radius at least {pair:.3}) fits in no freespace component of {} (contract `carry{}`)",
                         w.bodies[b].name,
-                        names.join(", ")
+                        names.join(", "),
+                        if disk_only { "" } else { "-shape" }
                     ),
                 ));
+                continue;
+            }
+            if let (true, Some(s)) = (disk_only, w.bodies[b].on) {
+                let centre = w.bodies[b].pose.apply(poly.centroid());
+                let here = free_of(w, s, r_o, &statics_on(s, &[]));
+                if w.bodies[s].role != Role::Movable && here.component_of(centre, 0.0).is_none() {
+                    immovable.push((
+                        b,
+                        format!(
+                            "`{}` cannot be pushed from where it stands: the disk enclosing the robot and it contains its circumscribed disk (radius {r_o:.3} about its centroid), which does not fit there on `{}` (contract `carry`, the disk model; `carry-shape` pushes by the pair's own shape)",
+                            w.bodies[b].name, w.bodies[s].name
+                        ),
+                    ));
+                }
             }
         }
-        let fixed: Vec<usize> = immovable.iter().map(|(b, _)| *b).collect();
-        let mut free = HashMap::new();
-        for s in &supports {
-            if w.bodies[*s].role != Role::Movable {
-                free.insert(*s, free_of(w, *s, r, &statics_on(*s, &fixed)));
+        // The suspects that move only when touched, all fixed where they stand at first; any
+        // the robot can touch is freed, until none is (a greatest fixed point). Sound: until
+        // the first of them is held, all stand where they started, so the abstraction with
+        // them fixed covers every place the robot reaches before; from none of those places
+        // can it touch one, so none is ever held, and none ever moves.
+        let base: Vec<usize> = immovable.iter().map(|(b, _)| *b).collect();
+        let mut held_never: Vec<usize> = suspects
+            .iter()
+            .copied()
+            .filter(|m| {
+                w.bodies.get(*m).is_some_and(|b| b.role == Role::Movable)
+                    && !base.contains(m)
+                    && actions::moves_only_when_touched(inst, *m)
+            })
+            .collect();
+        loop {
+            let mut fixed = base.clone();
+            fixed.extend(held_never.iter().copied());
+            let mut free = HashMap::new();
+            for s in &supports {
+                if deadline.passed() {
+                    return None;
+                }
+                if w.bodies[*s].role != Role::Movable || fixed.contains(s) {
+                    free.insert(*s, free_of(w, *s, r, &statics_on(*s, &fixed)));
+                }
             }
+            let mut ab = Abstraction {
+                inst,
+                free,
+                immovable: immovable.clone(),
+                reached: vec![],
+                refused: vec![],
+                learned: vec![],
+            };
+            ab.reach(&moves, &fixed);
+            if held_never.is_empty() {
+                return Some(ab);
+            }
+            let whys: Vec<Option<String>> =
+                held_never.iter().map(|m| ab.never_touched(*m)).collect();
+            if whys.iter().all(Option::is_some) {
+                for (m, why) in held_never.iter().zip(whys) {
+                    ab.immovable.push((*m, why.unwrap_or_default()));
+                }
+                ab.learned = held_never;
+                return Some(ab);
+            }
+            // Free the ones the robot may touch (all of them when it may stand on a movable
+            // body, whose places are not bounded), and try again.
+            let mut k = 0;
+            held_never.retain(|_| {
+                k += 1;
+                whys[k - 1].is_some()
+            });
         }
-        let mut ab = Abstraction {
-            inst,
-            free,
-            immovable,
-            reached: vec![],
-            refused: vec![],
-        };
-        ab.reach(&moves, &fixed);
-        Some(ab)
+    }
+
+    /// Why the robot can never touch movable body `m` standing where it starts: no place it can
+    /// reach comes within grip distance of it (`None` when one may, or when the robot may stand
+    /// on a movable body, whose places are not bounded).
+    fn never_touched(&self, m: usize) -> Option<String> {
+        let w = &self.inst.problem.world;
+        if self
+            .reached
+            .iter()
+            .any(|p| matches!(p, Place::OnMovable(_)))
+        {
+            return None;
+        }
+        let shape = footprint(w, m).to_geo();
+        // The robot's disk touches `m` when its centre is within radius + grip distance of the
+        // footprint (the `touching` contract), with a margin for rounding.
+        let reach = w.robot.radius + c3c_model::world::GRIP_DISTANCE + 1e-6;
+        let near = self.reached.iter().any(|p| match p {
+            Place::Component(s, i) => {
+                Euclidean.distance(&self.free[s].components()[*i], &shape) <= reach
+            }
+            Place::OnMovable(_) => true,
+        });
+        (!near).then(|| {
+            format!(
+                "the robot can never take hold of `{}`: no place it can reach ({}) comes within {:.3} m of it (its radius plus the grip distance, contract `touching`), and only a held body moves (found during search, which never held it)",
+                w.bodies[m].name,
+                self.reached_text(),
+                reach - 1e-6
+            )
+        })
     }
 
     fn places_of(&self, s: usize) -> Vec<Place> {
@@ -426,6 +539,35 @@ fn obj_of(t: &Term) -> Option<usize> {
 
 /// The geometric proofs: the first goal the abstraction proves unreachable, with the reason.
 pub fn prove(inst: &Instance) -> Option<Infeasible> {
+    prove_within(inst, &[], Deadline::none())
+}
+
+/// [`prove`] with the movable bodies the search never held as suspects ([`Abstraction::build`]),
+/// giving up (`None`) once `deadline` passes. A proof that needed a suspect fixed says so.
+pub fn prove_within(inst: &Instance, suspects: &[usize], deadline: Deadline) -> Option<Infeasible> {
+    if let Some(found) = prove_footprints(inst) {
+        return Some(found);
+    }
+    let ab = Abstraction::build(inst, suspects, deadline)?;
+    let mut found = prove_goals(inst, &ab)?;
+    let w = &inst.problem.world;
+    for m in &ab.learned {
+        if let Some((_, why)) = ab.immovable.iter().find(|(b, _)| b == m) {
+            if !found.reason.contains(why.as_str()) {
+                found
+                    .reason
+                    .push_str(&format!("; `{}` never moves: {why}", w.bodies[*m].name));
+            }
+        }
+    }
+    if !ab.learned.is_empty() && !found.proof.contracts.iter().any(|c| c == "touching") {
+        found.proof.contracts.push("touching".into());
+    }
+    Some(found)
+}
+
+/// The footprint proofs: a goal region too small for the body that must lie in it.
+fn prove_footprints(inst: &Instance) -> Option<Infeasible> {
     let w = &inst.problem.world;
     let cx = ContractContext::new(w, c3c_task::provider::Mode::Global);
     let holds = inst.goal_holds(&cx, &inst.init);
@@ -466,7 +608,15 @@ pub fn prove(inst: &Instance) -> Option<Infeasible> {
             }
         }
     }
-    let ab = Abstraction::build(inst)?;
+    None
+}
+
+/// The proofs on the abstraction: the first goal it proves unreachable.
+fn prove_goals(inst: &Instance, ab: &Abstraction) -> Option<Infeasible> {
+    let w = &inst.problem.world;
+    let cx = ContractContext::new(w, c3c_task::provider::Mode::Global);
+    let holds = inst.goal_holds(&cx, &inst.init);
+    let r = w.robot.radius;
     for (gi, g) in inst.goal().iter().enumerate() {
         if holds[gi] {
             continue;
@@ -514,7 +664,7 @@ pub fn prove(inst: &Instance) -> Option<Infeasible> {
                                 ab.reached_text(),
                                 w.bodies[t].name,
                                 ab.refused_text(),
-                                pruned_onto(inst, &ab, t)
+                                pruned_onto(inst, ab, t)
                             ),
                         ));
                     }
@@ -682,8 +832,18 @@ pub(crate) fn pose_goal(inst: &Instance, x: &Term, y: &Term) -> Option<[f64; 2]>
 /// the relaxation (discrete reachability, never-set variables included) prove that no plan
 /// exists; `None` to search.
 pub fn before_search(inst: &Instance) -> Option<crate::planning::Outcome> {
+    before_search_within(inst, Deadline::none())
+}
+
+/// [`before_search`] within the run's deadline: the proofs give up (nothing proved) once it
+/// passes, and the search then answers `unsolved` (timeout) at its first check.
+pub fn before_search_within(
+    inst: &Instance,
+    deadline: Deadline,
+) -> Option<crate::planning::Outcome> {
     let start = std::time::Instant::now();
-    let found = prove(inst).or_else(|| relaxed_proof(inst))?;
+    let found = prove_within(inst, &[], deadline)
+        .or_else(|| (!deadline.passed()).then(|| relaxed_proof(inst)).flatten())?;
     let stats = crate::planning::Stats {
         planning_time_s: start.elapsed().as_secs_f64(),
         ..Default::default()
@@ -723,4 +883,25 @@ pub fn relaxed_proof(inst: &Instance) -> Option<Infeasible> {
         &contracts,
         reason,
     ))
+}
+
+/// The refinement of the proofs during search (`docs/infeasibility.md`, "Refined during
+/// search"): the planner hands over what it learned ([`crate::planning::Evidence`]), and the
+/// proofs are re-run on the abstraction with it; the first proof found ends the search
+/// `infeasible`.
+pub struct Refiner;
+
+impl crate::planning::Refine for Refiner {
+    fn refine(
+        &self,
+        inst: &Instance,
+        evidence: &crate::planning::Evidence,
+        deadline: Deadline,
+    ) -> Option<(String, Proof)> {
+        if evidence.never_held.is_empty() {
+            return None;
+        }
+        let found = prove_within(inst, &evidence.never_held, deadline)?;
+        Some((found.reason, found.proof))
+    }
 }

@@ -15,7 +15,7 @@ pub mod report;
 use crate::planning::Step;
 use c3c_model::{Cond, Term};
 use c3c_syntax::Span;
-use c3c_task::{ContractContext, Instance, Mode, State, Value};
+use c3c_task::{ContractContext, Deadline, Instance, Mode, State, Value};
 
 /// One step of a plan to replay: a grounded action and all its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +102,18 @@ pub fn validate_plan_in(
     mode: Mode,
     steps: &[Step],
 ) -> Vec<String> {
+    validate_plan_within(cx, inst, mode, steps, Deadline::none()).unwrap_or_default()
+}
+
+/// [`validate_plan_in`] within the run's deadline, checked before every step: `None` when it
+/// passed before the replay ended (the plan is then neither valid nor invalid).
+pub fn validate_plan_within(
+    cx: &ContractContext,
+    inst: &Instance,
+    mode: Mode,
+    steps: &[Step],
+    deadline: Deadline,
+) -> Option<Vec<String>> {
     let plan: Vec<PlanStep> = steps
         .iter()
         .map(|s| PlanStep {
@@ -113,11 +125,8 @@ pub fn validate_plan_in(
         (steps.get(i).map(|st| &st.state) != Some(s))
             .then(|| "the recorded state differs from the effects".to_string())
     };
-    replay_in(cx, inst, mode, &plan, &recorded)
-        .failures
-        .iter()
-        .map(ToString::to_string)
-        .collect()
+    let replay = replay_core(cx, inst, mode, &plan, &recorded, deadline)?;
+    Some(replay.failures.iter().map(ToString::to_string).collect())
 }
 
 /// Replays `plan` from the initial state in contract mode `mode`. `recorded(i, s)` compares
@@ -145,25 +154,43 @@ pub fn replay_in(
     plan: &[PlanStep],
     recorded: &dyn Fn(usize, &State) -> Option<String>,
 ) -> Replay {
+    replay_core(cx, inst, mode, plan, recorded, Deadline::none()).unwrap_or_default()
+}
+
+/// The replay, giving up (`None`) when `deadline` passes before a step or the goal.
+fn replay_core(
+    cx: &ContractContext,
+    inst: &Instance,
+    mode: Mode,
+    plan: &[PlanStep],
+    recorded: &dyn Fn(usize, &State) -> Option<String>,
+    deadline: Deadline,
+) -> Option<Replay> {
     let mut s: State = inst.init.clone();
     let initial = world_failures(inst, &s, None, None);
     if !initial.is_empty() {
-        return Replay {
+        return Some(Replay {
             failures: initial,
             steps_ok: 0,
-        };
+        });
     }
     for (i, step) in plan.iter().enumerate() {
+        if deadline.passed() {
+            return None;
+        }
         let failures = step_failures(inst, cx, mode, i, step, &s, recorded);
         match failures {
             Ok(next) => s = next,
             Err(failures) => {
-                return Replay {
+                return Some(Replay {
                     failures,
                     steps_ok: i,
-                }
+                })
             }
         }
+    }
+    if deadline.passed() {
+        return None;
     }
     let cfg = inst.config(&s);
     let mut failures = vec![];
@@ -183,10 +210,10 @@ pub fn replay_in(
             });
         }
     }
-    Replay {
+    Some(Replay {
         failures,
         steps_ok: plan.len(),
-    }
+    })
 }
 
 /// Checks step `i` on state `s`: its requirement, its effects, the recorded state and the
@@ -276,6 +303,25 @@ fn step_failures(
                 i + 1,
                 a.name
             )],
+        )]);
+    }
+    // One kind of step (walk, jump, grasp, push, release): a step that is none of them (a
+    // jump while holding a body, a body moved that the robot does not hold) has no behaviour
+    // to execute it, and the search never makes one.
+    if let Err(conflict) = c3c_task::steps::classify_step(&cfg, &inst.config(&next)) {
+        return Err(vec![failure(
+            FailureKind::World,
+            format!("{conflict}: no kind of step does this (walk, jump, grasp, push, release)"),
+            a.span,
+            values,
+            vec![
+                format!(
+                    "split step {} into steps of one kind each (e.g. release the body before a jump), or add to `{}`'s requirement what rules this out (e.g. `(= (holding ?r) none)` for a jump)",
+                    i + 1,
+                    a.name
+                ),
+                "the step kinds are in docs/execution.md, \"From plan steps to behaviours\"".into(),
+            ],
         )]);
     }
     let world = world_failures(inst, &next, Some(i), Some((a.name.as_str(), a.span)));

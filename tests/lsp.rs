@@ -519,3 +519,75 @@ fn a_missing_binding_has_a_quick_fix_and_problems_on_disk_follow_the_domain() {
     c.shutdown();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A burst of changes of a domain with a problem open: every change gets the domain's own
+/// diagnostics, in order, and the problem's last published diagnostics are those of the last
+/// version of the domain (a check made stale by a newer change is never published after it).
+#[test]
+fn a_burst_of_domain_changes_ends_with_the_problems_of_the_last_version() {
+    let dir = std::env::temp_dir().join(format!("c3c-lsp-burst-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("domains")).expect("temp dir");
+    std::fs::create_dir_all(dir.join("problems")).expect("temp dir");
+    let domain_path = dir.join("domains/minitaur.c3");
+    let toy_path = dir.join("problems/toy.c3");
+    let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
+    let toy = std::fs::read_to_string(root().join("problems/toy.c3")).expect("toy");
+    std::fs::write(&domain_path, &domain).expect("write");
+    std::fs::write(&toy_path, &toy).expect("write");
+    let broken = domain.replacen("- pose    :world pose", "- pose", 1);
+    assert_ne!(broken, domain);
+    let mut c = Client::start();
+    c.initialize();
+    c.open(&domain_path, &domain);
+    c.open(&toy_path, &toy);
+    assert_eq!(c.diagnostics_for(&uri(&domain_path)), Vec::<Value>::new());
+    assert_eq!(c.diagnostics_for(&uri(&toy_path)), Vec::<Value>::new());
+    // Broken, fixed, broken, fixed: sent at once, as fast typing does.
+    let versions = [&broken, &domain, &broken, &domain];
+    for (v, text) in versions.iter().enumerate() {
+        c.change(&domain_path, v as i64 + 2, text);
+    }
+    for text in versions {
+        let diags = c.diagnostics_for(&uri(&domain_path));
+        let codes: Vec<&Value> = diags.iter().map(|d| &d["code"]).collect();
+        if *text == broken {
+            assert_eq!(codes, vec!["E0109"], "{diags:?}");
+        } else {
+            assert!(codes.is_empty(), "{diags:?}");
+        }
+    }
+    // The problem's publications, until none has come for a second (a request each time
+    // makes the server read its input): the last one is that of the last version of the
+    // domain, which is fixed, so it has no diagnostics.
+    let toy_uri = uri(&toy_path);
+    let mut last = c.diagnostics_for(&toy_uri);
+    let mut quiet = 0;
+    while quiet < 4 {
+        std::thread::sleep(std::time::Duration::from_millis(250));
+        let r = c.request(
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": toy_uri}}),
+        );
+        assert!(r["result"].is_array(), "{r}");
+        let newer: Vec<Value> = c
+            .notifications
+            .iter()
+            .filter(|n| n["params"]["uri"] == toy_uri)
+            .cloned()
+            .collect();
+        c.notifications.retain(|n| n["params"]["uri"] != toy_uri);
+        match newer.last() {
+            Some(n) => {
+                last = n["params"]["diagnostics"]
+                    .as_array()
+                    .cloned()
+                    .unwrap_or_default();
+                quiet = 0;
+            }
+            None => quiet += 1,
+        }
+    }
+    assert_eq!(last, Vec::<Value>::new());
+    c.shutdown();
+    let _ = std::fs::remove_dir_all(&dir);
+}

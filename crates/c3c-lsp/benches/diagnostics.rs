@@ -4,8 +4,12 @@
 //! loop as over stdio, without the pipe). The shipped domain is grown to about 2,000 lines
 //! with contracts and actions (comments and the usual layout); the bench opens it (and, in the
 //! second case, the toy problem naming it), then sends `didChange` with a one-character edit
-//! and measures the time until the last `publishDiagnostics` of that change arrives. Reported:
-//! the median and the maximum over the runs, and the target (50 ms).
+//! (or a swap of two tokens) and measures the time until the domain's `publishDiagnostics`
+//! arrives, and, with the problem open, until the problem's arrives (the server checks it on a
+//! worker thread after publishing the domain's). The last case sends each change as soon as the
+//! domain's diagnostics of the one before arrive, as while typing: the problem's check of the
+//! last change is then still running. Reported: the median and the maximum over the runs, and
+//! the target (50 ms).
 //!
 //! A plain timing bench (`harness = false`): no benchmark framework needed for a few numbers.
 
@@ -36,16 +40,14 @@ fn notify(c: &Connection, method: &str, params: Value) {
         .expect("server running");
 }
 
-/// Waits for `count` `publishDiagnostics` notifications; returns the error count of the last.
-fn wait_diagnostics(c: &Connection, count: usize) -> usize {
-    let mut seen = 0;
+/// Waits for the next `publishDiagnostics` of `uri`; returns its error count.
+fn wait_diagnostics(c: &Connection, uri: &str) -> usize {
     loop {
         match c.receiver.recv().expect("server running") {
-            Message::Notification(n) if n.method == "textDocument/publishDiagnostics" => {
-                seen += 1;
-                if seen == count {
-                    return n.params["diagnostics"].as_array().map_or(0, Vec::len);
-                }
+            Message::Notification(n)
+                if n.method == "textDocument/publishDiagnostics" && n.params["uri"] == uri =>
+            {
+                return n.params["diagnostics"].as_array().map_or(0, Vec::len);
             }
             _ => {}
         }
@@ -60,7 +62,16 @@ enum Edit {
     Token,
 }
 
-fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
+/// Whether the next change waits for the problem's diagnostics of the last one (`Idle`), or
+/// follows the domain's at once, as while typing (`Typing`: the problem's check of the last
+/// change is still running on the worker).
+#[derive(Clone, Copy, PartialEq)]
+enum Pace {
+    Idle,
+    Typing,
+}
+
+fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit, pace: Pace) {
     let (server, client) = Connection::memory();
     let thread = std::thread::spawn(move || c3c_lsp::run(server));
     let init = Request::new(
@@ -81,8 +92,8 @@ fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
         "textDocument/didOpen",
         json!({"textDocument": {"uri": duri, "languageId": "c3", "version": 1, "text": text}}),
     );
-    wait_diagnostics(&client, 1);
-    let mut per_change = 1;
+    wait_diagnostics(&client, &duri);
+    let mut problem = None;
     if with_problem {
         let puri = format!("file://{}/toy.c3", dir.display());
         let toy = include_str!("../../../problems/toy.c3");
@@ -91,10 +102,10 @@ fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
             "textDocument/didOpen",
             json!({"textDocument": {"uri": puri, "languageId": "c3", "version": 1, "text": toy}}),
         );
-        wait_diagnostics(&client, 1);
-        per_change = 2;
+        wait_diagnostics(&client, &puri);
+        problem = Some(puri);
     }
-    let mut times = vec![];
+    let (mut times, mut all) = (vec![], vec![]);
     for run in 0..runs {
         // A one-character edit in a comment (alternating), as while typing; or two conjuncts.
         let edited = match kind {
@@ -125,20 +136,39 @@ fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
             "textDocument/didChange",
             json!({"textDocument": {"uri": duri, "version": run + 2}, "contentChanges": [{"text": edited}]}),
         );
-        let errors = wait_diagnostics(&client, per_change);
+        let errors = wait_diagnostics(&client, &duri);
         times.push(t.elapsed());
         assert_eq!(errors, 0, "the generated files are valid");
+        if let (Some(puri), Pace::Idle) = (&problem, pace) {
+            let errors = wait_diagnostics(&client, puri);
+            all.push(t.elapsed());
+            assert_eq!(errors, 0, "the generated files are valid");
+        }
     }
-    times.sort();
-    let median = times[times.len() / 2];
-    let max = times[times.len() - 1];
+    let what = if kind == Edit::Comment {
+        "a comment"
+    } else {
+        "a token"
+    };
+    let open = match (with_problem, pace) {
+        (false, _) => "",
+        (true, Pace::Idle) => " + the toy problem open",
+        (true, Pace::Typing) => " + the toy problem open, typing",
+    };
+    let (median, max) = spread(&mut times);
     println!(
-        "diagnostics after a change of {}, {n_lines}-line domain{}: median {:.1} ms, max {:.1} ms over {runs} changes (target 50 ms)",
-        if kind == Edit::Comment { "a comment" } else { "a token" },
-        if with_problem { " + the toy problem open" } else { "" },
+        "domain diagnostics after a change of {what}, {n_lines}-line domain{open}: median {:.1} ms, max {:.1} ms over {runs} changes (target 50 ms)",
         ms(median),
         ms(max)
     );
+    if !all.is_empty() {
+        let (median, max) = spread(&mut all);
+        println!(
+            "  then the problem's diagnostics (checked when no message waits): median {:.1} ms, max {:.1} ms",
+            ms(median),
+            ms(max)
+        );
+    }
     let shutdown = Request::new(RequestId::from(2), "shutdown".into(), Value::Null);
     client
         .sender
@@ -150,13 +180,20 @@ fn session(lines: usize, with_problem: bool, runs: usize, kind: Edit) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The median and the maximum.
+fn spread(times: &mut [Duration]) -> (Duration, Duration) {
+    times.sort();
+    (times[times.len() / 2], times[times.len() - 1])
+}
+
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
 fn main() {
     for kind in [Edit::Comment, Edit::Token] {
-        session(2000, false, 11, kind);
-        session(2000, true, 11, kind);
+        session(2000, false, 11, kind, Pace::Idle);
+        session(2000, true, 11, kind, Pace::Idle);
     }
+    session(2000, true, 11, Edit::Token, Pace::Typing);
 }

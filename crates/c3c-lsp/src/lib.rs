@@ -10,7 +10,12 @@
 //! - `handlers.rs`: the requests.
 //!
 //! Documents are synchronised in full (`TextDocumentSyncKind::FULL`); diagnostics are published
-//! on open and on every change, for the document and, for a domain, its open problems.
+//! on open and on every change, for the document at once and, for a domain, then for its
+//! problems: those checks are queued only while no message is waiting (a newer change or a
+//! request goes first, and several changes of a domain in a row check its problems once) and
+//! run on a worker thread, so a domain's own diagnostics never wait for its problems' checks
+//! (as rust-analyzer keeps its slower analyses off the main loop). A problem's check that a
+//! newer change made stale is not published.
 
 pub mod handlers;
 pub mod index;
@@ -59,13 +64,53 @@ pub fn run_stdio() -> Result<(), String> {
 pub fn run(connection: Connection) -> Result<(), String> {
     let caps = serde_json::to_value(capabilities()).map_err(|e| e.to_string())?;
     connection.initialize(caps).map_err(|e| e.to_string())?;
+    // The checks of a domain's problems run on one worker thread, so that a change of the
+    // domain gets its own diagnostics while the last change's problems are still checked.
+    let (jobs, queue) = crossbeam_channel::unbounded::<(u64, project::Job)>();
+    let (finished, done) = crossbeam_channel::unbounded::<(u64, Box<project::Done>)>();
+    let generation = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
+    let current = generation.clone();
+    std::thread::spawn(move || {
+        for (g, job) in queue {
+            // A job asked for before the domain's last change is not run at all.
+            if g < current.load(std::sync::atomic::Ordering::Relaxed) {
+                continue;
+            }
+            // A check that panics (a bug) loses its diagnostics, not the worker.
+            let Ok(d) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.run())) else {
+                continue;
+            };
+            if finished.send((g, Box::new(d))).is_err() {
+                break;
+            }
+        }
+    });
     let mut server = Server {
         ws: Workspace::default(),
         connection: &connection,
+        pending: Default::default(),
+        jobs,
+        generation,
     };
-    for msg in &connection.receiver {
-        match msg {
-            Message::Request(req) => {
+    loop {
+        // Deferred checks are queued only while no message waits: a message always goes first.
+        if !server.pending.is_empty() && connection.receiver.is_empty() {
+            server.deferred()?;
+            continue;
+        }
+        // A message first, else a finished check (the macro's arms only pick; the loop acts).
+        let next = crossbeam_channel::select_biased! {
+            recv(connection.receiver) -> msg => msg.map(Next::Message),
+            recv(done) -> d => d.map(|(_, d)| Next::Done(d)),
+        };
+        match next {
+            Err(_) => break,
+            Ok(Next::Done(d)) => {
+                if let Some((u, diags)) = server.ws.finish(*d) {
+                    server.publish(u, diags)?;
+                }
+            }
+            Ok(Next::Message(Message::Request(req))) => {
                 if connection
                     .handle_shutdown(&req)
                     .map_err(|e| e.to_string())?
@@ -76,20 +121,41 @@ pub fn run(connection: Connection) -> Result<(), String> {
             }
             // A notification the server cannot read is dropped (the client learns nothing
             // from an answer to a notification); the server keeps running.
-            Message::Notification(n) => {
+            Ok(Next::Message(Message::Notification(n))) => {
                 if let Err(e) = server.notification(n) {
                     eprintln!("c3c lsp: {e}");
                 }
             }
-            Message::Response(_) => {}
+            Ok(Next::Message(Message::Response(_))) => {}
         }
     }
     Ok(())
 }
 
+/// What the main loop takes next.
+enum Next {
+    Message(Message),
+    Done(Box<project::Done>),
+}
+
+/// A check the server does when no message is waiting.
+#[derive(Clone, PartialEq)]
+enum Pending {
+    /// Find the problems of this domain (on disk and open) and queue their checks.
+    Dependents(Url),
+    /// Check this problem against this domain.
+    Problem { problem: Url, domain: Url },
+}
+
 struct Server<'a> {
     ws: Workspace,
     connection: &'a Connection,
+    /// Checks to do when idle, oldest first.
+    pending: std::collections::VecDeque<Pending>,
+    /// The worker's queue of problem checks.
+    jobs: crossbeam_channel::Sender<(u64, project::Job)>,
+    /// How many times a domain changed: the worker skips the jobs asked for before.
+    generation: std::sync::Arc<std::sync::atomic::AtomicU64>,
 }
 
 fn parse<R: lsp_types::request::Request>(req: Request) -> Result<(RequestId, R::Params), Request> {
@@ -192,18 +258,61 @@ impl Server<'_> {
             DidSaveTextDocument::METHOD => None,
             DidCloseTextDocument::METHOD => {
                 let p: DidCloseTextDocumentParams = params(n)?;
-                self.ws.open.remove(&p.text_document.uri);
-                self.publish(p.text_document.uri, vec![])?;
+                let uri = p.text_document.uri;
+                self.ws.open.remove(&uri);
+                self.pending
+                    .retain(|p| !matches!(p, Pending::Problem { problem, .. } if *problem == uri));
+                self.publish(uri, vec![])?;
                 None
             }
             _ => None,
         };
         if let Some(uri) = changed {
-            for (u, diags) in self.ws.diagnostics(&uri) {
+            // What this change supersedes: the queued checks of this file, and of its problems
+            // when it is a domain (queued again below).
+            self.pending.retain(|p| match p {
+                Pending::Dependents(d) => *d != uri,
+                Pending::Problem { problem, domain } => *problem != uri && *domain != uri,
+            });
+            if let Some((u, diags)) = self.ws.own_diagnostics(&uri) {
                 self.publish(u, diags)?;
+            }
+            if self.ws.open.get(&uri).is_some_and(|d| d.is_domain()) {
+                self.generation
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                self.pending.push_back(Pending::Dependents(uri));
             }
         }
         Ok(())
+    }
+
+    /// One deferred check.
+    fn deferred(&mut self) -> Result<(), String> {
+        match self.pending.pop_front() {
+            Some(Pending::Dependents(domain)) => {
+                for problem in self.ws.dependents(&domain) {
+                    let p = Pending::Problem {
+                        problem,
+                        domain: domain.clone(),
+                    };
+                    if !self.pending.contains(&p) {
+                        self.pending.push_back(p);
+                    }
+                }
+                Ok(())
+            }
+            Some(Pending::Problem { problem, domain }) => {
+                match self.ws.problem_check(&problem, &domain) {
+                    Some(Ok((u, diags))) => self.publish(u, diags),
+                    Some(Err(job)) => {
+                        let g = self.generation.load(std::sync::atomic::Ordering::Relaxed);
+                        self.jobs.send((g, job)).map_err(|e| e.to_string())
+                    }
+                    None => Ok(()),
+                }
+            }
+            None => Ok(()),
+        }
     }
 
     fn publish(&self, uri: Url, diagnostics: Vec<Diagnostic>) -> Result<(), String> {

@@ -133,6 +133,32 @@ struct Checked {
     domain_checked: bool,
 }
 
+/// A check to run off the main loop: a file (and its domain) as they were when it was asked for.
+pub struct Job {
+    pub uri: Url,
+    pub doc: Doc,
+    pub domain: Option<(Url, Doc)>,
+}
+
+/// A job's check, for [`Workspace::finish`].
+pub struct Done {
+    job: Job,
+    diagnostics: Vec<Diagnostic>,
+    domain_checked: bool,
+}
+
+impl Job {
+    /// The check itself (`c3c lint`'s); needs nothing of the workspace.
+    pub fn run(self) -> Done {
+        let (diagnostics, domain_checked) = run_check(&self.uri, &self.doc, self.domain.as_ref());
+        Done {
+            job: self,
+            diagnostics,
+            domain_checked,
+        }
+    }
+}
+
 /// Diagnostics of one file.
 pub type Published = Vec<(Url, Vec<lsp_types::Diagnostic>)>;
 
@@ -288,23 +314,50 @@ impl Workspace {
     /// The diagnostics to publish after `uri` changed: for a domain, the domain's and those of
     /// each problem naming it (open, or on disk next to it or in `../problems/`, checked
     /// against this domain); for a problem, its own (checked against its domain).
+    /// The server publishes the same in two parts ([`Workspace::own_diagnostics`] at once,
+    /// [`Workspace::dependents`] when no message is waiting); this is both at once.
     pub fn diagnostics(&self, uri: &Url) -> Published {
-        let Some(doc) = self.open.get(uri) else {
-            return vec![];
-        };
-        if doc.is_problem() {
-            let domain = self.domain_of(uri, doc);
-            return vec![(uri.clone(), self.check_problem(uri, doc, domain.as_ref()))];
-        }
-        let mut out = vec![(uri.clone(), self.check(uri, doc, None))];
-        if doc.is_domain() {
-            for p in self.problems_of(uri, doc) {
-                if let Some(pd) = self.doc(&p) {
-                    out.push((p.clone(), self.check_problem(&p, &pd, Some(uri))));
-                }
-            }
+        let mut out: Published = self.own_diagnostics(uri).into_iter().collect();
+        for p in self.dependents(uri) {
+            out.extend(self.problem_diagnostics(&p, uri));
         }
         out
+    }
+
+    /// The diagnostics of `uri` itself after it changed: a domain checked alone, a problem
+    /// checked against its domain. `None` when `uri` is not open.
+    pub fn own_diagnostics(&self, uri: &Url) -> Option<(Url, Vec<lsp_types::Diagnostic>)> {
+        let doc = self.open.get(uri)?;
+        if doc.is_problem() {
+            let domain = self.domain_of(uri, doc);
+            return Some((uri.clone(), self.check_problem(uri, doc, domain.as_ref())));
+        }
+        Some((uri.clone(), self.check(uri, doc, None)))
+    }
+
+    /// The problems to check again after the domain `uri` changed (none for a problem).
+    pub fn dependents(&self, uri: &Url) -> Vec<Url> {
+        match self.open.get(uri) {
+            Some(doc) if doc.is_domain() => self.problems_of(uri, doc),
+            _ => vec![],
+        }
+    }
+
+    /// The diagnostics of the problem `problem` checked against the domain `domain` (as it is
+    /// now), or `None` when the problem is gone or names another domain by now.
+    pub fn problem_diagnostics(
+        &self,
+        problem: &Url,
+        domain: &Url,
+    ) -> Option<(Url, Vec<lsp_types::Diagnostic>)> {
+        let pd = self.doc(problem)?;
+        if !pd.is_problem() || self.domain_of(problem, &pd).as_ref() != Some(domain) {
+            return None;
+        }
+        Some((
+            problem.clone(),
+            self.check_problem(problem, &pd, Some(domain)),
+        ))
     }
 
     /// [`check`] of a file, reused from the last check of that file while neither it nor its
@@ -315,59 +368,131 @@ impl Workspace {
         doc: &Doc,
         domain: Option<&(Url, Doc)>,
     ) -> Vec<lsp_types::Diagnostic> {
+        match self.reuse(uri, doc, domain) {
+            Some(out) => out,
+            None => {
+                let (diagnostics, domain_checked) = run_check(uri, doc, domain);
+                self.store(uri, doc, domain, diagnostics, domain_checked)
+            }
+        }
+    }
+
+    /// The last check of `uri`, moved with its tokens, when neither it nor its domain changed a
+    /// token since (else `None`, and the last check is forgotten).
+    fn reuse(
+        &self,
+        uri: &Url,
+        doc: &Doc,
+        domain: Option<&(Url, Doc)>,
+    ) -> Option<Vec<lsp_types::Diagnostic>> {
         let own = Tokens::of(&doc.text);
         let dtokens = domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text)));
-        let cached = self.checks.borrow_mut().remove(uri);
-        let same = |c: &Checked| {
-            c.own.key == own.key
-                && match (&c.domain, &dtokens) {
-                    (None, None) => true,
-                    (Some((u, a)), Some((v, b))) => u == v && a.key == b.key,
-                    _ => false,
+        let c = self.checks.borrow_mut().remove(uri)?;
+        let same = c.own.key == own.key
+            && match (&c.domain, &dtokens) {
+                (None, None) => true,
+                (Some((u, a)), Some((v, b))) => u == v && a.key == b.key,
+                _ => false,
+            };
+        if !same {
+            return None;
+        }
+        let problem = domain.is_some();
+        let moved = c
+            .diagnostics
+            .iter()
+            .map(|d| {
+                let mut d = d.clone();
+                let relocate = |l: &mut c3c_syntax::diagnostics::Label| {
+                    let (old, new, len) = match (l.span.file, &c.domain, &dtokens) {
+                        (0, Some((_, a)), Some((_, b))) if problem => {
+                            (a, b, domain.map_or(0, |(_, d)| d.text.len()))
+                        }
+                        _ => (&c.own, &own, doc.text.len()),
+                    };
+                    l.span.start = old.map(new, l.span.start, false, len);
+                    l.span.end = old.map(new, l.span.end, true, len).max(l.span.start);
+                };
+                if let Some(l) = &mut d.primary {
+                    relocate(l);
                 }
-        };
-        let (diagnostics, domain_checked) = match cached {
-            Some(c) if same(&c) => {
-                let problem = domain.is_some();
-                let moved = c
-                    .diagnostics
-                    .iter()
-                    .map(|d| {
-                        let mut d = d.clone();
-                        let relocate = |l: &mut c3c_syntax::diagnostics::Label| {
-                            let (old, new, len) = match (l.span.file, &c.domain, &dtokens) {
-                                (0, Some((_, a)), Some((_, b))) if problem => {
-                                    (a, b, domain.map_or(0, |(_, d)| d.text.len()))
-                                }
-                                _ => (&c.own, &own, doc.text.len()),
-                            };
-                            l.span.start = old.map(new, l.span.start, false, len);
-                            l.span.end = old.map(new, l.span.end, true, len).max(l.span.start);
-                        };
-                        if let Some(l) = &mut d.primary {
-                            relocate(l);
-                        }
-                        for l in &mut d.secondary {
-                            relocate(l);
-                        }
-                        d
-                    })
-                    .collect();
-                (moved, c.domain_checked)
-            }
-            _ => run_check(uri, doc, domain),
-        };
+                for l in &mut d.secondary {
+                    relocate(l);
+                }
+                d
+            })
+            .collect();
+        Some(self.store(uri, doc, domain, moved, c.domain_checked))
+    }
+
+    /// Remembers a check of `uri` (for [`Workspace::reuse`]) and renders it.
+    fn store(
+        &self,
+        uri: &Url,
+        doc: &Doc,
+        domain: Option<&(Url, Doc)>,
+        diagnostics: Vec<Diagnostic>,
+        domain_checked: bool,
+    ) -> Vec<lsp_types::Diagnostic> {
         let out = render(uri, doc, domain, &diagnostics, domain_checked);
         self.checks.borrow_mut().insert(
             uri.clone(),
             Checked {
-                domain: dtokens,
-                own,
+                domain: domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text))),
+                own: Tokens::of(&doc.text),
                 diagnostics,
                 domain_checked,
             },
         );
         out
+    }
+
+    /// The check of `problem` against `domain` after the domain changed: `Ok` with the
+    /// diagnostics when the last check can be reused (no token changed), else `Err` with the
+    /// job that checks it off the main loop ([`Job::run`], then [`Workspace::finish`]).
+    /// `None` when the problem is gone or names another domain by now.
+    pub fn problem_check(
+        &self,
+        problem: &Url,
+        domain: &Url,
+    ) -> Option<Result<(Url, Vec<lsp_types::Diagnostic>), Job>> {
+        let pd = self.doc(problem)?;
+        if !pd.is_problem() || self.domain_of(problem, &pd).as_ref() != Some(domain) {
+            return None;
+        }
+        let d = (domain.clone(), self.doc(domain)?);
+        Some(match self.reuse(problem, &pd, Some(&d)) {
+            Some(out) => Ok((problem.clone(), out)),
+            None => Err(Job {
+                uri: problem.clone(),
+                doc: pd,
+                domain: Some(d),
+            }),
+        })
+    }
+
+    /// The diagnostics of a finished job, when its files are still as the job read them (else
+    /// `None`: a newer check supersedes it); the check is remembered for reuse.
+    pub fn finish(&self, done: Done) -> Option<(Url, Vec<lsp_types::Diagnostic>)> {
+        let Job { uri, doc, domain } = done.job;
+        let now = self.doc(&uri)?;
+        if now.text != doc.text {
+            return None;
+        }
+        if let Some((du, dd)) = &domain {
+            let current = self.doc(du)?;
+            if current.text != dd.text || self.domain_of(&uri, &now).as_ref() != Some(du) {
+                return None;
+            }
+        }
+        let out = self.store(
+            &uri,
+            &doc,
+            domain.as_ref(),
+            done.diagnostics,
+            done.domain_checked,
+        );
+        Some((uri, out))
     }
 
     fn check_problem(

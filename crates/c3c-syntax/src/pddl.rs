@@ -152,6 +152,65 @@ fn keyword_value<'a>(l: &'a [Sexp], key: &str) -> Option<&'a Sexp> {
 }
 
 /// The `E0010` diagnostic if the top-level form is a classical PDDL domain or problem.
+/// What [`detect`] looks at in the items of a `define` after its header, kept while a file is
+/// read one item at a time: the first section of each key it reads, cut to what it reads.
+#[derive(Default)]
+pub struct Sketch {
+    kept: Vec<Sexp>,
+}
+
+impl Sketch {
+    /// Keeps what [`detect`] would read of `item`.
+    pub fn keep(&mut self, item: &Sexp) {
+        let Some(l) = item.as_list() else { return };
+        let Some(key) = l.first().and_then(Sexp::as_keyword) else {
+            return;
+        };
+        if section(&self.kept, key).is_some() {
+            return;
+        }
+        let rest = &l[1..];
+        let kept: Vec<Sexp> = match key {
+            "objects" | "action" => rest.to_vec(),
+            "variables" | "world" => vec![],
+            "predicates" => rest.iter().take(SHOWN).cloned().collect(),
+            "requirements" => rest
+                .iter()
+                .filter(|k| k.as_keyword() != Some("c3"))
+                .take(1)
+                .cloned()
+                .collect(),
+            "init" => rest
+                .iter()
+                .filter(|f| {
+                    f.as_list()
+                        .and_then(|l| l.first())
+                        .and_then(Sexp::as_symbol)
+                        != Some("=")
+                })
+                .take(SHOWN)
+                .cloned()
+                .collect(),
+            _ => return,
+        };
+        self.kept.push(Sexp {
+            kind: SexpKind::List(std::iter::once(l[0].clone()).chain(kept).collect()),
+            span: item.span,
+        });
+    }
+
+    /// [`detect`] of the first form, given as its head (`define` and the header) with the
+    /// items kept.
+    pub fn detect(&self, head: &Sexp) -> Option<Diagnostic> {
+        let l = head.as_list()?;
+        let form = Sexp {
+            kind: SexpKind::List(l.iter().take(2).chain(&self.kept).cloned().collect()),
+            span: head.span,
+        };
+        detect(&form)
+    }
+}
+
 pub fn detect(form: &Sexp) -> Option<Diagnostic> {
     let l = form.as_list()?;
     if l.first()?.as_symbol()? != "define" {

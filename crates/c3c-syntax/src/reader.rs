@@ -8,33 +8,101 @@ use super::{FileId, Span};
 use crate::diagnostics::{codes, did_you_mean, Diagnostic, Diagnostics, Label};
 
 /// Reads one source text into a domain or a problem.
+///
+/// The text is read one section at a time ([`sexp::Sections`]): each section's tree is dropped
+/// once its AST is built, so that a large file is never held as one tree. The diagnostics are
+/// those of reading the whole tree: a syntax error, or a classical PDDL file, is the only one;
+/// else the forms after the definition come first, then the definition's, in order.
 pub fn read_file(file: FileId, text: &str) -> Result<File, Diagnostics> {
     let mut diags = Diagnostics::default();
-    let forms = match sexp::parse(file, text) {
-        Ok(f) => f,
+    let mut stream = match sexp::Sections::new(file, text) {
+        Ok(s) => s,
+        Err(d) => {
+            diags.push(*d);
+            return Err(diags);
+        }
+    };
+    let head = stream.head();
+    // What `pddl::detect` looks at, kept while the sections go by.
+    let mut pddl = super::pddl::Sketch::default();
+    let mut read = Diagnostics::default();
+    let mut result = None;
+    if let Some(head) = &head {
+        let mut r = Reader { diags: &mut read };
+        let mut sections = std::iter::from_fn(|| {
+            let s = stream.next_item()?;
+            pddl.keep(&s);
+            Some(s)
+        });
+        result = r.file(head, &mut sections);
+        // The items the reader did not look at still count for `pddl::detect`.
+        sections.for_each(drop);
+    }
+    let (first, extras) = match stream.finish() {
+        Ok(spans) => spans,
         Err(d) => {
             diags.push(*d);
             return Err(diags);
         }
     };
     // A classical PDDL file: one diagnostic that says so, not one per PDDL section.
-    if let Some(d) = forms.first().and_then(super::pddl::detect) {
+    if let Some(d) = head.as_ref().and_then(|h| pddl.detect(h)) {
         diags.push(d);
         return Err(diags);
     }
-    let mut r = Reader {
-        file,
-        diags: &mut diags,
+    let Some(first) = first else {
+        diags.push(empty_file(file, text));
+        return Err(diags);
     };
-    let result = r.file(&forms, text);
+    for extra in extras {
+        diags.push(malformed(
+            extra,
+            "a .c3 file holds exactly one `(define ...)`",
+            "unexpected form after the definition",
+        ));
+    }
+    diags.extend(read);
+    let result = result.map(|f| match f {
+        File::Domain(d) => File::Domain(Domain { span: first, ..d }),
+        File::Problem(p) => File::Problem(Problem { span: first, ..p }),
+    });
     match result {
         Some(f) if !diags.has_errors() => Ok(f),
         _ => Err(diags),
     }
 }
 
+/// The error for a file without forms: it points at the first line that is not blank (a
+/// comment), or at the start.
+fn empty_file(file: FileId, text: &str) -> Diagnostic {
+    let (span, label) = match text
+        .lines()
+        .scan(0, |at, l| {
+            let start = *at;
+            *at += l.len() + 1;
+            Some((start, l))
+        })
+        .find(|(_, l)| !l.trim().is_empty())
+    {
+        Some((start, l)) => (
+            Span::new(
+                file,
+                start + (l.len() - l.trim_start().len()),
+                start + l.trim_end().len(),
+            ),
+            "only comments and blank lines",
+        ),
+        None => (Span::new(file, 0, 0), "the file is empty"),
+    };
+    Diagnostic::error(
+        codes::EMPTY_FILE,
+        "empty file: expected `(define (domain NAME) ...)` or `(define (problem NAME) ...)`",
+        Label::new(span, label),
+    )
+    .with_help("a .c3 file holds one domain or one problem")
+}
+
 struct Reader<'a> {
-    file: FileId,
     diags: &'a mut Diagnostics,
 }
 
@@ -47,50 +115,15 @@ impl Reader<'_> {
         self.diags.push(d);
     }
 
-    fn file(&mut self, forms: &[Sexp], text: &str) -> Option<File> {
-        let Some(first) = forms.first() else {
-            // Point at the first line that is not blank (a comment), or at the start.
-            let (span, label) = match text
-                .lines()
-                .scan(0, |at, l| {
-                    let start = *at;
-                    *at += l.len() + 1;
-                    Some((start, l))
-                })
-                .find(|(_, l)| !l.trim().is_empty())
-            {
-                Some((start, l)) => (
-                    Span::new(
-                        self.file,
-                        start + (l.len() - l.trim_start().len()),
-                        start + l.trim_end().len(),
-                    ),
-                    "only comments and blank lines",
-                ),
-                None => (Span::new(self.file, 0, 0), "the file is empty"),
-            };
-            self.err(
-                Diagnostic::error(
-                    codes::EMPTY_FILE,
-                    "empty file: expected `(define (domain NAME) ...)` or `(define (problem NAME) ...)`",
-                    Label::new(span, label),
-                )
-                .with_help("a .c3 file holds one domain or one problem"),
-            );
-            return None;
-        };
-        for extra in forms.iter().skip(1) {
-            self.err(malformed(
-                extra.span,
-                "a .c3 file holds exactly one `(define ...)`",
-                "unexpected form after the definition",
-            ));
-        }
-        let items = match first.as_list() {
-            Some(items) => items,
-            None => {
+    /// The definition, from the head of the first form (`define` and the header) and the
+    /// items after it. Its span is the head's (set by [`read_file`] once the form is read).
+    fn file(&mut self, first: &Sexp, sections: impl Iterator<Item = Sexp>) -> Option<File> {
+        let first_span = first.span;
+        let items = match &first.kind {
+            SexpKind::List(items) => items,
+            _ => {
                 self.err(malformed(
-                    first.span,
+                    first_span,
                     format!("expected `(define ...)`, found {}", first.describe()),
                     "expected `(define ...)`",
                 ));
@@ -99,7 +132,7 @@ impl Reader<'_> {
         };
         if items.first().and_then(Sexp::as_symbol) != Some("define") {
             self.err(malformed(
-                items.first().map(|s| s.span).unwrap_or(first.span),
+                items.first().map(|s| s.span).unwrap_or(first_span),
                 "a .c3 file must start with `(define (domain NAME) ...)` or `(define (problem NAME) ...)`",
                 "expected `define`",
             ));
@@ -112,7 +145,7 @@ impl Reader<'_> {
                     k.to_string(),
                     Ident {
                         name: n.to_string(),
-                        span: items[1].as_list().map(|l| l[1].span).unwrap_or(first.span),
+                        span: items[1].as_list().map(|l| l[1].span).unwrap_or(first_span),
                     },
                 ),
                 _ => {
@@ -126,20 +159,19 @@ impl Reader<'_> {
             },
             _ => {
                 self.err(malformed(
-                    items.get(1).map(|s| s.span).unwrap_or(first.span),
+                    items.get(1).map(|s| s.span).unwrap_or(first_span),
                     "expected `(domain NAME)` or `(problem NAME)` after `define`",
                     "malformed header",
                 ));
                 return None;
             }
         };
+        let kind_span = header.map(|h| h[0].span).unwrap_or(first_span);
         match kind.as_str() {
-            "domain" => self.domain(name, &items[2..], first.span).map(File::Domain),
-            "problem" => self
-                .problem(name, &items[2..], first.span)
-                .map(File::Problem),
+            "domain" => self.domain(name, sections, first_span).map(File::Domain),
+            "problem" => self.problem(name, sections, first_span).map(File::Problem),
             other => {
-                let span = header.map(|h| h[0].span).unwrap_or(first.span);
+                let span = kind_span;
                 let mut d = malformed(
                     span,
                     format!("unknown definition kind `{other}`"),
@@ -156,7 +188,12 @@ impl Reader<'_> {
 
     // ----------------------------------------------------------------------------- domains
 
-    fn domain(&mut self, name: Ident, sections: &[Sexp], span: Span) -> Option<Domain> {
+    fn domain(
+        &mut self,
+        name: Ident,
+        sections: impl Iterator<Item = Sexp>,
+        span: Span,
+    ) -> Option<Domain> {
         let mut d = Domain {
             name,
             requirements: vec![],
@@ -168,7 +205,7 @@ impl Reader<'_> {
             span,
         };
         for sec in sections {
-            let Some((kw, rest)) = self.section(sec) else {
+            let Some((kw, rest)) = self.section(&sec) else {
                 continue;
             };
             match kw.as_str() {
@@ -205,7 +242,7 @@ impl Reader<'_> {
                     }
                 }
                 _ => self.unknown_keyword(
-                    kw_span(sec),
+                    kw_span(&sec),
                     &kw,
                     &[
                         "requirements",
@@ -1009,14 +1046,19 @@ impl Reader<'_> {
 
     // ----------------------------------------------------------------------------- problems
 
-    fn problem(&mut self, name: Ident, sections: &[Sexp], span: Span) -> Option<Problem> {
+    fn problem(
+        &mut self,
+        name: Ident,
+        sections: impl Iterator<Item = Sexp>,
+        span: Span,
+    ) -> Option<Problem> {
         let mut domain = None;
         let mut world = vec![];
         let mut init = vec![];
         let mut goal = vec![];
         let mut goal_seen = false;
         for sec in sections {
-            let Some((kw, rest)) = self.section(sec) else {
+            let Some((kw, rest)) = self.section(&sec) else {
                 continue;
             };
             match kw.as_str() {
@@ -1049,7 +1091,7 @@ impl Reader<'_> {
                     }
                 }
                 _ => self.unknown_keyword(
-                    kw_span(sec),
+                    kw_span(&sec),
                     &kw,
                     &["domain", "world", "init", "goal"],
                     "problem section",

@@ -78,58 +78,255 @@ pub fn parse(file: FileId, text: &str) -> Result<Vec<Sexp>, Box<Diagnostic>> {
     tree(file, text).map_err(|at| Box::new(syntax_error(file, text, at)))
 }
 
+/// Bytes of text pest reads at a time (see [`Stream`]).
+pub const PIECE: usize = 256 * 1024;
+
 /// The tree of `file = SOI ~ form* ~ EOI`, or the byte offset where no form can start.
 fn tree(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
-    let pairs = Grammar::parse(Rule::file, text).map_err(|e| match e.location {
-        pest::error::InputLocation::Pos(at) => at,
-        pest::error::InputLocation::Span((at, _)) => at,
-    })?;
-    use pest::Token;
-    // The items of the lists still open (the file's top level first) and where each opened.
-    let mut items: Vec<Vec<Sexp>> = vec![vec![]];
-    let mut opened: Vec<usize> = vec![];
-    let mut atom_start = 0;
-    for token in pairs.tokens() {
-        match token {
-            Token::Start {
-                rule: Rule::list,
-                pos,
-            } => {
-                opened.push(pos.pos());
-                items.push(vec![]);
+    tree_in_pieces(file, text, PIECE)
+}
+
+/// [`tree`] from pieces of about `len` bytes.
+fn tree_in_pieces(file: FileId, text: &str, len: usize) -> Result<Vec<Sexp>, usize> {
+    let mut s = Stream::new(file, text, len, false);
+    while s.step() {}
+    s.end()?;
+    Ok(s.top)
+}
+
+/// The end of the piece that starts at `start` (at a bracket outside a comment, or at 0): the
+/// first bracket outside a comment at or after `start + len`, else the end of the text.
+fn piece_end(text: &str, start: usize, len: usize) -> usize {
+    let b = text.as_bytes();
+    let mut in_comment = false;
+    for (i, c) in b.iter().enumerate().skip(start) {
+        if in_comment {
+            in_comment = *c != b'\n';
+            continue;
+        }
+        match c {
+            b';' => in_comment = true,
+            b'(' | b')' if i >= start + len && i > start => return i,
+            _ => {}
+        }
+    }
+    b.len()
+}
+
+/// A file read one piece at a time: pest's `piece` rule runs on slices of about `len` bytes
+/// cut before a bracket (so that pest's token queue, which holds every token of a parse until
+/// the parse ends, stays the size of a slice), and the tree is built from their tokens with an
+/// explicit stack. Reading a whole tree ([`parse`]) keeps every form; [`Sections`] hands out
+/// the items of the first form one at a time as they are complete, so that a large file is
+/// never held as one tree.
+struct Stream<'t> {
+    file: FileId,
+    text: &'t str,
+    len: usize,
+    /// Where the next piece starts (the text's length once read).
+    from: usize,
+    /// The lists still open: where each opened and its items so far.
+    open: Vec<(usize, Vec<Sexp>)>,
+    /// The top-level forms complete (with `sections`, the first one without the items handed
+    /// out, and the others without their items).
+    top: Vec<Sexp>,
+    /// With `sections`: the items of the first form after its first two, complete and not yet
+    /// handed out.
+    ready: std::collections::VecDeque<Sexp>,
+    /// Items the first form has had so far.
+    first_items: usize,
+    sections: bool,
+    /// Where no form can start, once found.
+    error: Option<usize>,
+}
+
+impl<'t> Stream<'t> {
+    fn new(file: FileId, text: &'t str, len: usize, sections: bool) -> Stream<'t> {
+        Stream {
+            file,
+            text,
+            len: len.max(1),
+            from: 0,
+            open: vec![],
+            top: vec![],
+            ready: Default::default(),
+            first_items: 0,
+            sections,
+            error: None,
+        }
+    }
+
+    /// Whether the text is read to its end (or to an error).
+    fn done(&self) -> bool {
+        self.error.is_some() || self.from >= self.text.len()
+    }
+
+    /// Places a complete form in the list that holds it.
+    fn place(&mut self, form: Sexp) {
+        let depth = self.open.len();
+        if depth == 0 {
+            let form = if self.top.is_empty() || !self.sections {
+                form
+            } else {
+                // After the first form only the spans are read.
+                Sexp {
+                    kind: match form.kind {
+                        SexpKind::List(_) => SexpKind::List(vec![]),
+                        other => other,
+                    },
+                    span: form.span,
+                }
+            };
+            self.top.push(form);
+            return;
+        }
+        if depth == 1 && self.top.is_empty() {
+            self.first_items += 1;
+            if self.sections && self.first_items > 2 {
+                self.ready.push_back(form);
+                return;
             }
-            Token::Start { pos, .. } => atom_start = pos.pos(),
-            Token::End { rule, pos } => {
-                let (start, end) = (atom_start, pos.pos());
-                let kind = match rule {
-                    Rule::list => {
-                        let (Some(at), Some(list)) = (opened.pop(), items.pop()) else {
-                            continue;
-                        };
-                        if let Some(outer) = items.last_mut() {
-                            outer.push(Sexp {
+        }
+        if let Some((_, items)) = self.open.last_mut() {
+            items.push(form);
+        }
+    }
+
+    /// Reads the next piece; false once there is nothing more to read.
+    fn step(&mut self) -> bool {
+        use pest::Token;
+        if self.done() {
+            return false;
+        }
+        let (from, text) = (self.from, self.text);
+        let to = piece_end(text, from, self.len);
+        let piece = &text[from..to];
+        self.from = to;
+        let pairs = match Grammar::parse(Rule::piece, piece) {
+            Ok(p) => p,
+            Err(e) => {
+                self.error = Some(
+                    from + match e.location {
+                        pest::error::InputLocation::Pos(at) => at,
+                        pest::error::InputLocation::Span((at, _)) => at,
+                    },
+                );
+                return false;
+            }
+        };
+        let mut atom_start = 0;
+        for token in pairs.tokens() {
+            match token {
+                Token::Start {
+                    rule: Rule::open,
+                    pos,
+                } => self.open.push((from + pos.pos(), vec![])),
+                Token::Start { pos, .. } => atom_start = pos.pos(),
+                Token::End { rule, pos } => {
+                    let (start, end) = (atom_start, pos.pos());
+                    let kind = match rule {
+                        Rule::close => {
+                            // A `)` that closes nothing (only without the pre-pass).
+                            let Some((at, list)) = self.open.pop() else {
+                                self.error = Some(from + start);
+                                return false;
+                            };
+                            self.place(Sexp {
                                 kind: SexpKind::List(list),
-                                span: Span::new(file, at, end),
+                                span: Span::new(self.file, at, from + end),
                             });
+                            continue;
                         }
-                        continue;
-                    }
-                    Rule::number => SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN)),
-                    Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
-                    Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
-                    Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
-                    _ => continue,
-                };
-                if let Some(current) = items.last_mut() {
-                    current.push(Sexp {
+                        Rule::number => {
+                            SexpKind::Number(piece[start..end].parse().unwrap_or(f64::NAN))
+                        }
+                        Rule::keyword => SexpKind::Keyword(piece[start + 1..end].to_string()),
+                        Rule::variable => SexpKind::Variable(piece[start + 1..end].to_string()),
+                        Rule::symbol => SexpKind::Symbol(piece[start..end].to_string()),
+                        _ => continue,
+                    };
+                    self.place(Sexp {
                         kind,
-                        span: Span::new(file, start, end),
+                        span: Span::new(self.file, from + start, from + end),
                     });
                 }
             }
         }
+        true
     }
-    Ok(items.pop().unwrap_or_default())
+
+    /// Once read: the offset where no form can start, if there is one. A list still open
+    /// (only without the pre-pass) is an error at the end of the text, like the grammar's.
+    fn end(&self) -> Result<(), usize> {
+        match self.error {
+            Some(at) => Err(at),
+            None if !self.open.is_empty() => Err(self.text.len()),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A file read for [`crate::reader`]: the head of the first form, then the items after it
+/// one at a time, then the other forms' spans (or the syntax error). Only the item being read
+/// and the piece of text around it are held as trees.
+pub struct Sections<'t> {
+    stream: Stream<'t>,
+}
+
+impl<'t> Sections<'t> {
+    /// Checks the brackets (their errors are the file's only diagnostic) and starts reading.
+    pub fn new(file: FileId, text: &'t str) -> Result<Sections<'t>, Box<Diagnostic>> {
+        check_brackets(file, text)?;
+        Ok(Sections {
+            stream: Stream::new(file, text, PIECE, true),
+        })
+    }
+
+    /// The first form: complete, or a list with its first two items (`define` and the header)
+    /// and, while it is still open, an empty span at its start. `None` for no form (or an
+    /// error before one).
+    pub fn head(&mut self) -> Option<Sexp> {
+        loop {
+            let s = &self.stream;
+            if let Some(first) = s.top.first() {
+                return Some(first.clone());
+            }
+            if let (Some((at, items)), true) = (s.open.first(), s.first_items >= 2) {
+                return Some(Sexp {
+                    kind: SexpKind::List(items.clone()),
+                    span: Span::new(s.file, *at, *at),
+                });
+            }
+            if !self.stream.step() {
+                return None;
+            }
+        }
+    }
+
+    /// The next item of the first form after its first two, when there is one.
+    pub fn next_item(&mut self) -> Option<Sexp> {
+        loop {
+            if let Some(item) = self.stream.ready.pop_front() {
+                return Some(item);
+            }
+            if !self.stream.top.is_empty() || !self.stream.step() {
+                return None;
+            }
+        }
+    }
+
+    /// Reads the rest: the span of the first form and those of the forms after it, or the
+    /// syntax error that stopped the reading (then the file's only diagnostic).
+    pub fn finish(mut self) -> Result<(Option<Span>, Vec<Span>), Box<Diagnostic>> {
+        while self.stream.step() {
+            self.stream.ready.clear();
+        }
+        let s = self.stream;
+        s.end()
+            .map_err(|at| Box::new(syntax_error(s.file, s.text, at)))?;
+        let mut spans = s.top.iter().map(|f| f.span);
+        Ok((spans.next(), spans.collect()))
+    }
 }
 
 /// `name_char` of the grammar.
@@ -387,16 +584,77 @@ mod tests {
 
     /// The pest parser and the oracle build the same tree, or (brackets balanced, so that the
     /// pre-pass lets the grammar run) stop at the same offset, from which the diagnostic is made.
+    /// The whole file parsed by the tree grammar (`file`), walking pest's token queue.
+    fn whole(file: FileId, text: &str) -> Result<Vec<Sexp>, usize> {
+        let pairs = Grammar::parse(Rule::file, text).map_err(|e| match e.location {
+            pest::error::InputLocation::Pos(at) => at,
+            pest::error::InputLocation::Span((at, _)) => at,
+        })?;
+        use pest::Token;
+        let mut items: Vec<Vec<Sexp>> = vec![vec![]];
+        let mut opened: Vec<usize> = vec![];
+        let mut atom_start = 0;
+        for token in pairs.tokens() {
+            match token {
+                Token::Start {
+                    rule: Rule::list,
+                    pos,
+                } => {
+                    opened.push(pos.pos());
+                    items.push(vec![]);
+                }
+                Token::Start { pos, .. } => atom_start = pos.pos(),
+                Token::End { rule, pos } => {
+                    let (start, end) = (atom_start, pos.pos());
+                    let kind = match rule {
+                        Rule::list => {
+                            let (at, list) = (opened.pop().unwrap(), items.pop().unwrap());
+                            items.last_mut().unwrap().push(Sexp {
+                                kind: SexpKind::List(list),
+                                span: Span::new(file, at, end),
+                            });
+                            continue;
+                        }
+                        Rule::number => {
+                            SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN))
+                        }
+                        Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
+                        Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
+                        Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
+                        _ => continue,
+                    };
+                    items.last_mut().unwrap().push(Sexp {
+                        kind,
+                        span: Span::new(file, start, end),
+                    });
+                }
+            }
+        }
+        Ok(items.pop().unwrap_or_default())
+    }
+
+    /// The oracle, the tree grammar on the whole text, and the pieces (of the default size and
+    /// of a few bytes, so that every bracket is a cut) build the same tree, or (brackets
+    /// balanced, so that the pre-pass lets the grammar run) stop at the same offset.
     fn agree(text: &str) {
-        let (want, got) = (oracle::scan(0, text), tree(0, text));
-        if check_brackets(0, text).is_ok() {
-            assert_eq!(want, got, "pest parser and oracle differ on {text:?}");
-        } else {
-            assert_eq!(
-                want.ok(),
-                got.ok(),
-                "pest parser and oracle differ on {text:?}"
-            );
+        let want = oracle::scan(0, text);
+        let balanced = check_brackets(0, text).is_ok();
+        let whole = whole(0, text);
+        for (how, got) in [
+            ("the tree grammar", whole),
+            ("pieces", tree(0, text)),
+            ("pieces of 1 byte", tree_in_pieces(0, text, 1)),
+            ("pieces of 5 bytes", tree_in_pieces(0, text, 5)),
+        ] {
+            if balanced {
+                assert_eq!(&want, &got, "{how} and the oracle differ on {text:?}");
+            } else {
+                assert_eq!(
+                    want.as_ref().ok(),
+                    got.as_ref().ok(),
+                    "{how} and the oracle differ on {text:?}"
+                );
+            }
         }
     }
 

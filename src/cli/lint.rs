@@ -68,7 +68,7 @@ pub fn run(a: Args) -> ExitCode {
             eprintln!("error: {e}");
             return super::internal_error();
         }
-        Err(_) => {}
+        Err(e) => loaded.diagnostics.extend(e.diagnostic().cloned()),
     }
     // Lint levels: the project file, the command line, the inline comments of each file.
     let mut levels = Levels::default();

@@ -191,6 +191,13 @@ pub fn instance_failure(loaded: &Loaded, e: &driver::InstanceError) -> ExitCode 
         return internal_error();
     }
     report(loaded);
+    if let Some(d) = e.diagnostic() {
+        let color = std::io::stderr().is_terminal();
+        eprint!(
+            "{}",
+            render_human(std::slice::from_ref(d), &loaded.sources, color)
+        );
+    }
     usage_error()
 }
 

@@ -58,6 +58,7 @@ pub fn compile_within(
     match (loaded.instance_within(deadline), loaded.problem_ast.clone()) {
         (Ok(inst), Some(ast)) => Ok((inst, ast)),
         (Err(InstanceError::Internal(e)), _) => Err(format!("internal error: {e}")),
+        (Err(InstanceError::TooLarge(d)), _) => Err(d.message.clone()),
         _ if loaded.has_errors() => Err(errors()),
         _ => Err("expected a domain and a problem".into()),
     }

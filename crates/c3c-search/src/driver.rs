@@ -49,18 +49,17 @@ impl Loaded {
             return Err(InstanceError::Invalid);
         }
         match (&self.domain, &self.problem) {
-            (Some(d), Some(p)) => Ok(c3c_providers::builtins::compile_within(
-                d.clone(),
-                p.clone(),
-                deadline,
-            )?),
+            (Some(d), Some(p)) => {
+                c3c_providers::builtins::compile_within(d.clone(), p.clone(), deadline)
+                    .map_err(InstanceError::of_compile)
+            }
             _ => Err(InstanceError::NoProblem),
         }
     }
 }
 
 /// Why [`Loaded::instance`] has no instance.
-#[derive(Clone, Debug, thiserror::Error, PartialEq, Eq)]
+#[derive(Clone, Debug, thiserror::Error)]
 pub enum InstanceError {
     /// The inputs have errors; they are in [`Loaded::diagnostics`] (an input error).
     #[error("the domain or the problem has errors")]
@@ -71,10 +70,64 @@ pub enum InstanceError {
     /// The domain was checked against the registry's own catalogue, so every provider it
     /// binds should be in the registry: a compile failure is a bug in c3c (exit code 3).
     #[error("internal error: a checked domain does not compile: {0}")]
-    Internal(#[from] c3c_task::CompileError),
+    Internal(c3c_task::CompileError),
+    /// Grounding would examine more than [`c3c_task::MAX_GROUNDINGS`] groundings: the
+    /// diagnostic (E0206, at the declaration whose grounding crossed the cap), an input error.
+    #[error("{}", .0.message)]
+    TooLarge(Box<Diagnostic>),
+}
+
+impl PartialEq for InstanceError {
+    fn eq(&self, other: &InstanceError) -> bool {
+        match (self, other) {
+            (InstanceError::Invalid, InstanceError::Invalid)
+            | (InstanceError::NoProblem, InstanceError::NoProblem) => true,
+            (InstanceError::Internal(a), InstanceError::Internal(b)) => a == b,
+            (InstanceError::TooLarge(a), InstanceError::TooLarge(b)) => {
+                a.code == b.code
+                    && a.message == b.message
+                    && a.primary.as_ref().map(|l| l.span) == b.primary.as_ref().map(|l| l.span)
+            }
+            _ => false,
+        }
+    }
 }
 
 impl InstanceError {
+    /// The error of a failed compile: a grounding cap is the inputs' (E0206), anything else a
+    /// bug in c3c.
+    pub fn of_compile(e: c3c_task::CompileError) -> InstanceError {
+        match e {
+            c3c_task::CompileError::TooManyGroundings {
+                what,
+                span,
+                groundings,
+                limit,
+            } => InstanceError::TooLarge(Box::new(
+                Diagnostic::error(
+                    codes::TOO_MANY_GROUNDINGS,
+                    format!(
+                        "grounding stops at {what}: the problem needs more than {limit} groundings examined ({what} alone has {} bindings of its parameters before pruning)",
+                        if groundings == usize::MAX { "too many".to_string() } else { groundings.to_string() }
+                    ),
+                    Label::new(span, "too many groundings"),
+                )
+                .with_help(
+                    "give its object parameters narrower types, or fewer objects to the problem; every combination of objects is a grounding unless a requirement rules it out at compile time (`docs/lints.md`, E0206)",
+                ),
+            )),
+            other => InstanceError::Internal(other),
+        }
+    }
+
+    /// The diagnostic of an error of the inputs that only compiling found (E0206).
+    pub fn diagnostic(&self) -> Option<&Diagnostic> {
+        match self {
+            InstanceError::TooLarge(d) => Some(d),
+            _ => None,
+        }
+    }
+
     /// A bug in c3c rather than a fault of the inputs.
     pub fn is_internal(&self) -> bool {
         matches!(self, InstanceError::Internal(_))
@@ -609,6 +662,13 @@ fn solve_in<H: Heuristic>(
     planner.providers = ContractContext::with_caches(world, opts.mode, caches);
     let start = std::time::Instant::now();
     let mut outcome = planner.solve(opts);
+    // A validator with nothing of its own yet (a cold run) finds the search's freespaces
+    // instead of recomputing them; it still decides every contract afresh.
+    let validator = if validator.is_empty() {
+        planner.providers.geometry_caches()
+    } else {
+        validator
+    };
     let vcx = ContractContext::with_caches(world, opts.mode, validator);
     let mut errors = vec![];
     if outcome.status == Status::Solved {

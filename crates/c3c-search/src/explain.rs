@@ -54,7 +54,7 @@ pub fn document(inst: &Instance, e: &Explanation) -> format::Explanation {
             format::ActionExplanation {
                 action: inst.domain.actions[ai].name.clone(),
                 groundings: inst.actions.iter().filter(|g| g.action == ai).count(),
-                pruned: inst.pruned.iter().filter(|p| p.action == ai).count(),
+                pruned: inst.pruned_count(ai),
                 tried: t.tried,
                 generated: t.generated,
                 lazy_rejected: t.lazy_rejected,

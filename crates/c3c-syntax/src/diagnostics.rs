@@ -58,6 +58,7 @@ pub mod codes {
         OFF_SUPPORT = "E0203", "body-off-support", "a body or the robot is not inside its support at the start";
         BAD_WORLD = "E0204", "bad-world", "a world entry with a missing or invalid attribute";
         HELD_OUT_OF_REACH = "E0205", "held-out-of-reach", "the robot starts holding a body it does not touch, or one on another support";
+        TOO_MANY_GROUNDINGS = "E0206", "too-many-groundings", "grounding the problem would examine more groundings than the cap";
         UNREACHABLE_GOAL = "E0300", "unreachable-goal", "a goal that no sequence of actions can reach, even ignoring geometry";
         PLAN_REQUIREMENT = "E0400", "requirement-fails", "a plan step whose requirement does not hold on the state before it, or that can never apply";
         PLAN_EFFECT = "E0401", "effect-fails", "a plan step with an effect that has no value";

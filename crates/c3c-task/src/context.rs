@@ -147,6 +147,18 @@ impl<'w> ContractContext<'w> {
         cx
     }
 
+    /// A copy of the geometric caches (the entries are shared, not recomputed), without the
+    /// remembered decisions: for a validator of the plan this context planned, which then
+    /// finds every freespace the search computed and still decides every contract afresh.
+    pub fn geometry_caches(&self) -> Caches {
+        Caches {
+            freespace: self.freespace.borrow().clone(),
+            sweeps: self.sweeps.borrow().clone(),
+            layered: self.layered.borrow().clone(),
+            decisions: None,
+        }
+    }
+
     /// The geometric caches, for the next context of the same world.
     pub fn into_caches(self) -> Caches {
         Caches {

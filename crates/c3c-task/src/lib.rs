@@ -14,6 +14,7 @@ pub mod provider;
 pub mod relaxed;
 pub mod sampling;
 pub mod state;
+pub mod statics;
 pub mod steps;
 
 use c3c_geometry::Pose;
@@ -25,8 +26,16 @@ pub use context::{footprint, ContractContext};
 pub use deadline::Deadline;
 pub use provider::{Contract, Mode, Registry, Sampler};
 pub use state::{State, Value};
+pub use statics::Statics;
 use std::collections::HashMap;
 use thiserror::Error;
+
+/// At most this many groundings are examined per instance (action bindings tried, kept or
+/// pruned, plus grounded state variables); an instance that needs more is refused with
+/// [`CompileError::TooManyGroundings`] (diagnostic `E0206`) instead of exhausting memory.
+/// Bindings that a provider's [`Contract::static_partners`] rules out are not examined and do
+/// not count.
+pub const MAX_GROUNDINGS: usize = 1_000_000;
 
 /// A domain that cannot be compiled with the given registry.
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
@@ -35,6 +44,16 @@ pub enum CompileError {
         "the domain binds {kind} provider `{name}`, which the provider registry does not have"
     )]
     MissingProvider { kind: &'static str, name: String },
+    /// Grounding would examine more than [`MAX_GROUNDINGS`] groundings; `what` is the
+    /// declaration (`action `jump``, `state variable `at``) whose grounding crossed the cap.
+    #[error("grounding {what} exceeds the cap of {limit} groundings")]
+    TooManyGroundings {
+        what: String,
+        span: c3c_syntax::Span,
+        /// Groundings of that declaration alone, before pruning (saturating).
+        groundings: usize,
+        limit: usize,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -88,7 +107,13 @@ pub struct Instance {
     pub vars: Vec<GroundVar>,
     pub var_index: HashMap<(VarId, Vec<ObjectId>), usize>,
     pub actions: Vec<GroundAction>,
-    pub pruned: Vec<Pruned>,
+    /// Per domain action: the bindings grounding decided (kept or pruned, including those a
+    /// provider's [`Contract::static_partners`] ruled out without trying them). The pruned
+    /// ones are not stored: [`Instance::pruned_where`] and [`Instance::why_never`] rebuild
+    /// them, and their reasons, when asked for.
+    settled: Vec<usize>,
+    /// The static facts grounding decided with (kept for the reasons asked for later).
+    statics: Statics,
     pub init: State,
     /// Per object: the grounded variables holding its pose and support, if any.
     pub pose_var: Vec<Option<usize>>,
@@ -98,6 +123,80 @@ pub struct Instance {
     /// any is incomplete: it must not be searched nor proven infeasible (the planner answers
     /// `unsolved`, timeout, at once); it still describes the initial state.
     pub ungrounded_at_deadline: usize,
+}
+
+/// The number of bindings of a product of choices (saturating).
+fn product_len(choices: &[Vec<Value>]) -> usize {
+    choices
+        .iter()
+        .fold(1usize, |n, c| n.saturating_mul(c.len()))
+}
+
+/// Calls `f` on every binding of the product of `choices`, in lexicographic order (the first
+/// parameter slowest), without building the product; stops when `f` says so.
+fn for_each_binding(
+    choices: &[Vec<Value>],
+    mut f: impl FnMut(&[Value]) -> std::ops::ControlFlow<()>,
+) {
+    if choices.iter().any(Vec::is_empty) {
+        return;
+    }
+    let mut at = vec![0usize; choices.len()];
+    let mut binding: Vec<Value> = choices.iter().map(|c| c[0]).collect();
+    loop {
+        if f(&binding).is_break() {
+            return;
+        }
+        // The odometer: the last parameter fastest.
+        let mut i = choices.len();
+        loop {
+            if i == 0 {
+                return;
+            }
+            i -= 1;
+            at[i] += 1;
+            if at[i] < choices[i].len() {
+                binding[i] = choices[i][at[i]];
+                break;
+            }
+            at[i] = 0;
+            binding[i] = choices[i][0];
+        }
+    }
+}
+
+/// A parameter the contract call `contract` of a requirement can narrow: argument `slot` of the
+/// call is the parameter.
+struct Narrowing {
+    contract: c3c_model::ContractId,
+    args: Vec<Term>,
+    slot: usize,
+}
+
+/// Why grounding stopped early.
+enum Stop {
+    Deadline,
+    Cap,
+}
+
+/// The walk over one action's bindings, parameter by parameter.
+struct Walk<'a> {
+    ai: usize,
+    action: &'a Action,
+    /// Per parameter: its choices (objects of its type, or `Unset` for a sampled one).
+    choices: Vec<Vec<Value>>,
+    /// Per parameter: the choices that are not bodies that never move (always tried).
+    unfixed: Vec<Vec<Value>>,
+    /// Per parameter: the contract calls that can narrow it.
+    narrowing: Vec<Vec<Narrowing>>,
+    /// Per parameter: the number of bindings of the parameters after it (saturating).
+    below: Vec<usize>,
+    deadline: Deadline,
+    kept: Vec<GroundAction>,
+    /// Bindings decided: tried, or ruled out by a narrowing.
+    settled: usize,
+    /// Bindings tried, for the cap (shared by every action of the instance).
+    examined: usize,
 }
 
 fn product(choices: &[Vec<Value>]) -> Vec<Vec<Value>> {
@@ -174,6 +273,15 @@ impl Instance {
                 .iter()
                 .map(|t| objects_of(t).into_iter().map(Value::Obj).collect())
                 .collect();
+            let groundings = product_len(&choices);
+            if groundings > MAX_GROUNDINGS.saturating_sub(vars.len()) {
+                return Err(CompileError::TooManyGroundings {
+                    what: format!("state variable `{}`", v.name),
+                    span: v.span,
+                    groundings,
+                    limit: MAX_GROUNDINGS,
+                });
+            }
             for combo in product(&choices) {
                 let args: Vec<ObjectId> = combo.iter().filter_map(Value::as_obj).collect();
                 let names: Vec<&str> = args
@@ -207,6 +315,7 @@ impl Instance {
         }
         // Initial state: the world, then `:init`.
         let w = &problem.world;
+        let statics = Statics::new(w);
         let mut init = vec![Value::Unset; vars.len()];
         for o in 0..nobj {
             let (pose, on) = match w.object_kind(o) {
@@ -236,7 +345,8 @@ impl Instance {
             vars,
             var_index,
             actions: vec![],
-            pruned: vec![],
+            settled: vec![],
+            statics,
             init: State(init),
             pose_var,
             support_var,
@@ -256,71 +366,293 @@ impl Instance {
         for (g, v) in init_values {
             inst.init.0[g] = v;
         }
-        inst.ground_actions(deadline);
+        let examined = inst.vars.len();
+        inst.ground_actions(deadline, examined)?;
         Ok(inst)
     }
 
-    fn ground_actions(&mut self, deadline: Deadline) {
+    /// The choices of each parameter of action `a`: the objects of its type, or `Unset` for a
+    /// sampled one.
+    fn choices(&self, a: &Action) -> Vec<Vec<Value>> {
         let types = &self.domain.types;
-        let mut actions = vec![];
-        let mut pruned = vec![];
-        let mut skipped = 0usize;
-        // Grounded in the order of action names, so that declaration order does not change the
-        // order successors are generated in (and so the plan).
+        a.params
+            .iter()
+            .map(|p| {
+                if p.continuous {
+                    vec![Value::Unset]
+                } else {
+                    (0..self.problem.objects.len())
+                        .filter(|o| types.ty_within(&self.problem.objects[*o].1, &p.ty))
+                        .map(Value::Obj)
+                        .collect()
+                }
+            })
+            .collect()
+    }
+
+    /// The domain's actions in the order they are grounded: by name, so that declaration
+    /// order does not change the order successors are generated in (and so the plan).
+    fn grounding_order(&self) -> Vec<usize> {
         let mut order: Vec<usize> = (0..self.domain.actions.len()).collect();
         order.sort_by(|a, b| {
             self.domain.actions[*a]
                 .name
                 .cmp(&self.domain.actions[*b].name)
         });
+        order
+    }
+
+    /// Grounds every action, parameter by parameter: a parameter that a contract call of the
+    /// requirement can narrow ([`Contract::static_partners`]) tries only the static bodies the
+    /// provider names (through the R-tree of [`Statics`]) besides every other object; each
+    /// complete binding is kept or pruned by [`Instance::ground_one`]. Kept groundings come in
+    /// the order of the full product, so narrowing never changes the order of successors.
+    fn ground_actions(&mut self, deadline: Deadline, examined: usize) -> Result<(), CompileError> {
+        let mut actions = vec![];
+        let mut settled = vec![0usize; self.domain.actions.len()];
+        let mut skipped = 0usize;
+        let mut examined = examined;
+        let order = self.grounding_order();
         for ai in order {
             let a = &self.domain.actions[ai];
-            let choices: Vec<Vec<Value>> = a
-                .params
-                .iter()
-                .map(|p| {
-                    if p.continuous {
-                        vec![Value::Unset]
-                    } else {
-                        (0..self.problem.objects.len())
-                            .filter(|o| types.ty_within(&self.problem.objects[*o].1, &p.ty))
-                            .map(Value::Obj)
-                            .collect()
-                    }
-                })
-                .collect();
-            if skipped > 0 {
-                skipped = skipped.saturating_add(choices.iter().map(Vec::len).product());
+            let choices = self.choices(a);
+            let total = product_len(&choices);
+            if skipped > 0 || deadline.passed() {
+                skipped = skipped.saturating_add(total).max(1);
                 continue;
             }
-            let bindings = product(&choices);
-            let total = bindings.len();
-            for (i, binding) in bindings.into_iter().enumerate() {
-                if deadline.passed() {
-                    skipped = total - i;
-                    break;
+            let w = &self.problem.world;
+            let fixed = |v: &Value| match v.as_obj().and_then(|o| w.object_kind(o)) {
+                Some(ObjectKind::Body(b)) => w.bodies[b].role != Role::Movable,
+                _ => false,
+            };
+            let unfixed = choices
+                .iter()
+                .map(|c| c.iter().copied().filter(|v| !fixed(v)).collect())
+                .collect();
+            let mut narrowing: Vec<Vec<Narrowing>> = a.params.iter().map(|_| vec![]).collect();
+            for c in &a.requirement {
+                let Cond::Contract(k, args) = &c.cond else {
+                    continue;
+                };
+                for (slot, t) in args.iter().enumerate() {
+                    if let Term::Param(p) = t {
+                        if a.params.get(*p).is_some_and(|x| x.continuous) {
+                            continue;
+                        }
+                        if let Some(list) = narrowing.get_mut(*p) {
+                            list.push(Narrowing {
+                                contract: *k,
+                                args: args.clone(),
+                                slot,
+                            });
+                        }
+                    }
                 }
-                let label = self.action_label(a, &binding);
-                match self.ground_one(a, &binding) {
-                    Ok((pre, dynamic)) => actions.push(GroundAction {
-                        action: ai,
-                        binding,
-                        label,
-                        pre,
-                        dynamic,
-                    }),
-                    Err(reason) => pruned.push(Pruned {
-                        action: ai,
-                        binding: binding.clone(),
-                        label,
-                        reason,
-                    }),
+            }
+            let below = (0..choices.len())
+                .map(|i| product_len(&choices[i + 1..]))
+                .collect();
+            let mut walk = Walk {
+                ai,
+                action: a,
+                choices,
+                unfixed,
+                narrowing,
+                below,
+                deadline,
+                kept: vec![],
+                settled: 0,
+                examined,
+            };
+            let mut binding = vec![Value::Unset; a.params.len()];
+            let stop = self.walk(&mut walk, 0, &mut binding);
+            examined = walk.examined;
+            settled[ai] = walk.settled;
+            actions.append(&mut walk.kept);
+            match stop {
+                Ok(()) => {}
+                Err(Stop::Deadline) => skipped = total.saturating_sub(walk.settled).max(1),
+                Err(Stop::Cap) => {
+                    return Err(CompileError::TooManyGroundings {
+                        what: format!("action `{}`", a.name),
+                        span: a.span,
+                        groundings: total,
+                        limit: MAX_GROUNDINGS,
+                    })
                 }
             }
         }
         self.actions = actions;
-        self.pruned = pruned;
+        self.settled = settled;
         self.ungrounded_at_deadline = skipped;
+        Ok(())
+    }
+
+    /// Binds parameter `i` and the ones after it (see [`Instance::ground_actions`]).
+    fn walk(&self, walk: &mut Walk, i: usize, binding: &mut Vec<Value>) -> Result<(), Stop> {
+        if i == binding.len() {
+            if walk.deadline.passed() {
+                return Err(Stop::Deadline);
+            }
+            walk.examined += 1;
+            if walk.examined > MAX_GROUNDINGS {
+                return Err(Stop::Cap);
+            }
+            walk.settled += 1;
+            if let Ok((pre, dynamic)) = self.ground_one(walk.action, binding, false) {
+                walk.kept.push(GroundAction {
+                    action: walk.ai,
+                    binding: binding.clone(),
+                    label: self.action_label(walk.action, binding),
+                    pre,
+                    dynamic,
+                });
+            }
+            return Ok(());
+        }
+        match self.narrowed(walk, i, binding) {
+            Some(candidates) => {
+                let ruled_out = walk.choices[i].len().saturating_sub(candidates.len());
+                walk.settled = walk
+                    .settled
+                    .saturating_add(ruled_out.saturating_mul(walk.below[i]));
+                for v in candidates {
+                    binding[i] = v;
+                    self.walk(walk, i + 1, binding)?;
+                }
+            }
+            None => {
+                for j in 0..walk.choices[i].len() {
+                    binding[i] = walk.choices[i][j];
+                    self.walk(walk, i + 1, binding)?;
+                }
+            }
+        }
+        binding[i] = Value::Unset;
+        Ok(())
+    }
+
+    /// The choices of parameter `i` that narrowing leaves, given the parameters before it
+    /// (`None`: no contract call narrows it). In the order of the choices.
+    fn narrowed(&self, walk: &Walk, i: usize, binding: &[Value]) -> Option<Vec<Value>> {
+        let w = &self.problem.world;
+        let mut bodies: Option<Vec<usize>> = None;
+        for n in &walk.narrowing[i] {
+            let vals: Vec<Option<Value>> = n
+                .args
+                .iter()
+                .map(|t| self.static_value(t, binding))
+                .collect();
+            let Some(mut found) =
+                self.contract_of[n.contract].static_partners(&vals, n.slot, w, &self.statics)
+            else {
+                continue;
+            };
+            found.sort_unstable();
+            found.dedup();
+            bodies = Some(match bodies {
+                None => found,
+                Some(before) => before
+                    .into_iter()
+                    .filter(|b| found.binary_search(b).is_ok())
+                    .collect(),
+            });
+        }
+        let bodies = bodies?;
+        let mut out = walk.unfixed[i].clone();
+        out.extend(
+            bodies
+                .iter()
+                .map(|b| Value::Obj(w.object_of_body(*b)))
+                .filter(|v| walk.choices[i].binary_search_by(|c| cmp_obj(c, v)).is_ok()),
+        );
+        out.sort_by(cmp_obj);
+        Some(out)
+    }
+
+    /// The number of groundings of domain action `ai` that grounding pruned (tried and found
+    /// impossible, or ruled out by narrowing).
+    pub fn pruned_count(&self, ai: usize) -> usize {
+        let kept = self.actions.iter().filter(|g| g.action == ai).count();
+        self.settled.get(ai).copied().unwrap_or(0).saturating_sub(kept)
+    }
+
+    /// Why the grounding of domain action `ai` with `binding` can never apply, if grounding
+    /// pruned it (`None` when it is a grounding, or not a binding of the action). The reason
+    /// is built now, not at grounding.
+    ///
+    /// Values of sampled parameters are ignored (a grounding leaves them unset); an object of
+    /// the wrong type for its parameter makes it no binding of the action.
+    pub fn why_never(&self, ai: usize, binding: &[Value]) -> Option<String> {
+        let a = self.domain.actions.get(ai)?;
+        if binding.len() != a.params.len() {
+            return None;
+        }
+        let types = &self.domain.types;
+        let mut grounding = Vec::with_capacity(binding.len());
+        for (p, v) in a.params.iter().zip(binding) {
+            if p.continuous {
+                grounding.push(Value::Unset);
+                continue;
+            }
+            let (_, ty, _) = self.problem.objects.get(v.as_obj()?)?;
+            if !types.ty_within(ty, &p.ty) {
+                return None;
+            }
+            grounding.push(*v);
+        }
+        self.ground_one(a, &grounding, true).err()
+    }
+
+    /// The pruned groundings whose (action, binding) `select` accepts, with their reasons,
+    /// in the order grounding met them; at most `limit`. Each selected binding's reason is
+    /// computed now (grounding keeps no reasons), so a cheap `select` keeps this fast.
+    /// Actions whose product of bindings exceeds [`MAX_GROUNDINGS`] are not listed.
+    pub fn pruned_where(
+        &self,
+        limit: usize,
+        mut select: impl FnMut(usize, &[Value]) -> bool,
+    ) -> Vec<Pruned> {
+        let mut out = vec![];
+        for ai in self.grounding_order() {
+            if out.len() >= limit || self.settled.get(ai).copied().unwrap_or(0) == 0 {
+                continue;
+            }
+            let a = &self.domain.actions[ai];
+            let choices = self.choices(a);
+            if product_len(&choices) > MAX_GROUNDINGS {
+                continue;
+            }
+            for_each_binding(&choices, |binding| {
+                if select(ai, binding) {
+                    if let Err(reason) = self.ground_one(a, binding, true) {
+                        out.push(Pruned {
+                            action: ai,
+                            binding: binding.to_vec(),
+                            label: self.action_label(a, binding),
+                            reason,
+                        });
+                    }
+                }
+                if out.len() >= limit {
+                    std::ops::ControlFlow::Break(())
+                } else {
+                    std::ops::ControlFlow::Continue(())
+                }
+            });
+        }
+        out
+    }
+
+    /// Every pruned grounding with its reason ([`Instance::pruned_where`] selecting all).
+    pub fn pruned(&self) -> Vec<Pruned> {
+        self.pruned_where(usize::MAX, |_, _| true)
+    }
+
+    /// The static facts grounding decided with.
+    pub fn statics(&self) -> &Statics {
+        &self.statics
     }
 
     pub fn action_label(&self, a: &Action, binding: &[Value]) -> String {
@@ -339,7 +671,14 @@ impl Instance {
 
     /// Splits the requirement of one grounding into relaxed preconditions and conditions left
     /// for the search, or explains why the grounding can never apply.
-    fn ground_one(&self, a: &Action, binding: &[Value]) -> Result<SplitRequirement, String> {
+    /// `explain`: word the reason (else an empty one: grounding keeps no reasons, and the
+    /// false equalities, the common case, then cost no text).
+    fn ground_one(
+        &self,
+        a: &Action,
+        binding: &[Value],
+        explain: bool,
+    ) -> Result<SplitRequirement, String> {
         let mut pre = vec![];
         let mut dynamic = vec![];
         for (ci, c) in a.requirement.iter().enumerate() {
@@ -350,7 +689,11 @@ impl Instance {
                     let sy = self.static_value(y, binding);
                     if let (Some(vx), Some(vy)) = (sx, sy) {
                         if same(&vx, &vy) != eq {
-                            return Err(format!("`{}` is false", self.cond_text(&c.cond, binding)));
+                            return Err(if explain {
+                                format!("`{}` is false", self.cond_text(&c.cond, binding))
+                            } else {
+                                String::new()
+                            });
                         }
                         continue;
                     }
@@ -368,7 +711,7 @@ impl Instance {
                     let vals: Vec<Option<Value>> =
                         args.iter().map(|t| self.static_value(t, binding)).collect();
                     if let Some(reason) =
-                        self.contract_of[*k].impossible(&vals, &self.problem.world)
+                        self.contract_of[*k].impossible(&vals, &self.problem.world, &self.statics)
                     {
                         return Err(format!(
                             "`{}` can never hold: {reason}",
@@ -566,6 +909,13 @@ impl Instance {
 
 /// Relaxed preconditions (variable, value) and the indices of the conditions left for search.
 type SplitRequirement = (Vec<(usize, Value)>, Vec<usize>);
+
+/// Objects in id order (the order of a parameter's choices); other values after them.
+fn cmp_obj(a: &Value, b: &Value) -> std::cmp::Ordering {
+    a.as_obj()
+        .unwrap_or(usize::MAX)
+        .cmp(&b.as_obj().unwrap_or(usize::MAX))
+}
 
 /// Equality of values as the state compares them.
 pub fn same(a: &Value, b: &Value) -> bool {

@@ -10,6 +10,7 @@
 //! correctness.
 
 use super::context::ContractContext;
+use super::statics::Statics;
 use super::{Config, Value};
 use c3c_geometry::{Point, Pose};
 use c3c_model::signature::{Catalogue, ContractSig, ProviderId, SamplerSig};
@@ -95,8 +96,36 @@ pub trait Contract: Sync {
     /// contract can never hold for these arguments (`None` in an argument: not known at
     /// grounding time). Returns the reason; grounding prunes the action with it.
     ///
+    /// `statics` holds the footprints of the bodies where they start, an R-tree over the ones
+    /// that never move and a memo of per-body facts (prove a fact of one body once, not once
+    /// per grounding that names it).
+    ///
     /// Default: proves nothing (sound: the grounding is kept).
-    fn impossible(&self, _args: &[Option<Value>], _world: &World) -> Option<String> {
+    fn impossible(
+        &self,
+        _args: &[Option<Value>],
+        _world: &World,
+        _statics: &Statics,
+    ) -> Option<String> {
+        None
+    }
+
+    /// Narrows grounding: for arguments known at grounding time except argument `slot`, a body
+    /// parameter not yet bound, the bodies that never move which that argument may name
+    /// without [`Contract::impossible`] proving the contract impossible: a superset, found
+    /// through the R-tree of `statics` rather than by testing every body. Grounding then skips
+    /// the other static bodies for that parameter (movable bodies and other objects are always
+    /// tried); `impossible` still decides every grounding tried. The skipped ones are pruned,
+    /// and their reason is `impossible`'s, computed only when asked for.
+    ///
+    /// Default: `None`, no narrowing (sound: every body is tried).
+    fn static_partners(
+        &self,
+        _args: &[Option<Value>],
+        _slot: usize,
+        _world: &World,
+        _statics: &Statics,
+    ) -> Option<Vec<usize>> {
         None
     }
 

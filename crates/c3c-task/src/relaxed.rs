@@ -508,48 +508,48 @@ impl Relaxation {
             .unwrap_or((0, 0))
     }
 
-    /// Pruned groundings whose effects would have achieved (var = value), with their reasons.
+    /// Pruned groundings whose effects would have achieved (var = value), with their reasons
+    /// (built now: grounding keeps none).
     fn pruned_achievers(&self, inst: &Instance, g: usize, value: i64) -> Vec<String> {
         let gv = &inst.vars[g];
-        let mut out = vec![];
-        for p in &inst.pruned {
+        let select = |action: usize, binding: &[Value]| {
             // Only groundings whose effects would assign exactly this variable this value.
-            let writes = inst.domain.actions[p.action].effects.iter().any(|e| {
-                let args: Option<Vec<usize>> = e
-                    .args
-                    .iter()
-                    .map(|t| inst.static_value(t, &p.binding).and_then(|v| v.as_obj()))
-                    .collect();
+            let writes = inst.domain.actions[action].effects.iter().any(|e| {
                 e.var == gv.var
-                    && args.as_deref() == Some(gv.args.as_slice())
+                    && e.args.len() == gv.args.len()
+                    && e.args.iter().zip(&gv.args).all(|(t, o)| {
+                        inst.static_value(t, binding).and_then(|v| v.as_obj()) == Some(*o)
+                    })
                     && inst
-                        .static_value(&e.value, &p.binding)
+                        .static_value(&e.value, binding)
                         .is_some_and(|v| vkey(&v) == value)
             });
             // ... and that do not already need it (`jump` from the goal onto the goal).
-            let needs_it =
-                inst.domain.actions[p.action]
+            let needs_it = || {
+                inst.domain.actions[action]
                     .requirement
                     .iter()
                     .any(|c| match &c.cond {
                         Cond::Eq(Term::Var(v, args), x) | Cond::Eq(x, Term::Var(v, args)) => {
-                            let args: Option<Vec<usize>> = args
-                                .iter()
-                                .map(|t| inst.static_value(t, &p.binding).and_then(|v| v.as_obj()))
-                                .collect();
                             *v == gv.var
-                                && args.as_deref() == Some(gv.args.as_slice())
+                                && args.len() == gv.args.len()
+                                && args.iter().zip(&gv.args).all(|(t, o)| {
+                                    inst.static_value(t, binding).and_then(|v| v.as_obj())
+                                        == Some(*o)
+                                })
                                 && inst
-                                    .static_value(x, &p.binding)
+                                    .static_value(x, binding)
                                     .is_some_and(|v| vkey(&v) == value)
                         }
                         _ => false,
-                    });
-            if writes && !needs_it {
-                out.push(format!("{} is impossible: {}", p.label, p.reason));
-            }
-        }
-        out
+                    })
+            };
+            writes && !needs_it()
+        };
+        inst.pruned_where(usize::MAX, select)
+            .into_iter()
+            .map(|p| format!("{} is impossible: {}", p.label, p.reason))
+            .collect()
     }
 
     /// Whether the goal items of the relaxation are all reachable from the initial state.

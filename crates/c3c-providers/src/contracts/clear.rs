@@ -4,7 +4,7 @@ use super::{placed_clear, placed_impossible, ContractContext};
 use c3c_model::signature::{ContractSig, Cost, AGENT, BODY, POSE};
 use c3c_model::world::World;
 use c3c_task::provider::Contract;
-use c3c_task::{Config, Value};
+use c3c_task::{Config, Statics, Value};
 
 pub static SIG: ContractSig = ContractSig {
     name: "clear",
@@ -27,7 +27,12 @@ impl Contract for Clear {
     }
 
     /// The robot cannot stand on a body too small for its disk.
-    fn impossible(&self, args: &[Option<Value>], world: &World) -> Option<String> {
-        placed_impossible(args, world)
+    fn impossible(
+        &self,
+        args: &[Option<Value>],
+        world: &World,
+        statics: &Statics,
+    ) -> Option<String> {
+        placed_impossible(args, world, statics)
     }
 }

@@ -8,13 +8,13 @@
 
 use super::{footprint, static_body, static_real, ContractContext};
 use c3c_geometry::hull::convex_hull;
-use c3c_geometry::predicates::{ring_edges, segment_segment_distance};
+use c3c_geometry::predicates::{point_segment_distance, ring_edges, segment_segment_distance};
 use c3c_geometry::{Point, Polygon, TOUCH_TOL};
 use c3c_model::signature::{ContractSig, Cost, BODY, POSE, REAL, ROBOT};
 use c3c_model::world::{Role, World};
 use c3c_model::ObjectId;
 use c3c_task::provider::{Contract, GapFn};
-use c3c_task::{Config, Value};
+use c3c_task::{Config, Statics, Value};
 use geo::{BooleanOps, Intersects};
 
 pub static SIG: ContractSig = ContractSig {
@@ -90,7 +90,14 @@ impl Contract for Flight {
     /// than the ceiling cut the convex hull of the two footprints so that no piece of what is
     /// left meets both, every straight flight from one to the other passes over one of them
     /// (a segment from `from` to `to` lies in the hull and would join such a piece).
-    fn impossible(&self, args: &[Option<Value>], world: &World) -> Option<String> {
+    ///
+    /// The tall bodies are looked up in the R-tree of `statics` by the hull's box.
+    fn impossible(
+        &self,
+        args: &[Option<Value>],
+        world: &World,
+        statics: &Statics,
+    ) -> Option<String> {
         let (from, to) = (static_body(world, args, 1)?, static_body(world, args, 2)?);
         let h = static_real(args, 5)?;
         let (fb, tb) = (&world.bodies[from], &world.bodies[to]);
@@ -98,8 +105,7 @@ impl Contract for Flight {
             return None;
         }
         let top = ceiling(world, from, to, h);
-        let a = fb.polygon.transformed(&fb.pose);
-        let b = tb.polygon.transformed(&tb.pose);
+        let (a, b) = (statics.footprint(from), statics.footprint(to));
         let mut pts = a.points.clone();
         pts.extend_from_slice(&b.points);
         let hull = Polygon {
@@ -108,18 +114,47 @@ impl Contract for Flight {
         if hull.points.len() < 3 {
             return None;
         }
+        let (lo, hi) = hull.bounding_box();
+        let near: Vec<usize> = statics
+            .fixed_near(lo, hi, 0.0)
+            .into_iter()
+            .filter(|&o| world.bodies[o].z > top + 1e-9)
+            .collect();
+        if near.is_empty() {
+            return None;
+        }
+        // A witness first: a point inside both footprints, or a segment from inside one to
+        // inside the other, that passes over no tall body (more than 1e-6 away from each). It
+        // lies in the hull, so the piece of the hull minus the tall bodies that holds it meets
+        // both footprints, and the exact test below would find that piece.
+        let inside = |poly: &Polygon, p: Point| {
+            poly.contains_point(p)
+                && ring_edges(&poly.points).all(|(c, d)| point_segment_distance(p, c, d) > 1e-6)
+        };
+        let clear = |p: Point, q: Point| {
+            let lo = [p[0].min(q[0]), p[1].min(q[1])];
+            let hi = [p[0].max(q[0]), p[1].max(q[1])];
+            statics
+                .fixed_near(lo, hi, 1e-6)
+                .into_iter()
+                .filter(|&o| world.bodies[o].z > top + 1e-9)
+                .all(|o| segment_polygon_distance(p, q, statics.footprint(o)) > 1e-6)
+        };
+        let (ca, cb) = (a.centroid(), b.centroid());
+        let witness = if inside(a, cb) && inside(b, cb) {
+            clear(cb, cb)
+        } else if inside(a, ca) && inside(b, ca) {
+            clear(ca, ca)
+        } else {
+            inside(a, ca) && inside(b, cb) && clear(ca, cb)
+        };
+        if witness {
+            return None;
+        }
         let hull_geo = hull.to_geo();
-        let tall: Vec<(usize, geo::Polygon<f64>)> = (0..world.bodies.len())
-            .filter(|&o| world.bodies[o].role != Role::Movable && world.bodies[o].z > top + 1e-9)
-            .map(|o| {
-                (
-                    o,
-                    world.bodies[o]
-                        .polygon
-                        .transformed(&world.bodies[o].pose)
-                        .to_geo(),
-                )
-            })
+        let tall: Vec<(usize, geo::Polygon<f64>)> = near
+            .into_iter()
+            .map(|o| (o, statics.footprint(o).to_geo()))
             .filter(|(_, g)| g.intersects(&hull_geo))
             .collect();
         if tall.is_empty() {

@@ -6,7 +6,7 @@ use c3c_model::signature::{ContractSig, Cost, BODY, POSE, REAL, ROBOT};
 use c3c_model::world::{Role, World};
 use c3c_model::ObjectId;
 use c3c_task::provider::{Contract, GapFn};
-use c3c_task::{Config, Value};
+use c3c_task::{Config, Statics, Value};
 
 pub static SIG: ContractSig = ContractSig {
     name: "jump",
@@ -46,7 +46,12 @@ impl Contract for Jump {
 
     /// Take-off and landing on one body, a height difference above `max-height`, fixed
     /// footprints too far apart, or a landing body too small for the robot.
-    fn impossible(&self, args: &[Option<Value>], world: &World) -> Option<String> {
+    fn impossible(
+        &self,
+        args: &[Option<Value>],
+        world: &World,
+        statics: &Statics,
+    ) -> Option<String> {
         let (from, to) = (static_body(world, args, 1)?, static_body(world, args, 2)?);
         let (fb, tb) = (&world.bodies[from], &world.bodies[to]);
         if from == to {
@@ -61,10 +66,7 @@ impl Contract for Jump {
         if let Some(d) = static_real(args, 6) {
             if fb.role != Role::Movable && tb.role != Role::Movable {
                 // Both disks of the robot (take-off and landing) lie inside the footprints.
-                let gap = geometry::polygon_distance(
-                    &fb.polygon.transformed(&fb.pose),
-                    &tb.polygon.transformed(&tb.pose),
-                );
+                let gap = geometry::polygon_distance(statics.footprint(from), statics.footprint(to));
                 let r = world.robot.radius;
                 if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
                     return Some(format!(
@@ -76,7 +78,33 @@ impl Contract for Jump {
                 }
             }
         }
-        supports_robot(world, to)
+        supports_robot(world, statics, to)
+    }
+
+    /// With one of `from` and `to` a static body and `max-distance` known, the other one, if
+    /// static, must come within `max-distance − 2r` of it (else [`Jump::impossible`] proves
+    /// the jump too long): the static bodies whose boxes do, from the R-tree.
+    fn static_partners(
+        &self,
+        args: &[Option<Value>],
+        slot: usize,
+        world: &World,
+        statics: &Statics,
+    ) -> Option<Vec<usize>> {
+        let other = match slot {
+            1 => 2,
+            2 => 1,
+            _ => return None,
+        };
+        let b = static_body(world, args, other)?;
+        let d = static_real(args, 6)?;
+        if world.bodies[b].role == Role::Movable || !d.is_finite() {
+            return None;
+        }
+        let (lo, hi) = statics.bounding_box(b);
+        // A gap of at most d − 2r (or none) keeps the jump; boxes are never farther apart
+        // than their footprints.
+        Some(statics.fixed_near(lo, hi, d - 2.0 * world.robot.radius + 1e-6))
     }
 
     fn has_blockers(&self) -> bool {

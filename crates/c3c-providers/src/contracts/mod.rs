@@ -30,7 +30,7 @@ pub use touching::GRIP_DISTANCE;
 
 use c3c_geometry::{self as geometry, Freespace};
 use c3c_model::world::{ObjectKind, Role, World};
-use c3c_task::{Config, Value};
+use c3c_task::{Config, Statics, Value};
 
 /// The body an argument known at grounding time names, if it names one.
 fn static_body(world: &World, args: &[Option<Value>], i: usize) -> Option<usize> {
@@ -45,11 +45,16 @@ fn static_real(args: &[Option<Value>], i: usize) -> Option<f64> {
     args.get(i)?.as_ref()?.as_real()
 }
 
-/// Why the robot can never stand on body `s` (its disk does not fit), if it cannot.
-fn supports_robot(world: &World, s: usize) -> Option<String> {
+/// Why the robot can never stand on body `s` (its disk does not fit), if it cannot. Proved
+/// once per body (the memo of `statics`), however many groundings name it.
+fn supports_robot(world: &World, statics: &Statics, s: usize) -> Option<String> {
     let b = &world.bodies[s];
-    let f = Freespace::compute(&b.polygon, world.robot.radius, &[]);
-    f.components().is_empty().then(|| {
+    let fits = statics.body_fact("robot-fits-on", s, || {
+        !Freespace::compute(&b.polygon, world.robot.radius, &[])
+            .components()
+            .is_empty()
+    });
+    (!fits).then(|| {
         format!(
             "the robot (radius {}) does not fit on `{}`",
             world.robot.radius, b.name
@@ -118,11 +123,11 @@ fn placed_clear(
 
 /// Static impossibility of `clear`/`within`: the robot cannot stand on a body too small for its
 /// disk.
-fn placed_impossible(args: &[Option<Value>], world: &World) -> Option<String> {
+fn placed_impossible(args: &[Option<Value>], world: &World, statics: &Statics) -> Option<String> {
     let s = static_body(world, args, 1)?;
     let agent_is_robot = args.first()?.as_ref()?.as_obj()? == 0;
     if agent_is_robot {
-        return supports_robot(world, s);
+        return supports_robot(world, statics, s);
     }
     None
 }

@@ -4,7 +4,7 @@ use super::{static_body, supports_robot, ContractContext, COMPONENT_TOL};
 use c3c_model::signature::{ContractSig, Cost, BODY, POSE, ROBOT};
 use c3c_model::world::World;
 use c3c_task::provider::{Contract, Mode, Monitor};
-use c3c_task::{Config, Value};
+use c3c_task::{Config, Statics, Value};
 
 pub static SIG: ContractSig = ContractSig {
     name: "motion",
@@ -38,10 +38,15 @@ impl Contract for Motion {
     }
 
     /// The robot cannot walk on a body too small for its disk.
-    fn impossible(&self, args: &[Option<Value>], world: &World) -> Option<String> {
+    fn impossible(
+        &self,
+        args: &[Option<Value>],
+        world: &World,
+        statics: &Statics,
+    ) -> Option<String> {
         let s = static_body(world, args, 1)?;
         args.first()?.as_ref()?.as_obj()?;
-        supports_robot(world, s)
+        supports_robot(world, statics, s)
     }
 
     /// The robot's disk moving from `from` to `to` on `support`.

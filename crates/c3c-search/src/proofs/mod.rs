@@ -32,6 +32,7 @@ use c3c_task::{ContractContext, Deadline, Instance, Value};
 use geo::{BooleanOps, ConvexHull, Distance, Euclidean, Intersects};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::Bfs;
+use rstar::RTree;
 use std::collections::HashMap;
 
 /// A proof with the text of its reason.
@@ -148,6 +149,34 @@ fn cut_apart(
         .iter()
         .any(|piece| piece.intersects(a) && piece.intersects(b));
     (!joined).then_some(met)
+}
+
+/// Every vertex of a component (its outline and its holes).
+fn vertices(c: &geo::Polygon<f64>) -> impl Iterator<Item = [f64; 2]> + '_ {
+    std::iter::once(c.exterior())
+        .chain(c.interiors())
+        .flat_map(|ring| ring.0.iter().map(|p| [p.x, p.y]))
+}
+
+/// The closest pair of vertices of `small` and of the component whose vertices are in `big`
+/// (an R-tree): `(vertex of small, vertex of big, their distance)`. Their distance bounds the
+/// distance between the two components from above, and the segment between them lies in the
+/// convex hull of both.
+fn nearest_vertices(small: &geo::Polygon<f64>, big: &RTree<[f64; 2]>) -> Option<([f64; 2], [f64; 2], f64)> {
+    vertices(small)
+        .filter_map(|p| {
+            let q = *big.nearest_neighbor(&p)?;
+            Some((p, q, ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt()))
+        })
+        .min_by(|x, y| x.2.total_cmp(&y.2))
+}
+
+/// Whether the segment `p..q` keeps more than 1e-6 away from every wall.
+fn segment_clear(p: [f64; 2], q: [f64; 2], walls: &[&Vec<geo::Polygon<f64>>]) -> bool {
+    let line = geo::Line::new(geo::coord! { x: p[0], y: p[1] }, geo::coord! { x: q[0], y: q[1] });
+    walls
+        .iter()
+        .all(|pieces| pieces.iter().all(|g| Euclidean.distance(&line, g) > 1e-6))
 }
 
 impl<'i> Abstraction<'i> {
@@ -376,6 +405,11 @@ impl<'i> Abstraction<'i> {
             }
         }
         let mut refused = vec![];
+        let statics = self.inst.statics();
+        // Built when first needed: the keep-out pieces of each tall body, and an R-tree of the
+        // vertices of each component.
+        let mut keep_outs: HashMap<usize, Vec<geo::Polygon<f64>>> = HashMap::new();
+        let mut vertex_trees: HashMap<Place, RTree<[f64; 2]>> = HashMap::new();
         for m in moves {
             let Move::Jump {
                 from,
@@ -391,15 +425,11 @@ impl<'i> Abstraction<'i> {
             if max_height.is_some_and(|h| (zt - zf).abs() > h + 1e-9) {
                 continue;
             }
-            let walls: Vec<(usize, Vec<geo::Polygon<f64>>)> = match clearance {
-                Some(c) => (0..w.bodies.len())
-                    .filter(|b| {
-                        w.bodies[*b].z > zf.max(zt) + c + 1e-9
-                            && (w.bodies[*b].role != Role::Movable || fixed.contains(b))
-                    })
-                    .map(|b| (b, keep_out(&footprint(w, b), w.robot.radius)))
-                    .collect(),
-                None => vec![],
+            // The bodies under a flight may reach no higher than this (`flight`), if bounded.
+            let ceiling = clearance.map(|c| zf.max(zt) + c);
+            let tall = |b: usize| {
+                ceiling.is_some_and(|top| w.bodies[b].z > top + 1e-9)
+                    && (w.bodies[b].role != Role::Movable || fixed.contains(&b))
             };
             for a in self.places_of(*from) {
                 for b in self.places_of(*to) {
@@ -407,35 +437,94 @@ impl<'i> Abstraction<'i> {
                         (Place::Component(s, i), Place::Component(t, j)) => {
                             let ca = &self.free[&s].components()[i];
                             let cb = &self.free[&t].components()[j];
-                            let d = Euclidean.distance(ca, cb);
-                            if max_distance.is_some_and(|md| d > md + 1e-9) {
-                                refused.push((a, format!(
-                                    "a jump from {} to {} spans at least {d:.3} m, more than max-distance {:.3} (contract `jump`)",
-                                    comp_name(w, s, i, &self.free[&s]),
-                                    comp_name(w, t, j, &self.free[&t]),
-                                    max_distance.unwrap_or(0.0)
-                                )));
-                                false
-                            } else if let Some(met) = cut_apart(ca, cb, &walls) {
-                                let names: Vec<String> = met
-                                    .iter()
-                                    .map(|b| {
-                                        format!(
-                                            "`{}` (top {} m)",
-                                            w.bodies[*b].name, w.bodies[*b].z
-                                        )
-                                    })
-                                    .collect();
-                                refused.push((a, format!(
-                                    "every flight from {} to {} passes over {}, higher than {:.3} m (contract `flight`)",
-                                    comp_name(w, s, i, &self.free[&s]),
-                                    comp_name(w, t, j, &self.free[&t]),
-                                    names.join(", "),
-                                    zf.max(zt) + clearance.unwrap_or(0.0)
-                                )));
-                                false
+                            // A witness first: the closest pair of vertices (from an R-tree of
+                            // the larger component's vertices) within max-distance, and the
+                            // segment between them, which lies in the hull of both, clear of
+                            // every tall body near it: then the exact tests below would let the
+                            // jump through too (the distance is at most the pair's, and the
+                            // segment joins the two in one piece of the hull minus the walls).
+                            let (small, big, big_place) = if ca.exterior().0.len()
+                                + ca.interiors().iter().map(|r| r.0.len()).sum::<usize>()
+                                <= cb.exterior().0.len()
+                                    + cb.interiors().iter().map(|r| r.0.len()).sum::<usize>()
+                            {
+                                (ca, cb, b)
                             } else {
+                                (cb, ca, a)
+                            };
+                            let tree = vertex_trees
+                                .entry(big_place)
+                                .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
+                            let witness = nearest_vertices(small, tree).filter(|(p, q, d)| {
+                                if max_distance.is_some_and(|md| *d > md + 1e-9) {
+                                    return false;
+                                }
+                                if ceiling.is_none() {
+                                    return true;
+                                }
+                                let lo = [p[0].min(q[0]), p[1].min(q[1])];
+                                let hi = [p[0].max(q[0]), p[1].max(q[1])];
+                                let mut near: Vec<usize> = statics
+                                    .fixed_near(lo, hi, w.robot.radius + 1e-3)
+                                    .into_iter()
+                                    .filter(|b| tall(*b))
+                                    .collect();
+                                near.extend(fixed.iter().copied().filter(|b| {
+                                    w.bodies[*b].role == Role::Movable && tall(*b)
+                                }));
+                                for b in &near {
+                                    keep_outs
+                                        .entry(*b)
+                                        .or_insert_with(|| keep_out(&footprint(w, *b), w.robot.radius));
+                                }
+                                let near: Vec<&Vec<geo::Polygon<f64>>> =
+                                    near.iter().filter_map(|b| keep_outs.get(b)).collect();
+                                segment_clear(*p, *q, &near)
+                            });
+                            if witness.is_some() {
                                 true
+                            } else {
+                                let d = Euclidean.distance(ca, cb);
+                                if max_distance.is_some_and(|md| d > md + 1e-9) {
+                                    refused.push((a, format!(
+                                        "a jump from {} to {} spans at least {d:.3} m, more than max-distance {:.3} (contract `jump`)",
+                                        comp_name(w, s, i, &self.free[&s]),
+                                        comp_name(w, t, j, &self.free[&t]),
+                                        max_distance.unwrap_or(0.0)
+                                    )));
+                                    false
+                                } else {
+                                    let walls: Vec<(usize, Vec<geo::Polygon<f64>>)> = (0..w.bodies.len())
+                                        .filter(|b| tall(*b))
+                                        .map(|b| {
+                                            let pieces = keep_outs
+                                                .entry(b)
+                                                .or_insert_with(|| keep_out(&footprint(w, b), w.robot.radius));
+                                            (b, pieces.clone())
+                                        })
+                                        .collect();
+                                    if let Some(met) = cut_apart(ca, cb, &walls) {
+                                        let names: Vec<String> = met
+                                            .iter()
+                                            .map(|b| {
+                                                format!(
+                                                    "`{}` (top {} m)",
+                                                    w.bodies[*b].name, w.bodies[*b].z
+                                                )
+                                            })
+                                            .collect();
+                                        refused.push((a, format!(
+                                            "every flight from {} to {} passes over {}, higher than {:.3} m (contract `flight`)",
+                                            comp_name(w, s, i, &self.free[&s]),
+                                            comp_name(w, t, j, &self.free[&t]),
+                                            names.join(", "),
+                                            zf.max(zt) + clearance.unwrap_or(0.0)
+                                        )));
+                                        false
+                                    } else {
+                                        true
+                                    }
+                                }
                             }
                         }
                         _ => true,
@@ -741,33 +830,34 @@ fn pruned_onto(inst: &Instance, ab: &Abstraction, t: usize) -> String {
     let w = &inst.problem.world;
     let target = Value::Obj(w.object_of_body(t));
     // Only jumps from where the robot can be.
-    let from_reached = |p: &c3c_task::Pruned| {
-        inst.domain.actions[p.action].requirement.iter().any(|c| match &c.cond {
+    let from_reached = |action: usize, binding: &[Value]| {
+        inst.domain.actions[action].requirement.iter().any(|c| match &c.cond {
             Cond::Eq(x, y) => [(x, y), (y, x)].into_iter().any(|(v, s)| {
                 matches!(v, Term::Var(var, args) if inst.domain.variables[*var].world == Some(WorldRole::Support)
-                    && args.first().and_then(|a| inst.static_value(a, &p.binding)) == Some(Value::Obj(0)))
-                    && inst.static_value(s, &p.binding).is_some_and(|b| {
+                    && args.first().and_then(|a| inst.static_value(a, binding)) == Some(Value::Obj(0)))
+                    && inst.static_value(s, binding).is_some_and(|b| {
                         matches!(b.as_obj().and_then(|o| w.object_kind(o)), Some(ObjectKind::Body(b)) if ab.reaches_support(b))
                     })
             }),
             _ => false,
         })
     };
-    let lines: Vec<String> = inst
-        .pruned
-        .iter()
-        .filter(|p| from_reached(p))
-        .filter(|p| {
-            inst.domain.actions[p.action].effects.iter().any(|e| {
-                inst.domain.variables[e.var].world == Some(WorldRole::Support)
-                    && e.args
-                        .first()
-                        .and_then(|a| inst.static_value(a, &p.binding))
-                        == Some(Value::Obj(0))
-                    && inst.static_value(&e.value, &p.binding) == Some(target)
-            })
+    let onto = |action: usize, binding: &[Value]| {
+        inst.domain.actions[action].effects.iter().any(|e| {
+            inst.domain.variables[e.var].world == Some(WorldRole::Support)
+                && e.args
+                    .first()
+                    .and_then(|a| inst.static_value(a, binding))
+                    == Some(Value::Obj(0))
+                && inst.static_value(&e.value, binding) == Some(target)
         })
-        .take(3)
+    };
+    // The reasons are built only for the three shown (grounding keeps none).
+    let lines: Vec<String> = inst
+        .pruned_where(3, |action, binding| {
+            onto(action, binding) && from_reached(action, binding)
+        })
+        .into_iter()
         .map(|p| format!("{} is impossible: {}", p.label, p.reason))
         .collect();
     if lines.is_empty() {

@@ -295,11 +295,7 @@ fn ground(inst: &Instance, k: usize, a: usize, params: Vec<Value>) -> Result<Pla
             .collect::<Vec<_>>()
             .join(" ")
     );
-    let why = inst
-        .pruned
-        .iter()
-        .find(|p| p.action == a && matches(&p.binding))
-        .map(|p| p.reason.clone());
+    let why = inst.why_never(a, &params);
     Err(ReadError::Invalid(Box::new(Failure {
         step: Some(k),
         action: Some(decl.name.clone()),

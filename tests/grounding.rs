@@ -176,7 +176,9 @@ fn the_grounding_cap_is_a_located_error_at_the_action() {
     };
     assert_eq!(d.code.code, "E0206");
     let label = d.primary.as_ref().expect("located");
+    // The label names the action where it is declared.
     let at = &domain[label.span.start..label.span.end];
-    assert!(at.starts_with("(:action hop"), "{at}");
+    assert_eq!(at, "hop");
+    assert!(domain[..label.span.start].ends_with("(:action "), "{at}");
     assert!(d.message.contains("`hop`"), "{}", d.message);
 }

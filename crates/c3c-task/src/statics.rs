@@ -24,6 +24,8 @@ pub struct Statics {
     boxes: Vec<(Point, Point)>,
     /// The boxes of the bodies that never move (not movable).
     fixed: RTree<Indexed>,
+    /// Per body: the first body with the same polygon (in its own frame).
+    shape: Vec<usize>,
     /// Per (fact, body): facts proved once (see [`Statics::body_fact`]).
     facts: Mutex<HashMap<(&'static str, usize), bool>>,
 }
@@ -43,10 +45,26 @@ impl Statics {
                 .map(|b| GeomWithData::new(Rectangle::from_corners(boxes[b].0, boxes[b].1), b))
                 .collect(),
         );
+        let mut first: HashMap<Vec<u64>, usize> = HashMap::new();
+        let shape = world
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| {
+                let key = body
+                    .polygon
+                    .points
+                    .iter()
+                    .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
+                    .collect();
+                *first.entry(key).or_insert(b)
+            })
+            .collect();
         Statics {
             footprints,
             boxes,
             fixed,
+            shape,
             facts: Mutex::new(HashMap::new()),
         }
     }
@@ -79,6 +97,15 @@ impl Statics {
         };
         out.sort_unstable();
         out
+    }
+
+    /// A fact about the shape of body `b` (its polygon in its own frame) named `fact`, computed
+    /// by `prove` the first time it is asked for any body of that shape and remembered (the
+    /// fact must depend only on the polygon and the world's constants, such as the robot's
+    /// radius: "the robot's disk fits on it").
+    pub fn shape_fact(&self, fact: &'static str, b: usize, prove: impl FnOnce() -> bool) -> bool {
+        let first = self.shape.get(b).copied().unwrap_or(b);
+        self.body_fact(fact, first, prove)
     }
 
     /// A fact about body `b` named `fact`, computed by `prove` the first time it is asked for

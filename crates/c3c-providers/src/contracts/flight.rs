@@ -114,15 +114,6 @@ impl Contract for Flight {
         if hull.points.len() < 3 {
             return None;
         }
-        let (lo, hi) = hull.bounding_box();
-        let near: Vec<usize> = statics
-            .fixed_near(lo, hi, 0.0)
-            .into_iter()
-            .filter(|&o| world.bodies[o].z > top + 1e-9)
-            .collect();
-        if near.is_empty() {
-            return None;
-        }
         // A witness first: a point inside both footprints, or a segment from inside one to
         // inside the other, that passes over no tall body (more than 1e-6 away from each). It
         // lies in the hull, so the piece of the hull minus the tall bodies that holds it meets
@@ -149,6 +140,15 @@ impl Contract for Flight {
             inside(a, ca) && inside(b, cb) && clear(ca, cb)
         };
         if witness {
+            return None;
+        }
+        let (lo, hi) = hull.bounding_box();
+        let near: Vec<usize> = statics
+            .fixed_near(lo, hi, 0.0)
+            .into_iter()
+            .filter(|&o| world.bodies[o].z > top + 1e-9)
+            .collect();
+        if near.is_empty() {
             return None;
         }
         let hull_geo = hull.to_geo();

@@ -46,10 +46,10 @@ fn static_real(args: &[Option<Value>], i: usize) -> Option<f64> {
 }
 
 /// Why the robot can never stand on body `s` (its disk does not fit), if it cannot. Proved
-/// once per body (the memo of `statics`), however many groundings name it.
+/// once per shape of body (the memo of `statics`), however many groundings name it.
 fn supports_robot(world: &World, statics: &Statics, s: usize) -> Option<String> {
     let b = &world.bodies[s];
-    let fits = statics.body_fact("robot-fits-on", s, || {
+    let fits = statics.shape_fact("robot-fits-on", s, || {
         !Freespace::compute(&b.polygon, world.robot.radius, &[])
             .components()
             .is_empty()

@@ -74,7 +74,9 @@ fn meaning(l: &Loaded) -> String {
     if let Ok(inst) = l.instance() {
         s.push_str(&without_spans(&format!(
             "{:?}\n{:?}\n{:?}\n",
-            inst.actions, inst.pruned(), inst.init
+            inst.actions,
+            inst.pruned(),
+            inst.init
         )));
         for d in driver::instance_lints(&inst) {
             s.push_str(&format!("{} {}\n", d.code.code, d.message));

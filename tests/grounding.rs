@@ -21,9 +21,7 @@ fn minitaur() -> String {
 fn compile(name: &str, problem: &str) -> Instance {
     let domain = minitaur();
     let loaded = driver::load_text(("domains/minitaur.c3", &domain), Some((name, problem)));
-    loaded
-        .instance()
-        .unwrap_or_else(|e| panic!("{name}: {e}"))
+    loaded.instance().unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// `n` static boxes on a grid at a 1.8 m pitch (1 m gaps: jumps between neighbours only), as
@@ -168,7 +166,10 @@ fn a_field_of_boxes_grounds_only_neighbouring_jumps_and_explains_the_rest_on_dem
 #[test]
 fn the_grounding_cap_is_a_located_error_at_the_action() {
     let case = root().join("tests/bad/too-many-groundings");
-    let (domain, problem) = (read(&case.join("domain.c3")), read(&case.join("problem.c3")));
+    let (domain, problem) = (
+        read(&case.join("domain.c3")),
+        read(&case.join("problem.c3")),
+    );
     let loaded = driver::load_text(("domain.c3", &domain), Some(("problem.c3", &problem)));
     assert!(!loaded.has_errors());
     let Err(InstanceError::TooLarge(d)) = loaded.instance() else {

@@ -575,7 +575,11 @@ impl Instance {
     /// impossible, or ruled out by narrowing).
     pub fn pruned_count(&self, ai: usize) -> usize {
         let kept = self.actions.iter().filter(|g| g.action == ai).count();
-        self.settled.get(ai).copied().unwrap_or(0).saturating_sub(kept)
+        self.settled
+            .get(ai)
+            .copied()
+            .unwrap_or(0)
+            .saturating_sub(kept)
     }
 
     /// Why the grounding of domain action `ai` with `binding` can never apply, if grounding

@@ -41,7 +41,13 @@ impl Statics {
         let fixed = RTree::bulk_load(
             (0..world.bodies.len())
                 .filter(|b| world.bodies[*b].role != Role::Movable)
-                .filter(|b| boxes[*b].0.iter().chain(&boxes[*b].1).all(|x| x.is_finite()))
+                .filter(|b| {
+                    boxes[*b]
+                        .0
+                        .iter()
+                        .chain(&boxes[*b].1)
+                        .all(|x| x.is_finite())
+                })
                 .map(|b| GeomWithData::new(Rectangle::from_corners(boxes[b].0, boxes[b].1), b))
                 .collect(),
         );

@@ -66,7 +66,8 @@ impl Contract for Jump {
         if let Some(d) = static_real(args, 6) {
             if fb.role != Role::Movable && tb.role != Role::Movable {
                 // Both disks of the robot (take-off and landing) lie inside the footprints.
-                let gap = geometry::polygon_distance(statics.footprint(from), statics.footprint(to));
+                let gap =
+                    geometry::polygon_distance(statics.footprint(from), statics.footprint(to));
                 let r = world.robot.radius;
                 if gap > 0.0 && gap + 2.0 * r > d + 1e-9 {
                     return Some(format!(

@@ -162,7 +162,10 @@ fn vertices(c: &geo::Polygon<f64>) -> impl Iterator<Item = [f64; 2]> + '_ {
 /// (an R-tree): `(vertex of small, vertex of big, their distance)`. Their distance bounds the
 /// distance between the two components from above, and the segment between them lies in the
 /// convex hull of both.
-fn nearest_vertices(small: &geo::Polygon<f64>, big: &RTree<[f64; 2]>) -> Option<([f64; 2], [f64; 2], f64)> {
+fn nearest_vertices(
+    small: &geo::Polygon<f64>,
+    big: &RTree<[f64; 2]>,
+) -> Option<([f64; 2], [f64; 2], f64)> {
     vertices(small)
         .filter_map(|p| {
             let q = *big.nearest_neighbor(&p)?;
@@ -173,7 +176,10 @@ fn nearest_vertices(small: &geo::Polygon<f64>, big: &RTree<[f64; 2]>) -> Option<
 
 /// Whether the segment `p..q` keeps more than 1e-6 away from every wall.
 fn segment_clear(p: [f64; 2], q: [f64; 2], walls: &[&Vec<geo::Polygon<f64>>]) -> bool {
-    let line = geo::Line::new(geo::coord! { x: p[0], y: p[1] }, geo::coord! { x: q[0], y: q[1] });
+    let line = geo::Line::new(
+        geo::coord! { x: p[0], y: p[1] },
+        geo::coord! { x: q[0], y: q[1] },
+    );
     walls
         .iter()
         .all(|pieces| pieces.iter().all(|g| Euclidean.distance(&line, g) > 1e-6))
@@ -455,32 +461,33 @@ impl<'i> Abstraction<'i> {
                             let tree = vertex_trees
                                 .entry(big_place)
                                 .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
-                            let witness = nearest_vertices(small, tree).filter(|(p, q, d)| {
-                                if max_distance.is_some_and(|md| *d > md + 1e-9) {
-                                    return false;
-                                }
-                                if ceiling.is_none() {
-                                    return true;
-                                }
-                                let lo = [p[0].min(q[0]), p[1].min(q[1])];
-                                let hi = [p[0].max(q[0]), p[1].max(q[1])];
-                                let mut near: Vec<usize> = statics
-                                    .fixed_near(lo, hi, w.robot.radius + 1e-3)
-                                    .into_iter()
-                                    .filter(|b| tall(*b))
-                                    .collect();
-                                near.extend(fixed.iter().copied().filter(|b| {
-                                    w.bodies[*b].role == Role::Movable && tall(*b)
-                                }));
-                                for b in &near {
-                                    keep_outs
-                                        .entry(*b)
-                                        .or_insert_with(|| keep_out(&footprint(w, *b), w.robot.radius));
-                                }
-                                let near: Vec<&Vec<geo::Polygon<f64>>> =
-                                    near.iter().filter_map(|b| keep_outs.get(b)).collect();
-                                segment_clear(*p, *q, &near)
-                            });
+                            let witness =
+                                nearest_vertices(small, tree).filter(|(p, q, d)| {
+                                    if max_distance.is_some_and(|md| *d > md + 1e-9) {
+                                        return false;
+                                    }
+                                    if ceiling.is_none() {
+                                        return true;
+                                    }
+                                    let lo = [p[0].min(q[0]), p[1].min(q[1])];
+                                    let hi = [p[0].max(q[0]), p[1].max(q[1])];
+                                    let mut near: Vec<usize> = statics
+                                        .fixed_near(lo, hi, w.robot.radius + 1e-3)
+                                        .into_iter()
+                                        .filter(|b| tall(*b))
+                                        .collect();
+                                    near.extend(fixed.iter().copied().filter(|b| {
+                                        w.bodies[*b].role == Role::Movable && tall(*b)
+                                    }));
+                                    for b in &near {
+                                        keep_outs.entry(*b).or_insert_with(|| {
+                                            keep_out(&footprint(w, *b), w.robot.radius)
+                                        });
+                                    }
+                                    let near: Vec<&Vec<geo::Polygon<f64>>> =
+                                        near.iter().filter_map(|b| keep_outs.get(b)).collect();
+                                    segment_clear(*p, *q, &near)
+                                });
                             if witness.is_some() {
                                 true
                             } else {
@@ -494,12 +501,14 @@ impl<'i> Abstraction<'i> {
                                     )));
                                     false
                                 } else {
-                                    let walls: Vec<(usize, Vec<geo::Polygon<f64>>)> = (0..w.bodies.len())
+                                    let walls: Vec<(usize, Vec<geo::Polygon<f64>>)> = (0..w
+                                        .bodies
+                                        .len())
                                         .filter(|b| tall(*b))
                                         .map(|b| {
-                                            let pieces = keep_outs
-                                                .entry(b)
-                                                .or_insert_with(|| keep_out(&footprint(w, b), w.robot.radius));
+                                            let pieces = keep_outs.entry(b).or_insert_with(|| {
+                                                keep_out(&footprint(w, b), w.robot.radius)
+                                            });
                                             (b, pieces.clone())
                                         })
                                         .collect();
@@ -845,10 +854,7 @@ fn pruned_onto(inst: &Instance, ab: &Abstraction, t: usize) -> String {
     let onto = |action: usize, binding: &[Value]| {
         inst.domain.actions[action].effects.iter().any(|e| {
             inst.domain.variables[e.var].world == Some(WorldRole::Support)
-                && e.args
-                    .first()
-                    .and_then(|a| inst.static_value(a, binding))
-                    == Some(Value::Obj(0))
+                && e.args.first().and_then(|a| inst.static_value(a, binding)) == Some(Value::Obj(0))
                 && inst.static_value(&e.value, binding) == Some(target)
         })
     };

@@ -19,4 +19,6 @@ pub use c3c_search::{driver, explain, planning, proofs, query, validate};
 pub use c3c_syntax as syntax;
 pub use c3c_syntax::diagnostics;
 pub use c3c_task as compile;
-pub use c3c_tools::{bench, bench_exec, plots, render, scenarios, MINITAUR_DOMAIN};
+pub use c3c_tools::{
+    bench, bench_exec, memory, plots, provenance, render, scenarios, MINITAUR_DOMAIN,
+};

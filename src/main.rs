@@ -72,7 +72,12 @@ fn run(cli: Cli) -> ExitCode {
     }
 }
 
+/// Counts the heap per thread, for the peak memory of `c3c bench` runs (`c3c::memory`).
+#[global_allocator]
+static ALLOCATOR: c3c::memory::Counting = c3c::memory::Counting;
+
 fn main() -> ExitCode {
+    c3c::memory::install();
     std::panic::set_hook(Box::new(|info| {
         eprintln!(
             "error: internal error: this is a bug in c3c {}, please report it",

@@ -85,11 +85,16 @@ fn every_generated_problem_lints_with_no_findings() {
             }
         }
     }
-    for obstacles in [0, 5, 10, 20] {
+    for obstacles in [0, 5, 10, 20, 50, 100] {
         for seed in [0, 1] {
-            let (text, _) =
-                c3c::scenarios::known_feasible(obstacles, seed, 20).expect("known scenario");
+            let text = c3c::scenarios::known_world(obstacles, seed).expect("known scenario");
             problems.push((format!("known {obstacles} {seed}"), text));
+        }
+    }
+    for (rooms, movables) in [(Some(2), 0), (Some(2), 6), (None, 50), (None, 100)] {
+        for seed in [0, 1] {
+            let text = c3c::scenarios::namo(rooms, movables, seed).expect("namo scenario");
+            problems.push((format!("namo {rooms:?} {movables} {seed}"), text));
         }
     }
     for (name, text) in &problems {

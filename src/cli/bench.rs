@@ -64,6 +64,21 @@ pub struct SweepArgs {
     /// No progress bar (it is also hidden when standard error is not a terminal).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Run only the K-th of N deterministic slices of the sweep's worlds (merge the N outputs with `c3c bench merge`).
+    #[arg(long, value_name = "K/N", value_parser = lib::parse_shard)]
+    pub shard: Option<(usize, usize)>,
+    /// The seed of the (random) order the worlds run in; the outputs do not depend on it.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub order_seed: u64,
+    /// Per-run memory limit in MB: a run whose peak heap passes it is classed `out-of-memory` (checked when it ends).
+    #[arg(long, value_name = "MB", value_parser = ranges::memory_limit)]
+    pub memory_limit: Option<f64>,
+    /// Write a Slurm job-array script running the sweep as --shards shards, then exit.
+    #[arg(long, value_name = "FILE")]
+    pub emit_slurm: Option<PathBuf>,
+    /// Shards of the --emit-slurm script.
+    #[arg(long, value_name = "N", default_value_t = 4, value_parser = ranges::shards)]
+    pub shards: usize,
 }
 
 impl From<&SweepArgs> for SweepRequest {
@@ -75,6 +90,9 @@ impl From<&SweepArgs> for SweepRequest {
             out: a.out.clone(),
             jobs: a.jobs,
             quiet: a.quiet,
+            shard: a.shard,
+            order_seed: a.order_seed,
+            memory_limit_mb: a.memory_limit,
         }
     }
 }
@@ -83,7 +101,9 @@ pub const SWEEP_HELP: &str = "\
 Outputs (in --out DIR):
   runs.csv       one row per run: scenario, problem, obstacles, doorways, objects, seed, draw,
                  planner_seed, mode, protocol (main | retry | redraw), status, planning_time_s,
-                 node_expansions, time_per_expansion_s, samples, plan_length, plan_cost, valid
+                 node_expansions, time_per_expansion_s, samples, plan_length, plan_cost, valid,
+                 error (timeout | out-of-memory | crash), peak_memory_bytes, c3c_version,
+                 commit, host, options
   summary.json   c3c-bench/1: configuration, medians and 5th/95th percentiles per point and
                  mode over the solved main runs, the local mode's success rate (known)
   *.png, *.svg   the figures
@@ -131,12 +151,34 @@ pub enum Sweep {
     /// effect-not-reached, behaviour-refused, stall) and the pushed bodies' final pose errors
     /// against the plan (max and 95th percentile).
     Execute(ExecuteArgs),
+    /// Merge the outputs of the shards of one sweep (`--shard K/N`, every K once) into the outputs of the whole sweep.
+    Merge(MergeArgs),
+    /// Two sweeps side by side (output directories or runs.csv files): solved runs, median planning time and its ratio, median expansions.
+    Compare(CompareArgs),
     /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
     /// 20 familiar obstacles and sensed unknown ones.
     Reactive(ReactiveArgs),
     /// How well conditioned the reactive layer's diffeomorphism is: |Dh| and its condition
     /// number sampled on a grid over the freespace of each scenario's controller.
     Conditioning(ConditioningArgs),
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The shards' output directories.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Where to write the merged runs.csv, summary.json, figures and worlds.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct CompareArgs {
+    /// The first sweep (A).
+    pub a: PathBuf,
+    /// The second sweep (B).
+    pub b: PathBuf,
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -324,6 +366,16 @@ pub fn run(a: Args) -> ExitCode {
 }
 
 fn sweep_command(sweep: Sweep) -> ExitCode {
+    let common = match &sweep {
+        Sweep::Known(a) => Some(&a.common),
+        Sweep::Doorways(a) => Some(&a.common),
+        _ => None,
+    };
+    if let Some(c) = common {
+        if let Some(path) = &c.emit_slurm {
+            return emit_slurm(path, c);
+        }
+    }
     let cfg = match &sweep {
         Sweep::Known(a) => lib::known_config(
             a.obstacles.as_ref(),
@@ -348,6 +400,30 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
             ))
         }
         Sweep::Execute(a) => return execute_command(a),
+        Sweep::Merge(a) => {
+            return match lib::merge(&a.dirs, &a.out) {
+                Ok((cfg, outcome)) => {
+                    print!("{}", lib::sweep_report(&cfg, &outcome));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    usage_error()
+                }
+            }
+        }
+        Sweep::Compare(a) => {
+            return match lib::compare(&a.a, &a.b) {
+                Ok(text) => {
+                    print!("{text}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    usage_error()
+                }
+            }
+        }
         Sweep::Conditioning(a) => {
             return exec_report(c3c::bench_exec::conditioning::conditioning_main(
                 &c3c::bench_exec::conditioning::ConditioningArgs {
@@ -390,6 +466,41 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
             usage_error()
         }
     }
+}
+
+/// `--emit-slurm FILE`: the sweep's command line (after `bench`) without the options the
+/// script sets itself, as a Slurm job array.
+fn emit_slurm(path: &std::path::Path, c: &SweepArgs) -> ExitCode {
+    let argv: Vec<String> = std::env::args().collect();
+    let start = argv.iter().position(|a| a == "bench").map_or(argv.len(), |i| i + 1);
+    let mut args = vec![];
+    let mut it = argv[start..].iter();
+    while let Some(a) = it.next() {
+        let flag = a.split('=').next().unwrap_or(a);
+        if ["--emit-slurm", "--shards", "--shard", "--out", "--jobs"].contains(&flag) {
+            if !a.contains('=') {
+                it.next();
+            }
+            continue;
+        }
+        if a == "-q" || a == "--quiet" {
+            continue;
+        }
+        args.push(a.clone());
+    }
+    let out = c.out.clone().unwrap_or_else(|| PathBuf::from("bench-out/sharded"));
+    let text = lib::slurm_script(&args, c.shards, &out);
+    if let Err(e) = std::fs::write(path, text) {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        return usage_error();
+    }
+    println!(
+        "wrote {} ({} shards; submit with `sbatch {}`)",
+        path.display(),
+        c.shards,
+        path.display()
+    );
+    ExitCode::SUCCESS
 }
 
 /// `c3c bench execute`.

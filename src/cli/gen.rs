@@ -30,12 +30,15 @@ impl From<HallwayCase> for c3c::bench_exec::hallway::HallwayCase {
 
 #[derive(clap::Subcommand)]
 pub enum Scenario {
-    /// Move a block to the lower right corner among N random known obstacles (redrawn until the global planner solves it).
+    /// Move a block to the lower right corner among N random known obstacles, placed clear of a seeded corridor (solvable by construction).
     Known {
         #[arg(long, default_value_t = 10, value_parser = ranges::known_obstacles)]
         obstacles: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Plan the world once with the global contracts (20 s limit): exit 1 if not solved.
+        #[arg(long)]
+        verify: bool,
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
@@ -45,6 +48,19 @@ pub enum Scenario {
         doorways: usize,
         #[arg(long, default_value_t = 0)]
         objects: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Navigation among movable obstacles: N x N rooms joined by doors (a seeded maze with loops), boxes in front of the doors and along the walls.
+    Namo {
+        /// Rooms per side [default: the fewest, from 2, with room for 6 boxes per room]
+        #[arg(long, value_parser = ranges::namo_rooms)]
+        rooms: Option<usize>,
+        /// Movable boxes: first one per door on the way to the goal room, then the other doors, then along the walls.
+        #[arg(long, default_value_t = 10, value_parser = ranges::namo_movables)]
+        movables: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(short, long)]
@@ -71,21 +87,27 @@ pub fn run(scenario: Scenario) -> ExitCode {
         Scenario::Known {
             obstacles,
             seed,
+            verify,
             output,
-        } => match scenarios::known_feasible(obstacles, seed, 20) {
-            Ok((text, _)) => (text, output),
-            Err(e @ (GenError::TooManyObstacles { .. } | GenError::TooCrowded { .. })) => {
-                eprintln!("error: {e}");
-                return usage_error();
+        } => {
+            let text = if verify {
+                scenarios::known_verified(obstacles, seed, std::time::Duration::from_secs(20))
+            } else {
+                scenarios::known_world(obstacles, seed)
+            };
+            match text {
+                Ok(text) => (text, output),
+                Err(e) => return gen_error(&e),
             }
-            Err(e @ GenError::NoFeasibleWorld { .. }) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(1);
-            }
-            Err(e @ GenError::Internal(_)) => {
-                eprintln!("error: internal error: {e}");
-                return internal_error();
-            }
+        }
+        Scenario::Namo {
+            rooms,
+            movables,
+            seed,
+            output,
+        } => match scenarios::namo(rooms, movables, seed) {
+            Ok(text) => (text, output),
+            Err(e) => return gen_error(&e),
         },
         Scenario::Doorways {
             doorways,
@@ -114,5 +136,23 @@ pub fn run(scenario: Scenario) -> ExitCode {
     match write_output(output.as_deref(), &text) {
         Ok(()) => ExitCode::SUCCESS,
         Err(c) => c,
+    }
+}
+
+/// The exit code of a generator's error, after printing it.
+fn gen_error(e: &GenError) -> ExitCode {
+    match e {
+        GenError::TooManyObstacles { .. } | GenError::TooCrowded { .. } | GenError::Usage(_) => {
+            eprintln!("error: {e}");
+            usage_error()
+        }
+        GenError::NotSolved { .. } => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+        GenError::Internal(_) => {
+            eprintln!("error: internal error: {e}");
+            internal_error()
+        }
     }
 }

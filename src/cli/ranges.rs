@@ -151,6 +151,27 @@ pub fn known_obstacles(s: &str) -> Result<usize, String> {
     count(s, 0, c3c::scenarios::MAX_KNOWN_OBSTACLES)
 }
 
+/// Per-run memory limit of the sweeps, MB: `(0, 1e9]`.
+pub fn memory_limit(s: &str) -> Result<f64, String> {
+    real_in(s, |v| v > 0.0 && v <= 1e9, "a number of MB above 0 and at most 1e9")
+}
+
+/// Shards of `--emit-slurm`: `1..=10000`.
+pub fn shards(s: &str) -> Result<usize, String> {
+    count(s, 1, 10_000)
+}
+
+/// Rooms per side of `c3c gen namo`: `scenarios::NAMO_ROOMS`.
+pub fn namo_rooms(s: &str) -> Result<usize, String> {
+    let (lo, hi) = c3c::scenarios::NAMO_ROOMS;
+    count(s, lo, hi)
+}
+
+/// Movable boxes of `c3c gen namo`: `0..=scenarios::MAX_NAMO_MOVABLES`.
+pub fn namo_movables(s: &str) -> Result<usize, String> {
+    count(s, 0, c3c::scenarios::MAX_NAMO_MOVABLES)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

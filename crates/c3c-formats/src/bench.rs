@@ -39,6 +39,9 @@ pub struct SweepSummary {
     pub c3c_version: String,
     pub config: SweepConfig,
     pub files: SweepFiles,
+    /// Where the runs come from (absent in summaries written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
     /// Always `"c3c-bench/1"`.
     #[serde(deserialize_with = "super::check_format::<_, Bench>")]
     #[schemars(extend("const" = "c3c-bench/1"))]
@@ -75,6 +78,20 @@ pub struct FilesSummary {
     pub timeout_s: f64,
 }
 
+/// Where the runs of a sweep come from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Provenance {
+    /// The commit c3c was built from (`unknown` outside a git checkout).
+    pub commit: String,
+    /// The hosts the runs ran on (one for a sweep, those of every shard for a merge).
+    pub hosts: Vec<String>,
+    /// The options that decide the runs' outcomes, as in the `options` column of `runs.csv`.
+    pub options: String,
+    /// The shards merged (`K/N` each; empty for a sweep run in one piece).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shards: Vec<String>,
+}
+
 /// The resolved configuration of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SweepConfig {
@@ -82,10 +99,16 @@ pub struct SweepConfig {
     pub doorways: Option<Vec<usize>>,
     /// Worker threads.
     pub jobs: usize,
+    /// Per-run memory limit, MB: a run whose peak heap passed it is classed `out-of-memory`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_limit_mb: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objects: Option<Vec<usize>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacles: Option<Vec<usize>>,
+    /// The seed of the order the worlds are run in (outputs are sorted, whatever the order).
+    #[serde(default)]
+    pub order_seed: u64,
     pub quick: bool,
     /// Local-mode retries per world the global mode solved.
     pub retries: usize,
@@ -94,6 +117,9 @@ pub struct SweepConfig {
     pub retry_planner_seed: Option<String>,
     pub scenario: Scenario,
     pub seeds: u64,
+    /// `K/N`: the K-th of N slices of the sweep's worlds (absent: the whole sweep).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
     pub timeout_s: f64,
     /// Draws of a world at most.
     pub tries: u32,

@@ -34,7 +34,41 @@ pub const DEFAULT_RETRIES: usize = 10;
 /// Retry `k` (1, 2, ...) of world seed `s` plans with planner seed `RETRY_SEED_STRIDE * k + s`.
 pub const RETRY_SEED_STRIDE: u64 = 1_000_000;
 /// The columns of `runs.csv`, in order.
-pub const CSV_HEADER: &str = "scenario,problem,obstacles,doorways,objects,seed,draw,planner_seed,mode,protocol,status,planning_time_s,node_expansions,time_per_expansion_s,samples,plan_length,plan_cost,valid";
+pub const CSV_HEADER: &str = "scenario,problem,obstacles,doorways,objects,seed,draw,planner_seed,mode,protocol,status,planning_time_s,node_expansions,time_per_expansion_s,samples,plan_length,plan_cost,valid,error,peak_memory_bytes,c3c_version,commit,host,options";
+
+/// How a run failed, apart from its plan status: it ran out of time, passed the memory limit,
+/// or crashed (a panic in c3c, caught; the status is then `unsolved`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ErrorClass {
+    #[default]
+    None,
+    Timeout,
+    OutOfMemory,
+    Crash,
+}
+
+impl ErrorClass {
+    /// The `error` column of `runs.csv` (empty for none).
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorClass::None => "",
+            ErrorClass::Timeout => "timeout",
+            ErrorClass::OutOfMemory => "out-of-memory",
+            ErrorClass::Crash => "crash",
+        }
+    }
+
+    fn parse(s: &str) -> Option<ErrorClass> {
+        [
+            ErrorClass::None,
+            ErrorClass::Timeout,
+            ErrorClass::OutOfMemory,
+            ErrorClass::Crash,
+        ]
+        .into_iter()
+        .find(|e| e.name() == s)
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Scenario {
@@ -136,6 +170,14 @@ pub struct Run {
     pub plan_cost: f64,
     /// False if the plan found failed re-validation (a bug in c3c).
     pub valid: bool,
+    pub error: ErrorClass,
+    /// Peak heap of the run's thread, bytes (`None` without the counting allocator).
+    pub peak_memory_bytes: Option<u64>,
+    pub c3c_version: String,
+    pub commit: String,
+    pub host: String,
+    /// The options that decide the outcome (`;`-separated `key=value`).
+    pub options: String,
 }
 
 impl Run {
@@ -161,22 +203,76 @@ struct Tag {
     draw: Option<u32>,
 }
 
-/// Plans once and measures.
+/// What every run of a sweep shares: its limits and what it records.
+#[derive(Clone, Debug)]
+pub struct RunEnv {
+    pub timeout: Duration,
+    /// Bytes of peak heap past which a run is classed out of memory.
+    pub memory_limit: Option<u64>,
+    pub options: String,
+    pub host: String,
+}
+
+impl RunEnv {
+    pub fn new(timeout_s: f64, memory_limit_mb: Option<f64>, options: String) -> RunEnv {
+        RunEnv {
+            timeout: Duration::from_secs_f64(timeout_s),
+            memory_limit: memory_limit_mb.map(|mb| (mb * 1e6) as u64),
+            options,
+            host: crate::provenance::host(),
+        }
+    }
+}
+
+/// Plans once and measures: a panic is caught and recorded as a crash.
 fn measure(
     inst: &Instance,
     tag: &Tag,
     mode: Mode,
     planner_seed: u64,
     protocol: Protocol,
-    timeout: Duration,
+    env: &RunEnv,
 ) -> Run {
     let opts = Options {
         mode,
         seed: planner_seed,
-        timeout: Some(timeout),
+        timeout: Some(env.timeout),
         ..Options::default()
     };
-    let (o, errors) = c3c_search::driver::plan(inst, &opts);
+    let baseline = crate::memory::start();
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        c3c_search::driver::plan(inst, &opts)
+    }));
+    let peak = crate::memory::peak_since(baseline);
+    let (o, errors, crashed) = match result {
+        Ok((o, errors)) => (o, errors, false),
+        Err(_) => (
+            c3c_search::planning::Outcome {
+                status: Status::Unsolved,
+                steps: vec![],
+                reason: Some("crash".into()),
+                stats: Default::default(),
+                proof: None,
+                explanation: None,
+            },
+            vec![],
+            true,
+        ),
+    };
+    let timed_out = o.explanation.as_ref().is_some_and(|e| {
+        e.budgets
+            .iter()
+            .any(|b| matches!(b, c3c_search::planning::Budget::Timeout { .. }))
+    });
+    let error = if crashed {
+        ErrorClass::Crash
+    } else if env.memory_limit.is_some_and(|m| peak.is_some_and(|p| p > m)) {
+        ErrorClass::OutOfMemory
+    } else if timed_out {
+        ErrorClass::Timeout
+    } else {
+        ErrorClass::None
+    };
     Run {
         scenario: tag.scenario,
         problem: tag.problem.clone(),
@@ -196,6 +292,12 @@ fn measure(
         plan_length: o.steps.len(),
         plan_cost: o.stats.plan_cost,
         valid: errors.is_empty(),
+        error,
+        peak_memory_bytes: peak,
+        c3c_version: crate::provenance::version().into(),
+        commit: crate::provenance::commit().into(),
+        host: env.host.clone(),
+        options: env.options.clone(),
     }
 }
 
@@ -271,6 +373,26 @@ pub struct SweepRequest {
     pub jobs: Option<usize>,
     /// No progress bar.
     pub quiet: bool,
+    /// `(K, N)`: run only the K-th (1-based) of N slices of the worlds.
+    pub shard: Option<(usize, usize)>,
+    /// The seed of the order the worlds run in.
+    pub order_seed: u64,
+    /// Per-run memory limit, MB.
+    pub memory_limit_mb: Option<f64>,
+}
+
+/// Parses `K/N` (`1 <= K <= N <= 10000`), the slice of `--shard`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("must be K/N with 1 <= K <= N <= 10000, not `{s}`");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n) = (
+        k.trim().parse::<usize>().map_err(|_| bad())?,
+        n.trim().parse::<usize>().map_err(|_| bad())?,
+    );
+    if k == 0 || k > n || n > 10_000 {
+        return Err(bad());
+    }
+    Ok((k, n))
 }
 
 /// A resolved sweep configuration (quick defaults applied, values checked).
@@ -289,6 +411,105 @@ pub struct Config {
     pub jobs: usize,
     pub out: PathBuf,
     pub quiet: bool,
+    /// `(K, N)`: only the K-th of N slices of the worlds.
+    pub shard: Option<(usize, usize)>,
+    pub order_seed: u64,
+    pub memory_limit_mb: Option<f64>,
+}
+
+impl Config {
+    /// The options that decide the runs' outcomes (not where they run, nor how many at once):
+    /// the `options` column of `runs.csv`, equal on every shard of a sweep.
+    pub fn options(&self) -> String {
+        let list = |v: &Option<Vec<usize>>| {
+            v.as_ref()
+                .map(|v| {
+                    v.iter()
+                        .map(|x| x.to_string())
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                })
+                .unwrap_or_default()
+        };
+        let mut parts = vec![format!("scenario={}", self.scenario.name())];
+        if self.obstacles.is_some() {
+            parts.push(format!("obstacles={}", list(&self.obstacles)));
+        }
+        if self.doorways.is_some() {
+            parts.push(format!("doorways={}", list(&self.doorways)));
+        }
+        if self.objects.is_some() {
+            parts.push(format!("objects={}", list(&self.objects)));
+        }
+        parts.push(format!("seeds={}", self.seeds));
+        parts.push(format!("timeout_s={}", self.timeout_s));
+        if self.scenario == Scenario::Known {
+            parts.push(format!("retries={}", self.retries));
+            parts.push(format!("tries={}", self.tries));
+        }
+        parts.push(format!(
+            "memory_limit_mb={}",
+            self.memory_limit_mb
+                .map_or("none".to_string(), |m| m.to_string())
+        ));
+        parts.join(";")
+    }
+
+    fn env(&self) -> RunEnv {
+        RunEnv::new(self.timeout_s, self.memory_limit_mb, self.options())
+    }
+
+    /// Whether world number `i` (in the canonical order) belongs to this run's shard.
+    fn in_shard(&self, i: usize) -> bool {
+        self.shard.is_none_or(|(k, n)| i % n == k - 1)
+    }
+}
+
+/// The worlds of this shard, in the order they run: the canonical list (sorted) is sliced
+/// (world `i` goes to shard `i mod N + 1`), then shuffled with the sweep's order seed.
+fn shard_and_shuffle<T: Ord + Clone>(cfg: &Config, mut units: Vec<T>) -> Vec<T> {
+    use rand::{RngExt, SeedableRng};
+    units.sort();
+    let mut mine: Vec<T> = units
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| cfg.in_shard(*i))
+        .map(|(_, u)| u)
+        .collect();
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(cfg.order_seed ^ 0x6f72_6465_7200);
+    for i in (1..mine.len()).rev() {
+        let j = rng.random_range(0..=i);
+        mine.swap(i, j);
+    }
+    mine
+}
+
+/// The order of `runs.csv`, whatever order the runs ran in.
+fn sort_runs(runs: &mut [Run]) {
+    runs.sort_by(|a, b| {
+        (
+            a.scenario,
+            &a.problem,
+            a.obstacles,
+            a.doorways,
+            a.objects,
+            a.seed,
+            a.draw,
+            a.mode.name(),
+            a.planner_seed,
+        )
+            .cmp(&(
+                b.scenario,
+                &b.problem,
+                b.obstacles,
+                b.doorways,
+                b.objects,
+                b.seed,
+                b.draw,
+                b.mode.name(),
+                b.planner_seed,
+            ))
+    });
 }
 
 fn check_common(c: &SweepRequest, seeds: u64, timeout: f64) -> Result<(u64, f64), String> {
@@ -302,6 +523,11 @@ fn check_common(c: &SweepRequest, seeds: u64, timeout: f64) -> Result<(u64, f64)
     }
     if c.jobs == Some(0) {
         return Err("--jobs must be at least 1".into());
+    }
+    if let Some(m) = c.memory_limit_mb {
+        if !(m.is_finite() && m > 0.0) {
+            return Err("--memory-limit must be a positive number of MB".into());
+        }
     }
     Ok((seeds, timeout))
 }
@@ -342,6 +568,9 @@ pub fn known_config(
         jobs: common.jobs.unwrap_or(0),
         out: out_dir(common, "known"),
         quiet: common.quiet,
+        shard: common.shard,
+        order_seed: common.order_seed,
+        memory_limit_mb: common.memory_limit_mb,
     })
 }
 
@@ -380,6 +609,9 @@ pub fn doorways_config(
         jobs: common.jobs.unwrap_or(0),
         out: out_dir(common, "doorways"),
         quiet: common.quiet,
+        shard: common.shard,
+        order_seed: common.order_seed,
+        memory_limit_mb: common.memory_limit_mb,
     })
 }
 
@@ -426,13 +658,12 @@ fn write_world(dir: &Path, name: &str, text: &str) -> Result<(), String> {
 
 /// The known-environment sweep: main runs in both modes, redraws, and local retries.
 pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<Vec<Run>, String> {
-    let timeout = Duration::from_secs_f64(cfg.timeout_s);
+    let env = cfg.env();
     let mut worlds: Vec<(usize, u64)> = vec![];
     for n in cfg.obstacles.iter().flatten() {
         worlds.extend((0..cfg.seeds).map(|s| (*n, s)));
     }
-    // The hardest worlds first, so that the long runs do not come last.
-    worlds.sort_by_key(|(n, s)| (std::cmp::Reverse(*n), *s));
+    let worlds = shard_and_shuffle(cfg, worlds);
     pb.set_length(worlds.len() as u64 * (2 + cfg.retries as u64));
     let per_world: Result<Vec<Vec<Run>>, String> = worlds
         .par_iter()
@@ -452,7 +683,7 @@ pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<
                     seed,
                     draw: Some(attempt + 1),
                 };
-                let mut g = measure(&inst, &tag, Mode::Global, seed, Protocol::Main, timeout);
+                let mut g = measure(&inst, &tag, Mode::Global, seed, Protocol::Main, &env);
                 pb.inc(1);
                 if g.status == Status::Solved || attempt + 1 == cfg.tries {
                     chosen = Some((inst, text, tag, g));
@@ -480,7 +711,7 @@ pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<
             let more: Vec<Run> = local
                 .par_iter()
                 .map(|&(ps, protocol)| {
-                    let r = measure(&inst, &tag, Mode::Local, ps, protocol, timeout);
+                    let r = measure(&inst, &tag, Mode::Local, ps, protocol, &env);
                     pb.inc(1);
                     r
                 })
@@ -490,7 +721,7 @@ pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<
         })
         .collect();
     let mut runs: Vec<Run> = per_world?.into_iter().flatten().collect();
-    runs.sort_by_key(|r| (r.obstacles, r.seed, r.draw, r.mode.name(), r.planner_seed));
+    sort_runs(&mut runs);
     Ok(runs)
 }
 
@@ -500,14 +731,14 @@ pub fn doorways_sweep(
     worlds_dir: &Path,
     pb: &ProgressBar,
 ) -> Result<Vec<Run>, String> {
-    let timeout = Duration::from_secs_f64(cfg.timeout_s);
+    let env = cfg.env();
     let mut worlds: Vec<(usize, usize, u64)> = vec![];
     for d in cfg.doorways.iter().flatten() {
         for o in cfg.objects.iter().flatten() {
             worlds.extend((0..cfg.seeds).map(|s| (*d, *o, s)));
         }
     }
-    worlds.sort_by_key(|(d, o, s)| (std::cmp::Reverse(d + o), *s));
+    let worlds = shard_and_shuffle(cfg, worlds);
     pb.set_length(worlds.len() as u64 * 2);
     let per_world: Result<Vec<Vec<Run>>, String> = worlds
         .par_iter()
@@ -528,7 +759,7 @@ pub fn doorways_sweep(
             Ok([Mode::Global, Mode::Local]
                 .par_iter()
                 .map(|m| {
-                    let r = measure(&inst, &tag, *m, seed, Protocol::Main, timeout);
+                    let r = measure(&inst, &tag, *m, seed, Protocol::Main, &env);
                     pb.inc(1);
                     r
                 })
@@ -536,7 +767,7 @@ pub fn doorways_sweep(
         })
         .collect();
     let mut runs: Vec<Run> = per_world?.into_iter().flatten().collect();
-    runs.sort_by_key(|r| (r.doorways, r.objects, r.seed, r.mode.name()));
+    sort_runs(&mut runs);
     Ok(runs)
 }
 
@@ -545,7 +776,7 @@ pub fn files_runs(
     insts: &[Instance],
     modes: &[Mode],
     seeds: u64,
-    timeout: Duration,
+    env: &RunEnv,
     pb: &ProgressBar,
 ) -> Vec<Run> {
     let mut jobs = vec![];
@@ -566,7 +797,7 @@ pub fn files_runs(
                 seed,
                 draw: None,
             };
-            let r = measure(&insts[i], &tag, mode, seed, Protocol::Main, timeout);
+            let r = measure(&insts[i], &tag, mode, seed, Protocol::Main, env);
             pb.inc(1);
             r
         })
@@ -835,7 +1066,7 @@ pub fn csv(runs: &[Run]) -> String {
     for r in runs {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{:.6},{},{:.8},{},{},{:.4},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{:.6},{},{:.8},{},{},{:.4},{},{},{},{},{},{},{}",
             r.scenario.name(),
             csv_field(&r.problem),
             opt(r.obstacles),
@@ -853,7 +1084,13 @@ pub fn csv(runs: &[Run]) -> String {
             r.samples,
             r.plan_length,
             r.plan_cost,
-            r.valid
+            r.valid,
+            r.error.name(),
+            opt(r.peak_memory_bytes),
+            csv_field(&r.c3c_version),
+            csv_field(&r.commit),
+            csv_field(&r.host),
+            csv_field(&r.options)
         );
     }
     out
@@ -1066,6 +1303,11 @@ pub struct SweepOutcome {
     pub jobs: usize,
     pub wall_time_s: f64,
     pub written: Vec<PathBuf>,
+    /// Hosts the runs ran on.
+    pub hosts: Vec<String>,
+    /// The shards (`K/N`) this outcome is made of: one for a shard, all for a merge, none for
+    /// a sweep run in one piece.
+    pub shards: Vec<String>,
 }
 
 impl SweepOutcome {
@@ -1075,7 +1317,8 @@ impl SweepOutcome {
     }
 }
 
-/// Runs a sweep and writes its outputs (`runs.csv`, `summary.json`, the figures, the worlds).
+/// Runs a sweep (or its shard) and writes its outputs (`runs.csv`, `summary.json`, the
+/// figures, the worlds).
 pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
     let worlds = cfg.out.join("worlds");
     std::fs::create_dir_all(&worlds)
@@ -1092,7 +1335,30 @@ pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
     pb.finish_and_clear();
     let runs = runs?;
     let wall = start.elapsed().as_secs_f64();
+    let shards = cfg
+        .shard
+        .map(|(k, n)| vec![format!("{k}/{n}")])
+        .unwrap_or_default();
+    let hosts = vec![crate::provenance::host()];
+    write_outputs(cfg, runs, jobs, wall, hosts, shards)
+}
 
+/// Writes a sweep's outputs from its runs. The statistics are computed from the rows as
+/// `runs.csv` holds them (read back), so that a merge of shards, which has only the files,
+/// computes the very same numbers.
+fn write_outputs(
+    cfg: &Config,
+    runs: Vec<Run>,
+    jobs: usize,
+    wall: f64,
+    hosts: Vec<String>,
+    shards: Vec<String>,
+) -> Result<SweepOutcome, String> {
+    std::fs::create_dir_all(&cfg.out)
+        .map_err(|e| format!("cannot create `{}`: {e}", cfg.out.display()))?;
+    plots::register_font()?;
+    let text = csv(&runs);
+    let runs = parse_csv(&text)?;
     let sums = summarize(&runs);
     let rates = if cfg.scenario == Scenario::Known {
         success_rates(&runs)
@@ -1105,7 +1371,7 @@ pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
     };
     let mut written = vec![];
     let csv_path = cfg.out.join("runs.csv");
-    write_file(&csv_path, &csv(&runs))?;
+    write_file(&csv_path, &text)?;
     written.push(csv_path);
     let mut figure_files = vec![];
     for (fig, stem) in &figures {
@@ -1120,6 +1386,8 @@ pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
         jobs,
         wall_time_s: wall,
         written: vec![],
+        hosts,
+        shards,
     };
     let figure_names: Vec<String> = figure_files
         .iter()
@@ -1132,6 +1400,355 @@ pub fn run_sweep(cfg: &Config) -> Result<SweepOutcome, String> {
     written.extend(figure_files);
     outcome.written = written;
     Ok(outcome)
+}
+
+/// Splits one CSV line into fields (quoted fields as [`csv_field`] writes them).
+fn csv_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![];
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(std::mem::take(&mut cur)),
+            _ => cur.push(c),
+        }
+    }
+    fields.push(cur);
+    fields
+}
+
+/// Reads `runs.csv` back: the rows [`csv`] writes, with the header [`CSV_HEADER`].
+pub fn parse_csv(text: &str) -> Result<Vec<Run>, String> {
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        return Err(format!(
+            "not a runs.csv of this version of c3c (expected the header `{CSV_HEADER}`)"
+        ));
+    }
+    let mut runs = vec![];
+    for (i, line) in lines.enumerate() {
+        let row = i + 2;
+        let f = csv_fields(line);
+        if f.len() != 24 {
+            return Err(format!("runs.csv line {row}: {} fields, not 24", f.len()));
+        }
+        let bad = |col: &str| format!("runs.csv line {row}: bad `{col}` value");
+        let num = |k: usize, col: &str| f[k].parse::<f64>().map_err(|_| bad(col));
+        let int = |k: usize, col: &str| f[k].parse::<u64>().map_err(|_| bad(col));
+        let opt_usize = |k: usize, col: &str| {
+            if f[k].is_empty() {
+                Ok(None)
+            } else {
+                f[k].parse::<usize>().map(Some).map_err(|_| bad(col))
+            }
+        };
+        let scenario = match f[0].as_str() {
+            "known" => Scenario::Known,
+            "doorways" => Scenario::Doorways,
+            "files" => Scenario::Files,
+            _ => return Err(bad("scenario")),
+        };
+        let mode = match f[8].as_str() {
+            "global" => Mode::Global,
+            "local" => Mode::Local,
+            _ => return Err(bad("mode")),
+        };
+        let protocol = match f[9].as_str() {
+            "main" => Protocol::Main,
+            "retry" => Protocol::Retry,
+            "redraw" => Protocol::Redraw,
+            _ => return Err(bad("protocol")),
+        };
+        let status = match f[10].as_str() {
+            "solved" => Status::Solved,
+            "unsolved" => Status::Unsolved,
+            "infeasible" => Status::Infeasible,
+            _ => return Err(bad("status")),
+        };
+        runs.push(Run {
+            scenario,
+            problem: f[1].clone(),
+            obstacles: opt_usize(2, "obstacles")?,
+            doorways: opt_usize(3, "doorways")?,
+            objects: opt_usize(4, "objects")?,
+            seed: int(5, "seed")?,
+            draw: opt_usize(6, "draw")?.map(|d| d as u32),
+            planner_seed: int(7, "planner_seed")?,
+            mode,
+            protocol,
+            status,
+            planning_time_s: num(11, "planning_time_s")?,
+            node_expansions: int(12, "node_expansions")?,
+            time_per_expansion_s: num(13, "time_per_expansion_s")?,
+            samples: int(14, "samples")?,
+            plan_length: int(15, "plan_length")? as usize,
+            plan_cost: num(16, "plan_cost")?,
+            valid: f[17].parse::<bool>().map_err(|_| bad("valid"))?,
+            error: ErrorClass::parse(&f[18]).ok_or_else(|| bad("error"))?,
+            peak_memory_bytes: if f[19].is_empty() {
+                None
+            } else {
+                Some(int(19, "peak_memory_bytes")?)
+            },
+            c3c_version: f[20].clone(),
+            commit: f[21].clone(),
+            host: f[22].clone(),
+            options: f[23].clone(),
+        });
+    }
+    Ok(runs)
+}
+
+fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))
+}
+
+/// The configuration of a sweep as its `summary.json` records it (`out`: where to write).
+fn config_of(doc: &format::SweepSummary, out: &Path) -> Config {
+    let c = &doc.config;
+    Config {
+        scenario: match c.scenario {
+            format::Scenario::Known => Scenario::Known,
+            format::Scenario::Doorways => Scenario::Doorways,
+            _ => Scenario::Files,
+        },
+        quick: c.quick,
+        obstacles: c.obstacles.clone(),
+        doorways: c.doorways.clone(),
+        objects: c.objects.clone(),
+        seeds: c.seeds,
+        timeout_s: c.timeout_s,
+        retries: c.retries,
+        tries: c.tries,
+        jobs: c.jobs,
+        out: out.to_path_buf(),
+        quiet: true,
+        shard: None,
+        order_seed: c.order_seed,
+        memory_limit_mb: c.memory_limit_mb,
+    }
+}
+
+/// `c3c bench merge DIR... --out OUT`: the shards of one sweep (every `K/N` of one `N`,
+/// each once, with the same options) merged into the outputs the sweep writes in one piece:
+/// the same rows in the same order, hence the same statistics and figures; the worlds are
+/// copied. Wall time and jobs are the shards' sums.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Config, SweepOutcome), String> {
+    let mut first: Option<(Config, format::SweepConfig)> = None;
+    let mut seen: Vec<usize> = vec![];
+    let mut count = None;
+    let (mut runs, mut hosts, mut wall, mut jobs) = (vec![], vec![], 0.0, 0);
+    for dir in dirs {
+        let path = dir.join("summary.json");
+        let doc: format::Bench = serde_json::from_str(&read_text(&path)?)
+            .map_err(|e| format!("`{}` is not a c3c-bench/1 summary: {e}", path.display()))?;
+        let format::Bench::Sweep(doc) = doc else {
+            return Err(format!("`{}` is not the summary of a sweep", path.display()));
+        };
+        let Some((k, n)) = doc.config.shard.as_deref().and_then(|s| parse_shard(s).ok()) else {
+            return Err(format!(
+                "`{}` is not a shard (run the sweep with --shard K/N)",
+                dir.display()
+            ));
+        };
+        if *count.get_or_insert(n) != n {
+            return Err(format!(
+                "`{}` is shard {k}/{n}, the others are of {}",
+                dir.display(),
+                count.unwrap_or(n)
+            ));
+        }
+        if seen.contains(&k) {
+            return Err(format!("shard {k}/{n} is given twice"));
+        }
+        seen.push(k);
+        let mut cfg_doc = doc.config.clone();
+        cfg_doc.shard = None;
+        cfg_doc.jobs = 0;
+        match &first {
+            None => first = Some((config_of(&doc, out), cfg_doc)),
+            Some((_, c)) if *c != cfg_doc => {
+                return Err(format!(
+                    "`{}` was run with other options than the first shard",
+                    dir.display()
+                ))
+            }
+            Some(_) => {}
+        }
+        runs.extend(parse_csv(&read_text(&dir.join("runs.csv"))?)?);
+        if let Some(p) = &doc.provenance {
+            hosts.extend(p.hosts.iter().cloned());
+        }
+        wall += doc.wall_time_s;
+        jobs += doc.config.jobs;
+        let worlds = dir.join("worlds");
+        if worlds.is_dir() {
+            let target = out.join("worlds");
+            std::fs::create_dir_all(&target)
+                .map_err(|e| format!("cannot create `{}`: {e}", target.display()))?;
+            let entries = std::fs::read_dir(&worlds)
+                .map_err(|e| format!("cannot read `{}`: {e}", worlds.display()))?;
+            for e in entries.flatten() {
+                let p = e.path();
+                if p.extension().is_some_and(|x| x == "c3") {
+                    if let Some(name) = p.file_name() {
+                        std::fs::copy(&p, target.join(name)).map_err(|e| {
+                            format!("cannot copy `{}`: {e}", p.display())
+                        })?;
+                    }
+                }
+            }
+        }
+    }
+    let (Some((mut cfg, _)), Some(n)) = (first, count) else {
+        return Err("expected the output directories of the shards".into());
+    };
+    if seen.len() != n {
+        seen.sort_unstable();
+        let missing: Vec<String> = (1..=n)
+            .filter(|k| !seen.contains(k))
+            .map(|k| format!("{k}/{n}"))
+            .collect();
+        return Err(format!("missing shard(s) {}", missing.join(", ")));
+    }
+    cfg.jobs = jobs;
+    hosts.sort();
+    hosts.dedup();
+    sort_runs(&mut runs);
+    let shards = (1..=n).map(|k| format!("{k}/{n}")).collect();
+    let outcome = write_outputs(&cfg, runs, jobs, wall, hosts, shards)?;
+    Ok((cfg, outcome))
+}
+
+/// The runs of a sweep's output directory, or of a `runs.csv` file.
+fn runs_at(path: &Path) -> Result<Vec<Run>, String> {
+    let file = if path.is_dir() {
+        path.join("runs.csv")
+    } else {
+        path.to_path_buf()
+    };
+    parse_csv(&read_text(&file)?)
+}
+
+/// `c3c bench compare A B`: two sweeps side by side, per point and mode (their union, in
+/// order): solved main runs, median planning time and its ratio B/A, median node expansions.
+/// A point missing from one side shows `-` there.
+pub fn compare(a: &Path, b: &Path) -> Result<String, String> {
+    let (ra, rb) = (runs_at(a)?, runs_at(b)?);
+    let (sa, sb) = (summarize(&ra), summarize(&rb));
+    let mut keys: Vec<(Point, u8, Mode)> = sa
+        .iter()
+        .chain(&sb)
+        .map(|s| (s.point.clone(), mode_rank(s.mode), s.mode))
+        .collect();
+    keys.sort_by(|x, y| (&x.0, x.1).cmp(&(&y.0, y.1)));
+    keys.dedup_by(|x, y| x.0 == y.0 && x.1 == y.1);
+    let describe = |name: &str, p: &Path, runs: &[Run]| {
+        let mut commits: Vec<&str> = runs.iter().map(|r| r.commit.as_str()).collect();
+        commits.sort_unstable();
+        commits.dedup();
+        let mut hosts: Vec<&str> = runs.iter().map(|r| r.host.as_str()).collect();
+        hosts.sort_unstable();
+        hosts.dedup();
+        format!(
+            "{name}: {} ({} runs; commit {}; host {})\n",
+            p.display(),
+            runs.len(),
+            commits.join(" "),
+            hosts.join(" ")
+        )
+    };
+    let mut out = describe("A", a, &ra) + &describe("B", b, &rb);
+    let w = keys
+        .iter()
+        .map(|k| k.0.label().len())
+        .max()
+        .unwrap_or(0)
+        .max(5);
+    let _ = writeln!(
+        out,
+        "\n{:<w$} {:<7} {:>9} {:>9} {:>11} {:>11} {:>7} {:>10} {:>10}",
+        "point", "mode", "solved A", "solved B", "median ms A", "median ms B", "B/A", "exp. A", "exp. B"
+    );
+    let n = |v: f64, decimals: usize| {
+        if v.is_finite() {
+            format!("{v:.decimals$}")
+        } else {
+            "-".to_string()
+        }
+    };
+    for (point, _, mode) in &keys {
+        let find = |ss: &[Summary]| {
+            ss.iter()
+                .find(|s| s.point == *point && s.mode == *mode)
+                .cloned()
+        };
+        let (x, y) = (find(&sa), find(&sb));
+        let solved = |s: &Option<Summary>| {
+            s.as_ref()
+                .map_or("-".to_string(), |s| format!("{}/{}", s.solved, s.runs))
+        };
+        let med = |s: &Option<Summary>| s.as_ref().map_or(f64::NAN, |s| s.planning_time_s.median);
+        let exp = |s: &Option<Summary>| s.as_ref().map_or(f64::NAN, |s| s.node_expansions.median);
+        let _ = writeln!(
+            out,
+            "{:<w$} {:<7} {:>9} {:>9} {:>11} {:>11} {:>7} {:>10} {:>10}",
+            point.label(),
+            mode.name(),
+            solved(&x),
+            solved(&y),
+            n(med(&x) * 1e3, 3),
+            n(med(&y) * 1e3, 3),
+            n(med(&y) / med(&x), 2),
+            n(exp(&x), 0),
+            n(exp(&y), 0)
+        );
+    }
+    Ok(out)
+}
+
+/// Quotes a word for a POSIX shell (single quotes, unless it is plain).
+fn shell_word(s: &str) -> String {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+/// The Slurm job-array script of `--emit-slurm`: `shards` array tasks, task K running
+/// `c3c bench ARGS --shard K/N --out OUT/shard-K` (the sweep's arguments without `--out`,
+/// `--jobs`, `--shard`, `--shards` and `--emit-slurm`), then the merge command in a comment.
+/// `$C3C` names the binary (default `c3c`).
+pub fn slurm_script(args: &[String], shards: usize, out: &Path) -> String {
+    let sweep: Vec<String> = args.iter().map(|a| shell_word(a)).collect();
+    let out_dir = shell_word(&out.to_string_lossy());
+    let name = args.first().map_or("sweep", |s| s.as_str());
+    format!(
+        "#!/bin/bash\n\
+# A Slurm job array of {shards} shards of `c3c bench {cmd}` (written by --emit-slurm).\n\
+# Submit with `sbatch FILE`; when every task has finished, merge their outputs:\n\
+#   c3c bench merge {out_dir}/shard-* --out {out_dir}\n\
+# (or submit the merge with `sbatch --dependency=afterok:JOBID --wrap 'c3c bench merge ...'`).\n\
+#SBATCH --job-name=c3c-bench-{name}\n\
+#SBATCH --array=1-{shards}\n\
+#SBATCH --cpus-per-task=2\n\
+#SBATCH --output=c3c-bench-{name}-%A_%a.log\n\
+set -euo pipefail\n\
+k=\"${{SLURM_ARRAY_TASK_ID:?run this script with sbatch}}\"\n\
+\"${{C3C:-c3c}}\" bench {cmd} --shard \"$k/{shards}\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" \\\n\
+  --out {out_dir}/shard-\"$k\" --quiet\n",
+        cmd = sweep.join(" "),
+    )
 }
 
 /// A document as pretty JSON with a final newline.
@@ -1201,17 +1818,30 @@ pub fn sweep_document(cfg: &Config, outcome: &SweepOutcome, figures: Vec<String>
     let known = cfg.scenario == Scenario::Known;
     format::Bench::Sweep(Box::new(format::SweepSummary {
         c3c_version: env!("CARGO_PKG_VERSION").into(),
+        provenance: Some(format::Provenance {
+            commit: crate::provenance::commit().into(),
+            hosts: outcome.hosts.clone(),
+            options: cfg.options(),
+            shards: if cfg.shard.is_some() {
+                vec![]
+            } else {
+                outcome.shards.clone()
+            },
+        }),
         config: format::SweepConfig {
             doorways: cfg.doorways.clone(),
             jobs: outcome.jobs,
+            memory_limit_mb: cfg.memory_limit_mb,
             objects: cfg.objects.clone(),
             obstacles: cfg.obstacles.clone(),
+            order_seed: cfg.order_seed,
             quick: cfg.quick,
             retries: cfg.retries,
             retry_planner_seed: known
                 .then(|| format!("{RETRY_SEED_STRIDE} * k + seed, k = 1..={}", cfg.retries)),
             scenario: scenario_doc(cfg.scenario),
             seeds: cfg.seeds,
+            shard: cfg.shard.map(|(k, n)| format!("{k}/{n}")),
             timeout_s: cfg.timeout_s,
             tries: cfg.tries,
         },
@@ -1289,8 +1919,12 @@ pub fn files_bench(insts: &[Instance], cfg: &FilesConfig) -> Result<Vec<Run>, St
     };
     let pool = worker_pool(cfg.jobs.unwrap_or(0))?;
     let pb = progress(0, "bench", cfg.quiet);
-    let timeout = Duration::from_secs_f64(cfg.timeout);
-    let runs = pool.install(|| files_runs(insts, &modes, cfg.seeds, timeout, &pb));
+    let env = RunEnv::new(
+        cfg.timeout,
+        None,
+        format!("scenario=files;seeds={};timeout_s={}", cfg.seeds, cfg.timeout),
+    );
+    let runs = pool.install(|| files_runs(insts, &modes, cfg.seeds, &env, &pb));
     pb.finish_and_clear();
     Ok(runs)
 }
@@ -1368,7 +2002,57 @@ mod tests {
             plan_length: 4,
             plan_cost: 5.25,
             valid: true,
+            error: ErrorClass::None,
+            peak_memory_bytes: Some(1024),
+            c3c_version: "0.1.0".into(),
+            commit: "abc".into(),
+            host: "h".into(),
+            options: "scenario=known;seeds=1".into(),
         }
+    }
+
+    /// `runs.csv` reads back as the runs written (numbers at the precision written).
+    #[test]
+    fn runs_csv_reads_back() {
+        let mut runs = vec![
+            run(Mode::Global, Protocol::Main, Status::Solved, 10),
+            run(Mode::Local, Protocol::Retry, Status::Unsolved, 7),
+        ];
+        runs[1].problem = "a,\"b\"".into();
+        runs[1].error = ErrorClass::Timeout;
+        runs[1].peak_memory_bytes = None;
+        let text = csv(&runs);
+        let back = parse_csv(&text).expect("reads back");
+        assert_eq!(csv(&back), text);
+        assert_eq!(back[1].problem, "a,\"b\"");
+        assert_eq!(back[1].error, ErrorClass::Timeout);
+        assert!(parse_csv("a,b\n").is_err());
+        assert!(parse_csv(&format!("{CSV_HEADER}\nknown,x\n")).is_err());
+    }
+
+    #[test]
+    fn shards_slice_the_worlds_once_each() {
+        assert_eq!(parse_shard("2/4"), Ok((2, 4)));
+        for bad in ["0/4", "5/4", "1/0", "x", "1/20000", "1/"] {
+            assert!(parse_shard(bad).is_err(), "{bad}");
+        }
+        let mut cfg = known_config(None, 0, 1, &SweepRequest::default()).expect("config");
+        let units: Vec<u32> = (0..10).collect();
+        let mut all = vec![];
+        for k in 1..=4 {
+            cfg.shard = Some((k, 4));
+            let mine = shard_and_shuffle(&cfg, units.clone());
+            assert_eq!(mine.len(), if k <= 2 { 3 } else { 2 });
+            all.extend(mine);
+        }
+        all.sort_unstable();
+        assert_eq!(all, units);
+        // The order is the order seed's; the set is not.
+        cfg.shard = None;
+        let a = shard_and_shuffle(&cfg, units.clone());
+        cfg.order_seed = 1;
+        let b = shard_and_shuffle(&cfg, units.clone());
+        assert_ne!(a, b);
     }
 
     /// The summary of a sweep reads back as itself, missing statistics (`null`) included, and
@@ -1393,6 +2077,9 @@ mod tests {
             jobs: 1,
             out: PathBuf::from("out"),
             quiet: true,
+            shard: None,
+            order_seed: 0,
+            memory_limit_mb: None,
         };
         let outcome = SweepOutcome {
             summary: summarize(&runs),
@@ -1401,6 +2088,8 @@ mod tests {
             jobs: 1,
             wall_time_s: 1.5,
             written: vec![],
+            hosts: vec!["h".into()],
+            shards: vec![],
         };
         let docs = [
             sweep_document(&cfg, &outcome, vec!["known-expansions.svg".into()]),

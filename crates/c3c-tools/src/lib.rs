@@ -2,7 +2,9 @@
 
 pub mod bench;
 pub mod bench_exec;
+pub mod memory;
 pub mod plots;
+pub mod provenance;
 pub mod render;
 pub mod scenarios;
 

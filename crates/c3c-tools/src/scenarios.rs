@@ -24,6 +24,11 @@ struct Writer {
 
 impl Writer {
     fn new(name: &str, comment: &str) -> Writer {
+        Writer::sized(name, comment, WORLD_SIZE)
+    }
+
+    /// A problem whose ground is the square of side `size`.
+    fn sized(name: &str, comment: &str, size: f64) -> Writer {
         let mut text = String::new();
         for line in comment.lines() {
             let _ = writeln!(text, "; {line}");
@@ -35,7 +40,7 @@ impl Writer {
         let _ = writeln!(
             text,
             "    (surface ground :z 0 :polygon ((0 0) ({s} 0) ({s} {s}) (0 {s})))",
-            s = WORLD_SIZE
+            s = fmt(size)
         );
         Writer { text }
     }
@@ -115,35 +120,67 @@ fn rect(lo: [f64; 2], hi: [f64; 2]) -> Vec<[f64; 2]> {
 /// The known-environment scenario: move a block to the goal region in the lower right corner
 /// among `obstacles` random known obstacles (too high to jump onto).
 ///
-/// The obstacles are placed uniformly, rejecting overlaps with each other, the robot, the block
-/// and the goal region; feasibility is checked separately (see [`known_feasible`]).
+/// Solvable by construction (see [`known_draw`]); [`known_verified`] also plans it once.
 pub fn known_environment(obstacles: usize, seed: u64) -> String {
     known_attempt(obstacles, seed, 0)
 }
 
-/// One draw of the known-environment world; `attempt` > 0 are redraws of an infeasible world.
+/// One draw of the known-environment world; `attempt` > 0 are redraws (`c3c bench known`
+/// redraws a world its global mode did not solve within the time limit).
 pub fn known_attempt(obstacles: usize, seed: u64, attempt: u32) -> String {
     known_draw(obstacles, seed, attempt).0
 }
 
-/// Most obstacles of the known-environment scenario (`c3c gen known --obstacles`): the
-/// rejection sampler places up to this many in every draw tried (the paper uses 0 to 20).
-pub const MAX_KNOWN_OBSTACLES: usize = 30;
+/// Most obstacles of the known-environment scenario (`c3c gen known --obstacles`; the paper
+/// uses 0 to 20).
+pub const MAX_KNOWN_OBSTACLES: usize = 100;
 
-/// Placement tries per draw of the known-environment world.
-const KNOWN_PLACEMENT_TRIES: usize = 20_000;
+/// Placement tries per obstacle of the known-environment world.
+const KNOWN_TRIES_PER_OBSTACLE: usize = 400;
+
+/// Half the width of the corridor kept free for the block push: the pushed pair (the robot's
+/// disk against the 0.6 m block) fits in a disk of radius 0.65 m, turning included; 0.45 m more
+/// leaves room for the contracts' margins and for the robot to walk around the block.
+pub const KNOWN_CORRIDOR_HALF_WIDTH: f64 = 1.1;
+
+/// Obstacle counts up to this keep the paper's obstacle sizes (sides of 0.4 to 1.4 m); larger
+/// counts scale the sides by `sqrt(KNOWN_FULL_SIZE_COUNT / n)` so that the obstacles still fit.
+const KNOWN_FULL_SIZE_COUNT: f64 = 40.0;
+
+/// A rectangle of width `2 hw` around the segment `a`-`b`, as a polygon.
+fn segment_band(a: [f64; 2], b: [f64; 2], hw: f64) -> Polygon {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len = dx.hypot(dy);
+    Polygon::rectangle(len, 2.0 * hw).transformed(&Pose::new(
+        0.5 * (a[0] + b[0]),
+        0.5 * (a[1] + b[1]),
+        dy.atan2(dx),
+    ))
+}
 
 /// One draw of the known-environment world and how many obstacles it placed (fewer than
-/// asked when the world is too crowded for the rejection sampler).
+/// asked only when the world is too crowded for the rejection sampler).
+///
+/// Solvable by construction: a seeded corridor (robot, block, two random waypoints, the goal
+/// region), [`KNOWN_CORRIDOR_HALF_WIDTH`] wide on each side and polygons that contain its
+/// disks at the joints, is kept free, and the obstacles are drawn uniformly elsewhere,
+/// rejecting overlaps (0.1 m apart). The global contracts can push the block along the
+/// corridor; no planning is needed to generate a world.
 pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6b6e_6f77_6e00 ^ (u64::from(attempt) << 40));
     let robot = Pose::new(1.5, 13.5, 0.0);
     let block = Pose::new(3.0, 11.0, 0.0);
     let goal_lo = [12.0, 0.5];
     let goal_hi = [14.5, 3.0];
-    let keep_clear: Vec<Polygon> = vec![
+    let goal_mid = [0.5 * (goal_lo[0] + goal_hi[0]), 0.5 * (goal_lo[1] + goal_hi[1])];
+    // The corridor: robot to block, then two seeded waypoints, then the goal region.
+    let w1 = [rng.random_range(4.0..9.0), rng.random_range(6.0..11.0)];
+    let w2 = [rng.random_range(7.0..12.0), rng.random_range(2.0..7.0)];
+    let route = [robot.xy(), block.xy(), w1, w2, goal_mid];
+    let hw = KNOWN_CORRIDOR_HALF_WIDTH;
+    let mut keep_clear: Vec<Polygon> = vec![
         Polygon::circumscribing_disk(robot.xy(), ROBOT_RADIUS + 0.7, 8),
-        Polygon::rectangle(2.2, 2.2).transformed(&block),
+        Polygon::rectangle(2.6, 2.6).transformed(&block),
         Polygon {
             points: rect(
                 [goal_lo[0] - 0.5, goal_lo[1] - 0.5],
@@ -151,11 +188,22 @@ pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) 
             ),
         },
     ];
+    for pair in route.windows(2) {
+        keep_clear.push(segment_band(pair[0], pair[1], hw));
+        keep_clear.push(Polygon::circumscribing_disk(pair[1], hw, 12));
+    }
+    let scale = (KNOWN_FULL_SIZE_COUNT / obstacles.max(1) as f64)
+        .sqrt()
+        .min(1.0);
     let mut placed: Vec<(Pose, f64, f64, Polygon)> = vec![];
     let mut attempts = 0;
-    while placed.len() < obstacles && attempts < KNOWN_PLACEMENT_TRIES {
+    let tries = KNOWN_TRIES_PER_OBSTACLE * obstacles.max(1);
+    while placed.len() < obstacles && attempts < tries {
         attempts += 1;
-        let (w, h) = (rng.random_range(0.4..1.4), rng.random_range(0.4..1.4));
+        let (w, h) = (
+            rng.random_range(0.4..1.4) * scale,
+            rng.random_range(0.4..1.4) * scale,
+        );
         let pose = Pose::new(
             rng.random_range(1.0..WORLD_SIZE - 1.0),
             rng.random_range(1.0..WORLD_SIZE - 1.0),
@@ -176,8 +224,9 @@ pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) 
     let mut out = Writer::new(
         &format!("known-{obstacles}-{seed}"),
         &format!(
-            "Known-environment scenario (the paper's section 5.A): move the block to the goal region in the\nlower right corner among {obstacles} random known obstacles. Generated by `c3c gen known --obstacles {obstacles} --seed {seed}`{}.",
-            if attempt > 0 { format!(" (draw {}: earlier draws were infeasible)", attempt + 1) } else { String::new() }
+            "Known-environment scenario (the paper's section 5.A): move the block to the goal region in the\nlower right corner among {obstacles} random known obstacles, placed clear of a seeded corridor\n(waypoints ({}, {}) and ({}, {})). Generated by `c3c gen known --obstacles {obstacles} --seed {seed}`{}.",
+            fmt(w1[0]), fmt(w1[1]), fmt(w2[0]), fmt(w2[1]),
+            if attempt > 0 { format!(" (draw {})", attempt + 1) } else { String::new() }
         ),
     );
     for (i, (pose, w, h, _)) in placed.iter().enumerate() {
@@ -190,26 +239,26 @@ pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) 
     (out.goal("(in-region block (pose block) goal-area)"), count)
 }
 
-/// Why [`known_feasible`] returned no world.
+/// Why a generator returned no world.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GenError {
-    #[error("no feasible world with {obstacles} obstacles for seed {seed} in {tries} draws")]
-    NoFeasibleWorld {
+    #[error("the global planner did not solve the world with {obstacles} obstacles for seed {seed} within {timeout_s} s")]
+    NotSolved {
         obstacles: usize,
         seed: u64,
-        tries: u32,
+        timeout_s: f64,
     },
     #[error("--obstacles takes 0 to {max}, not {asked}")]
     TooManyObstacles { asked: usize, max: usize },
-    #[error(
-        "only {placed} of {asked} obstacles fit in the world for seed {seed} (in {tries} draws)"
-    )]
+    #[error("only {placed} of {asked} obstacles fit in the world for seed {seed}")]
     TooCrowded {
         asked: usize,
         placed: usize,
         seed: u64,
-        tries: u32,
     },
+    /// Arguments out of range (the message names them).
+    #[error("{0}")]
+    Usage(String),
     /// A generated problem did not compile, or its plan failed re-validation.
     #[error("{0} (this is a bug in c3c)")]
     Internal(String),
@@ -242,46 +291,57 @@ pub fn solvable(problem: &str, timeout: std::time::Duration) -> Result<bool, Gen
     Ok(outcome.status == c3c_search::planning::Status::Solved)
 }
 
-/// A known-environment world that the global contract solves: redrawn until it is (at most
-/// `tries` draws). Returns the text and the number of draws.
-/// Obstacle counts above [`MAX_KNOWN_OBSTACLES`] are an error, and so is a world in which no
-/// draw places all the obstacles asked for.
-pub fn known_feasible(obstacles: usize, seed: u64, tries: u32) -> Result<(String, u32), GenError> {
+/// Redraws of a known-environment world tried when the first one cannot place every obstacle
+/// (the sampler places 100 in every draw tested; see the tests).
+const KNOWN_DRAWS: u32 = 5;
+
+/// A known-environment world with every obstacle asked for, built without planning (see
+/// [`known_draw`]): the first draw that places them all. Obstacle counts above
+/// [`MAX_KNOWN_OBSTACLES`] are an error, and so is a world in which no draw places them all.
+pub fn known_world(obstacles: usize, seed: u64) -> Result<String, GenError> {
     if obstacles > MAX_KNOWN_OBSTACLES {
         return Err(GenError::TooManyObstacles {
             asked: obstacles,
             max: MAX_KNOWN_OBSTACLES,
         });
     }
-    let mut most = None;
-    for attempt in 0..tries {
+    let mut most = 0;
+    for attempt in 0..KNOWN_DRAWS {
         let (text, placed) = known_draw(obstacles, seed, attempt);
-        if placed < obstacles {
-            most = Some(most.map_or(placed, |m: usize| m.max(placed)));
-            continue;
+        if placed == obstacles {
+            return Ok(text);
         }
-        if solvable(&text, std::time::Duration::from_secs(20))? {
-            return Ok((text, attempt + 1));
-        }
+        most = most.max(placed);
     }
-    if let Some(placed) = most {
-        return Err(GenError::TooCrowded {
-            asked: obstacles,
-            placed,
-            seed,
-            tries,
-        });
-    }
-    Err(GenError::NoFeasibleWorld {
-        obstacles,
+    Err(GenError::TooCrowded {
+        asked: obstacles,
+        placed: most,
         seed,
-        tries,
     })
+}
+
+/// [`known_world`], then one run of the global planner (`c3c gen known --verify`): an error
+/// when it does not solve the world within `timeout`.
+pub fn known_verified(
+    obstacles: usize,
+    seed: u64,
+    timeout: std::time::Duration,
+) -> Result<String, GenError> {
+    let text = known_world(obstacles, seed)?;
+    if solvable(&text, timeout)? {
+        Ok(text)
+    } else {
+        Err(GenError::NotSolved {
+            obstacles,
+            seed,
+            timeout_s: timeout.as_secs_f64(),
+        })
+    }
 }
 
 /// The doorways scenario: walls with 1, 3 or 5 doorways and `objects` movable boxes at seven
 /// fixed candidate places, blocking the existing doorways first; the robot must reach the goal
-/// region in the upper right corner.
+/// region in the upper right corner from a seeded start in the west room.
 ///
 /// Walls come in the paper's order: the vertical wall with doorway 1, then the horizontal wall
 /// with doorways 2 and 3, then the centre walls with doorways 4 and 5.
@@ -399,7 +459,322 @@ pub fn doorways(doors: usize, objects: usize, seed: u64) -> Result<String, Strin
         );
     }
     out.region("goal-area", [12.5, 12.5], [14.5, 14.5]);
-    out.robot(Pose::new(1.5, 7.5, 0.0));
+    // The robot's start, drawn after the boxes' order (so that their places do not depend on
+    // it): anywhere in a 2 m x 3 m patch of the west room clear of every candidate place,
+    // facing any way. With no more objects than doorways, it is what the seed changes.
+    let start = Pose::new(
+        rng.random_range(1.0..3.0),
+        rng.random_range(6.0..9.0),
+        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+    );
+    out.robot(start);
+    Ok(out.goal("(in-region minitaur (pose minitaur) goal-area)"))
+}
+
+/// Most movable boxes of `c3c gen namo`.
+pub const MAX_NAMO_MOVABLES: usize = 100;
+/// Rooms per side of `c3c gen namo` (`--rooms`), at least and at most.
+pub const NAMO_ROOMS: (usize, usize) = (2, 8);
+/// The pitch of the room grid of `c3c gen namo`, metres (walls on the grid lines).
+pub const NAMO_ROOM_PITCH: f64 = 5.0;
+/// Boxes per room that the default room count of `c3c gen namo` allows for.
+const NAMO_BOXES_PER_ROOM: usize = 6;
+/// Tries per box along the walls.
+const NAMO_TRIES_PER_BOX: usize = 500;
+
+/// The rooms per side that `c3c gen namo --movables N` uses without `--rooms`: the fewest
+/// (at least 2) that hold [`NAMO_BOXES_PER_ROOM`] boxes per room.
+pub fn namo_default_rooms(movables: usize) -> usize {
+    let mut n = NAMO_ROOMS.0;
+    while n < NAMO_ROOMS.1 && n * n * NAMO_BOXES_PER_ROOM < movables {
+        n += 1;
+    }
+    n
+}
+
+/// A door of the office: between cell `a` and the cell `b` east (vertical wall) or north of it
+/// (horizontal wall), its centre `at` along the wall.
+#[derive(Clone, Copy, Debug)]
+struct Door {
+    a: (usize, usize),
+    b: (usize, usize),
+    vertical: bool,
+    at: f64,
+}
+
+/// Navigation among movable obstacles: an office of `rooms` x `rooms` rooms (5 m apart, walls
+/// 0.2 m thick and 2 m high) joined by 1 m doors, with `movables` boxes: first one in front of
+/// each door on the shortest door path from the start room (south-west) to the goal room
+/// (north-east), then one in front of every other door, then boxes along the walls. The robot
+/// must reach the goal region in the middle of the goal room.
+///
+/// The doors are a seeded random spanning tree of the rooms (a maze: randomised depth-first
+/// search) plus each other wall with probability 1/5 (loops, as in an office). A door's box
+/// (1.2 m x 0.5 m, wider than the door) stands 0.45 m in front of it on the side the robot comes
+/// from (nearer the start in doors), so it cannot squeeze past: it must push or pull the box
+/// aside. Wall boxes keep 1.5 m clear of every door along its wall and 0.25 m from each other.
+/// `rooms` is `None` for [`namo_default_rooms`].
+pub fn namo(rooms: Option<usize>, movables: usize, seed: u64) -> Result<String, GenError> {
+    let n = rooms.unwrap_or_else(|| namo_default_rooms(movables));
+    if !(NAMO_ROOMS.0..=NAMO_ROOMS.1).contains(&n) {
+        return Err(GenError::Usage(format!(
+            "--rooms takes {} to {}, not {n}",
+            NAMO_ROOMS.0, NAMO_ROOMS.1
+        )));
+    }
+    if movables > MAX_NAMO_MOVABLES {
+        return Err(GenError::Usage(format!(
+            "--movables takes 0 to {MAX_NAMO_MOVABLES}, not {movables}"
+        )));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6e61_6d6f_0000);
+    let p = NAMO_ROOM_PITCH;
+    let size = p * n as f64;
+    let t = WALL_THICKNESS / 2.0;
+    let idx = |c: (usize, usize)| c.1 * n + c.0;
+    // The maze: randomised depth-first search over the cells.
+    let mut open = vec![[false; 4]; n * n]; // east, north, west, south
+    let mut seen = vec![false; n * n];
+    let mut stack = vec![(0usize, 0usize)];
+    seen[0] = true;
+    let neighbours = |c: (usize, usize)| {
+        let mut v = vec![];
+        if c.0 + 1 < n {
+            v.push((0, (c.0 + 1, c.1)));
+        }
+        if c.1 + 1 < n {
+            v.push((1, (c.0, c.1 + 1)));
+        }
+        if c.0 > 0 {
+            v.push((2, (c.0 - 1, c.1)));
+        }
+        if c.1 > 0 {
+            v.push((3, (c.0, c.1 - 1)));
+        }
+        v
+    };
+    while let Some(&c) = stack.last() {
+        let next: Vec<(usize, (usize, usize))> = neighbours(c)
+            .into_iter()
+            .filter(|(_, d)| !seen[idx(*d)])
+            .collect();
+        if next.is_empty() {
+            stack.pop();
+            continue;
+        }
+        let (dir, d) = next[rng.random_range(0..next.len())];
+        open[idx(c)][dir] = true;
+        open[idx(d)][(dir + 2) % 4] = true;
+        seen[idx(d)] = true;
+        stack.push(d);
+    }
+    // Loops: every other wall gets a door with probability 1/5; then each door's place.
+    let mut doors: Vec<Door> = vec![];
+    for y in 0..n {
+        for x in 0..n {
+            for (dir, b) in [(0usize, (x + 1, y)), (1, (x, y + 1))] {
+                if b.0 >= n || b.1 >= n {
+                    continue;
+                }
+                let extra = rng.random_range(0.0..1.0) < 0.2;
+                if open[idx((x, y))][dir] || extra {
+                    open[idx((x, y))][dir] = true;
+                    open[idx(b)][dir + 2] = true;
+                    doors.push(Door {
+                        a: (x, y),
+                        b,
+                        vertical: dir == 0,
+                        at: rng.random_range(1.5..p - 1.5),
+                    });
+                }
+            }
+        }
+    }
+    // Depth of every room in doors from the start room (breadth-first).
+    let mut depth = vec![usize::MAX; n * n];
+    let mut parent: Vec<Option<usize>> = vec![None; n * n];
+    depth[0] = 0;
+    let mut queue = std::collections::VecDeque::from([(0usize, 0usize)]);
+    while let Some(c) = queue.pop_front() {
+        for (dir, d) in neighbours(c) {
+            if open[idx(c)][dir] && depth[idx(d)] == usize::MAX {
+                depth[idx(d)] = depth[idx(c)] + 1;
+                parent[idx(d)] = doors.iter().position(|door| {
+                    (door.a == c && door.b == d) || (door.a == d && door.b == c)
+                });
+                queue.push_back(d);
+            }
+        }
+    }
+    // The doors on the shortest path to the goal room first, then the others in seeded order.
+    let mut on_path = vec![];
+    let mut c = (n - 1, n - 1);
+    while let Some(Some(k)) = parent.get(idx(c)) {
+        on_path.push(*k);
+        let door = doors[*k];
+        c = if door.a == c { door.b } else { door.a };
+    }
+    on_path.reverse();
+    let mut rest: Vec<usize> = (0..doors.len()).filter(|k| !on_path.contains(k)).collect();
+    for i in (1..rest.len()).rev() {
+        let j = rng.random_range(0..=i);
+        rest.swap(i, j);
+    }
+    let order: Vec<usize> = on_path.iter().copied().chain(rest).collect();
+
+    let start = Pose::new(
+        0.5 * p,
+        0.5 * p,
+        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+    );
+    let goal_mid = [size - 0.5 * p, size - 0.5 * p];
+    let (goal_lo, goal_hi) = (
+        [goal_mid[0] - 0.75, goal_mid[1] - 0.75],
+        [goal_mid[0] + 0.75, goal_mid[1] + 0.75],
+    );
+    let keep_clear = [
+        Polygon::circumscribing_disk(start.xy(), ROBOT_RADIUS + 0.7, 8),
+        Polygon {
+            points: rect(
+                [goal_lo[0] - 0.5, goal_lo[1] - 0.5],
+                [goal_hi[0] + 0.5, goal_hi[1] + 0.5],
+            ),
+        },
+    ];
+    // Boxes: (pose, length, depth); polygons kept for the overlap tests.
+    let mut boxes: Vec<(Pose, f64, f64, Polygon)> = vec![];
+    let (bw, bd, gap) = (1.2, 0.5, 0.45);
+    let front = t + gap + bd / 2.0;
+    for &k in order.iter().take(movables) {
+        let d = doors[k];
+        // On the side of the room nearer the start.
+        let sign = if depth[idx(d.a)] <= depth[idx(d.b)] { -1.0 } else { 1.0 };
+        let pose = if d.vertical {
+            let wall = p * (d.a.0 + 1) as f64;
+            Pose::new(
+                wall + sign * front,
+                p * d.a.1 as f64 + d.at,
+                std::f64::consts::FRAC_PI_2,
+            )
+        } else {
+            let wall = p * (d.a.1 + 1) as f64;
+            Pose::new(p * d.a.0 as f64 + d.at, wall + sign * front, 0.0)
+        };
+        let poly = Polygon::rectangle(bw, bd).transformed(&pose);
+        boxes.push((pose, bw, bd, poly));
+    }
+    // Along the walls (the world's edge included), clear of the doors.
+    let wanted = movables.saturating_sub(boxes.len());
+    let mut tries = 0;
+    let mut along = 0;
+    while along < wanted && tries < NAMO_TRIES_PER_BOX * wanted {
+        tries += 1;
+        let cell = (rng.random_range(0..n), rng.random_range(0..n));
+        let face = rng.random_range(0..4usize); // east, north, west, south
+        let (l, dp, off) = (
+            rng.random_range(0.5..1.0),
+            rng.random_range(0.4..0.7),
+            rng.random_range(0.05..0.25),
+        );
+        let s = rng.random_range(0.8..p - 0.8);
+        // The face's wall: its line and whether it is a wall or the world's edge.
+        let (x0, y0) = (p * cell.0 as f64, p * cell.1 as f64);
+        let inner = match face {
+            0 => cell.0 + 1 < n,
+            1 => cell.1 + 1 < n,
+            2 => cell.0 > 0,
+            _ => cell.1 > 0,
+        };
+        let inset = if inner { t } else { 0.0 } + off + dp / 2.0;
+        let pose = match face {
+            0 => Pose::new(x0 + p - inset, y0 + s, std::f64::consts::FRAC_PI_2),
+            1 => Pose::new(x0 + s, y0 + p - inset, 0.0),
+            2 => Pose::new(x0 + inset, y0 + s, std::f64::consts::FRAC_PI_2),
+            _ => Pose::new(x0 + s, y0 + inset, 0.0),
+        };
+        // Clear of every door on this wall, on both of its faces.
+        let near_door = doors.iter().any(|d| {
+            let same_wall = match face {
+                0 => d.vertical && d.a == cell,
+                1 => !d.vertical && d.a == cell,
+                2 => d.vertical && d.b == cell,
+                _ => !d.vertical && d.b == cell,
+            };
+            same_wall && (d.at - s).abs() < l / 2.0 + 1.5
+        });
+        if near_door {
+            continue;
+        }
+        let poly = Polygon::rectangle(l, dp).transformed(&pose);
+        let grown = Polygon::rectangle(l + 0.5, dp + 0.5).transformed(&pose);
+        if keep_clear.iter().any(|k| polygons_overlap(k, &poly))
+            || boxes.iter().any(|(_, _, _, q)| polygons_overlap(q, &grown))
+        {
+            continue;
+        }
+        boxes.push((pose, l, dp, poly));
+        along += 1;
+    }
+    if boxes.len() < movables {
+        return Err(GenError::Usage(format!(
+            "only {} of {movables} movable boxes fit in {n} x {n} rooms for seed {seed}: ask for more --rooms",
+            boxes.len()
+        )));
+    }
+
+    let mut out = Writer::sized(
+        &format!("namo-{n}-{movables}-{seed}"),
+        &format!(
+            "Navigation among movable obstacles: {n} x {n} rooms joined by {} doors, {movables} movable box(es),\nfirst in front of the doors on the way to the goal room. Generated by `c3c gen namo --rooms {n} --movables {movables} --seed {seed}`.",
+            doors.len()
+        ),
+        size,
+    );
+    let mut wall = 0;
+    let mut piece = |out: &mut Writer, lo: [f64; 2], hi: [f64; 2]| {
+        wall += 1;
+        out.polygon("static", &format!("wall-{wall}"), 2.0, &rect(lo, hi));
+    };
+    let door_at = |a: (usize, usize), vertical: bool| {
+        doors
+            .iter()
+            .find(|d| d.a == a && d.vertical == vertical)
+            .map(|d| d.at)
+    };
+    for y in 0..n {
+        for x in 0..n {
+            let (x0, y0) = (p * x as f64, p * y as f64);
+            if x + 1 < n {
+                // The vertical wall east of (x, y), full height of the cell.
+                let xw = x0 + p;
+                match door_at((x, y), true) {
+                    Some(at) => {
+                        piece(&mut out, [xw - t, y0], [xw + t, y0 + at - 0.5 * DOOR_WIDTH]);
+                        piece(&mut out, [xw - t, y0 + at + 0.5 * DOOR_WIDTH], [xw + t, y0 + p]);
+                    }
+                    None => piece(&mut out, [xw - t, y0], [xw + t, y0 + p]),
+                }
+            }
+            if y + 1 < n {
+                // The horizontal wall north of (x, y), between the vertical walls.
+                let yw = y0 + p;
+                let lo = if x > 0 { x0 + t } else { x0 };
+                let hi = if x + 1 < n { x0 + p - t } else { x0 + p };
+                match door_at((x, y), false) {
+                    Some(at) => {
+                        piece(&mut out, [lo, yw - t], [x0 + at - 0.5 * DOOR_WIDTH, yw + t]);
+                        piece(&mut out, [x0 + at + 0.5 * DOOR_WIDTH, yw - t], [hi, yw + t]);
+                    }
+                    None => piece(&mut out, [lo, yw - t], [hi, yw + t]),
+                }
+            }
+        }
+    }
+    for (i, (pose, l, dp, _)) in boxes.iter().enumerate() {
+        out.boxed("movable", &format!("box-{}", i + 1), 0.4, *pose, *l, *dp);
+    }
+    out.region("goal-area", goal_lo, goal_hi);
+    out.robot(start);
     Ok(out.goal("(in-region minitaur (pose minitaur) goal-area)"))
 }
 
@@ -471,26 +846,54 @@ mod tests {
         assert_eq!(doorways(5, 7, 1), doorways(5, 7, 1));
         assert!(doorways(2, 0, 0).is_err());
         assert!(doorways(1, 8, 0).is_err());
+        assert_eq!(namo(Some(3), 20, 5), namo(Some(3), 20, 5));
+    }
+
+    /// The name and the comment name the seed: the worlds must differ past them.
+    fn world(text: &str) -> &str {
+        text.find("(:world").map_or(text, |i| &text[i..])
+    }
+
+    #[test]
+    fn every_generator_honours_its_seed() {
+        for seed in 0..4u64 {
+            let other = seed + 1;
+            assert_ne!(
+                world(&known_environment(0, seed)),
+                world(&known_environment(0, other))
+            );
+            for (d, o) in [(1, 0), (5, 0), (5, 3), (3, 7)] {
+                let (a, b) = (doorways(d, o, seed), doorways(d, o, other));
+                assert_ne!(
+                    a.as_deref().map(world),
+                    b.as_deref().map(world),
+                    "doorways {d} {o}"
+                );
+            }
+            for m in [0, 1, 10] {
+                let (a, b) = (namo(Some(2), m, seed), namo(Some(2), m, other));
+                assert_ne!(a.as_deref().map(world), b.as_deref().map(world), "namo {m}");
+            }
+        }
     }
 
     #[test]
     fn known_environment_places_the_obstacles_asked_for() {
         let text = known_environment(20, 0);
         assert_eq!(text.matches("(static obstacle-").count(), 20);
-        // The cap is placed in every draw the generator tries (seeds 0-2, first draws).
-        for seed in 0..3 {
-            for attempt in 0..3 {
-                let (text, placed) = known_draw(MAX_KNOWN_OBSTACLES, seed, attempt);
-                assert_eq!(placed, MAX_KNOWN_OBSTACLES, "seed {seed} draw {attempt}");
-                assert_eq!(text.matches("(static obstacle-").count(), placed);
-            }
+        // The cap is placed in the first draw (seeds 0-4).
+        for seed in 0..5 {
+            let (text, placed) = known_draw(MAX_KNOWN_OBSTACLES, seed, 0);
+            assert_eq!(placed, MAX_KNOWN_OBSTACLES, "seed {seed}");
+            assert_eq!(text.matches("(static obstacle-").count(), placed);
+            assert!(known_world(MAX_KNOWN_OBSTACLES, seed).is_ok());
         }
     }
 
     #[test]
     fn known_obstacle_counts_beyond_the_cap_are_refused() {
         assert_eq!(
-            known_feasible(MAX_KNOWN_OBSTACLES + 1, 0, 1),
+            known_world(MAX_KNOWN_OBSTACLES + 1, 0),
             Err(GenError::TooManyObstacles {
                 asked: MAX_KNOWN_OBSTACLES + 1,
                 max: MAX_KNOWN_OBSTACLES
@@ -499,5 +902,20 @@ mod tests {
         // A crowded world is reported with the count placed, without planning.
         let (_, placed) = known_draw(1000, 0, 0);
         assert!(placed < 1000);
+    }
+
+    #[test]
+    fn namo_places_the_boxes_asked_for() {
+        for (rooms, movables) in [(None, 0), (None, 50), (None, MAX_NAMO_MOVABLES), (Some(2), 12)] {
+            for seed in 0..3 {
+                let text = namo(rooms, movables, seed).expect("a namo world");
+                assert_eq!(text.matches("(movable box-").count(), movables);
+            }
+        }
+        assert_eq!(namo_default_rooms(50), 3);
+        assert!(namo(Some(1), 0, 0).is_err());
+        assert!(namo(Some(2), 101, 0).is_err());
+        // 2 x 2 rooms cannot hold 100 boxes: an error that says so, not a panic.
+        assert!(namo(Some(2), 100, 0).is_err_and(|e| e.to_string().contains("--rooms")));
     }
 }

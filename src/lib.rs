@@ -20,5 +20,5 @@ pub use c3c_syntax as syntax;
 pub use c3c_syntax::diagnostics;
 pub use c3c_task as compile;
 pub use c3c_tools::{
-    bench, bench_exec, memory, plots, provenance, render, scenarios, MINITAUR_DOMAIN,
+    bench, bench_exec, isolate, plots, provenance, render, scenarios, MINITAUR_DOMAIN,
 };

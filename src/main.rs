@@ -72,12 +72,7 @@ fn run(cli: Cli) -> ExitCode {
     }
 }
 
-/// Counts the heap per thread, for the peak memory of `c3c bench` runs (`c3c::memory`).
-#[global_allocator]
-static ALLOCATOR: c3c::memory::Counting = c3c::memory::Counting;
-
 fn main() -> ExitCode {
-    c3c::memory::install();
     std::panic::set_hook(Box::new(|info| {
         eprintln!(
             "error: internal error: this is a bug in c3c {}, please report it",
@@ -102,6 +97,11 @@ fn main() -> ExitCode {
         .spawn(move || run(cli));
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
-        _ => cli::internal_error(),
+        // No memory for the worker's stack (a `c3c bench` run under `--memory-limit`).
+        Err(e) => {
+            eprintln!("error: cannot start c3c's worker thread: {e}");
+            cli::internal_error()
+        }
+        Ok(Err(_)) => cli::internal_error(),
     }
 }

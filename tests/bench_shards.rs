@@ -139,7 +139,10 @@ fn four_shards_merge_into_the_single_machine_sweep() {
         &std::fs::read_to_string(merged.join("summary.json")).expect("summary"),
     )
     .expect("JSON");
-    assert_eq!(doc["provenance"]["shards"].as_array().map(Vec::len), Some(4));
+    assert_eq!(
+        doc["provenance"]["shards"].as_array().map(Vec::len),
+        Some(4)
+    );
     assert!(doc["provenance"]["commit"].is_string());
 
     // Every row records where it comes from, and the peak memory of its run.
@@ -148,7 +151,9 @@ fn four_shards_merge_into_the_single_machine_sweep() {
     let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
-        assert!(f[col("peak_memory_bytes")].parse::<u64>().is_ok_and(|p| p > 0));
+        assert!(f[col("peak_memory_bytes")]
+            .parse::<u64>()
+            .is_ok_and(|p| p > 0));
         assert!(!f[col("commit")].is_empty() && !f[col("host")].is_empty());
         assert_eq!(f[col("c3c_version")], env!("CARGO_PKG_VERSION"));
         assert!(f[col("options")].starts_with("scenario=known;obstacles=0 1 2 3;seeds=1"));
@@ -269,5 +274,73 @@ fn small_namo_worlds_are_solved() {
         let text = c3c::scenarios::namo(Some(2), 3, seed).expect("a namo world");
         let solved = c3c::scenarios::solvable(&text, Duration::from_secs(120));
         assert_eq!(solved, Ok(true), "seed {seed}:\n{text}");
+    }
+}
+
+/// `--memory-limit MB` is the address space of each run's process: far too little and every run
+/// ends `out-of-memory` (status `unsolved`) while the sweep goes on; a generous one changes
+/// nothing.
+#[test]
+fn a_memory_limit_is_enforced_per_run() {
+    let dir = scratch("memory");
+    let rows = |limit: &str| {
+        let out = dir.join(format!("limit-{limit}"));
+        let o = out.to_string_lossy().to_string();
+        let (code, stdout, err) = c3c(&[
+            "bench",
+            "doorways",
+            "--doorways",
+            "1",
+            "--objects",
+            "0",
+            "--seeds",
+            "1",
+            "--timeout",
+            LIMIT,
+            "--memory-limit",
+            limit,
+            "--quiet",
+            "--out",
+            &o,
+        ]);
+        assert_eq!(code, Some(0), "{stdout}\n{err}");
+        let text = std::fs::read_to_string(out.join("runs.csv")).expect("runs.csv");
+        let header: Vec<String> = text
+            .lines()
+            .next()
+            .unwrap_or_default()
+            .split(',')
+            .map(String::from)
+            .collect();
+        let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+        let (status, error, peak) = (col("status"), col("error"), col("peak_memory_bytes"));
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (
+                    f[status].to_string(),
+                    f[error].to_string(),
+                    f[peak].to_string(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let tight = rows("10");
+    assert_eq!(tight.len(), 2);
+    for (status, error, _) in &tight {
+        assert_eq!(
+            (status.as_str(), error.as_str()),
+            ("unsolved", "out-of-memory")
+        );
+    }
+    let roomy = rows("100000");
+    assert_eq!(roomy.len(), 2);
+    for (status, error, peak) in &roomy {
+        assert_eq!((status.as_str(), error.as_str()), ("solved", ""));
+        // The peak resident set of the run's process: more than a megabyte, less than the limit.
+        assert!(peak
+            .parse::<u64>()
+            .is_ok_and(|p| p > 1 << 20 && p < 100_000_000_000));
     }
 }

@@ -70,7 +70,7 @@ pub struct SweepArgs {
     /// The seed of the (random) order the worlds run in; the outputs do not depend on it.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub order_seed: u64,
-    /// Per-run memory limit in MB: a run whose peak heap passes it is classed `out-of-memory` (checked when it ends).
+    /// Per-run memory limit in MB: the address space of each run's process (setrlimit); a run that runs out is classed `out-of-memory`.
     #[arg(long, value_name = "MB", value_parser = ranges::memory_limit)]
     pub memory_limit: Option<f64>,
     /// Write a Slurm job-array script running the sweep as --shards shards, then exit.
@@ -93,6 +93,12 @@ impl From<&SweepArgs> for SweepRequest {
             shard: a.shard,
             order_seed: a.order_seed,
             memory_limit_mb: a.memory_limit,
+            // Every run in a child process of this binary (peak memory, memory limit).
+            isolate: if c3c::isolate::SUPPORTED {
+                std::env::current_exe().ok()
+            } else {
+                None
+            },
         }
     }
 }
@@ -155,6 +161,9 @@ pub enum Sweep {
     Merge(MergeArgs),
     /// Two sweeps side by side (output directories or runs.csv files): solved runs, median planning time and its ratio, median expansions.
     Compare(CompareArgs),
+    /// One run of a sweep, in the child process the sweep starts (the problem's text on standard input, the report as one JSON line on standard output).
+    #[command(hide = true)]
+    RunOne(RunOneArgs),
     /// Time per reactive control step (diffeomorphism, Jacobian, readings, law, pull-back) with
     /// 20 familiar obstacles and sensed unknown ones.
     Reactive(ReactiveArgs),
@@ -171,6 +180,20 @@ pub struct MergeArgs {
     /// Where to write the merged runs.csv, summary.json, figures and worlds.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct RunOneArgs {
+    /// The problem's name (its file name without `.c3`).
+    #[arg(long)]
+    pub name: String,
+    #[arg(long, value_enum)]
+    pub mode: Contracts,
+    #[arg(long)]
+    pub seed: u64,
+    /// Time limit, in seconds.
+    #[arg(long, value_parser = ranges::timeout)]
+    pub timeout: f64,
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -412,6 +435,7 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
                 }
             }
         }
+        Sweep::RunOne(a) => return run_one(&a),
         Sweep::Compare(a) => {
             return match lib::compare(&a.a, &a.b) {
                 Ok(text) => {
@@ -468,11 +492,36 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
     }
 }
 
+/// `c3c bench run-one`: the problem from standard input, the report on standard output.
+fn run_one(a: &RunOneArgs) -> ExitCode {
+    use std::io::Read;
+    let mut text = String::new();
+    if let Err(e) = std::io::stdin().read_to_string(&mut text) {
+        eprintln!("error: cannot read the problem from standard input: {e}");
+        return usage_error();
+    }
+    match lib::run_one(&a.name, &text, a.mode.into(), a.seed, a.timeout)
+        .and_then(|r| serde_json::to_string(&r).map_err(|e| e.to_string()))
+    {
+        Ok(line) => {
+            println!("{line}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            usage_error()
+        }
+    }
+}
+
 /// `--emit-slurm FILE`: the sweep's command line (after `bench`) without the options the
 /// script sets itself, as a Slurm job array.
 fn emit_slurm(path: &std::path::Path, c: &SweepArgs) -> ExitCode {
     let argv: Vec<String> = std::env::args().collect();
-    let start = argv.iter().position(|a| a == "bench").map_or(argv.len(), |i| i + 1);
+    let start = argv
+        .iter()
+        .position(|a| a == "bench")
+        .map_or(argv.len(), |i| i + 1);
     let mut args = vec![];
     let mut it = argv[start..].iter();
     while let Some(a) = it.next() {
@@ -488,7 +537,10 @@ fn emit_slurm(path: &std::path::Path, c: &SweepArgs) -> ExitCode {
         }
         args.push(a.clone());
     }
-    let out = c.out.clone().unwrap_or_else(|| PathBuf::from("bench-out/sharded"));
+    let out = c
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("bench-out/sharded"));
     let text = lib::slurm_script(&args, c.shards, &out);
     if let Err(e) = std::fs::write(path, text) {
         eprintln!("error: cannot write `{}`: {e}", path.display());

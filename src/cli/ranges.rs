@@ -153,7 +153,11 @@ pub fn known_obstacles(s: &str) -> Result<usize, String> {
 
 /// Per-run memory limit of the sweeps, MB: `(0, 1e9]`.
 pub fn memory_limit(s: &str) -> Result<f64, String> {
-    real_in(s, |v| v > 0.0 && v <= 1e9, "a number of MB above 0 and at most 1e9")
+    real_in(
+        s,
+        |v| v > 0.0 && v <= 1e9,
+        "a number of MB above 0 and at most 1e9",
+    )
 }
 
 /// Shards of `--emit-slurm`: `1..=10000`.

@@ -99,7 +99,7 @@ pub struct SweepConfig {
     pub doorways: Option<Vec<usize>>,
     /// Worker threads.
     pub jobs: usize,
-    /// Per-run memory limit, MB: a run whose peak heap passed it is classed `out-of-memory`.
+    /// Per-run memory limit, MB: the address space of each run's process; a run that runs out is classed `out-of-memory`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub memory_limit_mb: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

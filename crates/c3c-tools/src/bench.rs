@@ -18,6 +18,7 @@
 //! Library code: sweeps, statistics, tables and figures return values or errors; the `c3c`
 //! binary parses the arguments, prints and chooses the exit code.
 
+use crate::isolate::{Ending, Report};
 use crate::plots::{self, Figure, Scale, Series};
 use c3c_formats::bench as format;
 use c3c_providers::contracts::Mode;
@@ -171,7 +172,7 @@ pub struct Run {
     /// False if the plan found failed re-validation (a bug in c3c).
     pub valid: bool,
     pub error: ErrorClass,
-    /// Peak heap of the run's thread, bytes (`None` without the counting allocator).
+    /// Peak resident set size of the run's process, bytes (`None` for a run in-process).
     pub peak_memory_bytes: Option<u64>,
     pub c3c_version: String,
     pub commit: String,
@@ -203,77 +204,182 @@ struct Tag {
     draw: Option<u32>,
 }
 
-/// What every run of a sweep shares: its limits and what it records.
+/// What every run of a sweep shares: its limits, where it runs and what it records.
 #[derive(Clone, Debug)]
 pub struct RunEnv {
     pub timeout: Duration,
-    /// Bytes of peak heap past which a run is classed out of memory.
+    /// The address-space limit of a run's process, bytes (`--memory-limit`).
     pub memory_limit: Option<u64>,
+    /// The `c3c` binary to run each run in (`c3c bench run-one`, see [`crate::isolate`]);
+    /// `None`: in this process, with no peak memory and no memory limit.
+    pub isolate: Option<PathBuf>,
     pub options: String,
     pub host: String,
 }
 
 impl RunEnv {
-    pub fn new(timeout_s: f64, memory_limit_mb: Option<f64>, options: String) -> RunEnv {
+    pub fn new(
+        timeout_s: f64,
+        memory_limit_mb: Option<f64>,
+        isolate: Option<PathBuf>,
+        options: String,
+    ) -> RunEnv {
         RunEnv {
             timeout: Duration::from_secs_f64(timeout_s),
             memory_limit: memory_limit_mb.map(|mb| (mb * 1e6) as u64),
+            isolate,
             options,
             host: crate::provenance::host(),
         }
     }
+
+    /// The wall-clock time a run's process gets before it is killed: its time limit, then as
+    /// long again (at least 30 s) for compiling, validating and reporting.
+    fn process_limit(&self) -> Duration {
+        self.timeout + self.timeout.max(Duration::from_secs(30))
+    }
 }
 
-/// Plans once and measures: a panic is caught and recorded as a crash.
-fn measure(
-    inst: &Instance,
-    tag: &Tag,
-    mode: Mode,
-    planner_seed: u64,
-    protocol: Protocol,
-    env: &RunEnv,
-) -> Run {
+/// Plans `inst` once: the report of a run (in this process, or in `c3c bench run-one`).
+pub fn plan_report(inst: &Instance, mode: Mode, planner_seed: u64, timeout: Duration) -> Report {
     let opts = Options {
         mode,
         seed: planner_seed,
-        timeout: Some(env.timeout),
+        timeout: Some(timeout),
         ..Options::default()
     };
-    let baseline = crate::memory::start();
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        c3c_search::driver::plan(inst, &opts)
-    }));
-    let peak = crate::memory::peak_since(baseline);
-    let (o, errors, crashed) = match result {
-        Ok((o, errors)) => (o, errors, false),
-        Err(_) => (
-            c3c_search::planning::Outcome {
-                status: Status::Unsolved,
-                steps: vec![],
-                reason: Some("crash".into()),
-                stats: Default::default(),
-                proof: None,
-                explanation: None,
-            },
-            vec![],
-            true,
-        ),
-    };
+    let (o, errors) = c3c_search::driver::plan(inst, &opts);
     let timed_out = o.explanation.as_ref().is_some_and(|e| {
         e.budgets
             .iter()
             .any(|b| matches!(b, c3c_search::planning::Budget::Timeout { .. }))
     });
-    let error = if crashed {
-        ErrorClass::Crash
-    } else if env.memory_limit.is_some_and(|m| peak.is_some_and(|p| p > m)) {
-        ErrorClass::OutOfMemory
-    } else if timed_out {
-        ErrorClass::Timeout
-    } else {
-        ErrorClass::None
+    Report {
+        status: status_name(o.status).into(),
+        planning_time_s: o.stats.planning_time_s,
+        node_expansions: o.stats.node_expansions,
+        time_per_expansion_s: o.stats.time_per_expansion_s,
+        samples: o.stats.samples,
+        plan_length: o.steps.len(),
+        plan_cost: o.stats.plan_cost,
+        valid: errors.is_empty(),
+        timed_out,
+    }
+}
+
+/// `c3c bench run-one`: compiles a generated problem (for the shipped Minitaur domain) and
+/// plans it once.
+pub fn run_one(
+    name: &str,
+    text: &str,
+    mode: Mode,
+    planner_seed: u64,
+    timeout_s: f64,
+) -> Result<Report, String> {
+    let inst = compile_generated(name, text)?;
+    Ok(plan_report(
+        &inst,
+        mode,
+        planner_seed,
+        Duration::from_secs_f64(timeout_s),
+    ))
+}
+
+fn parse_status(s: &str) -> Option<Status> {
+    [Status::Solved, Status::Unsolved, Status::Infeasible]
+        .into_iter()
+        .find(|x| status_name(*x) == s)
+}
+
+/// The problem a run plans: compiled, and its text when it can run in a child process.
+struct Work<'a> {
+    inst: &'a Instance,
+    text: Option<&'a str>,
+}
+
+/// Plans once and measures. With [`RunEnv::isolate`] and the problem's text, in a child
+/// process (peak memory measured, memory limit enforced, a crash contained); otherwise in this
+/// process, a panic caught and recorded as a crash.
+fn measure(
+    work: &Work,
+    tag: &Tag,
+    mode: Mode,
+    planner_seed: u64,
+    protocol: Protocol,
+    env: &RunEnv,
+) -> Result<Run, String> {
+    let failed = || Report {
+        status: status_name(Status::Unsolved).into(),
+        planning_time_s: 0.0,
+        node_expansions: 0,
+        time_per_expansion_s: 0.0,
+        samples: 0,
+        plan_length: 0,
+        plan_cost: 0.0,
+        valid: true,
+        timed_out: false,
     };
-    Run {
+    let (report, error, peak) = match (&env.isolate, work.text) {
+        (Some(exe), Some(text)) => {
+            let args: Vec<String> = [
+                "bench",
+                "run-one",
+                "--name",
+                &tag.problem,
+                "--mode",
+                mode.name(),
+                "--seed",
+                &planner_seed.to_string(),
+                "--timeout",
+                &env.timeout.as_secs_f64().to_string(),
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+            let done =
+                crate::isolate::run(exe, &args, text, env.memory_limit, env.process_limit())?;
+            let (report, error) = match done.ending {
+                Ending::Reported(r) => {
+                    let e = if r.timed_out {
+                        ErrorClass::Timeout
+                    } else {
+                        ErrorClass::None
+                    };
+                    (r, e)
+                }
+                Ending::Killed => (failed(), ErrorClass::Timeout),
+                Ending::OutOfMemory => (failed(), ErrorClass::OutOfMemory),
+                Ending::Crashed(why) => {
+                    eprintln!(
+                        "warning: run {} {} seed {planner_seed} crashed: {why}",
+                        tag.problem,
+                        mode.name()
+                    );
+                    (failed(), ErrorClass::Crash)
+                }
+            };
+            (report, error, done.peak_rss_bytes)
+        }
+        _ => {
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                plan_report(work.inst, mode, planner_seed, env.timeout)
+            }));
+            match result {
+                Ok(r) => {
+                    let e = if r.timed_out {
+                        ErrorClass::Timeout
+                    } else {
+                        ErrorClass::None
+                    };
+                    (r, e, None)
+                }
+                Err(_) => (failed(), ErrorClass::Crash, None),
+            }
+        }
+    };
+    let status = parse_status(&report.status)
+        .ok_or_else(|| format!("a run reported the status `{}`", report.status))?;
+    Ok(Run {
         scenario: tag.scenario,
         problem: tag.problem.clone(),
         obstacles: tag.obstacles,
@@ -284,21 +390,21 @@ fn measure(
         planner_seed,
         mode,
         protocol,
-        status: o.status,
-        planning_time_s: o.stats.planning_time_s,
-        node_expansions: o.stats.node_expansions,
-        time_per_expansion_s: o.stats.time_per_expansion_s,
-        samples: o.stats.samples,
-        plan_length: o.steps.len(),
-        plan_cost: o.stats.plan_cost,
-        valid: errors.is_empty(),
+        status,
+        planning_time_s: report.planning_time_s,
+        node_expansions: report.node_expansions,
+        time_per_expansion_s: report.time_per_expansion_s,
+        samples: report.samples,
+        plan_length: report.plan_length,
+        plan_cost: report.plan_cost,
+        valid: report.valid,
         error,
         peak_memory_bytes: peak,
         c3c_version: crate::provenance::version().into(),
         commit: crate::provenance::commit().into(),
         host: env.host.clone(),
         options: env.options.clone(),
-    }
+    })
 }
 
 /// Reads, checks and compiles a generated problem for the shipped Minitaur domain.
@@ -379,6 +485,9 @@ pub struct SweepRequest {
     pub order_seed: u64,
     /// Per-run memory limit, MB.
     pub memory_limit_mb: Option<f64>,
+    /// The `c3c` binary each run runs in (`c3c bench run-one`; `None`: in this process, with
+    /// no peak memory and no memory limit).
+    pub isolate: Option<PathBuf>,
 }
 
 /// Parses `K/N` (`1 <= K <= N <= 10000`), the slice of `--shard`.
@@ -415,6 +524,8 @@ pub struct Config {
     pub shard: Option<(usize, usize)>,
     pub order_seed: u64,
     pub memory_limit_mb: Option<f64>,
+    /// The `c3c` binary each run runs in (`None`: in this process).
+    pub isolate: Option<PathBuf>,
 }
 
 impl Config {
@@ -456,7 +567,12 @@ impl Config {
     }
 
     fn env(&self) -> RunEnv {
-        RunEnv::new(self.timeout_s, self.memory_limit_mb, self.options())
+        RunEnv::new(
+            self.timeout_s,
+            self.memory_limit_mb,
+            self.isolate.clone(),
+            self.options(),
+        )
     }
 
     /// Whether world number `i` (in the canonical order) belongs to this run's shard.
@@ -528,6 +644,11 @@ fn check_common(c: &SweepRequest, seeds: u64, timeout: f64) -> Result<(u64, f64)
         if !(m.is_finite() && m > 0.0) {
             return Err("--memory-limit must be a positive number of MB".into());
         }
+        if c.isolate.is_none() || !crate::isolate::SUPPORTED {
+            return Err(
+                "--memory-limit needs the runs in child processes (the c3c binary, on Unix)".into(),
+            );
+        }
     }
     Ok((seeds, timeout))
 }
@@ -571,6 +692,7 @@ pub fn known_config(
         shard: common.shard,
         order_seed: common.order_seed,
         memory_limit_mb: common.memory_limit_mb,
+        isolate: common.isolate.clone(),
     })
 }
 
@@ -612,6 +734,7 @@ pub fn doorways_config(
         shard: common.shard,
         order_seed: common.order_seed,
         memory_limit_mb: common.memory_limit_mb,
+        isolate: common.isolate.clone(),
     })
 }
 
@@ -683,7 +806,11 @@ pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<
                     seed,
                     draw: Some(attempt + 1),
                 };
-                let mut g = measure(&inst, &tag, Mode::Global, seed, Protocol::Main, &env);
+                let work = Work {
+                    inst: &inst,
+                    text: Some(&text),
+                };
+                let mut g = measure(&work, &tag, Mode::Global, seed, Protocol::Main, &env)?;
                 pb.inc(1);
                 if g.status == Status::Solved || attempt + 1 == cfg.tries {
                     chosen = Some((inst, text, tag, g));
@@ -708,15 +835,19 @@ pub fn known_sweep(cfg: &Config, worlds_dir: &Path, pb: &ProgressBar) -> Result<
             } else {
                 pb.dec_length(cfg.retries as u64);
             }
-            let more: Vec<Run> = local
+            let work = Work {
+                inst: &inst,
+                text: Some(&text),
+            };
+            let more: Result<Vec<Run>, String> = local
                 .par_iter()
                 .map(|&(ps, protocol)| {
-                    let r = measure(&inst, &tag, Mode::Local, ps, protocol, &env);
+                    let r = measure(&work, &tag, Mode::Local, ps, protocol, &env);
                     pb.inc(1);
                     r
                 })
                 .collect();
-            runs.extend(more);
+            runs.extend(more?);
             Ok(runs)
         })
         .collect();
@@ -756,14 +887,18 @@ pub fn doorways_sweep(
                 seed,
                 draw: None,
             };
-            Ok([Mode::Global, Mode::Local]
+            let work = Work {
+                inst: &inst,
+                text: Some(&text),
+            };
+            [Mode::Global, Mode::Local]
                 .par_iter()
                 .map(|m| {
-                    let r = measure(&inst, &tag, *m, seed, Protocol::Main, &env);
+                    let r = measure(&work, &tag, *m, seed, Protocol::Main, &env);
                     pb.inc(1);
                     r
                 })
-                .collect())
+                .collect()
         })
         .collect();
     let mut runs: Vec<Run> = per_world?.into_iter().flatten().collect();
@@ -778,7 +913,7 @@ pub fn files_runs(
     seeds: u64,
     env: &RunEnv,
     pb: &ProgressBar,
-) -> Vec<Run> {
+) -> Result<Vec<Run>, String> {
     let mut jobs = vec![];
     for (i, _) in insts.iter().enumerate() {
         for m in modes {
@@ -797,7 +932,11 @@ pub fn files_runs(
                 seed,
                 draw: None,
             };
-            let r = measure(&insts[i], &tag, mode, seed, Protocol::Main, env);
+            let work = Work {
+                inst: &insts[i],
+                text: None,
+            };
+            let r = measure(&work, &tag, mode, seed, Protocol::Main, env);
             pb.inc(1);
             r
         })
@@ -1532,6 +1671,7 @@ fn config_of(doc: &format::SweepSummary, out: &Path) -> Config {
         shard: None,
         order_seed: c.order_seed,
         memory_limit_mb: c.memory_limit_mb,
+        isolate: None,
     }
 }
 
@@ -1549,9 +1689,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Config, SweepOutcome), Str
         let doc: format::Bench = serde_json::from_str(&read_text(&path)?)
             .map_err(|e| format!("`{}` is not a c3c-bench/1 summary: {e}", path.display()))?;
         let format::Bench::Sweep(doc) = doc else {
-            return Err(format!("`{}` is not the summary of a sweep", path.display()));
+            return Err(format!(
+                "`{}` is not the summary of a sweep",
+                path.display()
+            ));
         };
-        let Some((k, n)) = doc.config.shard.as_deref().and_then(|s| parse_shard(s).ok()) else {
+        let Some((k, n)) = doc
+            .config
+            .shard
+            .as_deref()
+            .and_then(|s| parse_shard(s).ok())
+        else {
             return Err(format!(
                 "`{}` is not a shard (run the sweep with --shard K/N)",
                 dir.display()
@@ -1571,15 +1719,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Config, SweepOutcome), Str
         let mut cfg_doc = doc.config.clone();
         cfg_doc.shard = None;
         cfg_doc.jobs = 0;
-        match &first {
+        match first.as_ref().map(|(_, c)| *c == cfg_doc) {
             None => first = Some((config_of(&doc, out), cfg_doc)),
-            Some((_, c)) if *c != cfg_doc => {
+            Some(false) => {
                 return Err(format!(
                     "`{}` was run with other options than the first shard",
                     dir.display()
                 ))
             }
-            Some(_) => {}
+            Some(true) => {}
         }
         runs.extend(parse_csv(&read_text(&dir.join("runs.csv"))?)?);
         if let Some(p) = &doc.provenance {
@@ -1598,9 +1746,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Config, SweepOutcome), Str
                 let p = e.path();
                 if p.extension().is_some_and(|x| x == "c3") {
                     if let Some(name) = p.file_name() {
-                        std::fs::copy(&p, target.join(name)).map_err(|e| {
-                            format!("cannot copy `{}`: {e}", p.display())
-                        })?;
+                        std::fs::copy(&p, target.join(name))
+                            .map_err(|e| format!("cannot copy `{}`: {e}", p.display()))?;
                     }
                 }
             }
@@ -1674,7 +1821,15 @@ pub fn compare(a: &Path, b: &Path) -> Result<String, String> {
     let _ = writeln!(
         out,
         "\n{:<w$} {:<7} {:>9} {:>9} {:>11} {:>11} {:>7} {:>10} {:>10}",
-        "point", "mode", "solved A", "solved B", "median ms A", "median ms B", "B/A", "exp. A", "exp. B"
+        "point",
+        "mode",
+        "solved A",
+        "solved B",
+        "median ms A",
+        "median ms B",
+        "B/A",
+        "exp. A",
+        "exp. B"
     );
     let n = |v: f64, decimals: usize| {
         if v.is_finite() {
@@ -1922,9 +2077,13 @@ pub fn files_bench(insts: &[Instance], cfg: &FilesConfig) -> Result<Vec<Run>, St
     let env = RunEnv::new(
         cfg.timeout,
         None,
-        format!("scenario=files;seeds={};timeout_s={}", cfg.seeds, cfg.timeout),
+        None,
+        format!(
+            "scenario=files;seeds={};timeout_s={}",
+            cfg.seeds, cfg.timeout
+        ),
     );
-    let runs = pool.install(|| files_runs(insts, &modes, cfg.seeds, &env, &pb));
+    let runs = pool.install(|| files_runs(insts, &modes, cfg.seeds, &env, &pb))?;
     pb.finish_and_clear();
     Ok(runs)
 }
@@ -2080,6 +2239,7 @@ mod tests {
             shard: None,
             order_seed: 0,
             memory_limit_mb: None,
+            isolate: None,
         };
         let outcome = SweepOutcome {
             summary: summarize(&runs),

@@ -2,7 +2,7 @@
 
 pub mod bench;
 pub mod bench_exec;
-pub mod memory;
+pub mod isolate;
 pub mod plots;
 pub mod provenance;
 pub mod render;

@@ -172,7 +172,10 @@ pub fn known_draw(obstacles: usize, seed: u64, attempt: u32) -> (String, usize) 
     let block = Pose::new(3.0, 11.0, 0.0);
     let goal_lo = [12.0, 0.5];
     let goal_hi = [14.5, 3.0];
-    let goal_mid = [0.5 * (goal_lo[0] + goal_hi[0]), 0.5 * (goal_lo[1] + goal_hi[1])];
+    let goal_mid = [
+        0.5 * (goal_lo[0] + goal_hi[0]),
+        0.5 * (goal_lo[1] + goal_hi[1]),
+    ];
     // The corridor: robot to block, then two seeded waypoints, then the goal region.
     let w1 = [rng.random_range(4.0..9.0), rng.random_range(6.0..11.0)];
     let w2 = [rng.random_range(7.0..12.0), rng.random_range(2.0..7.0)];
@@ -341,7 +344,9 @@ pub fn known_verified(
 
 /// The doorways scenario: walls with 1, 3 or 5 doorways and `objects` movable boxes at seven
 /// fixed candidate places, blocking the existing doorways first; the robot must reach the goal
-/// region in the upper right corner from a seeded start in the west room.
+/// region in the upper right corner from the west room. The seed orders the boxes beyond the
+/// doorways; when that leaves the world as it is (no more objects than doorways, or all seven),
+/// it draws the robot's start instead, so every seed gives another world.
 ///
 /// Walls come in the paper's order: the vertical wall with doorway 1, then the horizontal wall
 /// with doorways 2 and 3, then the centre walls with doorways 4 and 5.
@@ -459,14 +464,20 @@ pub fn doorways(doors: usize, objects: usize, seed: u64) -> Result<String, Strin
         );
     }
     out.region("goal-area", [12.5, 12.5], [14.5, 14.5]);
-    // The robot's start, drawn after the boxes' order (so that their places do not depend on
-    // it): anywhere in a 2 m x 3 m patch of the west room clear of every candidate place,
-    // facing any way. With no more objects than doorways, it is what the seed changes.
-    let start = Pose::new(
-        rng.random_range(1.0..3.0),
-        rng.random_range(6.0..9.0),
-        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-    );
+    // The robot's start. When the seed already places the boxes (more objects than doorways,
+    // fewer than the places), it is the paper's, (1.5, 7.5) facing east, so those worlds stay
+    // as they were; otherwise it is what the seed changes, drawn after the boxes' order:
+    // anywhere in a 2 m x 3 m patch of the west room clear of every candidate place, facing
+    // any way.
+    let start = if doors < objects && objects < places.len() {
+        Pose::new(1.5, 7.5, 0.0)
+    } else {
+        Pose::new(
+            rng.random_range(1.0..3.0),
+            rng.random_range(6.0..9.0),
+            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+        )
+    };
     out.robot(start);
     Ok(out.goal("(in-region minitaur (pose minitaur) goal-area)"))
 }
@@ -599,9 +610,9 @@ pub fn namo(rooms: Option<usize>, movables: usize, seed: u64) -> Result<String, 
         for (dir, d) in neighbours(c) {
             if open[idx(c)][dir] && depth[idx(d)] == usize::MAX {
                 depth[idx(d)] = depth[idx(c)] + 1;
-                parent[idx(d)] = doors.iter().position(|door| {
-                    (door.a == c && door.b == d) || (door.a == d && door.b == c)
-                });
+                parent[idx(d)] = doors
+                    .iter()
+                    .position(|door| (door.a == c && door.b == d) || (door.a == d && door.b == c));
                 queue.push_back(d);
             }
         }
@@ -648,7 +659,11 @@ pub fn namo(rooms: Option<usize>, movables: usize, seed: u64) -> Result<String, 
     for &k in order.iter().take(movables) {
         let d = doors[k];
         // On the side of the room nearer the start.
-        let sign = if depth[idx(d.a)] <= depth[idx(d.b)] { -1.0 } else { 1.0 };
+        let sign = if depth[idx(d.a)] <= depth[idx(d.b)] {
+            -1.0
+        } else {
+            1.0
+        };
         let pose = if d.vertical {
             let wall = p * (d.a.0 + 1) as f64;
             Pose::new(
@@ -685,7 +700,7 @@ pub fn namo(rooms: Option<usize>, movables: usize, seed: u64) -> Result<String, 
             2 => cell.0 > 0,
             _ => cell.1 > 0,
         };
-        let inset = if inner { t } else { 0.0 } + off + dp / 2.0;
+        let inset = (if inner { t } else { 0.0 }) + off + dp / 2.0;
         let pose = match face {
             0 => Pose::new(x0 + p - inset, y0 + s, std::f64::consts::FRAC_PI_2),
             1 => Pose::new(x0 + s, y0 + p - inset, 0.0),
@@ -750,7 +765,11 @@ pub fn namo(rooms: Option<usize>, movables: usize, seed: u64) -> Result<String, 
                 match door_at((x, y), true) {
                     Some(at) => {
                         piece(&mut out, [xw - t, y0], [xw + t, y0 + at - 0.5 * DOOR_WIDTH]);
-                        piece(&mut out, [xw - t, y0 + at + 0.5 * DOOR_WIDTH], [xw + t, y0 + p]);
+                        piece(
+                            &mut out,
+                            [xw - t, y0 + at + 0.5 * DOOR_WIDTH],
+                            [xw + t, y0 + p],
+                        );
                     }
                     None => piece(&mut out, [xw - t, y0], [xw + t, y0 + p]),
                 }
@@ -906,7 +925,12 @@ mod tests {
 
     #[test]
     fn namo_places_the_boxes_asked_for() {
-        for (rooms, movables) in [(None, 0), (None, 50), (None, MAX_NAMO_MOVABLES), (Some(2), 12)] {
+        for (rooms, movables) in [
+            (None, 0),
+            (None, 50),
+            (None, MAX_NAMO_MOVABLES),
+            (Some(2), 12),
+        ] {
             for seed in 0..3 {
                 let text = namo(rooms, movables, seed).expect("a namo world");
                 assert_eq!(text.matches("(movable box-").count(), movables);

@@ -40,14 +40,15 @@ fn c3c(args: &[&str]) -> (Option<i32>, String, String) {
     c3c_in(None, args)
 }
 
-/// `runs.csv` without the columns that measure the machine (times, peak memory, host).
+/// `runs.csv` without the columns that measure the run (times, peak memory); the host stays
+/// (every shard runs here).
 fn stripped_csv(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).expect("runs.csv");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     let keep: Vec<bool> = header
         .iter()
-        .map(|h| !(h.contains("time") || h.starts_with("peak_") || *h == "host"))
+        .map(|h| !(h.contains("time") || h.starts_with("peak_")))
         .collect();
     text.lines()
         .map(|l| {
@@ -238,7 +239,14 @@ fn emit_slurm_writes_a_job_array() {
     );
     assert!(text.contains("--out runs/doorways/shard-\"$k\""), "{text}");
     assert!(text.contains("c3c bench merge runs/doorways/shard-* --out runs/doorways"));
-    assert!(!text.contains("--emit-slurm") && !text.contains("--jobs 2"));
+    // The commands (not the comments) drop --emit-slurm and the sweep's own --jobs.
+    let commands: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(
+        commands
+            .iter()
+            .all(|l| !l.contains("--emit-slurm") && !l.contains("--jobs 2")),
+        "{text}"
+    );
     assert!(!dir.join("runs").exists(), "nothing is run");
     let ok = std::process::Command::new("bash")
         .args(["-n", &f])

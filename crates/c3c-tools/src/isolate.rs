@@ -38,8 +38,8 @@ pub enum Ending {
     Reported(Report),
     /// The parent killed it: it outlived its time limit and the grace period.
     Killed,
-    /// It ran out of memory: an allocation was refused (Rust aborts), or the kernel killed it,
-    /// under a memory limit.
+    /// It ran out of memory: under a memory limit an allocation was refused, or the kernel
+    /// killed it.
     OutOfMemory,
     /// Any other ending (a panic, a signal); the text says which.
     Crashed(String),
@@ -191,11 +191,7 @@ pub fn run(
         }
     } else if was_killed {
         Ending::Killed
-    } else if memory_limit.is_some()
-        && (err.contains("memory allocation of")
-            || err.contains("os error 12")
-            || (libc::WIFSIGNALED(status) && libc::WTERMSIG(status) == libc::SIGKILL))
-    {
+    } else if out_of_memory(memory_limit.is_some(), status, &err) {
         Ending::OutOfMemory
     } else if libc::WIFSIGNALED(status) {
         Ending::Crashed(format!("signal {}", libc::WTERMSIG(status)))
@@ -210,6 +206,27 @@ pub fn run(
         ending,
         peak_rss_bytes: Some(peak),
     })
+}
+
+/// Whether a child that died without a report (wait status `status`, standard error `err`)
+/// ran out of memory: killed by SIGKILL not from us (the kernel's out-of-memory killer, a
+/// cgroup limit such as Slurm's `--mem`), or, under an address-space limit, an allocation
+/// refused (Rust's "memory allocation of N bytes failed" abort, `ENOMEM`, a thread that cannot
+/// get its stack: `EAGAIN`) or a fault at start-up, when not even the program fits.
+#[cfg(unix)]
+fn out_of_memory(limited: bool, status: libc::c_int, err: &str) -> bool {
+    let signal = libc::WIFSIGNALED(status).then(|| libc::WTERMSIG(status));
+    if signal == Some(libc::SIGKILL) {
+        return true;
+    }
+    limited
+        && (err.contains("memory allocation of")
+            || err.contains("os error 12")
+            || err.contains("os error 11")
+            || matches!(
+                signal,
+                Some(libc::SIGSEGV) | Some(libc::SIGABRT) | Some(libc::SIGBUS)
+            ))
 }
 
 /// Runs cannot be isolated here: an error (callers check [`SUPPORTED`] first).

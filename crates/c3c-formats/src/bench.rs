@@ -39,15 +39,15 @@ pub struct SweepSummary {
     pub c3c_version: String,
     pub config: SweepConfig,
     pub files: SweepFiles,
-    /// Where the runs come from (absent in summaries written before it was recorded).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub provenance: Option<Provenance>,
     /// Always `"c3c-bench/1"`.
     #[serde(deserialize_with = "super::check_format::<_, Bench>")]
     #[schemars(extend("const" = "c3c-bench/1"))]
     pub format: String,
     /// Runs whose plan failed re-validation (a bug in c3c).
     pub invalid_plans: usize,
+    /// Where the runs come from (absent in summaries written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
     /// Rows of `runs.csv` per protocol.
     pub rows: Rows,
     /// Rows of `runs.csv`.

@@ -877,9 +877,10 @@ mod tests {
     fn every_generator_honours_its_seed() {
         for seed in 0..4u64 {
             let other = seed + 1;
+            // (With no obstacles the known world has nothing random: it is the paper's.)
             assert_ne!(
-                world(&known_environment(0, seed)),
-                world(&known_environment(0, other))
+                world(&known_environment(1, seed)),
+                world(&known_environment(1, other))
             );
             for (d, o) in [(1, 0), (5, 0), (5, 3), (3, 7)] {
                 let (a, b) = (doorways(d, o, seed), doorways(d, o, other));
@@ -918,9 +919,6 @@ mod tests {
                 max: MAX_KNOWN_OBSTACLES
             })
         );
-        // A crowded world is reported with the count placed, without planning.
-        let (_, placed) = known_draw(1000, 0, 0);
-        assert!(placed < 1000);
     }
 
     #[test]

@@ -435,7 +435,7 @@ fn sweep_command(sweep: Sweep) -> ExitCode {
                 }
             }
         }
-        Sweep::RunOne(a) => return run_one(&a),
+        Sweep::RunOne(a) => return run_one(a),
         Sweep::Compare(a) => {
             return match lib::compare(&a.a, &a.b) {
                 Ok(text) => {

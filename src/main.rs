@@ -97,6 +97,11 @@ fn main() -> ExitCode {
         .spawn(move || run(cli));
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
-        _ => cli::internal_error(),
+        // No memory for the worker's stack (a `c3c bench` run under `--memory-limit`).
+        Err(e) => {
+            eprintln!("error: cannot start c3c's worker thread: {e}");
+            cli::internal_error()
+        }
+        Ok(Err(_)) => cli::internal_error(),
     }
 }

@@ -2,7 +2,9 @@
 
 pub mod bench;
 pub mod bench_exec;
+pub mod isolate;
 pub mod plots;
+pub mod provenance;
 pub mod render;
 pub mod scenarios;
 

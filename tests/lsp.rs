@@ -464,22 +464,53 @@ fn apply(text: &str, edits: &[Value]) -> String {
     out
 }
 
+/// A copy of the shipped domain (`domains/`) and toy problem (`problems/`) in a temporary
+/// folder, and the domain without its `:world pose` binding (E0109).
+struct Project {
+    dir: PathBuf,
+    domain_path: PathBuf,
+    toy_path: PathBuf,
+    domain: String,
+    toy: String,
+    broken: String,
+}
+
+impl Project {
+    fn new(tag: &str) -> Project {
+        let dir = std::env::temp_dir().join(format!("c3c-lsp-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("domains")).expect("temp dir");
+        std::fs::create_dir_all(dir.join("problems")).expect("temp dir");
+        let domain_path = dir.join("domains/minitaur.c3");
+        let toy_path = dir.join("problems/toy.c3");
+        let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
+        let toy = std::fs::read_to_string(root().join("problems/toy.c3")).expect("toy");
+        std::fs::write(&domain_path, &domain).expect("write");
+        std::fs::write(&toy_path, &toy).expect("write");
+        let broken = domain.replacen("- pose    :world pose", "- pose", 1);
+        assert_ne!(broken, domain);
+        Project {
+            dir,
+            domain_path,
+            toy_path,
+            domain,
+            toy,
+            broken,
+        }
+    }
+}
+
 /// A domain without its `:world pose` binding (E0109): the diagnostic carries a quick fix that
 /// adds the binding; the problems next to the domain on disk (not open) are checked and
 /// published on every change of the domain.
 #[test]
 fn a_missing_binding_has_a_quick_fix_and_problems_on_disk_follow_the_domain() {
-    let dir = std::env::temp_dir().join(format!("c3c-lsp-binding-{}", std::process::id()));
-    std::fs::create_dir_all(dir.join("domains")).expect("temp dir");
-    std::fs::create_dir_all(dir.join("problems")).expect("temp dir");
-    let domain_path = dir.join("domains/minitaur.c3");
-    let toy_path = dir.join("problems/toy.c3");
-    let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
-    let toy = std::fs::read_to_string(root().join("problems/toy.c3")).expect("toy");
-    std::fs::write(&domain_path, &domain).expect("write");
-    std::fs::write(&toy_path, &toy).expect("write");
-    let broken = domain.replacen("- pose    :world pose", "- pose", 1);
-    assert_ne!(broken, domain);
+    let Project {
+        dir,
+        domain_path,
+        toy_path,
+        broken,
+        ..
+    } = Project::new("binding");
     let mut c = Client::start();
     c.initialize();
     c.open(&domain_path, &broken);
@@ -525,17 +556,14 @@ fn a_missing_binding_has_a_quick_fix_and_problems_on_disk_follow_the_domain() {
 /// version of the domain (a check made stale by a newer change is never published after it).
 #[test]
 fn a_burst_of_domain_changes_ends_with_the_problems_of_the_last_version() {
-    let dir = std::env::temp_dir().join(format!("c3c-lsp-burst-{}", std::process::id()));
-    std::fs::create_dir_all(dir.join("domains")).expect("temp dir");
-    std::fs::create_dir_all(dir.join("problems")).expect("temp dir");
-    let domain_path = dir.join("domains/minitaur.c3");
-    let toy_path = dir.join("problems/toy.c3");
-    let domain = std::fs::read_to_string(root().join("domains/minitaur.c3")).expect("domain");
-    let toy = std::fs::read_to_string(root().join("problems/toy.c3")).expect("toy");
-    std::fs::write(&domain_path, &domain).expect("write");
-    std::fs::write(&toy_path, &toy).expect("write");
-    let broken = domain.replacen("- pose    :world pose", "- pose", 1);
-    assert_ne!(broken, domain);
+    let Project {
+        dir,
+        domain_path,
+        toy_path,
+        domain,
+        toy,
+        broken,
+    } = Project::new("burst");
     let mut c = Client::start();
     c.initialize();
     c.open(&domain_path, &domain);

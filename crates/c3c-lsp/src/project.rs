@@ -133,6 +133,21 @@ struct Checked {
     domain_checked: bool,
 }
 
+/// The tokens a check is made on: the file's, and its domain's when it is a problem.
+struct CheckTokens {
+    own: Tokens,
+    domain: Option<(Url, Tokens)>,
+}
+
+impl CheckTokens {
+    fn of(doc: &Doc, domain: Option<&(Url, Doc)>) -> CheckTokens {
+        CheckTokens {
+            own: Tokens::of(&doc.text),
+            domain: domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text))),
+        }
+    }
+}
+
 /// A check to run off the main loop: a file (and its domain) as they were when it was asked for.
 pub struct Job {
     pub uri: Url,
@@ -319,7 +334,11 @@ impl Workspace {
     pub fn diagnostics(&self, uri: &Url) -> Published {
         let mut out: Published = self.own_diagnostics(uri).into_iter().collect();
         for p in self.dependents(uri) {
-            out.extend(self.problem_diagnostics(&p, uri));
+            out.extend(match self.problem_check(&p, uri) {
+                Some(Ok(checked)) => Some(checked),
+                Some(Err(job)) => self.finish(job.run()),
+                None => None,
+            });
         }
         out
     }
@@ -343,23 +362,6 @@ impl Workspace {
         }
     }
 
-    /// The diagnostics of the problem `problem` checked against the domain `domain` (as it is
-    /// now), or `None` when the problem is gone or names another domain by now.
-    pub fn problem_diagnostics(
-        &self,
-        problem: &Url,
-        domain: &Url,
-    ) -> Option<(Url, Vec<lsp_types::Diagnostic>)> {
-        let pd = self.doc(problem)?;
-        if !pd.is_problem() || self.domain_of(problem, &pd).as_ref() != Some(domain) {
-            return None;
-        }
-        Some((
-            problem.clone(),
-            self.check_problem(problem, &pd, Some(domain)),
-        ))
-    }
-
     /// [`check`] of a file, reused from the last check of that file while neither it nor its
     /// domain changed a token (the diagnostics move with their tokens).
     fn check(
@@ -368,28 +370,27 @@ impl Workspace {
         doc: &Doc,
         domain: Option<&(Url, Doc)>,
     ) -> Vec<lsp_types::Diagnostic> {
-        match self.reuse(uri, doc, domain) {
-            Some(out) => out,
-            None => {
-                let (diagnostics, domain_checked) = run_check(uri, doc, domain);
-                self.store(uri, doc, domain, diagnostics, domain_checked)
-            }
-        }
+        let tokens = CheckTokens::of(doc, domain);
+        let (diagnostics, domain_checked) = self
+            .reuse(uri, doc, domain, &tokens)
+            .unwrap_or_else(|| run_check(uri, doc, domain));
+        self.store(uri, doc, domain, tokens, diagnostics, domain_checked)
     }
 
-    /// The last check of `uri`, moved with its tokens, when neither it nor its domain changed a
-    /// token since (else `None`, and the last check is forgotten).
+    /// The diagnostics of the last check of `uri` (and whether its domain was checked), moved
+    /// with their tokens, when neither it nor its domain changed a token since (else `None`,
+    /// and the last check is forgotten). `tokens` are those of `doc` and `domain` now.
     fn reuse(
         &self,
         uri: &Url,
         doc: &Doc,
         domain: Option<&(Url, Doc)>,
-    ) -> Option<Vec<lsp_types::Diagnostic>> {
-        let own = Tokens::of(&doc.text);
-        let dtokens = domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text)));
+        tokens: &CheckTokens,
+    ) -> Option<(Vec<Diagnostic>, bool)> {
+        let (own, dtokens) = (&tokens.own, &tokens.domain);
         let c = self.checks.borrow_mut().remove(uri)?;
         let same = c.own.key == own.key
-            && match (&c.domain, &dtokens) {
+            && match (&c.domain, dtokens) {
                 (None, None) => true,
                 (Some((u, a)), Some((v, b))) => u == v && a.key == b.key,
                 _ => false,
@@ -404,11 +405,11 @@ impl Workspace {
             .map(|d| {
                 let mut d = d.clone();
                 let relocate = |l: &mut c3c_syntax::diagnostics::Label| {
-                    let (old, new, len) = match (l.span.file, &c.domain, &dtokens) {
+                    let (old, new, len) = match (l.span.file, &c.domain, dtokens) {
                         (0, Some((_, a)), Some((_, b))) if problem => {
                             (a, b, domain.map_or(0, |(_, d)| d.text.len()))
                         }
-                        _ => (&c.own, &own, doc.text.len()),
+                        _ => (&c.own, own, doc.text.len()),
                     };
                     l.span.start = old.map(new, l.span.start, false, len);
                     l.span.end = old.map(new, l.span.end, true, len).max(l.span.start);
@@ -422,15 +423,16 @@ impl Workspace {
                 d
             })
             .collect();
-        Some(self.store(uri, doc, domain, moved, c.domain_checked))
+        Some((moved, c.domain_checked))
     }
 
-    /// Remembers a check of `uri` (for [`Workspace::reuse`]) and renders it.
+    /// Remembers a check of `uri` made on `tokens` (for [`Workspace::reuse`]) and renders it.
     fn store(
         &self,
         uri: &Url,
         doc: &Doc,
         domain: Option<&(Url, Doc)>,
+        tokens: CheckTokens,
         diagnostics: Vec<Diagnostic>,
         domain_checked: bool,
     ) -> Vec<lsp_types::Diagnostic> {
@@ -438,8 +440,8 @@ impl Workspace {
         self.checks.borrow_mut().insert(
             uri.clone(),
             Checked {
-                domain: domain.map(|(u, d)| (u.clone(), Tokens::of(&d.text))),
-                own: Tokens::of(&doc.text),
+                domain: tokens.domain,
+                own: tokens.own,
                 diagnostics,
                 domain_checked,
             },
@@ -461,8 +463,12 @@ impl Workspace {
             return None;
         }
         let d = (domain.clone(), self.doc(domain)?);
-        Some(match self.reuse(problem, &pd, Some(&d)) {
-            Some(out) => Ok((problem.clone(), out)),
+        let tokens = CheckTokens::of(&pd, Some(&d));
+        Some(match self.reuse(problem, &pd, Some(&d), &tokens) {
+            Some((diagnostics, ok)) => Ok((
+                problem.clone(),
+                self.store(problem, &pd, Some(&d), tokens, diagnostics, ok),
+            )),
             None => Err(Job {
                 uri: problem.clone(),
                 doc: pd,
@@ -485,10 +491,12 @@ impl Workspace {
                 return None;
             }
         }
+        let tokens = CheckTokens::of(&doc, domain.as_ref());
         let out = self.store(
             &uri,
             &doc,
             domain.as_ref(),
+            tokens,
             done.diagnostics,
             done.domain_checked,
         );

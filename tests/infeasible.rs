@@ -223,15 +223,38 @@ fn near_misses_still_plan() {
         assert!(c3c::proofs::before_search(&inst).is_none(), "{name}");
     }
     let domain = read(&root().join("domains/minitaur.c3"));
-    let inst = compile(("domain.c3", &domain), ("jump-kerb", JUMP_KERB));
-    let opts = Options {
-        max_samples: Some(4000),
-        ..Options::default()
-    };
-    let (o, errors) = c3c::driver::plan(&inst, &opts);
-    assert!(errors.is_empty());
-    assert_eq!(o.status, Status::Solved, "{:?}", o.reason);
+    // The kerb, and a 3 m wall with a way around its end (no flight may cross it, but the
+    // ledge behind it is reached by walking around, then one jump): both plan, in both modes.
+    for (name, text) in [("jump-kerb", JUMP_KERB), ("wall-detour", WALL_DETOUR)] {
+        let inst = compile(("domain.c3", &domain), (name, text));
+        assert!(c3c::proofs::before_search(&inst).is_none(), "{name}");
+        for mode in [Mode::Global, Mode::Local] {
+            let opts = Options {
+                mode,
+                max_samples: Some(4000),
+                ..Options::default()
+            };
+            let (o, errors) = c3c::driver::plan(&inst, &opts);
+            assert!(errors.is_empty(), "{name} ({mode:?}): {errors:?}");
+            assert_eq!(
+                o.status,
+                Status::Solved,
+                "{name} ({mode:?}): {:?}",
+                o.reason
+            );
+        }
+    }
 }
+
+const WALL_DETOUR: &str = "(define (problem wall-detour)
+  (:domain minitaur)
+  (:world
+    (surface ground :z 0 :polygon ((0 0) (8 0) (8 6) (0 6)))
+    (static wall :on ground :z 3 :pose (4 2 0) :box (0.3 4))
+    (static ledge :on ground :z 0.8 :pose (4.9 1.5 0) :box (1 1))
+    (robot minitaur :on ground :pose (3.3 1.5 0) :radius 0.25
+           :max-jump-height 1 :max-jump-distance 1.5))
+  (:goal (= (on minitaur) ledge)))";
 
 const DOORWAY_0505: &str = "(define (problem doorway-gap-0505)
   (:domain minitaur)

@@ -2,21 +2,24 @@
 
 use super::{ContractContext, COMPONENT_TOL};
 use c3c_geometry::{Point, Polygon, Pose};
-use c3c_model::signature::{ContractSig, Cost, BODY, MOVABLE, POSE, ROBOT};
+use c3c_model::signature::{ArgType, ContractSig, Cost, BODY, MOVABLE, POSE, ROBOT};
 use c3c_model::world::World;
 use c3c_task::provider::{Contract, Mode, Monitor};
 use c3c_task::{Config, Value};
 
+/// The parameters of a push of a held body (`carry`, and `carry-shape` with the pair's shape).
+pub const PUSH_PARAMS: &[(&str, ArgType)] = &[
+    ("robot", ROBOT),
+    ("support", BODY),
+    ("object", MOVABLE),
+    ("robot-from", POSE),
+    ("object-from", POSE),
+    ("object-to", POSE),
+];
+
 pub static SIG: ContractSig = ContractSig {
     name: "carry",
-    params: &[
-        ("robot", ROBOT),
-        ("support", BODY),
-        ("object", MOVABLE),
-        ("robot-from", POSE),
-        ("object-from", POSE),
-        ("object-to", POSE),
-    ],
+    params: PUSH_PARAMS,
     cost: Cost::Expensive,
     mode_dependent: true,
     goal_test: false,

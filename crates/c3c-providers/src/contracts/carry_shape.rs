@@ -5,7 +5,7 @@
 use super::{footprint, ContractContext, COMPONENT_TOL};
 use c3c_geometry::layered::{pair_sweep_free, PairShape, DEFAULT_HEADINGS};
 use c3c_geometry::Pose;
-use c3c_model::signature::{ContractSig, Cost, BODY, MOVABLE, POSE, ROBOT};
+use c3c_model::signature::{ContractSig, Cost};
 use c3c_task::provider::{Contract, Mode, Monitor};
 use c3c_task::{Config, Value};
 
@@ -14,14 +14,7 @@ pub const HEADINGS: usize = DEFAULT_HEADINGS;
 
 pub static SIG: ContractSig = ContractSig {
     name: "carry-shape",
-    params: &[
-        ("robot", ROBOT),
-        ("support", BODY),
-        ("object", MOVABLE),
-        ("robot-from", POSE),
-        ("object-from", POSE),
-        ("object-to", POSE),
-    ],
+    params: super::carry::PUSH_PARAMS,
     cost: Cost::Expensive,
     mode_dependent: true,
     goal_test: false,

@@ -68,12 +68,12 @@ pub fn run(connection: Connection) -> Result<(), String> {
     // domain gets its own diagnostics while the last change's problems are still checked.
     let (jobs, queue) = crossbeam_channel::unbounded::<(u64, project::Job)>();
     let (finished, done) = crossbeam_channel::unbounded::<(u64, Box<project::Done>)>();
-    let generation = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
+    let generation = Generations::default();
     let current = generation.clone();
     std::thread::spawn(move || {
         for (g, job) in queue {
             // A job asked for before the domain's last change is not run at all.
-            if g < current.load(std::sync::atomic::Ordering::Relaxed) {
+            if g < current.of(job.domain.as_ref().map(|(u, _)| u)) {
                 continue;
             }
             // A check that panics (a bug) loses its diagnostics, not the worker.
@@ -132,6 +132,25 @@ pub fn run(connection: Connection) -> Result<(), String> {
     Ok(())
 }
 
+/// How many times each domain changed, shared with the worker: a job asked for before its
+/// domain's last change is skipped (a change of one domain leaves the jobs of another alone).
+#[derive(Clone, Default)]
+struct Generations(std::sync::Arc<std::sync::Mutex<std::collections::HashMap<Url, u64>>>);
+
+impl Generations {
+    fn of(&self, domain: Option<&Url>) -> u64 {
+        let Some(d) = domain else { return 0 };
+        // A poisoned lock (a panic while it was held) still holds the counts.
+        let map = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        map.get(d).copied().unwrap_or(0)
+    }
+
+    fn bump(&self, domain: &Url) {
+        let mut map = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        *map.entry(domain.clone()).or_default() += 1;
+    }
+}
+
 /// What the main loop takes next.
 enum Next {
     Message(Message),
@@ -154,8 +173,8 @@ struct Server<'a> {
     pending: std::collections::VecDeque<Pending>,
     /// The worker's queue of problem checks.
     jobs: crossbeam_channel::Sender<(u64, project::Job)>,
-    /// How many times a domain changed: the worker skips the jobs asked for before.
-    generation: std::sync::Arc<std::sync::atomic::AtomicU64>,
+    /// How many times each domain changed: the worker skips the jobs asked for before.
+    generation: Generations,
 }
 
 fn parse<R: lsp_types::request::Request>(req: Request) -> Result<(RequestId, R::Params), Request> {
@@ -278,8 +297,7 @@ impl Server<'_> {
                 self.publish(u, diags)?;
             }
             if self.ws.open.get(&uri).is_some_and(|d| d.is_domain()) {
-                self.generation
-                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                self.generation.bump(&uri);
                 self.pending.push_back(Pending::Dependents(uri));
             }
         }
@@ -305,7 +323,7 @@ impl Server<'_> {
                 match self.ws.problem_check(&problem, &domain) {
                     Some(Ok((u, diags))) => self.publish(u, diags),
                     Some(Err(job)) => {
-                        let g = self.generation.load(std::sync::atomic::Ordering::Relaxed);
+                        let g = self.generation.of(Some(&domain));
                         self.jobs.send((g, job)).map_err(|e| e.to_string())
                     }
                     None => Ok(()),

@@ -11,7 +11,8 @@
 //! * it holds a body that moves: **Push-Walk** the robot-object pair to the step's target, then
 //!   turn the pair about its disk centre (which stays put, so the pair stays inside the disk the
 //!   contract certified) to the planned heading, so the pushed body ends at its planned pose;
-//! * only its pose changes: **Walk** to the target.
+//! * only its pose changes: **Walk** to the target, then turn in place to its heading (the
+//!   disk does not move, so the contract still holds).
 //!
 //! Targets are re-expressed in the frame of the body they belong to (a grasp contact in the
 //! object's, a spot on a movable support in the support's), since pushed bodies end where the
@@ -109,10 +110,13 @@ pub struct RunOptions {
 /// `effect-not-reached`). Supports and the grasp must match exactly.
 #[derive(Clone, Debug)]
 pub struct EffectTolerance {
-    /// The robot's position, metres (a walk's heading is not part of its effect: the `motion`
-    /// contract ignores headings). The default is the reactive hand-over tolerance
+    /// The robot's position, metres. The default is the reactive hand-over tolerance
     /// ([`RunOptions::tolerance`]): a walk whose straight approach is not clear stops that close.
     pub robot_position: f64,
+    /// The robot's heading, radians (2 degrees). Every behaviour ends at its target's heading:
+    /// a walk with its final turn in place (`Exec::face`), a Push-Walk with its turn about the
+    /// pair's disk centre, Mount and the jumps with their own final turns.
+    pub robot_heading: f64,
     /// A moved body's position, metres (issue 9: 2 cm).
     pub body_position: f64,
     /// A moved body's heading, radians (issue 9: 2 degrees).
@@ -123,6 +127,7 @@ impl Default for EffectTolerance {
     fn default() -> Self {
         EffectTolerance {
             robot_position: 0.1,
+            robot_heading: 2f64.to_radians(),
             body_position: 0.02,
             body_heading: 2f64.to_radians(),
         }
@@ -391,13 +396,23 @@ impl<'a, B: Backend> Exec<'a, B> {
                 target.x, target.y
             ));
         }
+        let dh_robot = c3c_geometry::normalize_angle(s.pose.theta - target.theta).abs();
+        if dh_robot > tol.robot_heading {
+            misses.push(format!(
+                "the robot's heading is {:.1} deg from its planned heading {:.3} (tolerance {:.1} deg)",
+                dh_robot.to_degrees(),
+                target.theta,
+                tol.robot_heading.to_degrees()
+            ));
+        }
         let mut reached = format!(
-            "robot at ({:.3}, {:.3}, {:.3}) on `{}`, {:.3} m from plan",
+            "robot at ({:.3}, {:.3}, {:.3}) on `{}`, {:.3} m and {:.2} deg from plan",
             s.pose.x,
             s.pose.y,
             s.pose.theta,
             name(s.support),
-            d_robot
+            d_robot,
+            dh_robot.to_degrees()
         );
         for b in 0..w.bodies.len() {
             if w.bodies[b].role != Role::Movable || b >= before.poses.len() {

@@ -31,7 +31,8 @@ impl<'a, B: Backend> Exec<'a, B> {
         out
     }
 
-    /// Walks the robot to `target` on its support: reactive (global) or straight (local).
+    /// Walks the robot to `target` on its support: reactive (global) or straight (local), then
+    /// turns it in place to the target's heading ([`Exec::face`]).
     pub(super) fn walk(
         &mut self,
         inst: &Instance,
@@ -83,16 +84,19 @@ impl<'a, B: Backend> Exec<'a, B> {
             let check = move |e: &Self| e.contract_ok(inst);
             let what = "a waypoint of the plan meets a sensed obstacle";
             self.monitor(&check, what)?;
-            return self.straight_walk(to, line.or(Some(from)), &check, what);
+            self.straight_walk(to, line.or(Some(from)), &check, what)?;
+            return self.face(target.theta, &check, what);
         }
         let check = move |e: &Self| e.contract_ok(inst);
         self.monitor(&check, &what)?;
         if self.opts.executor == Executor::Route {
-            return self.route_follow(inst, None, r, to, &check, &what);
+            self.route_follow(inst, None, r, to, &check, &what)?;
+        } else {
+            let mut ctl = self.controller(inst, support, None, r, from, to)?;
+            self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
+            self.settle(inst, support, None, r, None, to, &check, &what)?;
         }
-        let mut ctl = self.controller(inst, support, None, r, from, to)?;
-        self.reactive_drive(inst, &mut ctl, None, to, &check, &what)?;
-        self.settle(inst, support, None, r, None, to, &check, &what)
+        self.face(target.theta, &check, &what)
     }
 
     /// The reactive controller of a disk of `radius` driving from `start` to `goal` on `support`

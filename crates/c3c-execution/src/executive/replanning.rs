@@ -427,6 +427,53 @@ mod tests {
         }
     }
 
+    /// Every step ends at its planned heading: a walk with its final turn in place, within
+    /// 0.1 degree (the `effect` events give the robot's heading error first); with a heading
+    /// tolerance nothing can meet, the first step is an `effect-not-reached` replan.
+    #[test]
+    fn every_step_ends_at_its_planned_heading() {
+        let p = toy();
+        for mode in Mode::ALL {
+            let s = session::run(&p, vec![], RangeSensor::default(), &opts(mode));
+            assert!(
+                s.run.outcome.reached_goal,
+                "{mode:?}: {:?}",
+                s.run.outcome.failure
+            );
+            assert_eq!(s.run.outcome.replans, 0, "{mode:?}");
+            let effects: Vec<&str> = s
+                .run
+                .events
+                .iter()
+                .filter(|e| e.kind == "effect")
+                .map(|e| e.detail.as_str())
+                .collect();
+            assert_eq!(effects.len(), s.run.plans[0].steps, "{mode:?}");
+            for e in effects {
+                let deg = e
+                    .split(" m and ")
+                    .nth(1)
+                    .and_then(|r| r.split(" deg from plan").next())
+                    .and_then(|d| d.parse::<f64>().ok())
+                    .unwrap_or(f64::NAN);
+                assert!(deg <= 0.1, "{mode:?}: {e}");
+            }
+        }
+        let o = RunOptions {
+            max_replans: 1,
+            effect: EffectTolerance {
+                robot_heading: -1.0,
+                ..EffectTolerance::default()
+            },
+            ..opts(Mode::Global)
+        };
+        let s = session::run(&p, vec![], RangeSensor::default(), &o);
+        let out = &s.run.outcome;
+        assert_eq!(out.replan_causes.effect_not_reached, 1);
+        let f = out.failure.as_deref().unwrap_or("");
+        assert!(f.contains("the robot's heading is"), "{f}");
+    }
+
     /// With tolerances nothing can meet, the first step's effect is missed: the executive
     /// replans from the actual state with cause `effect-not-reached` (it never stops silently),
     /// until the replanning budget is spent.

@@ -11,6 +11,10 @@ use c3c_task::Instance;
 /// (metres): 0.1 mm, so that the next step's straight sweep starts where the robot stands.
 pub const ON_LINE_DONE: f64 = 1e-4;
 
+/// A walk's final turn in place ([`Exec::face`]) ends this close to the planned heading
+/// (radians): 0.1 degree.
+pub const FACE_DONE: f64 = 0.1 * std::f64::consts::PI / 180.0;
+
 impl<'a, B: Backend> Exec<'a, B> {
     /// Drives the robot straight to `to`: turns in place onto the line, then follows it (steering
     /// back onto it). Commands are deadbeat (what one control period can do); the gait layer
@@ -81,6 +85,43 @@ impl<'a, B: Backend> Exec<'a, B> {
                 (remaining / dt, err / dt)
             };
             self.b.command(Behaviour::Walk, v, w);
+            self.perceive(false);
+            self.monitor(monitor, what)?;
+        }
+    }
+
+    /// The end of every walk: turns the robot in place (Walk with no forward speed, at most the
+    /// yaw limit) to `heading`, within [`FACE_DONE`], so that it stands at the planned pose,
+    /// heading included (the next step starts from it: a Mount's approach, a jump's take-off).
+    /// The robot's disk does not move, so the running contract still holds; the monitors are
+    /// checked as in every motion.
+    pub(super) fn face(
+        &mut self,
+        heading: f64,
+        monitor: &dyn Fn(&Self) -> bool,
+        what: &str,
+    ) -> Result<(), Stop> {
+        let pf = self.b.profile().clone();
+        let walk_w = self.b.limits().walk_w;
+        let dt = self.b.period();
+        let start = self.b.state().time;
+        let limit = pf.straight_timeout_s + std::f64::consts::PI / walk_w;
+        loop {
+            let s = self.b.state();
+            let err = normalize_angle(heading - s.pose.theta);
+            if err.abs() < FACE_DONE {
+                return Ok(());
+            }
+            if s.time - start > limit || !self.time_left() {
+                return Err(Stop::Replan(
+                    ReplanCause::Stall,
+                    format!(
+                        "the turn to heading {heading:.3} made no progress ({:.1} deg left)",
+                        err.to_degrees()
+                    ),
+                ));
+            }
+            self.b.command(Behaviour::Walk, 0.0, err / dt);
             self.perceive(false);
             self.monitor(monitor, what)?;
         }

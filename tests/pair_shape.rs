@@ -19,10 +19,12 @@ const PROBLEMS: [&str; 3] = [
     "problems/shape/l-bend.c3",
 ];
 
-/// (problem, mode) the shape model solves within the test's sample budget. Not yet: cart-wall
-/// in global mode (every grasp sample is a new pair, hence a new layered space of 128
-/// freespaces) and l-bend in local mode (no straight push passes the bend; several are needed).
-const SOLVED: [(&str, Mode); 4] = [
+/// (problem, mode) the shape model solves within the test's sample budget. Not yet: l-bend in
+/// local mode (no straight push passes the bend; several are needed). Cart-wall in global mode
+/// needs the aligned goal placements of `region-placement` (the cart fits the bay about once in
+/// 160 uniform headings).
+const SOLVED: [(&str, Mode); 5] = [
+    ("problems/shape/cart-wall.c3", Mode::Global),
     ("problems/shape/cart-wall.c3", Mode::Local),
     ("problems/shape/cart-niche.c3", Mode::Global),
     ("problems/shape/cart-niche.c3", Mode::Local),

@@ -67,7 +67,7 @@ fn edge_direction(rng: &mut ChaCha8Rng, poly: &Polygon) -> Option<Point> {
         .map(|i| poly.points[(i + 1) % n].sub(poly.points[i]))
         .collect();
     let total: f64 = edges.iter().map(|e| e.norm()).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     let mut t = rng.random::<f64>() * total;

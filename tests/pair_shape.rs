@@ -4,6 +4,8 @@
 //! model solves them (the plan re-validated by the driver; which ones in which mode: `SOLVED`);
 //! the disk model proves each infeasible before searching, in both modes, with the reason.
 
+mod support;
+
 use c3c::contracts::Mode;
 use c3c::planning::{Options, Status};
 use std::path::PathBuf;
@@ -69,6 +71,43 @@ fn the_shape_model_solves_what_the_disk_model_proves_infeasible() {
             Status::Solved,
             "{problem} ({mode:?}), shape: {:?}",
             shape.reason
+        );
+    }
+}
+
+/// Executing the shape model's plans on the simulated Minitaur never collides: the held body's
+/// own footprint is checked before every Push-Walk command and along the final turn (the
+/// executive's `HeldGuard`). Before that check, the local run of cart-wall dragged the cart
+/// 0.34 m through the room's edge (the straight push steers the pair's disk centre, and the
+/// unicycle turned the cart into the wall). The Push-Walk of a shape-model push does not yet
+/// follow its layered route (issue 12, item 3), so these runs need not reach the goal.
+#[test]
+fn executing_shape_pushes_never_collides() {
+    for mode in ["global", "local"] {
+        let dir = std::env::temp_dir().join(format!("c3c-pair-shape-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let trace = dir.join(format!("cart-wall-{mode}.json"));
+        let trace_s = trace.to_string_lossy().to_string();
+        let o = support::run::c3c_output(&[
+            "run",
+            "domains/minitaur-shape.c3",
+            "problems/shape/cart-wall.c3",
+            "--contracts",
+            mode,
+            "--max-samples",
+            "20000",
+            "-o",
+            &trace_s,
+        ]);
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        let text = std::fs::read_to_string(&trace).expect("the trace is written");
+        let v: serde_json::Value = serde_json::from_str(&text).expect("a JSON trace");
+        let out = &v["outcome"];
+        assert_eq!(out["collisions"], 0, "{mode}: {stdout}");
+        // The simulator's clearance includes the held cart.
+        assert!(
+            out["min_clearance"].as_f64() >= Some(0.0),
+            "{mode}: {stdout}"
         );
     }
 }

@@ -503,14 +503,7 @@ impl Backend for Minitaur {
                 self.behaviour = Behaviour::PushTurn;
                 self.record(w * local[1], w);
                 for i in 1..=n {
-                    let a = turn * i as f64 / n as f64;
-                    let (c, s) = (a.cos(), a.sin());
-                    let (dx, dy) = (p0.x - about[0], p0.y - about[1]);
-                    let p = Pose::new(
-                        about[0] + c * dx - s * dy,
-                        about[1] + s * dx + c * dy,
-                        p0.theta + a,
-                    );
+                    let p = p0.turned_about(*about, turn * i as f64 / n as f64);
                     self.set_pose(p);
                     self.state.time += PERIOD;
                     self.after_step(w * local[1], w);

@@ -63,6 +63,18 @@ impl Pose {
         [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1]]
     }
 
+    /// This pose turned rigidly by `angle` (radians, counter-clockwise) about the point
+    /// `about`: its position rotated about `about`, its heading increased by `angle`.
+    pub fn turned_about(&self, about: [f64; 2], angle: f64) -> Pose {
+        let (s, c) = angle.sin_cos();
+        let (dx, dy) = (self.x - about[0], self.y - about[1]);
+        Pose::new(
+            about[0] + c * dx - s * dy,
+            about[1] + s * dx + c * dy,
+            self.theta + angle,
+        )
+    }
+
     /// The translation part `[x, y]`.
     pub fn xy(&self) -> [f64; 2] {
         [self.x, self.y]

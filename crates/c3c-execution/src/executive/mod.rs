@@ -46,6 +46,7 @@
 //! document). Steps are classified by [`c3c_task::steps`]; plans come from
 //! [`super::deliberation`], the executive's one door to the planning pipeline.
 
+mod guard;
 mod monitor;
 mod reactive;
 mod replanning;

@@ -175,13 +175,13 @@ impl<'a, B: Backend> Exec<'a, B> {
         if self.opts.mode == Mode::Local {
             let what = "a waypoint of the plan meets a sensed obstacle";
             self.monitor(&check, what)?;
-            self.straight_push(local, to, &check, what)?;
-            return self.turn_pair(local, target.theta);
+            self.straight_push(inst, local, to, &check, what)?;
+            return self.turn_pair(inst, local, target.theta);
         }
         self.monitor(&check, &what)?;
         if self.opts.executor == Executor::Route {
             self.route_follow(inst, Some(local), radius, to, &check, &what)?;
-            return self.turn_pair(local, target.theta);
+            return self.turn_pair(inst, local, target.theta);
         }
         let here = s.pose.apply(local);
         let mut ctl = self.controller(inst, support, Some(object), radius, here, to)?;
@@ -196,7 +196,7 @@ impl<'a, B: Backend> Exec<'a, B> {
             &check,
             &what,
         )?;
-        self.turn_pair(local, target.theta)
+        self.turn_pair(inst, local, target.theta)
     }
 
     /// Runs the reactive controller until the controlled point is within tolerance of `to`.
@@ -225,7 +225,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                         ),
                     );
                     match offset {
-                        Some(o) => self.straight_push(o, q, check, what)?,
+                        Some(o) => self.straight_push(inst, o, q, check, what)?,
                         None => self.straight_walk(q, None, check, what)?,
                     }
                 }
@@ -339,6 +339,7 @@ impl<'a, B: Backend> Exec<'a, B> {
                 None => dist(c, goal),
             }
         };
+        let guard = offset.and_then(|_| self.held_guard(inst));
         let mut best = f64::INFINITY;
         let mut best_at = s0.time;
         let mut measured_at = f64::NEG_INFINITY;
@@ -375,16 +376,21 @@ impl<'a, B: Backend> Exec<'a, B> {
             // when that is off the robot's centre (the pair's disk centre in Push-Walk, whose
             // disk holds the pushed body), so it is taken only if that step is clear too, else
             // the other way round, else the robot stands still.
+            // While pushing, the held body's own footprint is checked too ([`HeldGuard`]).
             let dt = self.b.period();
             let holding = s.holding.is_some();
             let limits = self.b.limits().clone();
             let clear_after = |v: f64, w: f64| {
                 let (vs, ws) = limits.saturate(behaviour, v, w, holding);
-                let np = point(&crate::unicycle_step(&s.pose, vs, ws, dt));
+                let next = crate::unicycle_step(&s.pose, vs, ws, dt);
+                let np = point(&next);
                 ctl.is_free(np)
                     && unknown
                         .iter()
                         .all(|(uc, ur)| dist(np, *uc) >= ur + ctl.radius())
+                    && guard
+                        .as_ref()
+                        .is_none_or(|g| g.refuses(&next, &unknown).is_none())
             };
             if !clear_after(v, w) {
                 self.filtered += 1;

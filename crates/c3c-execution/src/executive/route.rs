@@ -85,9 +85,13 @@ impl<'a, B: Backend> Exec<'a, B> {
                     e.local_ok(support, &segs) && check(e)
                 };
                 let r = match offset {
-                    Some(o) => {
-                        self.straight_push(o, wp, &seg_ok, "a sensed obstacle blocks the route")
-                    }
+                    Some(o) => self.straight_push(
+                        inst,
+                        o,
+                        wp,
+                        &seg_ok,
+                        "a sensed obstacle blocks the route",
+                    ),
                     None => {
                         self.straight_walk(wp, None, &seg_ok, "a sensed obstacle blocks the route")
                     }

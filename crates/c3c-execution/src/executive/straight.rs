@@ -127,16 +127,23 @@ impl<'a, B: Backend> Exec<'a, B> {
         }
     }
 
-    /// Moves a point rigid with the robot (at `offset` in its frame) straight to `to`.
+    /// Moves a point rigid with the robot (at `offset` in its frame) straight to `to`. A
+    /// command that would take the held body off its support or into the map
+    /// ([`super::guard::HeldGuard`]) is not taken: the push stops, and the deliberative layer
+    /// replans from there (`behaviour-refused`).
     pub(super) fn straight_push(
         &mut self,
+        inst: &Instance,
         offset: Point,
         to: Point,
         monitor: &dyn Fn(&Self) -> bool,
         what: &str,
     ) -> Result<(), Stop> {
         let pf = self.b.profile().clone();
-        let push_v = self.b.limits().push_v;
+        let limits = self.b.limits().clone();
+        let push_v = limits.push_v;
+        let dt = self.b.period();
+        let guard = self.held_guard(inst);
         let start = self.b.state().time;
         let c0 = self.b.state().pose.apply(offset);
         let limit = pf.straight_timeout_s + pf.straight_timeout_factor * dist(c0, to) / push_v;
@@ -156,6 +163,15 @@ impl<'a, B: Backend> Exec<'a, B> {
             let k = pf.push_gain;
             let u = [k * (to[0] - c[0]), k * (to[1] - c[1])];
             let (v, w) = point_inputs(s.pose.theta, offset, u);
+            if let Some(g) = &guard {
+                let (vs, ws) = limits.saturate(Behaviour::PushWalk, v, w, s.holding.is_some());
+                let next = crate::unicycle_step(&s.pose, vs, ws, dt);
+                if let Some(why) = g.refuses(&next, &self.new_sensed_disks(s.support)) {
+                    let msg = format!("Push-Walk stopped: {why}");
+                    self.event("behaviour-refused", msg.clone());
+                    return Err(Stop::Replan(ReplanCause::BehaviourRefused, msg));
+                }
+            }
             self.b.command(Behaviour::PushWalk, v, w);
             self.perceive(false);
             self.monitor(monitor, what)?;
@@ -184,7 +200,7 @@ impl<'a, B: Backend> Exec<'a, B> {
         };
         if self.straight_clear(inst, support, except, radius, here, to) {
             match offset {
-                Some(o) => self.straight_push(o, to, check, what)?,
+                Some(o) => self.straight_push(inst, o, to, check, what)?,
                 None => self.straight_walk(to, None, check, what)?,
             }
         } else if dist(here, to) > self.opts.tolerance {
@@ -210,14 +226,30 @@ impl<'a, B: Backend> Exec<'a, B> {
     /// The end of a Push-Walk: turns the pair about its disk centre (at `offset` in the robot
     /// frame, where the straight or reactive push left it) to the planned heading `heading`, so
     /// that the pushed body ends at its planned pose, not only its disk centre. The pair stays
-    /// inside its disk, which the running contract certified around the target.
-    pub(super) fn turn_pair(&mut self, offset: Point, heading: f64) -> Result<(), Stop> {
-        let pose = self.b.state().pose;
+    /// inside its disk, which the running contract certified around the target. The held body's
+    /// own footprint is checked along the turn first ([`super::guard::HeldGuard`]): a turn it
+    /// fails is not taken (`behaviour-refused`).
+    pub(super) fn turn_pair(
+        &mut self,
+        inst: &Instance,
+        offset: Point,
+        heading: f64,
+    ) -> Result<(), Stop> {
+        let s = self.b.state();
+        let pose = s.pose;
         let turn = normalize_angle(heading - pose.theta);
         if turn.abs() < 1e-6 {
             return Ok(());
         }
         let about = pose.apply(offset);
+        let refused = self
+            .held_guard(inst)
+            .and_then(|g| g.refuses_turn(&pose, about, heading, &self.new_sensed_disks(s.support)));
+        if let Some(why) = refused {
+            let msg = format!("the Push-Walk turn was not taken: {why}");
+            self.event("behaviour-refused", msg.clone());
+            return Err(Stop::Replan(ReplanCause::BehaviourRefused, msg));
+        }
         self.b
             .transition(&Transition::PushTurn { about, heading })
             .map_err(|e| {

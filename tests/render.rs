@@ -354,3 +354,104 @@ fn the_contracts_view_draws_the_monitored_disks() {
     );
     assert!(svg.contains("4 straight sweeps"));
 }
+
+/// The routes the contracts certify (`c3c::compile::monitors::step_routes`, drawn by render):
+/// every pose of the toy's global push keeps the pair's disk, as it sweeps along its route, clear
+/// of the obstacle and on the ground; every pose of the L-bend's layered push keeps the robot's
+/// disk and the cart inside the room.
+#[test]
+fn pushes_follow_the_routes_their_contracts_certify() {
+    use c3c::compile::context::ContractContext;
+    use c3c::compile::monitors::step_routes;
+    use c3c::contracts::Mode;
+    use c3c::geometry::{polygon_inside_polygon, Polygon, Vec2};
+    let read = |p: &str| std::fs::read_to_string(p).expect("read");
+    let solve = |domain: &str, problem: &str| {
+        let (dt, pt) = (read(domain), read(problem));
+        let loaded = c3c::driver::load_text((domain, &dt), Some((problem, &pt)));
+        let inst = loaded.instance().expect("compiles");
+        let opts = c3c::planning::Options {
+            max_samples: Some(20_000),
+            ..Default::default()
+        };
+        let (out, errors) = c3c::driver::plan(&inst, &opts);
+        assert!(errors.is_empty() && out.status == c3c::planning::Status::Solved);
+        (inst, out)
+    };
+    // Each push step's routes, with the configuration before it.
+    let push_routes = |inst: &Instance, out: &c3c::planning::Outcome| {
+        let cx = ContractContext::new(&inst.problem.world, Mode::Global);
+        let mut state = inst.init.clone();
+        let mut found = vec![];
+        for s in &out.steps {
+            let before = inst.config(&state);
+            let after = inst.config(&s.state);
+            if before.holding.is_some() && after.holding == before.holding {
+                found.push((
+                    before.clone(),
+                    step_routes(inst, &cx, s.action, &s.params, &before),
+                ));
+            }
+            state = s.state.clone();
+        }
+        found
+    };
+
+    let (inst, out) = solve(DOMAIN, TOY);
+    let w = &inst.problem.world;
+    let ground = w.bodies[w.body_index("ground").expect("ground")]
+        .polygon
+        .clone();
+    let obstacle = w.body_index("obstacle").expect("obstacle");
+    let obstacle = w.bodies[obstacle]
+        .polygon
+        .transformed(&w.bodies[obstacle].pose);
+    let pushes = push_routes(&inst, &out);
+    assert_eq!(pushes.len(), 1);
+    let (_, routes) = &pushes[0];
+    let route = &routes[0];
+    let (centre, radius) = route.disk.expect("carry certifies a disk");
+    assert!(route.robot.len() >= 2);
+    for pair in route.robot.windows(2) {
+        let (a, b) = (pair[0].apply(centre), pair[1].apply(centre));
+        for k in 0..=20 {
+            let c = a.lerp(b, k as f64 / 20.0);
+            assert!(
+                obstacle.distance_to_point(c) >= radius - 1e-6 && !obstacle.contains_point(c),
+                "the pair's disk at {c:?} meets the obstacle"
+            );
+            assert!(
+                ground.signed_distance(c) <= -radius + 1e-6,
+                "{c:?} off the ground"
+            );
+        }
+    }
+
+    let (inst, out) = solve("domains/minitaur-shape.c3", "problems/shape/l-bend.c3");
+    let w = &inst.problem.world;
+    let room = w.bodies[w.body_index("ground").expect("ground")]
+        .polygon
+        .clone();
+    let pushes = push_routes(&inst, &out);
+    assert_eq!(pushes.len(), 1);
+    let (before, routes) = &pushes[0];
+    let route = &routes[0];
+    let cart = before.holding.expect("held");
+    let grip = before.robot.relative(&before.poses[cart]);
+    assert!(
+        route.robot.len() > 2,
+        "the bend needs more than one straight push"
+    );
+    for p in &route.robot {
+        let disk = Polygon::circumscribing_disk(p.xy(), w.robot.radius, 32);
+        let body = w.bodies[cart].polygon.transformed(&p.compose(&grip));
+        assert!(
+            polygon_inside_polygon(&disk, &room),
+            "the robot at {p:?} leaves the room"
+        );
+        assert!(
+            polygon_inside_polygon(&body, &room),
+            "the cart at {p:?} leaves the room"
+        );
+    }
+}

@@ -332,6 +332,15 @@ impl Freespace {
         }
     }
 
+    /// A shortest route from `a` to `b` inside the component that holds both (each within
+    /// `tol`; [`crate::route::shortest_route`]); `None` if no component holds both.
+    pub fn route(&self, a: Point, b: Point, tol: f64) -> Option<Vec<Point>> {
+        match (self.component_of(a, tol), self.component_of(b, tol)) {
+            (Some(i), Some(j)) if i == j => super::route::shortest_route(&self.components[i], a, b),
+            _ => None,
+        }
+    }
+
     /// Distance between components `i` and `j` (0 for `i == j`, infinite for a bad index).
     pub fn component_distance(&self, i: usize, j: usize) -> f64 {
         match (self.components.get(i), self.components.get(j)) {

@@ -82,6 +82,19 @@ pub enum Monitor {
     },
 }
 
+/// The way a step's motion goes as its contract certifies it, for drawing (`c3c render`) and
+/// inspection: a walk along a shortest route inside the certified component, a push along the
+/// route of its pair, a straight sweep in local mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    /// The robot's poses, in order, from where the step starts to where it ends. A held body
+    /// moves rigidly with the robot.
+    pub robot: Vec<Pose>,
+    /// The disk the contract certifies along the way when it is not the robot's own: its centre
+    /// in the robot's frame and its radius (`carry`: the pair's circumscribed disk).
+    pub disk: Option<(Point, f64)>,
+}
+
 /// A contract provider: the paper's g_a for one kind of requirement.
 pub trait Contract: Sync {
     /// Name, typed parameters, cost class, mode dependence, goal-test flag and doc.
@@ -172,6 +185,14 @@ pub trait Contract: Sync {
     /// Default: `None`, the contract concerns only the configuration the step starts from
     /// (nothing that appears while the step runs can break it).
     fn monitor(&self, _cx: &ContractContext, _args: &[Value], _cfg: &Config) -> Option<Monitor> {
+        None
+    }
+
+    /// The way the motion of a step requiring this contract goes, as the contract certifies
+    /// it in `cx`'s mode (drawn by `c3c render`); asked only where the contract holds.
+    ///
+    /// Default: `None`, the contract moves nothing (or says nothing of how).
+    fn route(&self, _cx: &ContractContext, _args: &[Value], _cfg: &Config) -> Option<Route> {
         None
     }
 }

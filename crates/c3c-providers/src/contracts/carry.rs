@@ -4,7 +4,7 @@ use super::{ContractContext, COMPONENT_TOL};
 use c3c_geometry::{Point, Polygon, Pose};
 use c3c_model::signature::{ArgType, ContractSig, Cost, BODY, MOVABLE, POSE, ROBOT};
 use c3c_model::world::World;
-use c3c_task::provider::{Contract, Mode, Monitor};
+use c3c_task::provider::{Contract, Mode, Monitor, Route};
 use c3c_task::{Config, Value};
 
 /// The parameters of a push of a held body (`carry`, and `carry-shape` with the pair's shape).
@@ -109,6 +109,37 @@ impl Contract for Carry {
             from,
             to,
             except: vec![m],
+        })
+    }
+
+    /// The pair disk's centre along a shortest route of its component (global) or straight
+    /// (local), the robot rigid with it at its starting heading, then the turn of the pair
+    /// about the disk's centre to the heading the push ends at.
+    fn route(&self, cx: &ContractContext, args: &[Value], cfg: &Config) -> Option<Route> {
+        let (s, m, radius, a, b) = pair_motion(cx, args)?;
+        let (rfrom, mfrom, mto) = (
+            args.get(3)?.as_pose()?,
+            args.get(4)?.as_pose()?,
+            args.get(5)?.as_pose()?,
+        );
+        let object = cx.world.bodies[m].polygon.transformed(&mfrom);
+        let (local, _) = pair_disk(cx.world, &rfrom, &object);
+        let centres = match cx.mode {
+            Mode::Global => cx
+                .freespace(cfg, s, radius, &[m])
+                .route(a, b, COMPONENT_TOL)?,
+            Mode::Local => vec![a, b],
+        };
+        // The robot's pose with the disk's centre at `c`, the robot at heading `theta`.
+        let at = |c: Point, theta: f64| {
+            let o = Pose::new(0.0, 0.0, theta).apply(local);
+            Pose::new(c[0] - o[0], c[1] - o[1], theta)
+        };
+        let mut robot: Vec<Pose> = centres.iter().map(|c| at(*c, rfrom.theta)).collect();
+        robot.push(mto.compose(&mfrom.relative(&rfrom)));
+        Some(Route {
+            robot,
+            disk: Some((local, radius)),
         })
     }
 }

@@ -6,7 +6,7 @@ use super::{footprint, ContractContext, COMPONENT_TOL};
 use c3c_geometry::layered::{pair_sweep_free, PairShape, DEFAULT_HEADINGS};
 use c3c_geometry::Pose;
 use c3c_model::signature::{ContractSig, Cost};
-use c3c_task::provider::{Contract, Mode, Monitor};
+use c3c_task::provider::{Contract, Mode, Monitor, Route};
 use c3c_task::{Config, Value};
 
 /// Headings of the layered space (layers 2π/64 apart, from the heading the object starts at).
@@ -77,6 +77,38 @@ impl Contract for CarryShape {
             from: rfrom.xy(),
             to: rto.xy(),
             except: vec![m],
+        })
+    }
+
+    /// Global: the layered route of the object (translations at a layer's heading, turns about
+    /// the object's origin); local: the straight interpolation, in steps of one layer's turn.
+    /// The robot rigid with the object.
+    fn route(&self, cx: &ContractContext, args: &[Value], cfg: &Config) -> Option<Route> {
+        let (s, m, pair, from, to) = pair_motion(cx, args)?;
+        let grip = from.relative(&args.get(3)?.as_pose()?);
+        let object = match cx.mode {
+            Mode::Global => cx
+                .layered(cfg, s, &[m], &pair, from.theta, HEADINGS)
+                .route(&from, &to, COMPONENT_TOL)?,
+            Mode::Local => {
+                let turn = c3c_geometry::normalize_angle(to.theta - from.theta);
+                let step = std::f64::consts::TAU / HEADINGS as f64;
+                let n = ((turn.abs() / step).ceil() as usize).max(1);
+                (0..=n)
+                    .map(|i| {
+                        let t = i as f64 / n as f64;
+                        Pose::new(
+                            from.x + t * (to.x - from.x),
+                            from.y + t * (to.y - from.y),
+                            from.theta + t * turn,
+                        )
+                    })
+                    .collect()
+            }
+        };
+        Some(Route {
+            robot: object.iter().map(|o| o.compose(&grip)).collect(),
+            disk: None,
         })
     }
 }

@@ -1,9 +1,10 @@
 //! `motion`: the robot can walk on a support from one pose to another.
 
 use super::{static_body, supports_robot, ContractContext, COMPONENT_TOL};
+use c3c_geometry::Pose;
 use c3c_model::signature::{ContractSig, Cost, BODY, POSE, ROBOT};
 use c3c_model::world::World;
-use c3c_task::provider::{Contract, Mode, Monitor};
+use c3c_task::provider::{Contract, Mode, Monitor, Route};
 use c3c_task::{Config, Statics, Value};
 
 pub static SIG: ContractSig = ContractSig {
@@ -58,5 +59,26 @@ impl Contract for Motion {
             to: args.get(3)?.as_pose()?.xy(),
             except: vec![],
         })
+    }
+
+    /// Global: a shortest route inside the component; local: the straight sweep. The robot
+    /// keeps its heading along the way and turns in place to `to`'s at the end.
+    fn route(&self, cx: &ContractContext, args: &[Value], cfg: &Config) -> Option<Route> {
+        let s = cx.body(args.get(1)?)?;
+        let (from, to) = (args.get(2)?.as_pose()?, args.get(3)?.as_pose()?);
+        let points = match cx.mode {
+            Mode::Global => cx.freespace(cfg, s, cx.world.robot.radius, &[]).route(
+                from.xy(),
+                to.xy(),
+                COMPONENT_TOL,
+            )?,
+            Mode::Local => vec![from.xy(), to.xy()],
+        };
+        let mut robot: Vec<Pose> = points
+            .iter()
+            .map(|p| Pose::new(p[0], p[1], from.theta))
+            .collect();
+        robot.push(to);
+        Some(Route { robot, disk: None })
     }
 }

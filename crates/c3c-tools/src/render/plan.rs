@@ -3,7 +3,8 @@
 
 use super::*;
 use c3c_formats::plan::{Plan, State as PlanState, Status};
-use c3c_task::provider::Monitor;
+use c3c_task::context::ContractContext;
+use c3c_task::provider::{Monitor, Route};
 
 /// Parses the text of a `c3c-plan/1` document named `name` (checked against the instance by
 /// [`render_svg`]; the binary reads the file).
@@ -24,6 +25,9 @@ pub(super) struct Step {
     /// What the step's contracts monitor while it runs (empty when its arguments do not name
     /// a grounded action, as in a plan written by hand without `args`).
     pub(super) monitors: Vec<Monitor>,
+    /// The ways its contracts certify its motion in the plan's mode
+    /// (`c3c_task::monitors::step_routes`; empty as for `monitors`, or when none holds).
+    pub(super) routes: Vec<Route>,
 }
 
 /// A plan read and checked against the instance.
@@ -140,6 +144,11 @@ pub(super) fn read_plan_view(inst: &Instance, plan: &Plan) -> Result<PlanView, S
         Some(b) => (&b.steps, "explanation.best.steps"),
         None => (&plan.steps, "steps"),
     };
+    let mode = match plan.contracts {
+        c3c_formats::plan::Contracts::Global => Mode::Global,
+        c3c_formats::plan::Contracts::Local => Mode::Local,
+    };
+    let cx = ContractContext::new(w, mode);
     let mut steps = vec![];
     let mut before = init;
     for (k, st) in plan_steps.iter().enumerate() {
@@ -151,23 +160,27 @@ pub(super) fn read_plan_view(inst: &Instance, plan: &Plan) -> Result<PlanView, S
             ));
         }
         let after = state_config(inst, &st.state, &before, &format!("{at}.state"))?;
-        let monitors = c3c_search::validate::read::step_of(inst, k, st)
+        let ground = c3c_search::validate::read::step_of(inst, k, st).ok();
+        let monitors = ground
+            .as_ref()
             .map(|g| c3c_task::monitors::step_monitors(inst, g.action, &g.params, &before))
+            .unwrap_or_default();
+        let routes = ground
+            .as_ref()
+            .map(|g| c3c_task::monitors::step_routes(inst, &cx, g.action, &g.params, &before))
             .unwrap_or_default();
         steps.push(Step {
             action: st.action.clone(),
             before: before.clone(),
             after: after.clone(),
             monitors,
+            routes,
         });
         before = after;
     }
     Ok(PlanView {
         steps,
-        mode: Some(match plan.contracts {
-            c3c_formats::plan::Contracts::Global => Mode::Global,
-            c3c_formats::plan::Contracts::Local => Mode::Local,
-        }),
+        mode: Some(mode),
         status: match (plan.status, best) {
             (Status::Solved, _) => "solved".to_string(),
             (Status::Unsolved, Some(b)) => {

@@ -425,27 +425,81 @@ impl<'a> Scene<'a> {
         }
     }
 
-    /// The route a walk is drawn along: in global mode a shortest route inside the freespace
-    /// component it stays in, else (or if there is none) the straight segment.
-    pub(super) fn walk_route(&self, s: &Step) -> Vec<Point> {
+    /// The route a step's robot is drawn along: the way its contract certifies
+    /// (`Contract::route`: in global mode a shortest route inside the certified component, a
+    /// push along its pair's route), else the straight segment.
+    pub(super) fn step_route(&self, s: &Step) -> Vec<Point> {
         let (a, b) = (s.before.robot.xy(), s.after.robot.xy());
-        if self.mode == Mode::Global {
-            let radius = self.world().robot.radius;
-            let free = self
-                .providers
-                .freespace(&s.before, s.before.robot_on, radius, &[]);
-            let tol = c3c_providers::contracts::COMPONENT_TOL;
-            if let (Some(i), Some(j)) = (free.component_of(a, tol), free.component_of(b, tol)) {
-                if i == j {
-                    if let Some(r) =
-                        c3c_geometry::route::shortest_route(&free.components()[i], a, b)
-                    {
-                        return r;
+        let Some(route) = s.routes.iter().find(|r| r.robot.len() >= 2) else {
+            return vec![a, b];
+        };
+        let mut pts: Vec<Point> = vec![];
+        for p in &route.robot {
+            if pts.last().is_none_or(|q: &Point| q.dist(p.xy()) > 1e-9) {
+                pts.push(p.xy());
+            }
+        }
+        if pts.len() < 2 {
+            return vec![a, b];
+        }
+        pts
+    }
+
+    /// A push along its certified route: the band its pair's disk sweeps (`carry`), or the
+    /// region the held body sweeps on each translation and the body where each run of turns
+    /// ends (`carry-shape`); `None` when the step has no route.
+    fn push_route(&self, s: &Step, body: usize) -> Option<Group> {
+        let route = s.routes.iter().find(|r| r.robot.len() >= 2)?;
+        let mut g = Group::new().set("class", "push-route");
+        match route.disk {
+            Some((centre, radius)) => {
+                let band: Vec<Point> = route.robot.iter().map(|p| p.apply(centre)).collect();
+                g.append(
+                    path(polyline_path(&band))
+                        .set("fill", "none")
+                        .set("stroke", C_PUSH)
+                        .set("stroke-opacity", 0.12)
+                        .set("stroke-width", n(2.0 * radius))
+                        .set("stroke-linecap", "round")
+                        .set("stroke-linejoin", "round"),
+                );
+            }
+            None => {
+                let grip = s.before.robot.relative(&s.before.poses[body]);
+                let shape = &self.world().bodies[body].polygon;
+                let turns = |a: &Pose, b: &Pose| {
+                    c3c_geometry::normalize_angle(b.theta - a.theta).abs() > 1e-9
+                };
+                let r = &route.robot;
+                for i in 1..r.len() {
+                    if !turns(&r[i - 1], &r[i]) {
+                        // A translation: the region the body sweeps (the hull of its two ends).
+                        let mut all = shape.transformed(&r[i - 1].compose(&grip)).points;
+                        all.extend(shape.transformed(&r[i].compose(&grip)).points);
+                        g.append(
+                            path(poly_path(&convex_hull(&all)))
+                                .set("fill", C_PUSH)
+                                .set("fill-opacity", 0.08)
+                                .set("stroke", "none"),
+                        );
+                        continue;
+                    }
+                    // Where a run of turns ends (the next move translates, or the route ends).
+                    if r.get(i + 1).is_none_or(|q| !turns(&r[i], q)) {
+                        let at = shape.transformed(&r[i].compose(&grip));
+                        g.append(
+                            path(poly_path(&at.points))
+                                .set("fill", C_PUSH)
+                                .set("fill-opacity", 0.06)
+                                .set("stroke", C_PUSH)
+                                .set("stroke-opacity", 0.3)
+                                .set("stroke-width", n(self.u(0.6))),
+                        );
                     }
                 }
             }
         }
-        vec![a, b]
+        Some(g)
     }
 
     pub(super) fn diamond(&self, p: Point, filled: bool) -> Path {
@@ -478,16 +532,22 @@ impl<'a> Scene<'a> {
             if kind == Kind::Push {
                 for b in moved_bodies(&s.before, &s.after) {
                     let (p0, p1) = (fp(inst, &s.before, b), fp(inst, &s.after, b));
-                    let mut all = p0.points.clone();
-                    all.extend(p1.points.iter().copied());
-                    swept.append(
-                        path(poly_path(&convex_hull(&all)))
-                            .set("fill", C_PUSH)
-                            .set("fill-opacity", 0.1)
-                            .set("stroke", C_PUSH)
-                            .set("stroke-opacity", 0.35)
-                            .set("stroke-width", n(self.u(0.8))),
-                    );
+                    if let Some(r) = self.push_route(s, b) {
+                        swept.append(r);
+                    } else {
+                        // No certified route to draw (a plan without arguments): the region
+                        // the body sweeps moving straight, start to end.
+                        let mut all = p0.points.clone();
+                        all.extend(p1.points.iter().copied());
+                        swept.append(
+                            path(poly_path(&convex_hull(&all)))
+                                .set("fill", C_PUSH)
+                                .set("fill-opacity", 0.1)
+                                .set("stroke", C_PUSH)
+                                .set("stroke-opacity", 0.35)
+                                .set("stroke-width", n(self.u(0.8))),
+                        );
+                    }
                     swept.append(
                         path(poly_path(&p0.points))
                             .set("fill", "none")
@@ -550,11 +610,7 @@ impl<'a> Scene<'a> {
                         .set("fill", C_JUMP),
                 );
             } else if len > 1e-6 {
-                let pts = if kind == Kind::Push {
-                    vec![a, b]
-                } else {
-                    self.walk_route(s)
-                };
+                let pts = self.step_route(s);
                 mid = halfway(&pts);
                 pg.append(
                     path(polyline_path(&pts))
@@ -968,7 +1024,7 @@ impl<'a> Scene<'a> {
             "walk"
         });
         l.swatch(C_PUSH, C_PUSH, 1.0, None, 0.15);
-        l.entry("push: object swept, start to end");
+        l.entry("push: along its certified route");
         l.arrow(Kind::Jump, true);
         l.entry("jump");
         l.diamond(lx + 5.0, true);

@@ -285,6 +285,17 @@ struct ActionInfo {
 /// A successor: (grounded action, parameters, cost, next state).
 type Successor = (usize, Vec<Value>, f64, State);
 
+/// Where the generation of a state's successors stands ([`Planner::next_successor`]).
+struct Successors {
+    /// The configuration of the state expanded.
+    cfg: c3c_task::Config,
+    /// The next ground action to try.
+    next_action: usize,
+    /// The ground action whose sample choices `envs` are being turned into successors.
+    current: Option<usize>,
+    envs: std::vec::IntoIter<Vec<Value>>,
+}
+
 pub struct Planner<'i, H: Heuristic = Ff<'i>> {
     pub inst: &'i Instance,
     pub providers: ContractContext<'i>,
@@ -480,15 +491,84 @@ impl<'i, H: Heuristic> Planner<'i, H> {
         self.heuristic.estimate(&self.providers, s, goal)
     }
 
-    /// Successors of a state: (action, params, cost, next state). Cheap conditions are checked;
-    /// expensive ones are left for [`Planner::edge_ok`].
-    /// An action whose cost has no value is an error of the domain, not a cost of 1.
+    /// The successors of state `s`, generated one at a time by [`Planner::next_successor`] (in
+    /// the order of the ground actions, then of their samples), so that the search can stop at
+    /// the first one that reaches the goal without building the rest.
+    fn successors_of(&self, s: &State) -> Successors {
+        Successors {
+            cfg: self.inst.config(s),
+            next_action: 0,
+            current: None,
+            envs: vec![].into_iter(),
+        }
+    }
+
+    /// The next successor of `s` from `it` ([`Planner::successors_of`]): (action, params, cost,
+    /// next state), `Ok(None)` when there are no more. Cheap conditions are checked; expensive
+    /// ones are left for [`Planner::edge_ok`]. The samples of an action are drawn when its turn
+    /// comes. An action whose cost has no value is an error of the domain, not a cost of 1.
     /// `Err(None)`: the deadline passed.
-    fn successors(&self, s: &State, n: usize) -> Result<Vec<Successor>, Option<String>> {
+    fn next_successor(
+        &self,
+        it: &mut Successors,
+        s: &State,
+        n: usize,
+    ) -> Result<Option<Successor>, Option<String>> {
         let inst = self.inst;
-        let cfg = inst.config(s);
-        let mut out = vec![];
-        for (gi, ga) in inst.actions.iter().enumerate() {
+        let cfg = &it.cfg;
+        loop {
+            if let Some(gi) = it.current {
+                let ga = &inst.actions[gi];
+                let a = &inst.domain.actions[ga.action];
+                let info = &self.info[ga.action];
+                for env in it.envs.by_ref() {
+                    if self.deadline.passed() {
+                        return Err(None);
+                    }
+                    let failed = ga.dynamic.iter().find(|ci| {
+                        !(!info.continuous[**ci]
+                            || info.expensive[**ci]
+                            || info.certified[**ci]
+                            || self.holds(&a.requirement[**ci].cond, &env, s, cfg))
+                    });
+                    if let Some(ci) = failed {
+                        self.refuse(ga.action, self.cond_reason(ga.action, *ci));
+                        continue;
+                    }
+                    let Some(next) = inst.apply(ga.action, &env, s) else {
+                        self.refuse(ga.action, "effect");
+                        continue;
+                    };
+                    // The world invariants the validator checks after every step: a successor
+                    // that breaks one (e.g. an action that changes the support with no
+                    // requirement on where the robot lands) is not a state of the world.
+                    let after = inst.config(&next);
+                    if !c3c_task::steps::world_problems_after(&inst.problem.world, cfg, &after)
+                        .is_empty()
+                    {
+                        self.refuse(ga.action, "world");
+                        continue;
+                    }
+                    // Every step is one kind of step (walk, jump, grasp, push, release): a
+                    // conflict (a jump while holding a body, a body moved that is not held) is
+                    // no step the robot can execute, and the validator rejects it.
+                    if c3c_task::steps::classify_step(cfg, &after).is_err() {
+                        self.refuse(ga.action, "step-kind");
+                        continue;
+                    }
+                    let cost = inst
+                        .step_cost(ga.action, &env, s, &next)
+                        .map_err(|e| Some(e.to_string()))?;
+                    self.tally.borrow_mut()[ga.action].generated += 1;
+                    return Ok(Some((gi, env, cost, next)));
+                }
+                it.current = None;
+            }
+            let Some(ga) = inst.actions.get(it.next_action) else {
+                return Ok(None);
+            };
+            let gi = it.next_action;
+            it.next_action += 1;
             if !ga
                 .pre
                 .iter()
@@ -506,7 +586,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             let failed = ga.dynamic.iter().find(|ci| {
                 !(info.continuous[**ci]
                     || info.expensive[**ci]
-                    || self.holds(&a.requirement[**ci].cond, &ga.binding, s, &cfg))
+                    || self.holds(&a.requirement[**ci].cond, &ga.binding, s, cfg))
             });
             if let Some(ci) = failed {
                 self.refuse(ga.action, self.cond_reason(ga.action, *ci));
@@ -526,7 +606,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         &sampler.name,
                         provider,
                         &inputs,
-                        &cfg,
+                        cfg,
                         n,
                         &self.providers,
                     );
@@ -548,49 +628,9 @@ impl<'i, H: Heuristic> Planner<'i, H> {
             if envs.is_empty() {
                 self.refuse(ga.action, "no-sample");
             }
-            for env in envs {
-                if self.deadline.passed() {
-                    return Err(None);
-                }
-                let failed = ga.dynamic.iter().find(|ci| {
-                    !(!info.continuous[**ci]
-                        || info.expensive[**ci]
-                        || info.certified[**ci]
-                        || self.holds(&a.requirement[**ci].cond, &env, s, &cfg))
-                });
-                if let Some(ci) = failed {
-                    self.refuse(ga.action, self.cond_reason(ga.action, *ci));
-                    continue;
-                }
-                let Some(next) = inst.apply(ga.action, &env, s) else {
-                    self.refuse(ga.action, "effect");
-                    continue;
-                };
-                // The world invariants the validator checks after every step: a successor
-                // that breaks one (e.g. an action that changes the support with no requirement
-                // on where the robot lands) is not a state of the world.
-                let after = inst.config(&next);
-                if !c3c_task::steps::world_problems_after(&inst.problem.world, &cfg, &after)
-                    .is_empty()
-                {
-                    self.refuse(ga.action, "world");
-                    continue;
-                }
-                // Every step is one kind of step (walk, jump, grasp, push, release): a
-                // conflict (a jump while holding a body, a body moved that is not held) is no
-                // step the robot can execute, and the validator rejects it.
-                if c3c_task::steps::classify_step(&cfg, &after).is_err() {
-                    self.refuse(ga.action, "step-kind");
-                    continue;
-                }
-                let cost = inst
-                    .step_cost(ga.action, &env, s, &next)
-                    .map_err(|e| Some(e.to_string()))?;
-                self.tally.borrow_mut()[ga.action].generated += 1;
-                out.push((gi, env, cost, next));
-            }
+            it.current = Some(gi);
+            it.envs = envs.into_iter();
         }
-        Ok(out)
     }
 
     /// The expensive requirement conditions of an edge, checked on its source state.
@@ -850,12 +890,17 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         h.map_or("unreachable".to_string(), |h| format!("{h}"))
                     );
                 }
-                let successors = match self.successors(&state, n) {
-                    Ok(s) => s,
-                    Err(None) => return Err(self.timeout(start, opts)),
-                    Err(Some(e)) => return Err(Stop::Error(e)),
-                };
-                for (action, params, cost, next) in successors {
+                // Successors one at a time: the first that reaches the goal ends the search
+                // before the others are built (or their actions sampled).
+                let mut successors = self.successors_of(&state);
+                loop {
+                    let (action, params, cost, next) =
+                        match self.next_successor(&mut successors, &state, n) {
+                            Ok(Some(succ)) => succ,
+                            Ok(None) => break,
+                            Err(None) => return Err(self.timeout(start, opts)),
+                            Err(Some(e)) => return Err(Stop::Error(e)),
+                        };
                     stats.generated += 1;
                     if closed.contains_key(&next) {
                         continue;

@@ -275,8 +275,14 @@ impl Polygon {
 
     /// The polygon moved by `pose` (rotated about the origin, then translated).
     pub fn transformed(&self, pose: &Pose) -> Polygon {
+        // `Pose::apply`'s arithmetic, with the rotation's sine and cosine taken once.
+        let (s, c) = pose.theta.sin_cos();
         Polygon {
-            points: self.points.iter().map(|p| pose.apply(*p)).collect(),
+            points: self
+                .points
+                .iter()
+                .map(|p| [pose.x + c * p[0] - s * p[1], pose.y + s * p[0] + c * p[1]])
+                .collect(),
         }
     }
 

@@ -4,6 +4,7 @@
 
 use super::provider::{Contract, Mode};
 use super::Config;
+use crate::FastMap as HashMap;
 use c3c_geometry::layered::{LayeredFreespace, PairShape};
 use c3c_geometry::{
     self as geometry, Freespace, FreespaceBase, FreespaceSpec, Polygon, Pose, SweepWorld,
@@ -11,7 +12,6 @@ use c3c_geometry::{
 use c3c_model::world::{Role, World};
 use serde::Serialize;
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// Tolerance for locating a point in a freespace component (points on a boundary count).
@@ -70,7 +70,7 @@ impl Caches {
     /// validator decides afresh and never uses them.
     pub fn remembering_decisions() -> Caches {
         Caches {
-            decisions: Some(HashMap::new()),
+            decisions: Some(HashMap::default()),
             ..Caches::default()
         }
     }
@@ -127,11 +127,11 @@ impl<'w> ContractContext<'w> {
         ContractContext {
             world,
             mode,
-            freespace: RefCell::new(HashMap::new()),
-            sweeps: RefCell::new(HashMap::new()),
-            bases: RefCell::new(HashMap::new()),
-            layered: RefCell::new(HashMap::new()),
-            memo: RefCell::new(HashMap::new()),
+            freespace: RefCell::new(HashMap::default()),
+            sweeps: RefCell::new(HashMap::default()),
+            bases: RefCell::new(HashMap::default()),
+            layered: RefCell::new(HashMap::default()),
+            memo: RefCell::new(HashMap::default()),
             decisions: RefCell::new(None),
             stats: RefCell::new(ContractStats::default()),
         }
@@ -190,10 +190,11 @@ impl<'w> ContractContext<'w> {
             }
         };
         let mut stats = self.stats.borrow_mut();
-        let c = stats
-            .per_provider
-            .entry(contract.signature().name.to_string())
-            .or_default();
+        let name = contract.signature().name;
+        let c = match stats.per_provider.get_mut(name) {
+            Some(c) => c,
+            None => stats.per_provider.entry(name.to_string()).or_default(),
+        };
         c.calls += 1;
         c.successes += u64::from(ok);
         ok

@@ -105,7 +105,7 @@ impl Instance {
                 None => Err(error(None)),
             };
         }
-        let (before, after) = (self.config(s), self.config(next));
-        Ok(1.0 + DISTANCE_WEIGHT * before.robot.distance_xy(&after.robot))
+        let (before, after) = (self.robot_pose(s), self.robot_pose(next));
+        Ok(1.0 + DISTANCE_WEIGHT * before.distance_xy(&after))
     }
 }

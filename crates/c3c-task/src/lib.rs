@@ -23,6 +23,11 @@ use c3c_model::signature::Function;
 use c3c_model::world::{ObjectKind, Role};
 use c3c_model::{Action, Cond, CondAt, Domain, ObjectId, Term, VarId, WorldRole};
 pub use context::{footprint, ContractContext};
+
+/// A hash map with a fast, fixed-seed hash (foldhash), for the hot maps of planning: contract
+/// decisions, geometric caches, sample streams, the search's closed set. Keys are never
+/// adversarial, and nothing iterates these maps to produce output.
+pub type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 pub use deadline::Deadline;
 pub use provider::{Contract, Mode, Registry, Sampler};
 pub use state::{State, Value};
@@ -804,6 +809,15 @@ impl Instance {
         }
     }
 
+    /// The robot's pose in state `s` (what [`Instance::config`] gives as `robot`, without the
+    /// rest of the configuration).
+    pub fn robot_pose(&self, s: &State) -> Pose {
+        self.pose_var[0]
+            .and_then(|g| s.0.get(g).copied())
+            .and_then(|v| v.as_pose())
+            .unwrap_or(self.problem.world.robot.pose)
+    }
+
     /// The geometric configuration of a state: world-bound variables, falling back to the
     /// world's initial placement for bodies no variable describes.
     pub fn config(&self, s: &State) -> Config {
@@ -825,8 +839,8 @@ impl Instance {
             Some(g) => s.0.get(g).copied().and_then(body_of),
             None => w.robot.holding,
         };
-        let mut poses = vec![];
-        let mut on = vec![];
+        let mut poses = Vec::with_capacity(w.bodies.len());
+        let mut on = Vec::with_capacity(w.bodies.len());
         for (b, body) in w.bodies.iter().enumerate() {
             let o = w.object_of_body(b);
             let movable = body.role == Role::Movable;

@@ -15,6 +15,7 @@ use super::context::ContractContext;
 use super::deadline::Deadline;
 use super::provider::{Draw, Registry, Sampler};
 use super::{Config, Value};
+use crate::FastMap as HashMap;
 use c3c_geometry::Pose;
 use c3c_model::signature::Slot;
 use c3c_model::world::World;
@@ -22,7 +23,8 @@ use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use serde::Serialize;
 use std::cell::RefCell;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::hash_map::Entry;
+use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
 
 /// Attempts per requested sample before a key is declared exhausted for that count.
@@ -111,7 +113,7 @@ pub struct Samplers<'w> {
     deadline: Deadline,
     pub stats: RefCell<BTreeMap<String, SamplerCount>>,
     /// Per (sampler, inputs): what the key gave.
-    keys: RefCell<HashMap<(String, Vec<i64>), KeyRecord>>,
+    keys: RefCell<HashMap<String, HashMap<Vec<i64>, KeyRecord>>>,
 }
 
 /// FNV-1a: a fixed hash, so that `--seed` gives the same samples on every build (the
@@ -165,12 +167,12 @@ impl<'w> Samplers<'w> {
             world,
             registry,
             seed,
-            streams: RefCell::new(HashMap::new()),
+            streams: RefCell::new(HashMap::default()),
             drawn_total: std::cell::Cell::new(0),
             limit: None,
             deadline: Deadline::none(),
             stats: RefCell::new(BTreeMap::new()),
-            keys: RefCell::new(HashMap::new()),
+            keys: RefCell::new(HashMap::default()),
         }
     }
 
@@ -237,8 +239,12 @@ impl<'w> Samplers<'w> {
             .collect();
         {
             let mut keys = self.keys.borrow_mut();
-            let k = keys
-                .entry((name.to_string(), inputs.iter().map(value_key).collect()))
+            let of_sampler = match keys.get_mut(name) {
+                Some(m) => m,
+                None => keys.entry(name.to_string()).or_default(),
+            };
+            let k = of_sampler
+                .entry(inputs.iter().map(value_key).collect())
                 .or_insert_with(|| KeyRecord {
                     sampler: name.to_string(),
                     inputs: inputs.to_vec(),
@@ -253,7 +259,10 @@ impl<'w> Samplers<'w> {
             }
         }
         let mut stats = self.stats.borrow_mut();
-        let s = stats.entry(name.to_string()).or_default();
+        let s = match stats.get_mut(name) {
+            Some(s) => s,
+            None => stats.entry(name.to_string()).or_default(),
+        };
         s.calls += 1;
         s.successes += u64::from(!out.is_empty());
         s.drawn += drawn;
@@ -309,19 +318,22 @@ impl<'w> Samplers<'w> {
             context: frame.context,
         };
         let mut streams = self.streams.borrow_mut();
-        let stream = streams.entry(key.clone()).or_insert_with(|| {
-            let mut h = Fnv1a::default();
-            self.seed.hash(&mut h);
-            key.hash(&mut h);
-            Stream {
-                rng: ChaCha8Rng::seed_from_u64(h.finish()),
-                candidates: vec![],
-                attempts: 0,
-                found: vec![],
-                run_attempts: 0,
-                run_found: 0,
+        let stream = match streams.entry(key) {
+            Entry::Occupied(o) => o.into_mut(),
+            Entry::Vacant(v) => {
+                let mut h = Fnv1a::default();
+                self.seed.hash(&mut h);
+                v.key().hash(&mut h);
+                v.insert(Stream {
+                    rng: ChaCha8Rng::seed_from_u64(h.finish()),
+                    candidates: vec![],
+                    attempts: 0,
+                    found: vec![],
+                    run_attempts: 0,
+                    run_found: 0,
+                })
             }
-        });
+        };
         let mut drawn = 0u64;
         while stream.run_found < n
             && stream.run_attempts < n * ATTEMPTS_PER_SAMPLE
@@ -377,9 +389,10 @@ impl<'w> Samplers<'w> {
         let mut out: Vec<(Vec<i64>, KeyRecord)> = self
             .keys
             .borrow()
-            .iter()
+            .values()
+            .flatten()
             .filter(|(_, k)| k.returned == 0)
-            .map(|((_, inputs), k)| (inputs.clone(), k.clone()))
+            .map(|(inputs, k)| (inputs.clone(), k.clone()))
             .collect();
         out.sort_by(|a, b| a.1.sampler.cmp(&b.1.sampler).then(a.0.cmp(&b.0)));
         out.into_iter().map(|(_, k)| k).collect()

@@ -21,7 +21,7 @@
 //! classifies as the planner's own states do.
 
 use super::{footprint, Config};
-use c3c_geometry::{self as geometry, normalize_angle, Pose};
+use c3c_geometry::{self as geometry, normalize_angle, Point, Pose, Vec2};
 use c3c_model::world::{Role, World};
 
 /// Position (metres) and heading (radians) differences up to this are "unchanged".
@@ -187,6 +187,19 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
     let ch = |b: usize| changed.is_none_or(|(c, _)| c.get(b).copied().unwrap_or(true));
     let robot_changed = changed.is_none_or(|(_, r)| r);
     let fp = |b: usize| footprint(world, cfg, b);
+    // A body lies within its reach (its farthest vertex) of its pose: two shapes whose reaches
+    // keep them more than `FAR` apart can neither overlap nor touch, and are not compared.
+    const FAR: f64 = 1e-6;
+    let reach = |b: usize| {
+        world.bodies[b]
+            .polygon
+            .points
+            .iter()
+            .map(|p| p[0] * p[0] + p[1] * p[1])
+            .fold(0.0, f64::max)
+            .sqrt()
+    };
+    let apart = |p: Point, q: Point, gap: f64| p.dist(q) > gap + FAR;
     let mut out = vec![];
     let r = world.robot.radius;
     if robot_changed || ch(cfg.robot_on) {
@@ -201,6 +214,7 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
     for (b, body) in world.bodies.iter().enumerate() {
         if cfg.on.get(b).copied().flatten() == Some(cfg.robot_on)
             && (robot_changed || ch(b))
+            && !apart(cfg.robot.xy(), cfg.poses[b].xy(), reach(b) + r)
             && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &fp(b))
         {
             out.push(format!("the robot overlaps `{}`", body.name));
@@ -228,6 +242,7 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
                 && cfg.on.get(o).copied().flatten() == Some(sup)
                 && (ch(b) || ch(o))
                 && (other.role == Role::Static || o > b)
+                && !apart(cfg.poses[b].xy(), cfg.poses[o].xy(), reach(b) + reach(o))
                 && geometry::polygons_overlap(own.get_or_insert_with(|| fp(b)), &fp(o))
             {
                 out.push(format!("`{}` overlaps `{}`", body.name, other.name));

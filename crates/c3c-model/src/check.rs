@@ -192,7 +192,8 @@ impl<'d> Checker<'d> {
         }
     }
 
-    fn call_term(&mut self, c: &ast::Call, scope: &Scope) -> Option<(Term, Ty)> {
+    /// Resolves a call used as a value (what [`Checker::term`] does with an `Expr::Call`).
+    pub fn call_term(&mut self, c: &ast::Call, scope: &Scope) -> Option<(Term, Ty)> {
         if let Some(vi) = self.variable(&c.name.name) {
             let variables = self.variables;
             let v = &variables[vi];

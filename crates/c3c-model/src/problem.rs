@@ -527,8 +527,7 @@ fn check_init(
     let mut init = vec![];
     for f in &p.init {
         let before = ck.diags.count();
-        let Some((Term::Var(vi, args), _)) = ck.term(&ast::Expr::Call(f.target.clone()), scope)
-        else {
+        let Some((Term::Var(vi, args), _)) = ck.call_term(&f.target, scope) else {
             if ck.diags.count() == before {
                 ck.diags.push(Diagnostic::error(
                     codes::BAD_EFFECT,

@@ -78,7 +78,8 @@ pub enum Expr {
     /// `(x y theta)`: a literal pose.
     Pose([f64; 3], Span),
     /// A literal pose `(pose x y theta)` is a Call too; so are variable reads `(pose ?r)`.
-    Call(Call),
+    /// Boxed: a call is twice the size of the other variants, and most values are not calls.
+    Call(Box<Call>),
 }
 
 impl Expr {

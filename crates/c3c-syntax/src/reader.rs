@@ -851,7 +851,7 @@ impl Reader<'_> {
             {
                 self.pose_literal(s).map(|p| Expr::Pose(p, s.span))
             }
-            SexpKind::List(_) => self.call(s).map(Expr::Call),
+            SexpKind::List(_) => self.call(s).map(|c| Expr::Call(Box::new(c))),
             SexpKind::Keyword(k) => {
                 self.err(malformed(
                     s.span,

@@ -125,8 +125,11 @@ struct Stream<'t> {
     len: usize,
     /// Where the next piece starts (the text's length once read).
     from: usize,
-    /// The lists still open: where each opened and its items so far.
-    open: Vec<(usize, Vec<Sexp>)>,
+    /// The lists still open: where each opened and where its items start in `items`.
+    open: Vec<(usize, usize)>,
+    /// The items so far of the lists still open, outermost first: a list's items are moved
+    /// out of it into a vector of their exact number when it closes (no spare capacity).
+    items: Vec<Sexp>,
     /// The top-level forms complete (with `sections`, the first one without the items handed
     /// out, and the others without their items).
     top: Vec<Sexp>,
@@ -148,6 +151,7 @@ impl<'t> Stream<'t> {
             len: len.max(1),
             from: 0,
             open: vec![],
+            items: vec![],
             top: vec![],
             ready: Default::default(),
             first_items: 0,
@@ -187,9 +191,7 @@ impl<'t> Stream<'t> {
                 return;
             }
         }
-        if let Some((_, items)) = self.open.last_mut() {
-            items.push(form);
-        }
+        self.items.push(form);
     }
 
     /// Reads the next piece; false once there is nothing more to read.
@@ -220,17 +222,18 @@ impl<'t> Stream<'t> {
                 Token::Start {
                     rule: Rule::open,
                     pos,
-                } => self.open.push((from + pos.pos(), vec![])),
+                } => self.open.push((from + pos.pos(), self.items.len())),
                 Token::Start { pos, .. } => atom_start = pos.pos(),
                 Token::End { rule, pos } => {
                     let (start, end) = (atom_start, pos.pos());
                     let kind = match rule {
                         Rule::close => {
                             // A `)` that closes nothing (only without the pre-pass).
-                            let Some((at, list)) = self.open.pop() else {
+                            let Some((at, first)) = self.open.pop() else {
                                 self.error = Some(from + start);
                                 return false;
                             };
+                            let list: Vec<Sexp> = self.items.drain(first..).collect();
                             self.place(Sexp {
                                 kind: SexpKind::List(list),
                                 span: Span::new(self.file, at, from + end),
@@ -291,9 +294,11 @@ impl<'t> Sections<'t> {
             if let Some(first) = s.top.first() {
                 return Some(first.clone());
             }
-            if let (Some((at, items)), true) = (s.open.first(), s.first_items >= 2) {
+            if let (Some((at, first)), true) = (s.open.first(), s.first_items >= 2) {
+                // Its items so far: those before the next list still open.
+                let end = s.open.get(1).map_or(s.items.len(), |o| o.1);
                 return Some(Sexp {
-                    kind: SexpKind::List(items.clone()),
+                    kind: SexpKind::List(s.items[*first..end].to_vec()),
                     span: Span::new(s.file, *at, *at),
                 });
             }

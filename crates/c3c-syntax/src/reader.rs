@@ -256,7 +256,15 @@ impl Reader<'_> {
                 ),
             }
         }
-        Some(d)
+        Some(Domain {
+            requirements: exact(d.requirements),
+            types: exact(d.types),
+            variables: exact(d.variables),
+            contracts: exact(d.contracts),
+            samplers: exact(d.samplers),
+            actions: exact(d.actions),
+            ..d
+        })
     }
 
     /// `(:keyword rest...)` → (keyword, rest)
@@ -327,7 +335,7 @@ impl Reader<'_> {
                 span: s.span,
             }),
             SexpKind::List(items) if items.first().and_then(Sexp::as_symbol) == Some("either") => {
-                let mut names = vec![];
+                let mut names = Vec::with_capacity(items.len() - 1);
                 for it in &items[1..] {
                     names.push(self.ident(it, "a type name")?);
                 }
@@ -430,7 +438,7 @@ impl Reader<'_> {
             );
             return None;
         }
-        Some(out)
+        Some(exact(out))
     }
 
     fn types(&mut self, rest: &[Sexp], span: Span, out: &mut Vec<TypeDecl>) {
@@ -680,11 +688,11 @@ impl Reader<'_> {
             None => vec![],
         };
         Some(SamplerDecl {
+            certified: exact(certified),
             name,
             inputs: inputs?,
             outputs: outputs?,
             provider: provider?,
-            certified,
             span,
         })
     }
@@ -728,9 +736,9 @@ impl Reader<'_> {
         Some(ActionDecl {
             name,
             params: params?,
-            samples,
-            requirement,
-            effects,
+            samples: exact(samples),
+            requirement: exact(requirement),
+            effects: exact(effects),
             cost,
             span,
         })
@@ -779,6 +787,7 @@ impl Reader<'_> {
                     .collect(),
                 _ => vec![],
             };
+            let outputs = exact(outputs);
             if outputs.is_empty() {
                 self.err(malformed(
                     outs.span,
@@ -803,7 +812,7 @@ impl Reader<'_> {
         match s.as_list() {
             Some([head, args @ ..]) if head.as_symbol().is_some() => {
                 let name = self.ident(head, "a name")?;
-                let mut out = vec![];
+                let mut out = Vec::with_capacity(args.len());
                 for a in args {
                     out.push(self.expr(a)?);
                 }
@@ -1116,9 +1125,9 @@ impl Reader<'_> {
         Some(Problem {
             name,
             domain,
-            world,
-            init,
-            goal,
+            world: exact(world),
+            init: exact(init),
+            goal: exact(goal),
             span,
         })
     }
@@ -1218,7 +1227,7 @@ impl Reader<'_> {
         Some(WorldEntry {
             kind,
             name,
-            attrs,
+            attrs: exact(attrs),
             span: s.span,
         })
     }
@@ -1232,7 +1241,7 @@ impl Reader<'_> {
             ));
             return None;
         };
-        let mut out = vec![];
+        let mut out = Vec::with_capacity(items.len());
         for p in items {
             let v = self.numbers(p, 2, "a point (x y)")?;
             out.push(([v[0], v[1]], p.span));
@@ -1298,6 +1307,12 @@ const WORLD_ATTRIBUTES: &[&str] = &[
     "max-jump-distance",
     "holding",
 ];
+
+/// `v` without spare capacity: the AST's lists live as long as the AST.
+fn exact<T>(mut v: Vec<T>) -> Vec<T> {
+    v.shrink_to_fit();
+    v
+}
 
 fn kw_span(sec: &Sexp) -> Span {
     sec.as_list()

@@ -465,15 +465,35 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
 /// The phases follow the order in which declarations can refer to each other: types, state
 /// variables (and their world bindings), contracts, samplers (which call contracts), actions
 /// (which call all of them); then the usage lints.
-pub fn check_domain(d: &ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, Diagnostics) {
+///
+/// The AST is taken by value so that its parts are freed as soon as they are checked: the
+/// contracts' after their phase, each action's once it is checked (what the usage lints need of
+/// it is noted first); and once the domain has an error no action's model is kept, since no
+/// model will be returned.
+pub fn check_domain(d: ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
-    let types = check_types(d, &mut diags);
+    let types = check_types(&d, &mut diags);
     // Names whose declaration was rejected (the error is reported once, at the declaration).
     let mut rejected: HashSet<String> = HashSet::new();
-    let variables = check_variables(d, &types, catalogue, &mut rejected, &mut diags);
-    let contracts = check_contracts(d, &types, catalogue, &variables, &mut rejected, &mut diags);
+    let variables = check_variables(&d, &types, catalogue, &mut rejected, &mut diags);
+    let ast::Domain {
+        name,
+        contracts: contract_decls,
+        samplers: sampler_decls,
+        actions: action_decls,
+        ..
+    } = d;
+    let contracts = check_contracts(
+        &contract_decls,
+        &types,
+        catalogue,
+        &variables,
+        &mut rejected,
+        &mut diags,
+    );
+    drop(contract_decls);
     let samplers = check_samplers(
-        d,
+        &sampler_decls,
         &types,
         catalogue,
         &variables,
@@ -481,18 +501,30 @@ pub fn check_domain(d: &ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, 
         &mut rejected,
         &mut diags,
     );
+    let mut usage = lints::Usage::default();
+    for s in &sampler_decls {
+        usage.sampler(s);
+    }
     let actions = check_actions(
-        d, &types, catalogue, &variables, &contracts, &samplers, rejected, &mut diags,
+        action_decls,
+        &types,
+        catalogue,
+        &variables,
+        &contracts,
+        &samplers,
+        rejected,
+        &mut usage,
+        &mut diags,
     );
-    lints::usage_lints(d, &contracts, &variables, &mut diags);
+    lints::usage_lints(&sampler_decls, &usage, &contracts, &variables, &mut diags);
 
     if diags.has_errors() {
         return (None, diags);
     }
     (
         Some(Domain {
-            name: d.name.name.clone(),
-            name_span: d.name.span,
+            name: name.name,
+            name_span: name.span,
             catalogue: catalogue.clone(),
             types,
             variables,
@@ -649,7 +681,7 @@ fn check_variables(
 
 /// Contracts: each bound to a built-in provider whose signature its parameters fit.
 fn check_contracts(
-    d: &ast::Domain,
+    decls: &[ast::ContractDecl],
     types: &TypeTable,
     catalogue: &Catalogue,
     variables: &[Variable],
@@ -660,7 +692,7 @@ fn check_contracts(
     {
         let mut ck = Checker::new(types, catalogue, variables, &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
-        for c in &d.contracts {
+        for c in decls {
             if let Some(first) = seen.get(c.name.name.as_str()) {
                 ck.diags
                     .push(duplicate("contract", &c.name.name, c.name.span, *first));
@@ -707,7 +739,7 @@ fn check_contracts(
 /// Samplers: each bound to a built-in provider, inputs and outputs fitting its signature, and
 /// certifying only facts the provider guarantees.
 fn check_samplers(
-    d: &ast::Domain,
+    decls: &[ast::SamplerDecl],
     types: &TypeTable,
     catalogue: &Catalogue,
     variables: &[Variable],
@@ -720,7 +752,7 @@ fn check_samplers(
         let mut ck = Checker::new(types, catalogue, variables, contracts, diags);
         ck.rejected = std::mem::take(rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
-        for s in &d.samplers {
+        for s in decls {
             if let Some(first) = seen.get(s.name.name.as_str()) {
                 ck.diags
                     .push(duplicate("sampler", &s.name.name, s.name.span, *first));
@@ -806,34 +838,47 @@ fn check_samplers(
 }
 
 /// Actions, each checked by [`check_action`].
+/// Checks the actions one at a time, each freed once checked (after `usage` has noted what it
+/// uses). Once there is an error (in this phase or before) no model is kept.
 #[allow(clippy::too_many_arguments)] // the declarations checked so far, each its own table
 fn check_actions(
-    d: &ast::Domain,
+    decls: Vec<ast::ActionDecl>,
     types: &TypeTable,
     catalogue: &Catalogue,
     variables: &[Variable],
     contracts: &[Contract],
     samplers: &[Sampler],
     rejected: HashSet<String>,
+    usage: &mut lints::Usage,
     diags: &mut Diagnostics,
 ) -> Vec<Action> {
     let mut actions: Vec<Action> = vec![];
     {
         let mut ck = Checker::new(types, catalogue, variables, contracts, diags);
         ck.rejected = rejected;
-        let mut seen: HashMap<&str, Span> = HashMap::new();
-        for a in &d.actions {
+        let mut failed = ck.diags.has_errors();
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        for a in decls {
+            usage.action(&a);
             if let Some(first) = seen.get(a.name.name.as_str()) {
                 ck.diags
                     .push(duplicate("action", &a.name.name, a.name.span, *first));
+                failed = true;
                 continue;
             }
-            seen.insert(&a.name.name, a.name.span);
-            if let Some(act) = check_action(&mut ck, a, samplers) {
-                actions.push(act);
+            let act = check_action(&mut ck, &a, samplers);
+            seen.insert(a.name.name, a.name.span);
+            failed = failed || ck.diags.has_errors();
+            match act {
+                Some(act) if !failed => actions.push(act),
+                _ => {}
+            }
+            if failed && !actions.is_empty() {
+                actions = vec![];
             }
         }
     }
+    actions.shrink_to_fit();
     actions
 }
 

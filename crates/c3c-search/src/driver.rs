@@ -191,7 +191,7 @@ pub fn load(sources: SourceMap, domain: Input, problem: Option<Input>) -> Loaded
     let dom_ast = read_as(&sources, domain, true, &mut diagnostics);
     let prob_ast = problem.and_then(|p| read_as(&sources, p, false, &mut diagnostics));
     let mut domain = None;
-    if let Some(File::Domain(d)) = &dom_ast {
+    if let Some(File::Domain(d)) = dom_ast {
         let (m, diags) = check_domain(d, &c3c_providers::builtins::catalogue());
         diagnostics.extend(diags.into_vec());
         domain = m;

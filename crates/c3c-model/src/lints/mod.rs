@@ -70,84 +70,87 @@ pub const RULES: &[Lint] = &[
 /// is used) rather than on the checked model, so that an action rejected for an error does not
 /// make what it uses look unused.
 pub fn usage_lints(
-    d: &ast::Domain,
+    samplers: &[ast::SamplerDecl],
+    usage: &Usage,
     contracts: &[Contract],
     variables: &[Variable],
     diags: &mut Diagnostics,
 ) {
-    let usage = Usage::of(d);
-    for s in &d.samplers {
-        unused_sampler::check(s, &usage, diags);
+    for s in samplers {
+        unused_sampler::check(s, usage, diags);
     }
     for c in contracts {
-        unused_contract::check(c, &usage, diags);
+        unused_contract::check(c, usage, diags);
     }
     for v in variables {
-        variable_never_written::check(v, &usage, diags);
-        variable_never_read::check(v, &usage, diags);
+        variable_never_written::check(v, usage, diags);
+        variable_never_read::check(v, usage, diags);
     }
 }
 
-/// Which names the actions and samplers of a domain use, as written.
+/// The names a domain's samplers and actions use, noted declaration by declaration
+/// ([`Usage::sampler`], [`Usage::action`]) so that each declaration's AST can be freed once
+/// checked.
 #[derive(Default)]
-pub struct Usage<'a> {
-    /// Contracts called in requirements or certified facts.
-    pub called: HashSet<&'a str>,
-    /// Samplers named in `:sample`.
-    pub sampled: HashSet<&'a str>,
-    /// State variables assigned by effects.
-    pub written: HashSet<&'a str>,
-    /// State variables read anywhere in an action (requirements, effect values and targets'
-    /// arguments, sampler arguments, costs).
-    pub read: HashSet<&'a str>,
+pub struct Usage {
+    pub called: HashSet<String>,
+    pub sampled: HashSet<String>,
+    pub written: HashSet<String>,
+    pub read: HashSet<String>,
 }
 
-impl<'a> Usage<'a> {
-    pub fn of(d: &'a ast::Domain) -> Usage<'a> {
-        let mut u = Usage::default();
-        for s in &d.samplers {
-            for f in &s.certified {
-                u.called.insert(&f.name.name);
-                u.reads_in_args(&f.args);
-            }
+/// Adds `name` to `set` (allocating only when it is new).
+fn note(set: &mut HashSet<String>, name: &str) {
+    if !set.contains(name) {
+        set.insert(name.to_string());
+    }
+}
+
+impl Usage {
+    /// The contracts a sampler's certified facts call, and the variables they read.
+    pub fn sampler(&mut self, s: &ast::SamplerDecl) {
+        for f in &s.certified {
+            note(&mut self.called, &f.name.name);
+            self.reads_in_args(&f.args);
         }
-        for a in &d.actions {
-            for b in &a.samples {
-                u.sampled.insert(&b.call.name.name);
-                u.reads_in_args(&b.call.args);
-            }
-            for c in &a.requirement {
-                match c {
-                    ast::Condition::Eq(x, y, _) | ast::Condition::Neq(x, y, _) => {
-                        u.reads(x);
-                        u.reads(y);
-                    }
-                    ast::Condition::Call(call) => {
-                        u.called.insert(&call.name.name);
-                        u.reads_in_args(&call.args);
-                    }
+    }
+
+    /// What an action samples, calls, writes and reads.
+    pub fn action(&mut self, a: &ast::ActionDecl) {
+        for b in &a.samples {
+            note(&mut self.sampled, &b.call.name.name);
+            self.reads_in_args(&b.call.args);
+        }
+        for c in &a.requirement {
+            match c {
+                ast::Condition::Eq(x, y, _) | ast::Condition::Neq(x, y, _) => {
+                    self.reads(x);
+                    self.reads(y);
+                }
+                ast::Condition::Call(call) => {
+                    note(&mut self.called, &call.name.name);
+                    self.reads_in_args(&call.args);
                 }
             }
-            for e in &a.effects {
-                u.written.insert(&e.target.name.name);
-                u.reads_in_args(&e.target.args);
-                u.reads(&e.value);
-            }
-            if let Some(c) = &a.cost {
-                u.reads(c);
-            }
         }
-        u
+        for e in &a.effects {
+            note(&mut self.written, &e.target.name.name);
+            self.reads_in_args(&e.target.args);
+            self.reads(&e.value);
+        }
+        if let Some(c) = &a.cost {
+            self.reads(c);
+        }
     }
 
-    fn reads(&mut self, e: &'a ast::Expr) {
+    fn reads(&mut self, e: &ast::Expr) {
         if let ast::Expr::Call(c) = e {
-            self.read.insert(&c.name.name);
+            note(&mut self.read, &c.name.name);
             self.reads_in_args(&c.args);
         }
     }
 
-    fn reads_in_args(&mut self, args: &'a [ast::Expr]) {
+    fn reads_in_args(&mut self, args: &[ast::Expr]) {
         for a in args {
             self.reads(a);
         }

@@ -1079,16 +1079,19 @@ impl Reader<'_> {
                         "malformed",
                     )),
                 },
+                // The largest sections: each item's tree is freed once it is read.
                 "world" => {
-                    for e in rest {
-                        if let Some(entry) = self.world_entry(e) {
+                    world.reserve_exact(rest.len());
+                    for e in items_of(sec) {
+                        if let Some(entry) = self.world_entry(&e) {
                             world.push(entry);
                         }
                     }
                 }
                 "init" => {
-                    for f in rest {
-                        if let Some(fact) = self.init_fact(f) {
+                    init.reserve_exact(rest.len());
+                    for f in items_of(sec) {
+                        if let Some(fact) = self.init_fact(&f) {
                             init.push(fact);
                         }
                     }
@@ -1307,6 +1310,14 @@ const WORLD_ATTRIBUTES: &[&str] = &[
     "max-jump-distance",
     "holding",
 ];
+
+/// The items of a section `(:keyword items...)`, by value.
+fn items_of(sec: Sexp) -> std::iter::Skip<std::vec::IntoIter<Sexp>> {
+    match sec.kind {
+        SexpKind::List(items) => items.into_iter().skip(1),
+        _ => Vec::new().into_iter().skip(1),
+    }
+}
 
 /// `v` without spare capacity: the AST's lists live as long as the AST.
 fn exact<T>(mut v: Vec<T>) -> Vec<T> {

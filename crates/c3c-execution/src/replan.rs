@@ -98,8 +98,8 @@ pub fn problem_text(
     let mut last_entry_end = 0;
     for e in &ast.world {
         last_entry_end = last_entry_end.max(e.span.end);
-        let name = e.name.name.as_str();
-        if e.kind.name == "robot" {
+        let name = e.name.as_str();
+        if &*e.kind.name == "robot" {
             let r = &w.robot;
             let holding = cfg
                 .holding

@@ -130,7 +130,7 @@ pub fn index(forms: &[Sexp]) -> FileIndex {
 
 fn atom_text(s: &Sexp) -> Option<String> {
     match &s.kind {
-        SexpKind::Symbol(n) => Some(n.clone()),
+        SexpKind::Symbol(n) => Some(n.to_string()),
         SexpKind::Variable(n) => Some(format!("?{n}")),
         _ => None,
     }
@@ -182,7 +182,7 @@ impl FileIndex {
                 let mut after_dash = false;
                 for s in rest {
                     match &s.kind {
-                        SexpKind::Symbol(n) if n == "-" => after_dash = true,
+                        SexpKind::Symbol(n) if &**n == "-" => after_dash = true,
                         _ if after_dash => {
                             self.ty(s);
                             after_dash = false;

@@ -8,6 +8,7 @@ use crate::lints;
 use c3c_syntax::ast;
 use c3c_syntax::diagnostics::{codes, did_you_mean, plural, Diagnostic, Diagnostics, Label};
 use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
 
 /// Names visible to a term: action parameters and (in problems) objects.
 pub struct Scope<'a> {
@@ -127,7 +128,7 @@ impl<'d> Checker<'d> {
         let mut out: Vec<(String, Ty, Span)> = vec![];
         let mut ok = true;
         for p in ps {
-            if let Some((_, _, first)) = out.iter().find(|(n, _, _)| *n == p.name.name) {
+            if let Some((_, _, first)) = out.iter().find(|(n, _, _)| **n == *p.name.name) {
                 self.diags.push(
                     Diagnostic::error(
                         codes::DUPLICATE,
@@ -140,7 +141,7 @@ impl<'d> Checker<'d> {
                 continue;
             }
             match self.resolve_type(&p.ty) {
-                Some(ty) => out.push((p.name.name.clone(), ty, p.name.span)),
+                Some(ty) => out.push((p.name.name.to_string(), ty, p.name.span)),
                 None => ok = false,
             }
         }
@@ -150,7 +151,8 @@ impl<'d> Checker<'d> {
     /// Resolves a term and returns it with its type.
     pub fn term(&mut self, e: &ast::Expr, scope: &Scope) -> Option<(Term, Ty)> {
         match e {
-            ast::Expr::Param(id) => match scope.params.iter().position(|(n, _, _)| *n == id.name) {
+            ast::Expr::Param(id) => match scope.params.iter().position(|(n, _, _)| **n == *id.name)
+            {
                 Some(i) => Some((Term::Param(i), scope.params[i].1.clone())),
                 None => {
                     self.diags.push(unknown_parameter(
@@ -160,10 +162,11 @@ impl<'d> Checker<'d> {
                     None
                 }
             },
-            ast::Expr::Name(id) if id.name == "none" => Some((Term::None, Ty::of(Builtin::None))),
-            ast::Expr::Name(id) => match scope.objects.iter().position(|(n, _, _)| *n == id.name) {
+            ast::Expr::Name(id) if &*id.name == "none" => Some((Term::None, Ty::of(Builtin::None))),
+            ast::Expr::Name(id) => match scope.objects.iter().position(|(n, _, _)| **n == *id.name)
+            {
                 Some(i) => Some((Term::Object(i), scope.objects[i].1.clone())),
-                None if self.rejected.contains(&id.name) => None,
+                None if self.rejected.contains(&*id.name) => None,
                 None => {
                     let mut d = unknown(
                         id.span,
@@ -171,7 +174,7 @@ impl<'d> Checker<'d> {
                         &id.name,
                         scope.objects.iter().map(|(n, _, _)| n.as_str()).collect(),
                     );
-                    if d.help.is_none() && scope.params.iter().any(|(n, _, _)| *n == id.name) {
+                    if d.help.is_none() && scope.params.iter().any(|(n, _, _)| **n == *id.name) {
                         d = d.with_help(format!(
                             "parameters start with `?`: did you mean `?{}`?",
                             id.name
@@ -223,7 +226,7 @@ impl<'d> Checker<'d> {
             );
             return None;
         }
-        if self.rejected.contains(&c.name.name) {
+        if self.rejected.contains(&*c.name.name) {
             return None;
         }
         let mut cands: Vec<&str> = self.variables.iter().map(|v| v.name.as_str()).collect();
@@ -391,7 +394,7 @@ impl<'d> Checker<'d> {
             }
             ast::Condition::Call(call) => {
                 let Some(ci) = self.contract(&call.name.name) else {
-                    if self.rejected.contains(&call.name.name) {
+                    if self.rejected.contains(&*call.name.name) {
                         return None;
                     }
                     if self.variable(&call.name.name).is_some() {
@@ -523,7 +526,7 @@ pub fn check_domain(d: ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, D
     }
     (
         Some(Domain {
-            name: name.name,
+            name: name.name.to_string(),
             name_span: name.span,
             catalogue: catalogue.clone(),
             types,
@@ -613,7 +616,7 @@ fn check_variables(
         let mut ck = Checker::new(types, catalogue, &[], &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for v in &d.variables {
-            if let Some(first) = seen.get(v.name.name.as_str()) {
+            if let Some(first) = seen.get(v.name.as_str()) {
                 ck.diags.push(duplicate(
                     "state variable",
                     &v.name.name,
@@ -625,11 +628,11 @@ fn check_variables(
             seen.insert(&v.name.name, v.name.span);
             let Some(params) = ck.params(&v.params, &format!("state variable `{}`", v.name.name))
             else {
-                rejected.insert(v.name.name.clone());
+                rejected.insert(v.name.name.to_string());
                 continue;
             };
             let Some(value) = ck.resolve_type(&v.value) else {
-                rejected.insert(v.name.name.clone());
+                rejected.insert(v.name.name.to_string());
                 continue;
             };
             for (n, t, s) in &params {
@@ -660,7 +663,7 @@ fn check_variables(
                 None => None,
             };
             variables.push(Variable {
-                name: v.name.name.clone(),
+                name: v.name.name.to_string(),
                 signature: params
                     .iter()
                     .map(|(n, t, _)| (n.clone(), t.clone()))
@@ -693,7 +696,7 @@ fn check_contracts(
         let mut ck = Checker::new(types, catalogue, variables, &[], diags);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for c in decls {
-            if let Some(first) = seen.get(c.name.name.as_str()) {
+            if let Some(first) = seen.get(c.name.as_str()) {
                 ck.diags
                     .push(duplicate("contract", &c.name.name, c.name.span, *first));
                 continue;
@@ -705,11 +708,11 @@ fn check_contracts(
                     "contract",
                     catalogue.contracts.iter().map(|s| s.name).collect(),
                 ));
-                rejected.insert(c.name.name.clone());
+                rejected.insert(c.name.name.to_string());
                 continue;
             };
             let Some(params) = ck.params(&c.params, &format!("contract `{}`", c.name.name)) else {
-                rejected.insert(c.name.name.clone());
+                rejected.insert(c.name.name.to_string());
                 continue;
             };
             if !signature_fits(
@@ -721,11 +724,11 @@ fn check_contracts(
                 "contract",
                 c.span,
             ) {
-                rejected.insert(c.name.name.clone());
+                rejected.insert(c.name.name.to_string());
                 continue;
             }
             contracts.push(Contract {
-                name: c.name.name.clone(),
+                name: c.name.name.to_string(),
                 params: params.into_iter().map(|(n, t, _)| (n, t)).collect(),
                 provider,
                 sig,
@@ -753,7 +756,7 @@ fn check_samplers(
         ck.rejected = std::mem::take(rejected);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for s in decls {
-            if let Some(first) = seen.get(s.name.name.as_str()) {
+            if let Some(first) = seen.get(s.name.as_str()) {
                 ck.diags
                     .push(duplicate("sampler", &s.name.name, s.name.span, *first));
                 continue;
@@ -765,14 +768,14 @@ fn check_samplers(
                     "sampler",
                     catalogue.samplers.iter().map(|s| s.name).collect(),
                 ));
-                ck.rejected.insert(s.name.name.clone());
+                ck.rejected.insert(s.name.name.to_string());
                 continue;
             };
             let what = format!("sampler `{}`", s.name.name);
             let (Some(inputs), Some(outputs)) =
                 (ck.params(&s.inputs, &what), ck.params(&s.outputs, &what))
             else {
-                ck.rejected.insert(s.name.name.clone());
+                ck.rejected.insert(s.name.name.to_string());
                 continue;
             };
             if let Some((n, _, sp)) = inputs
@@ -787,7 +790,7 @@ fn check_samplers(
                     ),
                     Label::new(*sp, "declared as input here"),
                 ));
-                ck.rejected.insert(s.name.name.clone());
+                ck.rejected.insert(s.name.name.to_string());
                 continue;
             }
             if !signature_fits(
@@ -807,7 +810,7 @@ fn check_samplers(
                 "sampler (outputs)",
                 s.span,
             ) {
-                ck.rejected.insert(s.name.name.clone());
+                ck.rejected.insert(s.name.name.to_string());
                 continue;
             }
             // Certified facts: each must be guaranteed by the provider.
@@ -823,7 +826,7 @@ fn check_samplers(
                 );
             }
             samplers.push(Sampler {
-                name: s.name.name.clone(),
+                name: s.name.name.to_string(),
                 inputs: inputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
                 outputs: outputs.into_iter().map(|(n, t, _)| (n, t)).collect(),
                 provider,
@@ -857,10 +860,10 @@ fn check_actions(
         let mut ck = Checker::new(types, catalogue, variables, contracts, diags);
         ck.rejected = rejected;
         let mut failed = ck.diags.has_errors();
-        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut seen: HashMap<Arc<str>, Span> = HashMap::new();
         for a in decls {
             usage.action(&a);
-            if let Some(first) = seen.get(a.name.name.as_str()) {
+            if let Some(first) = seen.get(a.name.as_str()) {
                 ck.diags
                     .push(duplicate("action", &a.name.name, a.name.span, *first));
                 failed = true;
@@ -1185,7 +1188,7 @@ fn check_action(ck: &mut Checker, a: &ast::ActionDecl, samplers: &[Sampler]) -> 
         return None;
     }
     Some(Action {
-        name: a.name.name.clone(),
+        name: a.name.name.to_string(),
         params: out_params,
         samples,
         requirement,
@@ -1213,9 +1216,9 @@ fn check_samples(
         let outputs_of_b = b
             .outputs
             .iter()
-            .filter_map(|o| params.iter().position(|(n, _, _)| *n == o.name));
-        let Some(si) = samplers.iter().position(|s| s.name == b.call.name.name) else {
-            if !ck.rejected.contains(&b.call.name.name) {
+            .filter_map(|o| params.iter().position(|(n, _, _)| **n == *o.name));
+        let Some(si) = samplers.iter().position(|s| *s.name == *b.call.name.name) else {
+            if !ck.rejected.contains(&*b.call.name.name) {
                 ck.diags.push(unknown(
                     b.call.name.span,
                     "sampler",
@@ -1258,7 +1261,7 @@ fn check_samples(
         }
         let mut outputs = vec![];
         for (o, (_, oty)) in b.outputs.iter().zip(&s.outputs) {
-            let Some(pi) = params.iter().position(|(n, _, _)| *n == o.name) else {
+            let Some(pi) = params.iter().position(|(n, _, _)| **n == *o.name) else {
                 ck.diags.push(unknown_parameter(
                     o,
                     params.iter().map(|(n, _, _)| n.as_str()),
@@ -1366,7 +1369,7 @@ fn check_effects(
     let mut effects: Vec<Effect> = vec![];
     for e in &a.effects {
         let Some(vi) = ck.variable(&e.target.name.name) else {
-            if ck.rejected.contains(&e.target.name.name) {
+            if ck.rejected.contains(&*e.target.name.name) {
                 *ok = false;
                 continue;
             }
@@ -1377,7 +1380,7 @@ fn check_effects(
                 ck.variables.iter().map(|v| v.name.as_str()).collect(),
             );
             if signature::function(&e.target.name.name).is_some()
-                || ck.contracts.iter().any(|c| c.name == e.target.name.name)
+                || ck.contracts.iter().any(|c| *c.name == *e.target.name.name)
             {
                 d = Diagnostic::error(
                     codes::BAD_EFFECT,

@@ -71,7 +71,7 @@ enum EntryKind {
 }
 
 fn attr<'a>(e: &'a ast::WorldEntry, key: &str) -> Option<&'a ast::Attr> {
-    e.attrs.iter().find(|a| a.key.name == key)
+    e.attrs.iter().find(|a| &*a.key.name == key)
 }
 
 /// Checks a problem against its domain. Returns the problem (if no errors) and every
@@ -98,10 +98,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
         .filter(|x| matches!(x.kind, EntryKind::Body(..)))
         .collect();
     let body_names = Names::new(
-        body_entries
-            .iter()
-            .map(|x| x.e.name.name.as_str())
-            .collect(),
+        body_entries.iter().map(|x| x.e.name.as_str()).collect(),
         &rejected,
     );
     let bodies = check_bodies(&body_entries, &body_names, &mut diags);
@@ -149,9 +146,9 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
     };
     (
         Some(Problem {
-            name: p.name.name.clone(),
+            name: p.name.name.to_string(),
             name_span: p.name.span,
-            domain: p.domain.name.clone(),
+            domain: p.domain.name.to_string(),
             world,
             objects,
             init,
@@ -163,7 +160,7 @@ pub fn check_problem(p: &ast::Problem, domain: &Domain) -> (Option<Problem>, Dia
 
 /// A problem written for another domain.
 fn domain_mismatch(p: &ast::Problem, domain: &Domain) -> Option<Diagnostic> {
-    if p.domain.name == domain.name {
+    if *p.domain.name == *domain.name {
         return None;
     }
     Some(
@@ -193,7 +190,7 @@ fn entry_kinds<'a>(
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut rejected: HashSet<String> = HashSet::new();
     for e in &p.world {
-        let kind = match e.kind.name.as_str() {
+        let kind = match e.kind.as_str() {
             "robot" => EntryKind::Robot,
             "region" => EntryKind::Region,
             k => match types.lookup(k) {
@@ -208,7 +205,7 @@ fn entry_kinds<'a>(
                             format!("`{k}` is not a kind of world entry"),
                             "expected surface, static, movable, robot, region or a subtype",
                         ));
-                        rejected.insert(e.name.name.clone());
+                        rejected.insert(e.name.name.to_string());
                         continue;
                     }
                 },
@@ -226,12 +223,12 @@ fn entry_kinds<'a>(
                         d = d.with_help("world entries are `surface`, `static`, `movable`, `robot` or `region` (or a declared subtype)");
                     }
                     diags.push(d);
-                    rejected.insert(e.name.name.clone());
+                    rejected.insert(e.name.name.to_string());
                     continue;
                 }
             },
         };
-        if let Some(first) = seen.get(e.name.name.as_str()) {
+        if let Some(first) = seen.get(e.name.as_str()) {
             diags.push(
                 Diagnostic::error(
                     codes::DUPLICATE,
@@ -243,7 +240,7 @@ fn entry_kinds<'a>(
             continue;
         }
         seen.insert(&e.name.name, e.name.span);
-        if e.name.name == "none" {
+        if &*e.name.name == "none" {
             diags.push(bad_world(
                 e.name.span,
                 "`none` is reserved and cannot name an object",
@@ -329,7 +326,7 @@ fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnos
         };
         if let (Some(polygon), Some(z), Some(pose), Some(on)) = (polygon, z, pose, on) {
             bodies.push(Body {
-                name: x.e.name.name.clone(),
+                name: x.e.name.name.to_string(),
                 role,
                 ty,
                 z,
@@ -341,7 +338,7 @@ fn check_bodies(body_entries: &[&Entry], body_names: &Names, diags: &mut Diagnos
         } else {
             // Keep indices aligned with `body_names`; the problem is rejected anyway.
             bodies.push(Body {
-                name: x.e.name.name.clone(),
+                name: x.e.name.name.to_string(),
                 role,
                 ty,
                 z: 0.0,
@@ -437,7 +434,7 @@ fn check_robot(
         Some(ast::Attr {
             value: ast::AttrValue::Name(n),
             ..
-        }) if n.name == "none" => Some(None),
+        }) if &*n.name == "none" => Some(None),
         Some(a) => match support_ref(a, body_names, &re.name, diags) {
             Some(h) if bodies[h].role == Role::Movable => Some(Some(h)),
             Some(h) => {
@@ -457,7 +454,7 @@ fn check_robot(
     };
 
     Some(Robot {
-        name: re.name.name.clone(),
+        name: re.name.name.to_string(),
         radius: radius?,
         max_jump_height: mjh?,
         max_jump_distance: mjd?,
@@ -481,7 +478,7 @@ fn check_regions(entries: &[Entry], body_names: &Names, diags: &mut Diagnostics)
         };
         if let (Some(poly), Some(pose), Some(on)) = (polygon, pose, on) {
             regions.push(Region {
-                name: x.e.name.name.clone(),
+                name: x.e.name.name.to_string(),
                 on,
                 polygon: poly.transformed(&pose),
                 span: x.e.span,
@@ -498,16 +495,19 @@ fn problem_objects(
     body_entries: &[&Entry],
     entries: &[Entry],
 ) -> Vec<(String, Ty, Span)> {
-    let mut objects: Vec<(String, Ty, Span)> =
-        vec![(re.name.name.clone(), Ty::of(Builtin::Robot), re.name.span)];
+    let mut objects: Vec<(String, Ty, Span)> = vec![(
+        re.name.name.to_string(),
+        Ty::of(Builtin::Robot),
+        re.name.span,
+    )];
     for x in body_entries {
         if let EntryKind::Body(_, ty) = x.kind {
-            objects.push((x.e.name.name.clone(), Ty(vec![ty]), x.e.span));
+            objects.push((x.e.name.name.to_string(), Ty(vec![ty]), x.e.span));
         }
     }
     for x in entries.iter().filter(|x| x.kind == EntryKind::Region) {
         objects.push((
-            x.e.name.name.clone(),
+            x.e.name.name.to_string(),
             Ty(vec![builtin_id(Builtin::Region)]),
             x.e.span,
         ));
@@ -610,7 +610,7 @@ fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostic
     let shapes = ["polygon", "box", "disk"];
     let mut shape_seen: Option<Span> = None;
     for (i, a) in e.attrs.iter().enumerate() {
-        if !allowed.contains(&a.key.name.as_str()) {
+        if !allowed.contains(&a.key.as_str()) {
             let mut d = Diagnostic::error(
                 codes::UNKNOWN_KEYWORD,
                 format!("`{}` does not take `:{}`", e.kind.name, a.key.name),
@@ -637,7 +637,7 @@ fn check_attr_keys(e: &ast::WorldEntry, allowed: &[&str], diags: &mut Diagnostic
                 Label::new(a.key.span, "given again here"),
             ));
         }
-        if shapes.contains(&a.key.name.as_str()) {
+        if shapes.contains(&a.key.as_str()) {
             if let Some(first) = shape_seen {
                 diags.push(
                     Diagnostic::error(
@@ -789,9 +789,9 @@ fn support_ref(
         ));
         return None;
     }
-    match names.index.get(n.name.as_str()) {
+    match names.index.get(n.as_str()) {
         Some(i) => Some(*i),
-        None if names.rejected.contains(&n.name) => None,
+        None if names.rejected.contains(&*n.name) => None,
         None => {
             let mut d = Diagnostic::error(
                 codes::UNKNOWN_NAME,

@@ -294,14 +294,14 @@ impl World {
             .ast
             .world
             .iter()
-            .find(|e| e.name.name == name)
+            .find(|e| &*e.name.name == name)
             .ok_or_else(|| {
                 let names: Vec<&str> = self
                     .current
                     .ast
                     .world
                     .iter()
-                    .map(|e| e.name.name.as_str())
+                    .map(|e| e.name.as_str())
                     .collect();
                 QueryError::Unknown(format!(
                     "no world entry `{name}` (the world has {})",
@@ -313,7 +313,7 @@ impl World {
     /// The problem text with the `:pose` of entry `name` set to `pose`.
     fn with_pose(&self, text: &str, name: &str, pose: &Pose) -> Result<String, QueryError> {
         let e = self.entry(name)?;
-        let edit = match e.attrs.iter().find(|a| a.key.name == "pose") {
+        let edit = match e.attrs.iter().find(|a| &*a.key.name == "pose") {
             Some(a) => (
                 a.span.start,
                 a.span.end,

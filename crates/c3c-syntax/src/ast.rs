@@ -1,11 +1,20 @@
 //! The abstract syntax of C3 domains and problems, as written (names unresolved).
 
 use super::Span;
+use std::sync::Arc;
 
+/// A name and where it is written. The name is shared with the other occurrences of the same
+/// name in the text (see [`crate::sexp::SexpKind`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ident {
-    pub name: String,
+    pub name: Arc<str>,
     pub span: Span,
+}
+
+impl Ident {
+    pub fn as_str(&self) -> &str {
+        &self.name
+    }
 }
 
 /// A type as written: `pose`, `movable`, or `(either movable none)`.

@@ -20,7 +20,7 @@ fn show(s: &Sexp) -> String {
             let parts: Vec<String> = items.iter().map(show).collect();
             format!("({})", parts.join(" "))
         }
-        SexpKind::Symbol(x) => x.clone(),
+        SexpKind::Symbol(x) => x.to_string(),
         SexpKind::Keyword(k) => format!(":{k}"),
         SexpKind::Variable(v) => format!("?{v}"),
         SexpKind::Number(n) => format!("{n}"),
@@ -48,7 +48,7 @@ fn typed(list: &[Sexp]) -> Vec<(String, String)> {
     let mut i = 0;
     while i < list.len() {
         match &list[i].kind {
-            SexpKind::Symbol(dash) if dash == "-" => {
+            SexpKind::Symbol(dash) if &**dash == "-" => {
                 let ty = list.get(i + 1).map_or("object".to_string(), show);
                 let n = out.len();
                 for p in &mut out[n - pending..] {
@@ -63,7 +63,7 @@ fn typed(list: &[Sexp]) -> Vec<(String, String)> {
                 pending += 1;
             }
             SexpKind::Symbol(v) => {
-                out.push((v.clone(), "object".to_string()));
+                out.push((v.to_string(), "object".to_string()));
                 pending += 1;
             }
             _ => {}

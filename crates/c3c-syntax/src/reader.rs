@@ -140,11 +140,11 @@ impl Reader<'_> {
         }
         let header = items.get(1).and_then(Sexp::as_list);
         let (kind, name) = match header {
-            Some([k, n]) => match (k.as_symbol(), n.as_symbol()) {
-                (Some(k), Some(n)) => (
+            Some([k, n]) => match (k.as_symbol(), &n.kind) {
+                (Some(k), SexpKind::Symbol(n)) => (
                     k.to_string(),
                     Ident {
-                        name: n.to_string(),
+                        name: n.clone(),
                         span: items[1].as_list().map(|l| l[1].span).unwrap_or(first_span),
                     },
                 ),
@@ -211,12 +211,12 @@ impl Reader<'_> {
             match kw.as_str() {
                 "requirements" => {
                     for r in rest {
-                        match r.as_keyword() {
-                            Some(k) => d.requirements.push(Ident {
-                                name: k.to_string(),
+                        match &r.kind {
+                            SexpKind::Keyword(k) => d.requirements.push(Ident {
+                                name: k.clone(),
                                 span: r.span,
                             }),
-                            None => self.err(malformed(
+                            _ => self.err(malformed(
                                 r.span,
                                 "requirements are `:keywords`",
                                 "expected a `:keyword`",
@@ -389,7 +389,7 @@ impl Reader<'_> {
                     });
                     i += 1;
                 }
-                SexpKind::Symbol(dash) if dash == "-" => {
+                SexpKind::Symbol(dash) if &**dash == "-" => {
                     let Some(ty_s) = items.get(i + 1) else {
                         self.err(malformed(
                             it.span,
@@ -1160,7 +1160,7 @@ impl Reader<'_> {
         let mut attrs = vec![];
         let mut i = 2;
         while i < items.len() {
-            let Some(k) = items[i].as_keyword() else {
+            let SexpKind::Keyword(shared) = &items[i].kind else {
                 self.err(malformed(
                     items[i].span,
                     format!(
@@ -1173,8 +1173,9 @@ impl Reader<'_> {
                 i += 1;
                 continue;
             };
+            let k: &str = shared;
             let key = Ident {
-                name: k.to_string(),
+                name: shared.clone(),
                 span: items[i].span,
             };
             let Some(v) = items.get(i + 1) else {

@@ -12,6 +12,8 @@
 use super::{FileId, Span};
 use crate::diagnostics::{codes, Diagnostic, Label};
 use pest::Parser as _;
+use std::collections::HashSet;
+use std::sync::Arc;
 
 /// The parser pest derives from the grammar.
 #[derive(pest_derive::Parser)]
@@ -22,15 +24,17 @@ struct Grammar;
 /// recursive parser and every later pass far from the stack limit.
 pub const MAX_DEPTH: usize = 64;
 
+/// Names are shared: every occurrence of a name in a text is one [`Arc<str>`] (see [`Names`]),
+/// and the AST keeps them as they are.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SexpKind {
     List(Vec<Sexp>),
     /// A plain name: `move`, `ground`, `none`, `and`.
-    Symbol(String),
+    Symbol(Arc<str>),
     /// `:parameters` (stored without the colon).
-    Keyword(String),
+    Keyword(Arc<str>),
     /// `?p` (stored without the question mark).
-    Variable(String),
+    Variable(Arc<str>),
     Number(f64),
 }
 
@@ -76,6 +80,36 @@ impl Sexp {
 pub fn parse(file: FileId, text: &str) -> Result<Vec<Sexp>, Box<Diagnostic>> {
     check_brackets(file, text)?;
     tree(file, text).map_err(|at| Box::new(syntax_error(file, text, at)))
+}
+
+/// The names read from one text, each held once: a name written many times is one allocation,
+/// shared by the trees and the AST. The set prunes itself: when it has doubled since the last
+/// time, the names no longer held by anything but the set are dropped (so that the names of
+/// the sections already read and freed do not accumulate).
+#[derive(Default)]
+struct Names {
+    set: HashSet<Arc<str>>,
+    /// The size of the set at which it is pruned next.
+    prune_at: usize,
+}
+
+impl Names {
+    /// Below this size the set is never pruned.
+    const MIN_PRUNE: usize = 4096;
+
+    /// The shared name `s`.
+    fn get(&mut self, s: &str) -> Arc<str> {
+        if let Some(n) = self.set.get(s) {
+            return Arc::clone(n);
+        }
+        if self.set.len() >= self.prune_at {
+            self.set.retain(|n| Arc::strong_count(n) > 1);
+            self.prune_at = (2 * self.set.len()).max(Self::MIN_PRUNE);
+        }
+        let n: Arc<str> = Arc::from(s);
+        self.set.insert(Arc::clone(&n));
+        n
+    }
 }
 
 /// Bytes of text pest reads at a time (see [`Stream`]).
@@ -141,6 +175,7 @@ struct Stream<'t> {
     sections: bool,
     /// Where no form can start, once found.
     error: Option<usize>,
+    names: Names,
 }
 
 impl<'t> Stream<'t> {
@@ -157,6 +192,7 @@ impl<'t> Stream<'t> {
             first_items: 0,
             sections,
             error: None,
+            names: Names::default(),
         }
     }
 
@@ -243,9 +279,11 @@ impl<'t> Stream<'t> {
                         Rule::number => {
                             SexpKind::Number(piece[start..end].parse().unwrap_or(f64::NAN))
                         }
-                        Rule::keyword => SexpKind::Keyword(piece[start + 1..end].to_string()),
-                        Rule::variable => SexpKind::Variable(piece[start + 1..end].to_string()),
-                        Rule::symbol => SexpKind::Symbol(piece[start..end].to_string()),
+                        Rule::keyword => SexpKind::Keyword(self.names.get(&piece[start + 1..end])),
+                        Rule::variable => {
+                            SexpKind::Variable(self.names.get(&piece[start + 1..end]))
+                        }
+                        Rule::symbol => SexpKind::Symbol(self.names.get(&piece[start..end])),
                         _ => continue,
                     };
                     self.place(Sexp {
@@ -563,13 +601,13 @@ mod tests {
                             SexpKind::Number(text[start..i].parse().unwrap_or(f64::NAN))
                         } else if b[i] == b':' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
                             i = name_end(b, i + 1);
-                            SexpKind::Keyword(text[start + 1..i].to_string())
+                            SexpKind::Keyword(text[start + 1..i].into())
                         } else if b[i] == b'?' && b.get(i + 1).is_some_and(|c| name_char(*c)) {
                             i = name_end(b, i + 1);
-                            SexpKind::Variable(text[start + 1..i].to_string())
+                            SexpKind::Variable(text[start + 1..i].into())
                         } else if name_start(b[i]) {
                             i = name_end(b, i + 1);
-                            SexpKind::Symbol(text[start..i].to_string())
+                            SexpKind::Symbol(text[start..i].into())
                         } else {
                             return Err(i);
                         }
@@ -623,9 +661,9 @@ mod tests {
                         Rule::number => {
                             SexpKind::Number(text[start..end].parse().unwrap_or(f64::NAN))
                         }
-                        Rule::keyword => SexpKind::Keyword(text[start + 1..end].to_string()),
-                        Rule::variable => SexpKind::Variable(text[start + 1..end].to_string()),
-                        Rule::symbol => SexpKind::Symbol(text[start..end].to_string()),
+                        Rule::keyword => SexpKind::Keyword(text[start + 1..end].into()),
+                        Rule::variable => SexpKind::Variable(text[start + 1..end].into()),
+                        Rule::symbol => SexpKind::Symbol(text[start..end].into()),
                         _ => continue,
                     };
                     items.last_mut().unwrap().push(Sexp {
@@ -799,5 +837,31 @@ mod tests {
         let text = "(".repeat(100_000) + &")".repeat(100_000);
         let e = parse(0, &text).unwrap_err();
         assert_eq!(e.code, codes::NESTING_TOO_DEEP);
+    }
+
+    #[test]
+    fn a_name_is_one_allocation_and_the_names_no_longer_held_are_dropped() {
+        let forms = parse(0, "(on ?b) (on ?c) (:on b)").unwrap();
+        let names: Vec<&Arc<str>> = forms
+            .iter()
+            .flat_map(|f| f.as_list().unwrap_or_default())
+            .filter_map(|s| match &s.kind {
+                SexpKind::Symbol(n) | SexpKind::Keyword(n) | SexpKind::Variable(n) => Some(n),
+                _ => None,
+            })
+            .collect();
+        // `on` (symbol and keyword) and `b` (variable and symbol) are one name each.
+        assert!(Arc::ptr_eq(names[0], names[2]) && Arc::ptr_eq(names[0], names[4]));
+        assert!(Arc::ptr_eq(names[1], names[5]));
+        let mut set = Names::default();
+        let kept: Vec<Arc<str>> = (0..Names::MIN_PRUNE)
+            .map(|i| set.get(&format!("n{i}")))
+            .filter(|n| n.len() % 2 == 0)
+            .collect();
+        // The next new name prunes the set: only the names still held elsewhere stay.
+        set.get("new");
+        assert_eq!(set.set.len(), kept.len() + 1);
+        assert!(Arc::ptr_eq(&set.get("n0"), &kept[0]));
+        assert_eq!(set.prune_at, Names::MIN_PRUNE);
     }
 }

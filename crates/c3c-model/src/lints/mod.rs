@@ -14,6 +14,7 @@ use crate::{Contract, Variable};
 use c3c_syntax::ast;
 use c3c_syntax::diagnostics::{Code, Diagnostics};
 use std::collections::HashSet;
+use std::sync::Arc;
 
 /// A lint rule: its code (with its kebab-case name) and its documentation, in Markdown.
 #[derive(Clone, Copy, Debug)]
@@ -93,16 +94,16 @@ pub fn usage_lints(
 /// checked.
 #[derive(Default)]
 pub struct Usage {
-    pub called: HashSet<String>,
-    pub sampled: HashSet<String>,
-    pub written: HashSet<String>,
-    pub read: HashSet<String>,
+    pub called: HashSet<Arc<str>>,
+    pub sampled: HashSet<Arc<str>>,
+    pub written: HashSet<Arc<str>>,
+    pub read: HashSet<Arc<str>>,
 }
 
-/// Adds `name` to `set` (allocating only when it is new).
-fn note(set: &mut HashSet<String>, name: &str) {
+/// Adds `name` to `set` (a name shared with the AST: no copy).
+fn note(set: &mut HashSet<Arc<str>>, name: &Arc<str>) {
     if !set.contains(name) {
-        set.insert(name.to_string());
+        set.insert(Arc::clone(name));
     }
 }
 

@@ -22,7 +22,7 @@ declare_lint! {
 /// Run on each declared sampler (as written, so that an action rejected for an error does not
 /// make what it samples from look unused).
 pub fn check(s: &ast::SamplerDecl, usage: &Usage, diags: &mut Diagnostics) {
-    if !usage.sampled.contains(s.name.name.as_str()) {
+    if !usage.sampled.contains(s.name.as_str()) {
         diags.push(Diagnostic::warning(
             RULE.code,
             format!("sampler `{}` is never used", s.name.name),

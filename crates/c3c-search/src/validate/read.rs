@@ -159,7 +159,7 @@ pub fn from_text(inst: &Instance, name: &str, text: &str) -> Result<ReadPlan, Re
         let mut params = vec![];
         for arg in args {
             let v = match &arg.kind {
-                SexpKind::Symbol(s) if s == "none" => Value::None,
+                SexpKind::Symbol(s) if &**s == "none" => Value::None,
                 SexpKind::Symbol(s) => object(inst, s, &at(arg))?,
                 SexpKind::Number(n) => Value::Real(*n),
                 SexpKind::List(xs) => {

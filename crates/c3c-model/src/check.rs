@@ -469,10 +469,10 @@ fn unknown_provider(id: &ast::Ident, kind: &str, names: Vec<&str>) -> Diagnostic
 /// variables (and their world bindings), contracts, samplers (which call contracts), actions
 /// (which call all of them); then the usage lints.
 ///
-/// The AST is taken by value so that its parts are freed as soon as they are checked: the
-/// contracts' after their phase, each action's once it is checked (what the usage lints need of
-/// it is noted first); and once the domain has an error no action's model is kept, since no
-/// model will be returned.
+/// The AST is taken by value so that its parts are freed as soon as they are checked: each
+/// contract and each action once checked (what the usage lints need of an action is noted
+/// first); and once the domain has an error no action's model is kept, since no model will be
+/// returned.
 pub fn check_domain(d: ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let types = check_types(&d, &mut diags);
@@ -487,14 +487,13 @@ pub fn check_domain(d: ast::Domain, catalogue: &Catalogue) -> (Option<Domain>, D
         ..
     } = d;
     let contracts = check_contracts(
-        &contract_decls,
+        contract_decls,
         &types,
         catalogue,
         &variables,
         &mut rejected,
         &mut diags,
     );
-    drop(contract_decls);
     let samplers = check_samplers(
         &sampler_decls,
         &types,
@@ -684,7 +683,7 @@ fn check_variables(
 
 /// Contracts: each bound to a built-in provider whose signature its parameters fit.
 fn check_contracts(
-    decls: &[ast::ContractDecl],
+    decls: Vec<ast::ContractDecl>,
     types: &TypeTable,
     catalogue: &Catalogue,
     variables: &[Variable],
@@ -694,14 +693,15 @@ fn check_contracts(
     let mut contracts: Vec<Contract> = vec![];
     {
         let mut ck = Checker::new(types, catalogue, variables, &[], diags);
-        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut seen: HashMap<Arc<str>, Span> = HashMap::new();
+        // Each declaration is freed once checked.
         for c in decls {
             if let Some(first) = seen.get(c.name.as_str()) {
                 ck.diags
                     .push(duplicate("contract", &c.name.name, c.name.span, *first));
                 continue;
             }
-            seen.insert(&c.name.name, c.name.span);
+            seen.insert(c.name.name.clone(), c.name.span);
             let Some((provider, sig)) = catalogue.contract(&c.provider.name) else {
                 ck.diags.push(unknown_provider(
                     &c.provider,

@@ -1,11 +1,20 @@
 //! The abstract syntax of C3 domains and problems, as written (names unresolved).
 
 use super::Span;
+use std::sync::Arc;
 
+/// A name and where it is written. The name is shared with the other occurrences of the same
+/// name in the text (see [`crate::sexp::SexpKind`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ident {
-    pub name: String,
+    pub name: Arc<str>,
     pub span: Span,
+}
+
+impl Ident {
+    pub fn as_str(&self) -> &str {
+        &self.name
+    }
 }
 
 /// A type as written: `pose`, `movable`, or `(either movable none)`.
@@ -78,7 +87,8 @@ pub enum Expr {
     /// `(x y theta)`: a literal pose.
     Pose([f64; 3], Span),
     /// A literal pose `(pose x y theta)` is a Call too; so are variable reads `(pose ?r)`.
-    Call(Call),
+    /// Boxed: a call is twice the size of the other variants, and most values are not calls.
+    Call(Box<Call>),
 }
 
 impl Expr {

@@ -140,11 +140,11 @@ impl Reader<'_> {
         }
         let header = items.get(1).and_then(Sexp::as_list);
         let (kind, name) = match header {
-            Some([k, n]) => match (k.as_symbol(), n.as_symbol()) {
-                (Some(k), Some(n)) => (
+            Some([k, n]) => match (k.as_symbol(), &n.kind) {
+                (Some(k), SexpKind::Symbol(n)) => (
                     k.to_string(),
                     Ident {
-                        name: n.to_string(),
+                        name: n.clone(),
                         span: items[1].as_list().map(|l| l[1].span).unwrap_or(first_span),
                     },
                 ),
@@ -211,12 +211,12 @@ impl Reader<'_> {
             match kw.as_str() {
                 "requirements" => {
                     for r in rest {
-                        match r.as_keyword() {
-                            Some(k) => d.requirements.push(Ident {
-                                name: k.to_string(),
+                        match &r.kind {
+                            SexpKind::Keyword(k) => d.requirements.push(Ident {
+                                name: k.clone(),
                                 span: r.span,
                             }),
-                            None => self.err(malformed(
+                            _ => self.err(malformed(
                                 r.span,
                                 "requirements are `:keywords`",
                                 "expected a `:keyword`",
@@ -256,7 +256,15 @@ impl Reader<'_> {
                 ),
             }
         }
-        Some(d)
+        Some(Domain {
+            requirements: exact(d.requirements),
+            types: exact(d.types),
+            variables: exact(d.variables),
+            contracts: exact(d.contracts),
+            samplers: exact(d.samplers),
+            actions: exact(d.actions),
+            ..d
+        })
     }
 
     /// `(:keyword rest...)` → (keyword, rest)
@@ -327,7 +335,7 @@ impl Reader<'_> {
                 span: s.span,
             }),
             SexpKind::List(items) if items.first().and_then(Sexp::as_symbol) == Some("either") => {
-                let mut names = vec![];
+                let mut names = Vec::with_capacity(items.len() - 1);
                 for it in &items[1..] {
                     names.push(self.ident(it, "a type name")?);
                 }
@@ -381,7 +389,7 @@ impl Reader<'_> {
                     });
                     i += 1;
                 }
-                SexpKind::Symbol(dash) if dash == "-" => {
+                SexpKind::Symbol(dash) if &**dash == "-" => {
                     let Some(ty_s) = items.get(i + 1) else {
                         self.err(malformed(
                             it.span,
@@ -430,7 +438,7 @@ impl Reader<'_> {
             );
             return None;
         }
-        Some(out)
+        Some(exact(out))
     }
 
     fn types(&mut self, rest: &[Sexp], span: Span, out: &mut Vec<TypeDecl>) {
@@ -680,11 +688,11 @@ impl Reader<'_> {
             None => vec![],
         };
         Some(SamplerDecl {
+            certified: exact(certified),
             name,
             inputs: inputs?,
             outputs: outputs?,
             provider: provider?,
-            certified,
             span,
         })
     }
@@ -728,9 +736,9 @@ impl Reader<'_> {
         Some(ActionDecl {
             name,
             params: params?,
-            samples,
-            requirement,
-            effects,
+            samples: exact(samples),
+            requirement: exact(requirement),
+            effects: exact(effects),
             cost,
             span,
         })
@@ -779,6 +787,7 @@ impl Reader<'_> {
                     .collect(),
                 _ => vec![],
             };
+            let outputs = exact(outputs);
             if outputs.is_empty() {
                 self.err(malformed(
                     outs.span,
@@ -803,7 +812,7 @@ impl Reader<'_> {
         match s.as_list() {
             Some([head, args @ ..]) if head.as_symbol().is_some() => {
                 let name = self.ident(head, "a name")?;
-                let mut out = vec![];
+                let mut out = Vec::with_capacity(args.len());
                 for a in args {
                     out.push(self.expr(a)?);
                 }
@@ -851,7 +860,7 @@ impl Reader<'_> {
             {
                 self.pose_literal(s).map(|p| Expr::Pose(p, s.span))
             }
-            SexpKind::List(_) => self.call(s).map(Expr::Call),
+            SexpKind::List(_) => self.call(s).map(|c| Expr::Call(Box::new(c))),
             SexpKind::Keyword(k) => {
                 self.err(malformed(
                     s.span,
@@ -1070,16 +1079,19 @@ impl Reader<'_> {
                         "malformed",
                     )),
                 },
+                // The largest sections: each item's tree is freed once it is read.
                 "world" => {
-                    for e in rest {
-                        if let Some(entry) = self.world_entry(e) {
+                    world.reserve_exact(rest.len());
+                    for e in items_of(sec) {
+                        if let Some(entry) = self.world_entry(&e) {
                             world.push(entry);
                         }
                     }
                 }
                 "init" => {
-                    for f in rest {
-                        if let Some(fact) = self.init_fact(f) {
+                    init.reserve_exact(rest.len());
+                    for f in items_of(sec) {
+                        if let Some(fact) = self.init_fact(&f) {
                             init.push(fact);
                         }
                     }
@@ -1116,9 +1128,9 @@ impl Reader<'_> {
         Some(Problem {
             name,
             domain,
-            world,
-            init,
-            goal,
+            world: exact(world),
+            init: exact(init),
+            goal: exact(goal),
             span,
         })
     }
@@ -1148,7 +1160,7 @@ impl Reader<'_> {
         let mut attrs = vec![];
         let mut i = 2;
         while i < items.len() {
-            let Some(k) = items[i].as_keyword() else {
+            let SexpKind::Keyword(shared) = &items[i].kind else {
                 self.err(malformed(
                     items[i].span,
                     format!(
@@ -1161,8 +1173,9 @@ impl Reader<'_> {
                 i += 1;
                 continue;
             };
+            let k: &str = shared;
             let key = Ident {
-                name: k.to_string(),
+                name: shared.clone(),
                 span: items[i].span,
             };
             let Some(v) = items.get(i + 1) else {
@@ -1218,7 +1231,7 @@ impl Reader<'_> {
         Some(WorldEntry {
             kind,
             name,
-            attrs,
+            attrs: exact(attrs),
             span: s.span,
         })
     }
@@ -1232,7 +1245,7 @@ impl Reader<'_> {
             ));
             return None;
         };
-        let mut out = vec![];
+        let mut out = Vec::with_capacity(items.len());
         for p in items {
             let v = self.numbers(p, 2, "a point (x y)")?;
             out.push(([v[0], v[1]], p.span));
@@ -1298,6 +1311,20 @@ const WORLD_ATTRIBUTES: &[&str] = &[
     "max-jump-distance",
     "holding",
 ];
+
+/// The items of a section `(:keyword items...)`, by value.
+fn items_of(sec: Sexp) -> std::iter::Skip<std::vec::IntoIter<Sexp>> {
+    match sec.kind {
+        SexpKind::List(items) => items.into_iter().skip(1),
+        _ => Vec::new().into_iter().skip(1),
+    }
+}
+
+/// `v` without spare capacity: the AST's lists live as long as the AST.
+fn exact<T>(mut v: Vec<T>) -> Vec<T> {
+    v.shrink_to_fit();
+    v
+}
 
 fn kw_span(sec: &Sexp) -> Span {
     sec.as_list()

@@ -22,6 +22,7 @@ use c3c_formats::diagnostics::Diagnostics as DiagnosticsDoc;
 use c3c_formats::plan::Plan as PlanDoc;
 use c3c_geometry::Pose;
 use c3c_model::problem::check_problem;
+use c3c_model::world::Role;
 use c3c_model::Domain;
 use c3c_syntax::ast::{File, Problem as AstProblem};
 use c3c_syntax::diagnostics::{render_human, render_json, Diagnostic};
@@ -246,10 +247,18 @@ impl World {
     fn replace(&mut self, next: Compiled) {
         let old = &self.current.inst.problem.world.bodies;
         let new = &next.inst.problem.world.bodies;
+        // A body that is not movable stands at its world pose in every configuration, so the
+        // caches' configuration ids leave it out (`c3c_task::context::ConfigIds`): its pose
+        // counts as its geometry.
         let changed: Vec<usize> = (0..old.len().max(new.len()))
             .filter(|&i| match (old.get(i), new.get(i)) {
                 (Some(a), Some(b)) => {
-                    a.name != b.name || a.z != b.z || a.on != b.on || a.polygon != b.polygon
+                    a.name != b.name
+                        || a.z != b.z
+                        || a.on != b.on
+                        || a.polygon != b.polygon
+                        || a.role != b.role
+                        || (a.role != Role::Movable && a.pose != b.pose)
                 }
                 _ => true,
             })

@@ -35,7 +35,11 @@ pub struct ContractStats {
 type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
 /// The support, the pair's shape with its base heading and resolution, and the obstacles.
 type LayeredKey = (usize, Vec<i64>, Vec<(usize, [i64; 3])>);
-type DecisionKey = (&'static str, Vec<i64>);
+/// A contract, its arguments (on the 1e-9 grid) and the configuration's id ([`ConfigIds`]).
+type DecisionKey = (&'static str, Vec<i64>, u32);
+/// A support, a radius, the bodies left out, and the configuration's id: the freespace of an
+/// exact configuration, found without building its obstacle key.
+type FreespaceByConfig = (usize, u64, Vec<usize>, u32);
 /// A per-state relaxation's answer, per (provider, what the answer depends on).
 type Memo = HashMap<(&'static str, Vec<i64>), Option<Vec<usize>>>;
 
@@ -50,6 +54,40 @@ pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
     world.bodies[b].polygon.transformed(&cfg.poses[b])
 }
 
+/// Configurations by id: each distinct configuration (the robot's pose, support and grasp,
+/// every movable body's pose and support, on the caches' 1e-9 grid) gets a number the first
+/// time it is seen, so that decisions and memos name a configuration by its id instead of
+/// hashing it again. The bodies that are not movable are left out: in one world they stand
+/// where the world puts them in every configuration, and a world whose fixed bodies change
+/// drops every entry keyed by an id ([`Caches::forget`]). An id is only meaningful with the map
+/// that gave it (a [`Caches`] carries both).
+#[derive(Clone, Default)]
+pub struct ConfigIds {
+    ids: HashMap<Vec<i64>, u32>,
+}
+
+impl ConfigIds {
+    fn id(&mut self, world: &World, cfg: &Config) -> u32 {
+        let n = u32::try_from(self.ids.len()).unwrap_or(u32::MAX);
+        *self.ids.entry(config_key(world, cfg)).or_insert(n)
+    }
+}
+
+/// `a` and `b` are the same configuration of `world` (the robot and the movable bodies; see
+/// [`ConfigIds`]).
+fn same_config(world: &World, a: &Config, b: &Config) -> bool {
+    a.robot == b.robot
+        && a.robot_on == b.robot_on
+        && a.holding == b.holding
+        && a.poses.len() == b.poses.len()
+        && world
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, body)| body.role == Role::Movable)
+            .all(|(i, _)| a.poses.get(i) == b.poses.get(i) && a.on.get(i) == b.on.get(i))
+}
+
 /// The geometric caches of a context (freespace decompositions and sweep worlds, per obstacle
 /// configuration), taken out of one context and handed to the next by a caller that keeps a
 /// world warm across queries (`c3c_search::query`). They stay valid while every body keeps its
@@ -61,6 +99,12 @@ pub struct Caches {
     layered: HashMap<LayeredKey, Rc<LayeredFreespace>>,
     /// Contract decisions per (contract, arguments, configuration), when remembered.
     decisions: Option<HashMap<DecisionKey, bool>>,
+    /// The ids the keys of `decisions`, `by_config` and `memo` use.
+    configs: ConfigIds,
+    by_config: HashMap<FreespaceByConfig, Rc<Freespace>>,
+    /// The per-state relaxations' answers (with remembered decisions only: they hold while the
+    /// geometry does).
+    memo: Option<Memo>,
 }
 
 impl Caches {
@@ -71,6 +115,7 @@ impl Caches {
     pub fn remembering_decisions() -> Caches {
         Caches {
             decisions: Some(HashMap::default()),
+            memo: Some(HashMap::default()),
             ..Caches::default()
         }
     }
@@ -89,9 +134,14 @@ impl Caches {
         if let Some(d) = &mut self.decisions {
             d.clear();
         }
+        if let Some(m) = &mut self.memo {
+            m.clear();
+        }
     }
 
-    /// Drops every entry that involves a body in `changed` (as the support or as an obstacle).
+    /// Drops every entry that involves a body in `changed` (as the support or as an obstacle),
+    /// and, when something changed, every entry keyed by a configuration's id. A body that is
+    /// not movable counts as changed when its pose changes too ([`ConfigIds`]).
     pub fn forget(&mut self, changed: &[usize]) {
         let keep = |k: &ObstacleKey| !k.2.iter().any(|(b, _)| changed.contains(b));
         self.freespace.retain(|k, _| keep(k));
@@ -99,9 +149,8 @@ impl Caches {
         self.layered
             .retain(|k, _| !k.2.iter().any(|(b, _)| changed.contains(b)));
         if !changed.is_empty() {
-            if let Some(d) = &mut self.decisions {
-                d.clear();
-            }
+            self.by_config.clear();
+            self.forget_decisions();
         }
     }
 }
@@ -119,6 +168,11 @@ pub struct ContractContext<'w> {
     layered: RefCell<HashMap<LayeredKey, Rc<LayeredFreespace>>>,
     memo: RefCell<Memo>,
     decisions: RefCell<Option<HashMap<DecisionKey, bool>>>,
+    configs: RefCell<ConfigIds>,
+    /// The last two configurations given an id, with their ids (the search alternates between
+    /// a state and its successor).
+    recent: RefCell<[Option<(Config, u32)>; 2]>,
+    by_config: RefCell<HashMap<FreespaceByConfig, Rc<Freespace>>>,
     pub stats: RefCell<ContractStats>,
 }
 
@@ -133,6 +187,9 @@ impl<'w> ContractContext<'w> {
             layered: RefCell::new(HashMap::default()),
             memo: RefCell::new(HashMap::default()),
             decisions: RefCell::new(None),
+            configs: RefCell::new(ConfigIds::default()),
+            recent: RefCell::new([None, None]),
+            by_config: RefCell::new(HashMap::default()),
             stats: RefCell::new(ContractStats::default()),
         }
     }
@@ -144,6 +201,11 @@ impl<'w> ContractContext<'w> {
         *cx.sweeps.borrow_mut() = caches.sweeps;
         *cx.layered.borrow_mut() = caches.layered;
         *cx.decisions.borrow_mut() = caches.decisions;
+        *cx.configs.borrow_mut() = caches.configs;
+        *cx.by_config.borrow_mut() = caches.by_config;
+        if let Some(m) = caches.memo {
+            *cx.memo.borrow_mut() = m;
+        }
         cx
     }
 
@@ -156,26 +218,57 @@ impl<'w> ContractContext<'w> {
             sweeps: self.sweeps.borrow().clone(),
             layered: self.layered.borrow().clone(),
             decisions: None,
+            configs: self.configs.borrow().clone(),
+            by_config: self.by_config.borrow().clone(),
+            memo: None,
         }
     }
 
     /// The geometric caches, for the next context of the same world.
     pub fn into_caches(self) -> Caches {
+        let decisions = self.decisions.into_inner();
+        // The memo is kept only where decisions are (a warm planner's caches).
+        let memo = decisions.is_some().then(|| self.memo.into_inner());
         Caches {
             freespace: self.freespace.into_inner(),
             sweeps: self.sweeps.into_inner(),
             layered: self.layered.into_inner(),
-            decisions: self.decisions.into_inner(),
+            decisions,
+            configs: self.configs.into_inner(),
+            by_config: self.by_config.into_inner(),
+            memo,
         }
+    }
+
+    /// The id of a configuration ([`ConfigIds`]): the same for configurations equal on the
+    /// caches' 1e-9 grid.
+    pub fn config_id(&self, cfg: &Config) -> u32 {
+        {
+            let recent = self.recent.borrow();
+            let seen = recent
+                .iter()
+                .flatten()
+                .find(|(c, _)| same_config(self.world, c, cfg));
+            if let Some((_, id)) = seen {
+                return *id;
+            }
+        }
+        let id = self.configs.borrow_mut().id(self.world, cfg);
+        let mut recent = self.recent.borrow_mut();
+        recent[1] = recent[0].take();
+        recent[0] = Some((cfg.clone(), id));
+        id
     }
 
     /// Decides a contract on a configuration (arguments evaluated) and counts the call.
     pub fn check(&self, contract: &dyn Contract, args: &[Value], cfg: &Config) -> bool {
-        let key = self
-            .decisions
-            .borrow()
-            .is_some()
-            .then(|| (contract.signature().name, decision_key(args, cfg)));
+        let key = self.decisions.borrow().is_some().then(|| {
+            (
+                contract.signature().name,
+                args_key(args),
+                self.config_id(cfg),
+            )
+        });
         let known = key
             .as_ref()
             .and_then(|k| self.decisions.borrow().as_ref()?.get(k).copied());
@@ -238,14 +331,25 @@ impl<'w> ContractContext<'w> {
         radius: f64,
         except: &[usize],
     ) -> Rc<Freespace> {
+        let exact = (
+            support,
+            radius.to_bits(),
+            except.to_vec(),
+            self.config_id(cfg),
+        );
+        if let Some(f) = self.by_config.borrow().get(&exact) {
+            self.stats.borrow_mut().freespace_cache_hits += 1;
+            return f.clone();
+        }
         let key = (
             support,
             radius.to_bits(),
             self.obstacle_key(cfg, support, except),
         );
-        if let Some(f) = self.freespace.borrow().get(&key) {
+        if let Some(f) = self.freespace.borrow().get(&key).cloned() {
             self.stats.borrow_mut().freespace_cache_hits += 1;
-            return f.clone();
+            self.by_config.borrow_mut().insert(exact, f.clone());
+            return f;
         }
         // The fixed bodies' part is computed once per support and radius; only the movable
         // bodies are cut from it for each configuration (incremental when one of them moves).
@@ -276,6 +380,7 @@ impl<'w> ContractContext<'w> {
         let f = Rc::new(base.with_obstacles(&polys));
         self.stats.borrow_mut().freespace_computations += 1;
         self.freespace.borrow_mut().insert(key, f.clone());
+        self.by_config.borrow_mut().insert(exact, f.clone());
         f
     }
 
@@ -355,10 +460,10 @@ impl<'w> ContractContext<'w> {
 
 use super::Value;
 
-/// What a contract decision depends on besides the world: its arguments and the configuration,
-/// on the caches' 1e-9 grid.
-fn decision_key(args: &[Value], cfg: &Config) -> Vec<i64> {
-    let mut k = Vec::with_capacity(4 * args.len() + 4 * cfg.poses.len() + 8);
+/// A contract decision's arguments on the caches' 1e-9 grid (with the configuration's id, what
+/// the decision depends on besides the world).
+fn args_key(args: &[Value]) -> Vec<i64> {
+    let mut k = Vec::with_capacity(4 * args.len());
     for a in args {
         match a {
             Value::Unset => k.push(0),
@@ -371,12 +476,25 @@ fn decision_key(args: &[Value], cfg: &Config) -> Vec<i64> {
             Value::Real(r) => k.extend([4, r.to_bits() as i64]),
         }
     }
+    k
+}
+
+/// A configuration on the caches' 1e-9 grid: the robot's pose, support and grasp, every
+/// movable body's pose and support ([`ConfigIds`]).
+fn config_key(world: &World, cfg: &Config) -> Vec<i64> {
+    let mut k = Vec::with_capacity(8);
     k.extend(pose_key(&cfg.robot));
     k.push(cfg.robot_on as i64);
     k.push(cfg.holding.map_or(-1, |h| h as i64));
-    for (p, on) in cfg.poses.iter().zip(&cfg.on) {
-        k.extend(pose_key(p));
-        k.push(on.map_or(-1, |s| s as i64));
+    k.push(cfg.poses.len() as i64);
+    for (b, body) in world.bodies.iter().enumerate() {
+        if body.role == Role::Movable {
+            if let (Some(p), Some(on)) = (cfg.poses.get(b), cfg.on.get(b)) {
+                k.push(b as i64);
+                k.extend(pose_key(p));
+                k.push(on.map_or(-1, |s| s as i64));
+            }
+        }
     }
     k
 }

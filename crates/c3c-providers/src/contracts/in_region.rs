@@ -61,7 +61,12 @@ impl Contract for InRegion {
             return None;
         };
         let region = &cx.world.regions[ri];
-        let bodies = region_blockers(cx, cfg, &region.polygon, region.on)?;
+        // Memoised per region and exact configuration first: a warm world asks the same
+        // states again, and this skips finding the robot's component.
+        let key = vec![ri as i64, i64::from(cx.config_id(cfg))];
+        let bodies = cx.memo("in-region/goal", key, || {
+            region_blockers(cx, cfg, &region.polygon, region.on)
+        })?;
         Some(
             bodies
                 .into_iter()

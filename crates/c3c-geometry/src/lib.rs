@@ -39,8 +39,8 @@ pub mod vector;
 
 pub use freespace::{Freespace, FreespaceBase, FreespaceSpec};
 pub use polygon::{
-    disk_clear_of_polygon, disk_inside_polygon, polygon_distance, polygon_inside_polygon,
-    polygons_overlap, Polygon, PolygonError, TOUCH_TOL,
+    disk_clear_of_polygon, disk_inside_polygon, meeting_boxes, polygon_distance,
+    polygon_inside_polygon, polygons_overlap, Polygon, PolygonError, TOUCH_TOL,
 };
 pub use pose::{normalize_angle, Pose};
 pub use sweep::SweepWorld;

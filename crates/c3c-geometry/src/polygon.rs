@@ -400,6 +400,32 @@ fn bboxes_overlap_by(a: &Polygon, b: &Polygon, t: f64) -> bool {
     (0..2).all(|k| ahi[k].min(bhi[k]) - alo[k].max(blo[k]) > t)
 }
 
+/// Every pair `(i, j)`, `i < j`, of closed boxes `(lo, hi)` that meet (a shared edge or corner
+/// counts), sorted: the broad phase of pairwise tests over many bodies. A sweep over the boxes
+/// sorted by their lower `x`, keeping those whose `x` range is still open; `O(n log n + m)` for
+/// `m` pairs that meet in `x`. An inverted box (`lo > hi` on an axis) meets nothing.
+pub fn meeting_boxes(boxes: &[(Point, Point)]) -> Vec<(usize, usize)> {
+    let mut order: Vec<usize> = (0..boxes.len())
+        .filter(|&i| (0..2).all(|k| boxes[i].0[k] <= boxes[i].1[k]))
+        .collect();
+    order.sort_by(|&a, &b| boxes[a].0[0].total_cmp(&boxes[b].0[0]).then(a.cmp(&b)));
+    let mut active: Vec<usize> = Vec::new();
+    let mut out = vec![];
+    for &e in &order {
+        let (lo, hi) = boxes[e];
+        active.retain(|&o| boxes[o].1[0] >= lo[0]);
+        for &o in &active {
+            let (olo, ohi) = boxes[o];
+            if olo[1] <= hi[1] && lo[1] <= ohi[1] {
+                out.push((e.min(o), e.max(o)));
+            }
+        }
+        active.push(e);
+    }
+    out.sort_unstable();
+    out
+}
+
 /// True iff `inner` lies inside `outer`, protruding by at most [`TOUCH_TOL`] anywhere
 /// (`inner ⊆ outer ⊕ disk(TOUCH_TOL)`). Exact for a convex `outer`; otherwise checked with
 /// `geo`'s boolean operations.
@@ -749,6 +775,45 @@ mod tests {
                 .len(),
             3
         );
+    }
+
+    /// The sweep finds exactly the pairs of boxes a test of every pair finds, touching ones
+    /// included, in order; inverted boxes meet nothing.
+    #[test]
+    fn meeting_boxes_is_every_pair_that_meets() {
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for round in 0..20 {
+            let n = 1 + round * 7;
+            let mut boxes: Vec<(Point, Point)> = (0..n)
+                .map(|_| {
+                    // On a coarse grid, so that shared edges and corners occur.
+                    let (x, y) = ((next() * 20.0).floor(), (next() * 20.0).floor());
+                    let (w, h) = ((next() * 4.0).floor(), (next() * 4.0).floor());
+                    ([x, y], [x + w, y + h])
+                })
+                .collect();
+            boxes.push(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]));
+            let meet = |a: &(Point, Point), b: &(Point, Point)| {
+                (0..2).all(|k| a.0[k] <= a.1[k] && b.0[k] <= b.1[k])
+                    && (0..2).all(|k| a.0[k] <= b.1[k] && b.0[k] <= a.1[k])
+            };
+            let mut all = vec![];
+            for i in 0..boxes.len() {
+                for j in i + 1..boxes.len() {
+                    if meet(&boxes[i], &boxes[j]) {
+                        all.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(meeting_boxes(&boxes), all, "round {round}");
+        }
+        assert!(meeting_boxes(&[]).is_empty());
     }
 
     #[test]

@@ -1062,6 +1062,23 @@ fn check_initial_geometry(w: &World, diags: &mut Diagnostics) {
         .iter()
         .map(|b| b.polygon.transformed(&b.pose))
         .collect();
+    // Bodies on the same support that may overlap: those whose boxes meet (an overlap needs
+    // the boxes to overlap by more than the tolerance), found by a sweep rather than over all
+    // pairs; reported in the order of the pairs, as a test of every pair would.
+    let boxes: Vec<_> = world_poly
+        .iter()
+        .zip(&w.bodies)
+        .map(|(p, b)| match b.on {
+            Some(_) => p.bounding_box(),
+            None => ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        })
+        .collect();
+    let mut near: Vec<Vec<usize>> = vec![vec![]; w.bodies.len()];
+    for (i, j) in geometry::meeting_boxes(&boxes) {
+        if w.bodies[i].on.is_some() && w.bodies[i].on == w.bodies[j].on {
+            near[i].push(j);
+        }
+    }
     for (i, b) in w.bodies.iter().enumerate() {
         let Some(s) = b.on else { continue };
         if !geometry::polygon_inside_polygon(&world_poly[i], &world_poly[s]) {
@@ -1087,8 +1104,9 @@ fn check_initial_geometry(w: &World, diags: &mut Diagnostics) {
                 Label::new(b.span, "this body"),
             ));
         }
-        for (j, o) in w.bodies.iter().enumerate().skip(i + 1) {
-            if o.on == Some(s) && geometry::polygons_overlap(&world_poly[i], &world_poly[j]) {
+        for &j in &near[i] {
+            let o = &w.bodies[j];
+            if geometry::polygons_overlap(&world_poly[i], &world_poly[j]) {
                 diags.push(
                     Diagnostic::error(
                         codes::COLLISION,

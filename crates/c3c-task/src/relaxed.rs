@@ -89,10 +89,15 @@ impl Relaxation {
             }
         }
         let mut moved = vec![None; inst.problem.objects.len()];
+        // The object whose pose each grounded variable is, if any (for "this object has moved").
+        let mut pose_of = vec![None; inst.vars.len()];
         for (o, m) in moved.iter_mut().enumerate() {
-            if inst.pose_var[o].is_some() {
+            if let Some(pv) = inst.pose_var[o] {
                 *m = Some(atom_labels.len());
                 atom_labels.push(format!("`{}` moved", inst.problem.objects[o].0));
+                if let Some(slot) = pose_of.get_mut(pv) {
+                    *slot = Some(o);
+                }
             }
         }
         // Variables some action writes (whatever the value).
@@ -156,13 +161,14 @@ impl Relaxation {
                 }
             }
             reads_unset.push(unset_reads);
-            for (o, m) in moved.iter().enumerate() {
-                if let (Some(m), Some(pv)) = (m, inst.pose_var[o]) {
-                    if w.contains(&pv) {
-                        adds.push(*m);
-                    }
-                }
-            }
+            // The objects whose pose the action writes, in object order, each once.
+            let mut poses: Vec<usize> = w
+                .iter()
+                .filter_map(|g| pose_of.get(*g).copied().flatten())
+                .collect();
+            poses.sort_unstable();
+            poses.dedup();
+            adds.extend(poses.iter().filter_map(|o| moved[*o]));
             add.push(adds);
             writes.push(w);
             let mut geo = vec![];

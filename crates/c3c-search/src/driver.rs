@@ -603,12 +603,14 @@ pub fn plan_analysed(
     };
     let deadline = opts.deadline(std::time::Instant::now());
     let complete = !deadline.passed() && inst.ungrounded_at_deadline == 0;
+    // The relaxation the proofs build, handed to the heuristic (it is built once).
+    let mut relax = None;
     // The proofs of no plan read the whole instance: never on one that grounding cut short.
     if complete {
         let proofs = match &analysis.proofs {
             Some(kept) => kept.clone(),
             None => {
-                let found = crate::proofs::before_search_within(inst, deadline);
+                let found = crate::proofs::before_search_relaxed(inst, deadline, &mut relax);
                 // An answer the deadline cut short is not the instance's own: not kept.
                 if !deadline.passed() {
                     analysis.proofs = Some(found.clone());
@@ -625,7 +627,10 @@ pub fn plan_analysed(
         let slot = usize::from(opts.mode == Mode::Local);
         let ff = match analysis.heuristic[slot].take() {
             Some(parts) => Ff::from_parts(inst, parts),
-            None => Ff::new(inst),
+            None => match relax {
+                Some(relax) => Ff::with_relaxation(inst, relax),
+                None => Ff::new(inst),
+            },
         };
         let mut planner = Planner::with_heuristic(inst, opts, ff);
         // What the search learns refines the proofs (`docs/infeasibility.md`).

@@ -45,9 +45,14 @@ pub struct Ff<'i> {
 
 impl<'i> Ff<'i> {
     pub fn new(inst: &'i Instance) -> Ff<'i> {
+        Ff::with_relaxation(inst, Relaxation::new(inst))
+    }
+
+    /// The FF heuristic of `inst` over its relaxation `relax` (built once, for the proofs).
+    pub fn with_relaxation(inst: &'i Instance, relax: Relaxation) -> Ff<'i> {
         Ff {
             inst,
-            relax: Relaxation::new(inst),
+            relax,
             cache: HashMap::new(),
         }
     }

@@ -28,6 +28,7 @@ use c3c_geometry::offset::FREESPACE_ARC_STEP;
 use c3c_geometry::{Freespace, FreespaceSpec, Polygon};
 use c3c_model::world::{ObjectKind, Role, World};
 use c3c_model::{Cond, Term, WorldRole};
+use c3c_task::relaxed::Relaxation;
 use c3c_task::{ContractContext, Deadline, Instance, Value};
 use geo::{BooleanOps, ConvexHull, Distance, Euclidean, Intersects};
 use petgraph::graph::{DiGraph, NodeIndex};
@@ -937,9 +938,23 @@ pub fn before_search_within(
     inst: &Instance,
     deadline: Deadline,
 ) -> Option<crate::planning::Outcome> {
+    before_search_relaxed(inst, deadline, &mut None)
+}
+
+/// [`before_search_within`] that keeps the relaxation it builds in `relax` (or uses the one
+/// there), so that the search's heuristic is handed it rather than building it again.
+pub fn before_search_relaxed(
+    inst: &Instance,
+    deadline: Deadline,
+    relax: &mut Option<Relaxation>,
+) -> Option<crate::planning::Outcome> {
     let start = std::time::Instant::now();
-    let found = prove_within(inst, &[], deadline)
-        .or_else(|| (!deadline.passed()).then(|| relaxed_proof(inst)).flatten())?;
+    let found = prove_within(inst, &[], deadline).or_else(|| {
+        if deadline.passed() {
+            return None;
+        }
+        relaxed_proof_with(inst, relax.get_or_insert_with(|| Relaxation::new(inst)))
+    })?;
     let stats = crate::planning::Stats {
         planning_time_s: start.elapsed().as_secs_f64(),
         ..Default::default()
@@ -956,9 +971,14 @@ pub fn before_search_within(
 
 /// The relaxation's proof: every goal it cannot reach from the initial state, explained.
 pub fn relaxed_proof(inst: &Instance) -> Option<Infeasible> {
+    relaxed_proof_with(inst, &Relaxation::new(inst))
+}
+
+/// [`relaxed_proof`] with the relaxation of `inst` given.
+pub fn relaxed_proof_with(inst: &Instance, relax: &Relaxation) -> Option<Infeasible> {
     let cx = ContractContext::new(&inst.problem.world, c3c_task::provider::Mode::Global);
     let holds = inst.goal_holds(&cx, &inst.init);
-    let why = c3c_task::relaxed::Relaxation::new(inst).explain_unreachable(inst, &holds);
+    let why = relax.explain_unreachable(inst, &holds);
     let (first, _) = why.first()?;
     let text = inst.cond_text(&inst.goal()[*first].cond, &[]);
     let mut contracts = vec![];

@@ -15,10 +15,11 @@
 //! and `carry` contracts use [`FreespaceSpec::contract`]; the reactive controller is built from
 //! a component of the same freespace.
 
-use super::clip::clip_half_plane;
+use super::clip::{clip_half_plane, shrink_convex};
 use super::decompose::convex_pieces;
 use super::offset::{grow_convex, FREESPACE_ARC_STEP};
 use super::polygon::{Point, Polygon};
+use super::vector::Vec2;
 use geo::{Area, BooleanOps, BoundingRect, Distance, Euclidean};
 
 /// What a freespace is computed for: a disk of `radius`, grown by `margin` (plus the snapping
@@ -99,6 +100,29 @@ pub struct FreespaceBase {
 impl FreespaceBase {
     /// The free area of `spec` on `support` among the fixed `obstacles`.
     pub fn new(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> FreespaceBase {
+        let mut base = FreespaceBase::framed(spec, support);
+        let Some(support) = &base.support else {
+            return base;
+        };
+        let n = support.points.len();
+        let mut cutters: Vec<geo::Polygon<f64>> = (0..n)
+            .map(|i| {
+                let seg = [support.points[i], support.points[(i + 1) % n]];
+                Polygon {
+                    points: grow_convex(&seg, base.grown, spec.arc_step),
+                }
+                .to_geo()
+            })
+            .collect();
+        cutters.extend(base.cutters(obstacles));
+        let blocked = geo::unary_union(cutters.iter());
+        base.free = support.to_geo().difference(&blocked);
+        base
+    }
+
+    /// The frame of a freespace on `support`: its box, the grown radius and the clipping box
+    /// of the cutters, with no free area yet (`support` is `None` for invalid input).
+    fn framed(spec: &FreespaceSpec, support: &Polygon) -> FreespaceBase {
         let spec = *spec;
         let radius = spec.radius;
         let mut base = FreespaceBase {
@@ -127,25 +151,20 @@ impl FreespaceBase {
         base.lo = lo;
         base.hi = hi;
         base.grown = grown;
-        let n = support.points.len();
-        let mut cutters: Vec<geo::Polygon<f64>> = (0..n)
-            .map(|i| {
-                let seg = [support.points[i], support.points[(i + 1) % n]];
-                Polygon {
-                    points: grow_convex(&seg, grown, spec.arc_step),
-                }
-                .to_geo()
-            })
-            .collect();
-        cutters.extend(base.cutters(obstacles));
-        let blocked = geo::unary_union(cutters.iter());
-        base.free = support.to_geo().difference(&blocked);
         base.support = Some(support);
         base
     }
 
     /// The grown, clipped convex pieces of the obstacles that reach the support's box.
     fn cutters(&self, obstacles: &[Polygon]) -> Vec<geo::Polygon<f64>> {
+        self.cutter_rings(obstacles)
+            .into_iter()
+            .map(|g| g.to_geo())
+            .collect()
+    }
+
+    /// [`FreespaceBase::cutters`] as convex counter-clockwise rings.
+    fn cutter_rings(&self, obstacles: &[Polygon]) -> Vec<Polygon> {
         let (lo, hi, grown) = (self.lo, self.hi, self.grown);
         let clip = |mut points: Vec<Point>| {
             for k in 0..4 {
@@ -170,7 +189,7 @@ impl FreespaceBase {
                     points: clip(grow_convex(&piece, grown, self.spec.arc_step)),
                 };
                 if g.points.len() >= 3 && g.area() > 0.0 {
-                    out.push(g.to_geo());
+                    out.push(g);
                 }
             }
         }
@@ -232,6 +251,73 @@ impl Freespace {
     /// for degenerate input; a negative or non-finite margin also gives no components).
     pub fn with_spec(spec: &FreespaceSpec, support: &Polygon, obstacles: &[Polygon]) -> Freespace {
         FreespaceBase::new(spec, support, obstacles).finish(None)
+    }
+
+    /// [`Freespace::with_spec`] without boolean operations, when it is simple: a convex
+    /// support whose grown obstacles (the cutters of the general construction) lie apart from
+    /// each other and strictly inside the eroded support. The eroded support is every edge of
+    /// the support moved inwards by the grown radius `g` ([`FreespaceSpec::grown_radius`], the
+    /// radius of the stadiums the general construction cuts) and the support clipped by each:
+    /// for a convex polygon the points at least `g` from the boundary are exactly that
+    /// intersection of half-planes. The freespace is then one component, that ring with the
+    /// cutters as holes: the set of the general construction without its snapping, so every
+    /// point of it is at least `g` from the boundary and outside every cutter (conservative as
+    /// that one is), and it contains every point that is (so it also over-approximates for a
+    /// proof, which shrinks the radius first). `None` when it is not that simple (a support
+    /// that is not convex, cutters whose boxes meet, or one that reaches the eroded boundary);
+    /// degenerate input gives what [`Freespace::with_spec`] gives (no components).
+    pub fn of_convex_support(
+        spec: &FreespaceSpec,
+        support: &Polygon,
+        obstacles: &[Polygon],
+    ) -> Option<Freespace> {
+        let base = FreespaceBase::framed(spec, support);
+        let Some(support) = &base.support else {
+            return Some(Freespace::empty_for(*spec));
+        };
+        if !support.is_convex() {
+            return None;
+        }
+        let ring = shrink_convex(&support.points, base.grown);
+        if ring.len() < 3 {
+            // Nothing is at least `g` from the boundary: empty whatever the obstacles.
+            return Some(Freespace::empty_for(*spec));
+        }
+        let holes = base.cutter_rings(obstacles);
+        let boxes: Vec<(Point, Point)> = holes.iter().map(Polygon::bounding_box).collect();
+        if !super::polygon::meeting_boxes(&boxes).is_empty() {
+            return None;
+        }
+        // Strictly inside: at least a snapping cell of the boolean operations inside every
+        // edge of the (convex) ring, so that the general construction keeps it a hole too.
+        let (lo, hi) = (base.lo, base.hi);
+        let cell = 1e-9 * ((hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * spec.radius + 0.01);
+        let m = ring.len();
+        let inside = |p: Point| {
+            (0..m).all(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % m]);
+                let d = b.sub(a);
+                let len = d.dot(d).sqrt();
+                len == 0.0 || d.cross(p.sub(a)) / len > cell
+            })
+        };
+        if !holes.iter().all(|h| h.points.iter().all(|p| inside(*p))) {
+            return None;
+        }
+        let line = |points: &[Point]| {
+            geo::LineString::new(
+                points
+                    .iter()
+                    .map(|p| geo::Coord { x: p[0], y: p[1] })
+                    .collect(),
+            )
+        };
+        let component =
+            geo::Polygon::new(line(&ring), holes.iter().map(|h| line(&h.points)).collect());
+        Some(Freespace::from_free(
+            *spec,
+            geo::MultiPolygon(vec![component]),
+        ))
     }
 
     /// The freespace `support − ⋃ cutters`, split into components (crumbs below
@@ -462,6 +548,171 @@ mod tests {
                 only_fixed.total_area()
             );
         }
+    }
+
+    /// The half-plane erosion of a convex support, its grown obstacles as holes, is the general
+    /// construction without its snapping: on random convex polygons, radii and scattered
+    /// obstacles (none in a third of the rounds), both kinds of spec (the contracts' margin,
+    /// and none as for the proofs), it is one component exactly when the general one is, no
+    /// point of it is closer than the grown radius to the boundary or to an obstacle, and the
+    /// two are the same set up to the boolean operations' snapping grid.
+    #[test]
+    fn convex_support_matches_the_general_construction() {
+        use crate::pose::Pose;
+        use geo::Contains;
+        let mut rng = Rng(0x5EED_CAFE);
+        let (mut compared, mut with_holes, mut declined) = (0, 0, 0);
+        for round in 0..400 {
+            let (cx, cy) = (rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
+            let size = rng.range(0.5, 8.0);
+            let n = 3 + (rng.next() * 12.0) as usize;
+            let cloud: Vec<Point> = (0..n)
+                .map(|_| {
+                    [
+                        cx + size * rng.range(-1.0, 1.0),
+                        cy + size * rng.range(-1.0, 1.0),
+                    ]
+                })
+                .collect();
+            let Ok(support) = Polygon::new(crate::hull::convex_hull(&cloud)) else {
+                continue;
+            };
+            let count = if round % 3 == 0 {
+                0
+            } else {
+                (rng.next() * 7.0) as usize
+            };
+            let r = size * rng.range(0.0, if count == 0 { 0.6 } else { 0.05 });
+            let shapes = [
+                Polygon::rectangle(0.1 * size, 0.05 * size),
+                Polygon::new(vec![[0.0, 0.0], [0.08 * size, 0.0], [0.0, 0.06 * size]]).unwrap(),
+            ];
+            let obstacles: Vec<Polygon> = (0..count)
+                .map(|k| {
+                    let at = Pose::new(
+                        cx + size * rng.range(-0.5, 0.5),
+                        cy + size * rng.range(-0.5, 0.5),
+                        rng.range(-3.0, 3.0),
+                    );
+                    shapes[k % 2].transformed(&at)
+                })
+                .collect();
+            let spec = if round % 2 == 0 {
+                FreespaceSpec::contract(r)
+            } else {
+                FreespaceSpec {
+                    radius: r,
+                    margin: 0.0,
+                    arc_step: FREESPACE_ARC_STEP,
+                }
+            };
+            let Some(fast) = Freespace::of_convex_support(&spec, &support, &obstacles) else {
+                declined += 1;
+                continue;
+            };
+            let general = Freespace::with_spec(&spec, &support, &obstacles);
+            let (lo, hi) = support.bounding_box();
+            let g = spec.grown_radius(lo, hi);
+            // The snapping grid of the boolean operations, with room to spare.
+            let grid = 1e-7 * ((hi[0] - lo[0]).max(hi[1] - lo[1]) + 4.0 * r + 0.01);
+            let tol = 1e-9 * size;
+            let clear = |p: Point| {
+                support.contains_point(p)
+                    && support.boundary_distance(p) >= g - tol
+                    && obstacles.iter().all(|o| o.distance_to_point(p) >= g - tol)
+            };
+            assert!(fast.len() <= 1, "round {round}");
+            let rings = |f: &Freespace| -> Vec<Point> {
+                f.components()
+                    .iter()
+                    .flat_map(|c| std::iter::once(c.exterior()).chain(c.interiors()))
+                    .flat_map(|ring| ring.0.iter().map(|v| [v.x, v.y]))
+                    .collect()
+            };
+            for p in rings(&fast) {
+                assert!(clear(p), "round {round}: {p:?}");
+            }
+            if fast.total_area() > 1e-3 * size * size {
+                assert_eq!(fast.len(), general.len(), "round {round}");
+                compared += 1;
+                if fast.components()[0].interiors().len() > 0 {
+                    with_holes += 1;
+                }
+            } else {
+                assert!(general.total_area() <= 1e-3 * size * size, "round {round}");
+            }
+            // Each one's vertices lie in the other, up to the grid.
+            for (a, b) in [(&fast, &general), (&general, &fast)] {
+                for p in rings(a) {
+                    let d = b
+                        .components()
+                        .iter()
+                        .map(|o| Euclidean.distance(&geo::Point::new(p[0], p[1]), o))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(d <= grid, "round {round}: {d}");
+                }
+            }
+            // Points well clear of the boundary and of the grown obstacles (whose corners
+            // overshoot by at most 1 / cos(step / 2)) are in it; every point in it is clear.
+            let overshoot = g / (0.5 * FREESPACE_ARC_STEP).cos();
+            for _ in 0..60 {
+                let p = [
+                    cx + size * rng.range(-1.0, 1.0),
+                    cy + size * rng.range(-1.0, 1.0),
+                ];
+                let inside = fast
+                    .components()
+                    .iter()
+                    .any(|c| c.contains(&geo::Point::new(p[0], p[1])));
+                let deep = support.contains_point(p)
+                    && support.boundary_distance(p) >= g + grid
+                    && obstacles
+                        .iter()
+                        .all(|o| o.distance_to_point(p) >= overshoot + grid);
+                if deep {
+                    assert!(inside, "round {round}: {p:?}");
+                }
+                if inside {
+                    assert!(clear(p), "round {round}: {p:?}");
+                }
+            }
+        }
+        assert!(
+            compared > 200 && with_holes > 80 && declined > 10,
+            "{compared} {with_holes} {declined}"
+        );
+        // Not convex, or cutters that meet: no answer; bad input: nothing.
+        let l = Polygon::new(vec![
+            [0.0, 0.0],
+            [6.0, 0.0],
+            [6.0, 2.0],
+            [2.0, 2.0],
+            [2.0, 6.0],
+            [0.0, 6.0],
+        ])
+        .unwrap();
+        let spec = FreespaceSpec::contract(0.3);
+        assert!(Freespace::of_convex_support(&spec, &l, &[]).is_none());
+        let big = rect(0.0, 0.0, 10.0, 10.0);
+        let near = [rect(4.0, 4.0, 5.0, 5.0), rect(5.5, 4.0, 6.5, 5.0)];
+        assert!(Freespace::of_convex_support(&spec, &big, &near).is_none());
+        let edge = [rect(0.2, 4.0, 1.0, 5.0)];
+        assert!(Freespace::of_convex_support(&spec, &big, &edge).is_none());
+        let apart = [rect(2.0, 2.0, 3.0, 3.0), rect(6.0, 6.0, 7.0, 7.0)];
+        let f = Freespace::of_convex_support(&spec, &big, &apart).expect("apart");
+        assert_eq!((f.len(), f.components()[0].interiors().len()), (1, 2));
+        assert_eq!(f.component_of([2.5, 2.5], 0.0), None);
+        assert_eq!(f.component_of([5.0, 5.0], 0.0), Some(0));
+        let sq = rect(0.0, 0.0, 1.0, 1.0);
+        for bad in [f64::NAN, -1.0, f64::INFINITY, 0.6] {
+            let f = Freespace::of_convex_support(&FreespaceSpec::contract(bad), &sq, &apart);
+            assert!(f.is_some_and(|f| f.is_empty()));
+        }
+        let bow = Polygon {
+            points: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
+        };
+        let f = Freespace::of_convex_support(&FreespaceSpec::contract(0.1), &bow, &[]);
+        assert!(f.is_some_and(|f| f.is_empty()));
     }
 
     #[test]

@@ -67,18 +67,22 @@ fn footprint(w: &World, b: usize) -> Polygon {
     w.bodies[b].polygon.transformed(&w.bodies[b].pose)
 }
 
-/// The freespace of a disk of `radius` on body `s` among `obstacles` (bodies), for proofs.
+/// The freespace of a disk of `radius` on body `s` among `obstacles` (bodies), for proofs. A
+/// convex support whose grown obstacles stand apart inside it (a box top with nothing on it,
+/// a floor of separate boxes) is eroded by half-planes with the obstacles as holes, without
+/// boolean operations ([`Freespace::of_convex_support`]: the same set up to their snapping).
 fn free_of(w: &World, s: usize, radius: f64, obstacles: &[usize]) -> Freespace {
     let support = footprint(w, s);
+    let Some(spec) = proof_spec(radius, &support) else {
+        return Freespace::empty(radius);
+    };
     let polys: Vec<Polygon> = obstacles.iter().map(|b| footprint(w, *b)).collect();
-    match proof_spec(radius, &support) {
-        Some(spec) => Freespace::with_spec(&spec, &support, &polys),
-        None => Freespace::empty(radius),
-    }
+    Freespace::of_convex_support(&spec, &support, &polys)
+        .unwrap_or_else(|| Freespace::with_spec(&spec, &support, &polys))
 }
 
 /// A node of the abstraction: a component of a static support, or a movable support as a whole.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 enum Place {
     Component(usize, usize),
     OnMovable(usize),
@@ -417,6 +421,11 @@ impl<'i> Abstraction<'i> {
         // vertices of each component.
         let mut keep_outs: HashMap<usize, Vec<geo::Polygon<f64>>> = HashMap::new();
         let mut vertex_trees: HashMap<Place, RTree<[f64; 2]>> = HashMap::new();
+        // The closest pair of vertices of two components, by the unordered pair: a jump and
+        // the jump back share it (whichever pair a tie gives, the witness only lets through
+        // what the exact tests would).
+        let mut closest: HashMap<(Place, Place), Option<([f64; 2], [f64; 2], f64)>> =
+            HashMap::new();
         for m in moves {
             let Move::Jump {
                 from,
@@ -450,20 +459,24 @@ impl<'i> Abstraction<'i> {
                             // every tall body near it: then the exact tests below would let the
                             // jump through too (the distance is at most the pair's, and the
                             // segment joins the two in one piece of the hull minus the walls).
-                            let (small, big, big_place) = if ca.exterior().0.len()
-                                + ca.interiors().iter().map(|r| r.0.len()).sum::<usize>()
-                                <= cb.exterior().0.len()
-                                    + cb.interiors().iter().map(|r| r.0.len()).sum::<usize>()
-                            {
-                                (ca, cb, b)
-                            } else {
-                                (cb, ca, a)
-                            };
-                            let tree = vertex_trees
-                                .entry(big_place)
-                                .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
+                            let pair = (a.min(b), a.max(b));
+                            let nearest = *closest.entry(pair).or_insert_with(|| {
+                                let count = |c: &geo::Polygon<f64>| {
+                                    c.exterior().0.len()
+                                        + c.interiors().iter().map(|r| r.0.len()).sum::<usize>()
+                                };
+                                let (small, big, big_place) = if count(ca) <= count(cb) {
+                                    (ca, cb, b)
+                                } else {
+                                    (cb, ca, a)
+                                };
+                                let tree = vertex_trees
+                                    .entry(big_place)
+                                    .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
+                                nearest_vertices(small, tree)
+                            });
                             let witness =
-                                nearest_vertices(small, tree).filter(|(p, q, d)| {
+                                nearest.filter(|(p, q, d)| {
                                     if max_distance.is_some_and(|md| *d > md + 1e-9) {
                                         return false;
                                     }

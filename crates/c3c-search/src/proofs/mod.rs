@@ -33,6 +33,7 @@ use c3c_task::{ContractContext, Deadline, Instance, Value};
 use geo::{BooleanOps, ConvexHull, Distance, Euclidean, Intersects};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::Bfs;
+use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 use std::collections::HashMap;
 
@@ -163,17 +164,67 @@ fn vertices(c: &geo::Polygon<f64>) -> impl Iterator<Item = [f64; 2]> + '_ {
         .flat_map(|ring| ring.0.iter().map(|p| [p.x, p.y]))
 }
 
-/// The closest pair of vertices of `small` and of the component whose vertices are in `big`
-/// (an R-tree): `(vertex of small, vertex of big, their distance)`. Their distance bounds the
-/// distance between the two components from above, and the segment between them lies in the
-/// convex hull of both.
+/// The vertices of a component in runs of at most [`RUN`] consecutive ones along a ring, with
+/// an R-tree of the runs' boxes: the nearest vertex to a point, exactly, from a tree some
+/// [`RUN`] times smaller than one of the vertices (a floor among 1,280 boxes has some 50,000).
+struct VertexIndex {
+    points: Vec<[f64; 2]>,
+    runs: RTree<GeomWithData<Rectangle<[f64; 2]>, (usize, usize)>>,
+}
+
+/// Most vertices in one run of a [`VertexIndex`].
+const RUN: usize = 16;
+
+impl VertexIndex {
+    fn new(c: &geo::Polygon<f64>) -> VertexIndex {
+        let mut points = vec![];
+        let mut runs = vec![];
+        for ring in std::iter::once(c.exterior()).chain(c.interiors()) {
+            let start = points.len();
+            points.extend(ring.0.iter().map(|p| [p.x, p.y]));
+            for lo in (start..points.len()).step_by(RUN) {
+                let hi = (lo + RUN).min(points.len());
+                let (a, b) = c3c_geometry::vector::bounding_box(&points[lo..hi]);
+                runs.push(GeomWithData::new(Rectangle::from_corners(a, b), (lo, hi)));
+            }
+        }
+        VertexIndex {
+            points,
+            runs: RTree::bulk_load(runs),
+        }
+    }
+
+    /// The vertex nearest to `p` and its squared distance: the runs in order of the distance
+    /// to their boxes, until a box lies farther than the best vertex found.
+    fn nearest(&self, p: [f64; 2]) -> Option<([f64; 2], f64)> {
+        let mut best: Option<([f64; 2], f64)> = None;
+        for (run, d2) in self.runs.nearest_neighbor_iter_with_distance_2(&p) {
+            if best.is_some_and(|(_, b)| d2 > b) {
+                break;
+            }
+            let (lo, hi) = run.data;
+            for q in &self.points[lo..hi] {
+                let e = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+                if best.is_none_or(|(_, b)| e < b) {
+                    best = Some((*q, e));
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The closest pair of vertices of `small` and of the component whose vertices are in `big`:
+/// `(vertex of small, vertex of big, their distance)`. Their distance bounds the distance
+/// between the two components from above, and the segment between them lies in the convex
+/// hull of both.
 fn nearest_vertices(
     small: &geo::Polygon<f64>,
-    big: &RTree<[f64; 2]>,
+    big: &VertexIndex,
 ) -> Option<([f64; 2], [f64; 2], f64)> {
     vertices(small)
         .filter_map(|p| {
-            let q = *big.nearest_neighbor(&p)?;
+            let (q, _) = big.nearest(p)?;
             Some((p, q, ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt()))
         })
         .min_by(|x, y| x.2.total_cmp(&y.2))
@@ -223,12 +274,18 @@ impl<'i> Abstraction<'i> {
                 }
             }
         }
+        // The bodies standing on each body, in order (one pass, not one per support).
+        let mut standing_on: Vec<Vec<usize>> = vec![vec![]; w.bodies.len()];
+        for (b, body) in w.bodies.iter().enumerate() {
+            if let Some(list) = body.on.and_then(|s| standing_on.get_mut(s)) {
+                list.push(b);
+            }
+        }
         let statics_on = |s: usize, extra: &[usize]| -> Vec<usize> {
-            (0..w.bodies.len())
-                .filter(|b| {
-                    w.bodies[*b].on == Some(s)
-                        && (w.bodies[*b].role != Role::Movable || extra.contains(b))
-                })
+            standing_on[s]
+                .iter()
+                .copied()
+                .filter(|b| w.bodies[*b].role != Role::Movable || extra.contains(b))
                 .collect()
         };
         // A movable body moves only by a push: none of its groundings, or a pair that fits on
@@ -420,7 +477,7 @@ impl<'i> Abstraction<'i> {
         // Built when first needed: the keep-out pieces of each tall body, and an R-tree of the
         // vertices of each component.
         let mut keep_outs: HashMap<usize, Vec<geo::Polygon<f64>>> = HashMap::new();
-        let mut vertex_trees: HashMap<Place, RTree<[f64; 2]>> = HashMap::new();
+        let mut vertex_trees: HashMap<Place, VertexIndex> = HashMap::new();
         // The closest pair of vertices of two components, by the unordered pair: a jump and
         // the jump back share it (whichever pair a tie gives, the witness only lets through
         // what the exact tests would).
@@ -472,7 +529,7 @@ impl<'i> Abstraction<'i> {
                                 };
                                 let tree = vertex_trees
                                     .entry(big_place)
-                                    .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
+                                    .or_insert_with(|| VertexIndex::new(big));
                                 nearest_vertices(small, tree)
                             });
                             let witness =

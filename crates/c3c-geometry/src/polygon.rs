@@ -12,7 +12,7 @@ use super::hull::convex_hull;
 use super::pose::Pose;
 use super::predicates::{
     locate_in_ring, orient, point_segment_distance, ring_edges, segment_segment_distance,
-    signed_area, Location, Orientation,
+    segments_intersect, signed_area, Location, Orientation,
 };
 pub use super::vector::Point;
 use super::vector::{bounding_box, Vec2};
@@ -506,6 +506,51 @@ pub fn polygon_distance(a: &Polygon, b: &Polygon) -> f64 {
     if a.contains_point(b.points[0]) || b.contains_point(a.points[0]) {
         return 0.0;
     }
+    let finite = |p: &Polygon| {
+        p.points
+            .iter()
+            .all(|v| v[0].is_finite() && v[1].is_finite())
+    };
+    if !(finite(a) && finite(b)) {
+        return edge_pairs_distance(a, b);
+    }
+    // The same answer as every pair of edges (`edge_pairs_distance`), with less work: edges
+    // meet only if their boxes do, and apart from that the distance of two edges is the least
+    // of their ends' distances to the other edge, so the least over all pairs is the least of
+    // every vertex's distance to every edge of the other polygon.
+    let edge_box = |p: Point, q: Point| {
+        (
+            [p[0].min(q[0]), p[1].min(q[1])],
+            [p[0].max(q[0]), p[1].max(q[1])],
+        )
+    };
+    let meet =
+        |x: (Point, Point), y: (Point, Point)| (0..2).all(|k| x.0[k] <= y.1[k] && y.0[k] <= x.1[k]);
+    let whole = b.bounding_box();
+    for (p, q) in ring_edges(&a.points) {
+        let pq = edge_box(p, q);
+        if !meet(pq, whole) {
+            continue;
+        }
+        for (r, s) in ring_edges(&b.points) {
+            if meet(pq, edge_box(r, s)) && segments_intersect(p, q, r, s) {
+                return 0.0;
+            }
+        }
+    }
+    let mut best = f64::INFINITY;
+    for (from, to) in [(a, b), (b, a)] {
+        for v in &from.points {
+            for (r, s) in ring_edges(&to.points) {
+                best = best.min(point_segment_distance(*v, r, s));
+            }
+        }
+    }
+    best
+}
+
+/// [`polygon_distance`] over every pair of edges (also the oracle of its tests).
+fn edge_pairs_distance(a: &Polygon, b: &Polygon) -> f64 {
     let mut best = f64::INFINITY;
     for (p, q) in ring_edges(&a.points) {
         for (r, s) in ring_edges(&b.points) {
@@ -774,6 +819,62 @@ mod tests {
                 .points
                 .len(),
             3
+        );
+    }
+
+    /// The distance of two polygons is, to the bit, the least distance of their edge pairs:
+    /// on random rings (convex or not, apart, touching, crossing, nested, on a grid so that
+    /// vertices and edges meet exactly).
+    #[test]
+    fn polygon_distance_is_the_least_over_edge_pairs() {
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let oracle = |a: &Polygon, b: &Polygon| {
+            if a.contains_point(b.points[0]) || b.contains_point(a.points[0]) {
+                0.0
+            } else {
+                edge_pairs_distance(a, b)
+            }
+        };
+        let mut zero = 0;
+        for round in 0..3000 {
+            let mut ring = |n: usize, grid: bool| -> Polygon {
+                let (cx, cy) = (next() * 6.0, next() * 6.0);
+                Polygon {
+                    points: (0..n)
+                        .map(|i| {
+                            let t = std::f64::consts::TAU * (i as f64 + 0.3 * next()) / n as f64;
+                            let rho = 0.5 + 2.0 * next();
+                            let p = [cx + rho * t.cos(), cy + rho * t.sin()];
+                            if grid {
+                                [p[0].round(), p[1].round()]
+                            } else {
+                                p
+                            }
+                        })
+                        .collect(),
+                }
+            };
+            let grid = round % 3 == 0;
+            let a = ring(1 + round % 9, grid);
+            let b = ring(1 + (round / 9) % 7, grid);
+            let (fast, all) = (polygon_distance(&a, &b), oracle(&a, &b));
+            assert_eq!(fast.to_bits(), all.to_bits(), "round {round}: {a:?} {b:?}");
+            zero += usize::from(fast == 0.0);
+        }
+        assert!(zero > 300, "{zero}");
+        let bad = Polygon {
+            points: vec![[0.0, 0.0], [f64::NAN, 1.0], [1.0, 0.0]],
+        };
+        let sq = sq(3.0, 0.0, 1.0);
+        assert_eq!(
+            polygon_distance(&bad, &sq).to_bits(),
+            oracle(&bad, &sq).to_bits()
         );
     }
 

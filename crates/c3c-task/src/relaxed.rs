@@ -24,8 +24,9 @@ enum GoalItem {
 
 /// Two bodies and their poses (on a 1e-9 grid).
 type GapKey = (usize, usize, [i64; 3], [i64; 3]);
-/// A contract call whose relaxed check depends on the current placement of bodies.
-type GeometricCheck = (ContractId, Vec<Term>);
+/// A contract call whose relaxed check depends on the current placement of bodies: the
+/// contract and the index of its requirement in the action (whose arguments it reads).
+type GeometricCheck = (ContractId, usize);
 /// h_add cost of every atom and action (`None`: unreachable), and each atom's best supporter.
 type Costs = (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>);
 
@@ -173,9 +174,9 @@ impl Relaxation {
             writes.push(w);
             let mut geo = vec![];
             for ci in &ga.dynamic {
-                if let Cond::Contract(k, args) = &a.requirement[*ci].cond {
+                if let Cond::Contract(k, _) = &a.requirement[*ci].cond {
                     if inst.contract_of[*k].has_blockers() {
-                        geo.push((*k, args.clone()));
+                        geo.push((*k, *ci));
                     }
                 }
             }
@@ -279,7 +280,12 @@ impl Relaxation {
             .zip(&inst.actions)
             .map(|(checks, ga)| {
                 let mut extra = vec![];
-                for (k, terms) in checks {
+                for (k, ci) in checks {
+                    let requirement = &inst.domain.actions[ga.action].requirement;
+                    let Some(Cond::Contract(_, terms)) = requirement.get(*ci).map(|c| &c.cond)
+                    else {
+                        continue;
+                    };
                     let args: Vec<Option<Value>> =
                         terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
                     if let Some(bodies) = inst.contract_of[*k].blockers(&args, w, &cfg, &gap) {

@@ -635,7 +635,7 @@ mod tests {
             if fast.total_area() > 1e-3 * size * size {
                 assert_eq!(fast.len(), general.len(), "round {round}");
                 compared += 1;
-                if fast.components()[0].interiors().len() > 0 {
+                if !fast.components()[0].interiors().is_empty() {
                     with_holes += 1;
                 }
             } else {

@@ -169,8 +169,14 @@ fn vertices(c: &geo::Polygon<f64>) -> impl Iterator<Item = [f64; 2]> + '_ {
 /// [`RUN`] times smaller than one of the vertices (a floor among 1,280 boxes has some 50,000).
 struct VertexIndex {
     points: Vec<[f64; 2]>,
-    runs: RTree<GeomWithData<Rectangle<[f64; 2]>, (usize, usize)>>,
+    runs: RTree<Run>,
 }
+
+/// The box of a run of vertices and its range in [`VertexIndex::points`].
+type Run = GeomWithData<Rectangle<[f64; 2]>, (usize, usize)>;
+
+/// Two vertices, one of each component, and their distance.
+type VertexPair = ([f64; 2], [f64; 2], f64);
 
 /// Most vertices in one run of a [`VertexIndex`].
 const RUN: usize = 16;
@@ -218,10 +224,7 @@ impl VertexIndex {
 /// `(vertex of small, vertex of big, their distance)`. Their distance bounds the distance
 /// between the two components from above, and the segment between them lies in the convex
 /// hull of both.
-fn nearest_vertices(
-    small: &geo::Polygon<f64>,
-    big: &VertexIndex,
-) -> Option<([f64; 2], [f64; 2], f64)> {
+fn nearest_vertices(small: &geo::Polygon<f64>, big: &VertexIndex) -> Option<VertexPair> {
     vertices(small)
         .filter_map(|p| {
             let (q, _) = big.nearest(p)?;
@@ -481,8 +484,7 @@ impl<'i> Abstraction<'i> {
         // The closest pair of vertices of two components, by the unordered pair: a jump and
         // the jump back share it (whichever pair a tie gives, the witness only lets through
         // what the exact tests would).
-        let mut closest: HashMap<(Place, Place), Option<([f64; 2], [f64; 2], f64)>> =
-            HashMap::new();
+        let mut closest: HashMap<(Place, Place), Option<VertexPair>> = HashMap::new();
         for m in moves {
             let Move::Jump {
                 from,

@@ -24,8 +24,9 @@ enum GoalItem {
 
 /// Two bodies and their poses (on a 1e-9 grid).
 type GapKey = (usize, usize, [i64; 3], [i64; 3]);
-/// A contract call whose relaxed check depends on the current placement of bodies.
-type GeometricCheck = (ContractId, Vec<Term>);
+/// A contract call whose relaxed check depends on the current placement of bodies: the
+/// contract and the index of its requirement in the action (whose arguments it reads).
+type GeometricCheck = (ContractId, usize);
 /// h_add cost of every atom and action (`None`: unreachable), and each atom's best supporter.
 type Costs = (Vec<Option<f64>>, Vec<Option<f64>>, Vec<Option<usize>>);
 
@@ -89,10 +90,15 @@ impl Relaxation {
             }
         }
         let mut moved = vec![None; inst.problem.objects.len()];
+        // The object whose pose each grounded variable is, if any (for "this object has moved").
+        let mut pose_of = vec![None; inst.vars.len()];
         for (o, m) in moved.iter_mut().enumerate() {
-            if inst.pose_var[o].is_some() {
+            if let Some(pv) = inst.pose_var[o] {
                 *m = Some(atom_labels.len());
                 atom_labels.push(format!("`{}` moved", inst.problem.objects[o].0));
+                if let Some(slot) = pose_of.get_mut(pv) {
+                    *slot = Some(o);
+                }
             }
         }
         // Variables some action writes (whatever the value).
@@ -156,20 +162,21 @@ impl Relaxation {
                 }
             }
             reads_unset.push(unset_reads);
-            for (o, m) in moved.iter().enumerate() {
-                if let (Some(m), Some(pv)) = (m, inst.pose_var[o]) {
-                    if w.contains(&pv) {
-                        adds.push(*m);
-                    }
-                }
-            }
+            // The objects whose pose the action writes, in object order, each once.
+            let mut poses: Vec<usize> = w
+                .iter()
+                .filter_map(|g| pose_of.get(*g).copied().flatten())
+                .collect();
+            poses.sort_unstable();
+            poses.dedup();
+            adds.extend(poses.iter().filter_map(|o| moved[*o]));
             add.push(adds);
             writes.push(w);
             let mut geo = vec![];
             for ci in &ga.dynamic {
-                if let Cond::Contract(k, args) = &a.requirement[*ci].cond {
+                if let Cond::Contract(k, _) = &a.requirement[*ci].cond {
                     if inst.contract_of[*k].has_blockers() {
-                        geo.push((*k, args.clone()));
+                        geo.push((*k, *ci));
                     }
                 }
             }
@@ -273,7 +280,12 @@ impl Relaxation {
             .zip(&inst.actions)
             .map(|(checks, ga)| {
                 let mut extra = vec![];
-                for (k, terms) in checks {
+                for (k, ci) in checks {
+                    let requirement = &inst.domain.actions[ga.action].requirement;
+                    let Some(Cond::Contract(_, terms)) = requirement.get(*ci).map(|c| &c.cond)
+                    else {
+                        continue;
+                    };
                     let args: Vec<Option<Value>> =
                         terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
                     if let Some(bodies) = inst.contract_of[*k].blockers(&args, w, &cfg, &gap) {

@@ -28,10 +28,12 @@ use c3c_geometry::offset::FREESPACE_ARC_STEP;
 use c3c_geometry::{Freespace, FreespaceSpec, Polygon};
 use c3c_model::world::{ObjectKind, Role, World};
 use c3c_model::{Cond, Term, WorldRole};
+use c3c_task::relaxed::Relaxation;
 use c3c_task::{ContractContext, Deadline, Instance, Value};
 use geo::{BooleanOps, ConvexHull, Distance, Euclidean, Intersects};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::Bfs;
+use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 use std::collections::HashMap;
 
@@ -66,18 +68,22 @@ fn footprint(w: &World, b: usize) -> Polygon {
     w.bodies[b].polygon.transformed(&w.bodies[b].pose)
 }
 
-/// The freespace of a disk of `radius` on body `s` among `obstacles` (bodies), for proofs.
+/// The freespace of a disk of `radius` on body `s` among `obstacles` (bodies), for proofs. A
+/// convex support whose grown obstacles stand apart inside it (a box top with nothing on it,
+/// a floor of separate boxes) is eroded by half-planes with the obstacles as holes, without
+/// boolean operations ([`Freespace::of_convex_support`]: the same set up to their snapping).
 fn free_of(w: &World, s: usize, radius: f64, obstacles: &[usize]) -> Freespace {
     let support = footprint(w, s);
+    let Some(spec) = proof_spec(radius, &support) else {
+        return Freespace::empty(radius);
+    };
     let polys: Vec<Polygon> = obstacles.iter().map(|b| footprint(w, *b)).collect();
-    match proof_spec(radius, &support) {
-        Some(spec) => Freespace::with_spec(&spec, &support, &polys),
-        None => Freespace::empty(radius),
-    }
+    Freespace::of_convex_support(&spec, &support, &polys)
+        .unwrap_or_else(|| Freespace::with_spec(&spec, &support, &polys))
 }
 
 /// A node of the abstraction: a component of a static support, or a movable support as a whole.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 enum Place {
     Component(usize, usize),
     OnMovable(usize),
@@ -158,17 +164,70 @@ fn vertices(c: &geo::Polygon<f64>) -> impl Iterator<Item = [f64; 2]> + '_ {
         .flat_map(|ring| ring.0.iter().map(|p| [p.x, p.y]))
 }
 
-/// The closest pair of vertices of `small` and of the component whose vertices are in `big`
-/// (an R-tree): `(vertex of small, vertex of big, their distance)`. Their distance bounds the
-/// distance between the two components from above, and the segment between them lies in the
-/// convex hull of both.
-fn nearest_vertices(
-    small: &geo::Polygon<f64>,
-    big: &RTree<[f64; 2]>,
-) -> Option<([f64; 2], [f64; 2], f64)> {
+/// The vertices of a component in runs of at most [`RUN`] consecutive ones along a ring, with
+/// an R-tree of the runs' boxes: the nearest vertex to a point, exactly, from a tree some
+/// [`RUN`] times smaller than one of the vertices (a floor among 1,280 boxes has some 50,000).
+struct VertexIndex {
+    points: Vec<[f64; 2]>,
+    runs: RTree<Run>,
+}
+
+/// The box of a run of vertices and its range in [`VertexIndex::points`].
+type Run = GeomWithData<Rectangle<[f64; 2]>, (usize, usize)>;
+
+/// Two vertices, one of each component, and their distance.
+type VertexPair = ([f64; 2], [f64; 2], f64);
+
+/// Most vertices in one run of a [`VertexIndex`].
+const RUN: usize = 16;
+
+impl VertexIndex {
+    fn new(c: &geo::Polygon<f64>) -> VertexIndex {
+        let mut points = vec![];
+        let mut runs = vec![];
+        for ring in std::iter::once(c.exterior()).chain(c.interiors()) {
+            let start = points.len();
+            points.extend(ring.0.iter().map(|p| [p.x, p.y]));
+            for lo in (start..points.len()).step_by(RUN) {
+                let hi = (lo + RUN).min(points.len());
+                let (a, b) = c3c_geometry::vector::bounding_box(&points[lo..hi]);
+                runs.push(GeomWithData::new(Rectangle::from_corners(a, b), (lo, hi)));
+            }
+        }
+        VertexIndex {
+            points,
+            runs: RTree::bulk_load(runs),
+        }
+    }
+
+    /// The vertex nearest to `p` and its squared distance: the runs in order of the distance
+    /// to their boxes, until a box lies farther than the best vertex found.
+    fn nearest(&self, p: [f64; 2]) -> Option<([f64; 2], f64)> {
+        let mut best: Option<([f64; 2], f64)> = None;
+        for (run, d2) in self.runs.nearest_neighbor_iter_with_distance_2(&p) {
+            if best.is_some_and(|(_, b)| d2 > b) {
+                break;
+            }
+            let (lo, hi) = run.data;
+            for q in &self.points[lo..hi] {
+                let e = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+                if best.is_none_or(|(_, b)| e < b) {
+                    best = Some((*q, e));
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The closest pair of vertices of `small` and of the component whose vertices are in `big`:
+/// `(vertex of small, vertex of big, their distance)`. Their distance bounds the distance
+/// between the two components from above, and the segment between them lies in the convex
+/// hull of both.
+fn nearest_vertices(small: &geo::Polygon<f64>, big: &VertexIndex) -> Option<VertexPair> {
     vertices(small)
         .filter_map(|p| {
-            let q = *big.nearest_neighbor(&p)?;
+            let (q, _) = big.nearest(p)?;
             Some((p, q, ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt()))
         })
         .min_by(|x, y| x.2.total_cmp(&y.2))
@@ -218,12 +277,18 @@ impl<'i> Abstraction<'i> {
                 }
             }
         }
+        // The bodies standing on each body, in order (one pass, not one per support).
+        let mut standing_on: Vec<Vec<usize>> = vec![vec![]; w.bodies.len()];
+        for (b, body) in w.bodies.iter().enumerate() {
+            if let Some(list) = body.on.and_then(|s| standing_on.get_mut(s)) {
+                list.push(b);
+            }
+        }
         let statics_on = |s: usize, extra: &[usize]| -> Vec<usize> {
-            (0..w.bodies.len())
-                .filter(|b| {
-                    w.bodies[*b].on == Some(s)
-                        && (w.bodies[*b].role != Role::Movable || extra.contains(b))
-                })
+            standing_on[s]
+                .iter()
+                .copied()
+                .filter(|b| w.bodies[*b].role != Role::Movable || extra.contains(b))
                 .collect()
         };
         // A movable body moves only by a push: none of its groundings, or a pair that fits on
@@ -415,7 +480,11 @@ impl<'i> Abstraction<'i> {
         // Built when first needed: the keep-out pieces of each tall body, and an R-tree of the
         // vertices of each component.
         let mut keep_outs: HashMap<usize, Vec<geo::Polygon<f64>>> = HashMap::new();
-        let mut vertex_trees: HashMap<Place, RTree<[f64; 2]>> = HashMap::new();
+        let mut vertex_trees: HashMap<Place, VertexIndex> = HashMap::new();
+        // The closest pair of vertices of two components, by the unordered pair: a jump and
+        // the jump back share it (whichever pair a tie gives, the witness only lets through
+        // what the exact tests would).
+        let mut closest: HashMap<(Place, Place), Option<VertexPair>> = HashMap::new();
         for m in moves {
             let Move::Jump {
                 from,
@@ -449,20 +518,24 @@ impl<'i> Abstraction<'i> {
                             // every tall body near it: then the exact tests below would let the
                             // jump through too (the distance is at most the pair's, and the
                             // segment joins the two in one piece of the hull minus the walls).
-                            let (small, big, big_place) = if ca.exterior().0.len()
-                                + ca.interiors().iter().map(|r| r.0.len()).sum::<usize>()
-                                <= cb.exterior().0.len()
-                                    + cb.interiors().iter().map(|r| r.0.len()).sum::<usize>()
-                            {
-                                (ca, cb, b)
-                            } else {
-                                (cb, ca, a)
-                            };
-                            let tree = vertex_trees
-                                .entry(big_place)
-                                .or_insert_with(|| RTree::bulk_load(vertices(big).collect()));
+                            let pair = (a.min(b), a.max(b));
+                            let nearest = *closest.entry(pair).or_insert_with(|| {
+                                let count = |c: &geo::Polygon<f64>| {
+                                    c.exterior().0.len()
+                                        + c.interiors().iter().map(|r| r.0.len()).sum::<usize>()
+                                };
+                                let (small, big, big_place) = if count(ca) <= count(cb) {
+                                    (ca, cb, b)
+                                } else {
+                                    (cb, ca, a)
+                                };
+                                let tree = vertex_trees
+                                    .entry(big_place)
+                                    .or_insert_with(|| VertexIndex::new(big));
+                                nearest_vertices(small, tree)
+                            });
                             let witness =
-                                nearest_vertices(small, tree).filter(|(p, q, d)| {
+                                nearest.filter(|(p, q, d)| {
                                     if max_distance.is_some_and(|md| *d > md + 1e-9) {
                                         return false;
                                     }
@@ -937,9 +1010,23 @@ pub fn before_search_within(
     inst: &Instance,
     deadline: Deadline,
 ) -> Option<crate::planning::Outcome> {
+    before_search_relaxed(inst, deadline, &mut None)
+}
+
+/// [`before_search_within`] that keeps the relaxation it builds in `relax` (or uses the one
+/// there), so that the search's heuristic is handed it rather than building it again.
+pub fn before_search_relaxed(
+    inst: &Instance,
+    deadline: Deadline,
+    relax: &mut Option<Relaxation>,
+) -> Option<crate::planning::Outcome> {
     let start = std::time::Instant::now();
-    let found = prove_within(inst, &[], deadline)
-        .or_else(|| (!deadline.passed()).then(|| relaxed_proof(inst)).flatten())?;
+    let found = prove_within(inst, &[], deadline).or_else(|| {
+        if deadline.passed() {
+            return None;
+        }
+        relaxed_proof_with(inst, relax.get_or_insert_with(|| Relaxation::new(inst)))
+    })?;
     let stats = crate::planning::Stats {
         planning_time_s: start.elapsed().as_secs_f64(),
         ..Default::default()
@@ -956,9 +1043,14 @@ pub fn before_search_within(
 
 /// The relaxation's proof: every goal it cannot reach from the initial state, explained.
 pub fn relaxed_proof(inst: &Instance) -> Option<Infeasible> {
+    relaxed_proof_with(inst, &Relaxation::new(inst))
+}
+
+/// [`relaxed_proof`] with the relaxation of `inst` given.
+pub fn relaxed_proof_with(inst: &Instance, relax: &Relaxation) -> Option<Infeasible> {
     let cx = ContractContext::new(&inst.problem.world, c3c_task::provider::Mode::Global);
     let holds = inst.goal_holds(&cx, &inst.init);
-    let why = c3c_task::relaxed::Relaxation::new(inst).explain_unreachable(inst, &holds);
+    let why = relax.explain_unreachable(inst, &holds);
     let (first, _) = why.first()?;
     let text = inst.cond_text(&inst.goal()[*first].cond, &[]);
     let mut contracts = vec![];

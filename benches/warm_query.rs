@@ -64,6 +64,16 @@ fn main() {
             assert_eq!(a.plan.steps, first.plan.steps);
         });
         println!("{name:<26} {cold:>14.1} {warm:>14.1} {:>7.1}x", cold / warm);
+        if std::env::var_os("JSON_TOO").is_some() {
+            let json = median_us(repeat, || {
+                std::hint::black_box(c3c::bench::json_text(&first.plan).expect("JSON"));
+            });
+            println!(
+                "{:<26} {:>14} {json:>14.1}",
+                format!("{name}, plan as JSON"),
+                ""
+            );
+        }
         if goal.is_some() && !warm_only {
             // Varied starts: 20 poses of the robot on the ground near its start.
             let s0 = w.instance().problem.world.robot.pose;

@@ -134,21 +134,55 @@ class Plan:
     """A planner's answer: ``status`` (solved, unsolved, infeasible), ``steps``, ``reason``
     (why there is no plan), ``stats``; :meth:`to_json` is the ``c3c-plan/1`` document."""
 
-    def __init__(self, json_text: str, text: str, domain: Tuple[str, str], problem: Tuple[str, str]):
+    def __init__(
+        self,
+        json_text: str,
+        text: str,
+        domain: Tuple[str, str],
+        problem: Tuple[str, str],
+        status: Optional[str] = None,
+        steps: Optional[List[Tuple[str, Dict[str, Any], float]]] = None,
+    ):
         self._json = json_text
         self._text = text
         self._domain = domain
         self._problem = problem
-        self.document: Dict[str, Any] = json.loads(json_text)
-        self.status: str = self.document["status"]
-        self.reason: Optional[str] = self.document.get("reason")
-        self.stats: Dict[str, Any] = self.document["stats"]
-        self.contracts: str = self.document["contracts"]
-        self.seed: int = self.document["seed"]
-        self.steps: List[Step] = [
-            Step(s["action"], {k: _value(v) for k, v in s["args"].items()}, s["cost"])
-            for s in self.document["steps"]
-        ]
+        self._document: Optional[Dict[str, Any]] = None
+        # The native module hands over the status and the steps as Python values; the rest of
+        # the document is read from its JSON when first asked for.
+        self.status: str = status if status is not None else self.document["status"]
+        self.steps: List[Step] = (
+            [Step(a, args, c) for a, args, c in steps]
+            if steps is not None
+            else [
+                Step(s["action"], {k: _value(v) for k, v in s["args"].items()}, s["cost"])
+                for s in self.document["steps"]
+            ]
+        )
+
+    @property
+    def document(self) -> Dict[str, Any]:
+        """The ``c3c-plan/1`` document, as ``json.loads`` reads :meth:`to_json`."""
+        if self._document is None:
+            self._document = json.loads(self._json)
+        return self._document
+
+    @property
+    def reason(self) -> Optional[str]:
+        """Why there is no plan (``None`` when solved)."""
+        return self.document.get("reason")
+
+    @property
+    def stats(self) -> Dict[str, Any]:
+        return self.document["stats"]
+
+    @property
+    def contracts(self) -> str:
+        return self.document["contracts"]
+
+    @property
+    def seed(self) -> int:
+        return self.document["seed"]
 
     @property
     def solved(self) -> bool:
@@ -188,9 +222,10 @@ class Plan:
         return f"Plan(status={self.status!r}, steps={len(self.steps)}, cost={self.cost:.3f})"
 
 
-def _planned(r: Tuple[str, str, str], domain: Tuple[str, str], name: str) -> Plan:
-    json_text, text, problem_text = r
-    return Plan(json_text, text, domain, (name, problem_text))
+def _planned(r: Tuple[str, str, str, str, List[Tuple[str, Dict[str, Any], float]]],
+             domain: Tuple[str, str], name: str) -> Plan:
+    json_text, text, problem_text, status, steps = r
+    return Plan(json_text, text, domain, (name, problem_text), status, steps)
 
 
 def plan(

@@ -1,9 +1,10 @@
 """Stubs of the native module (see python/src/lib.rs); the typed API is `c3c/__init__.py`."""
 
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 Text = Tuple[str, str]
-Planned = Tuple[str, str, str]
+# (plan JSON, plan text, problem text, status, [(action, {parameter: value}, cost)])
+Planned = Tuple[str, str, str, str, List[Tuple[str, Dict[str, Any], float]]]
 PoseArg = Tuple[float, float, Optional[float]]
 
 MINITAUR_DOMAIN: str

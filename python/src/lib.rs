@@ -2,11 +2,13 @@
 //! these functions in typed classes; documents cross as JSON text through the `c3c-formats`
 //! serde types, so `Plan.to_json()` is exactly `c3c-plan/1`.
 //!
-//! Planning and execution run on a worker thread with the GIL released; the calling thread
-//! waits for the answer in slices of 50 ms and checks for signals between them, so Ctrl-C (a
-//! `KeyboardInterrupt`) sets the planner's cancel flag, waits for the search to stop at its next
-//! expansion, and raises. A `World` lives on its own worker thread, which owns the compiled
-//! problem and the caches (they are not `Send`: nothing of them crosses threads).
+//! Planning and execution run with the GIL released. The module's functions run on a worker
+//! thread while the calling thread waits in slices of 50 ms and checks for signals between
+//! them, so Ctrl-C (a `KeyboardInterrupt`) sets the planner's cancel flag, waits for the search
+//! to stop at its next expansion, and raises. A `World` answers on the caller's own thread (a
+//! hand-over to another thread costs about 50 µs, as much as a warm query): the search asks for
+//! signals itself, at most every 50 ms (`planning::Options::interrupt`), and a world is guarded
+//! by a mutex, so queries from several Python threads take turns.
 
 use c3c::driver::{self, InstanceError};
 use c3c::execution::executive::RunOptions;
@@ -20,10 +22,11 @@ use c3c::{formats, render, validate};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
-use std::sync::Arc;
-use std::time::Duration;
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
 
 create_exception!(
     _c3c,
@@ -156,10 +159,28 @@ fn pose(p: (f64, f64, Option<f64>)) -> PyResult<Pose> {
 
 type Text = (String, String);
 
-/// The answer of a plan or a query: (c3c-plan/1 JSON, plan text, the problem text planned on).
-type Planned = (String, String, String);
+/// The answer of a plan or a query, made without the GIL: the c3c-plan/1 JSON, the plan text,
+/// the problem text planned on, and the plan document (whose status and steps also cross as
+/// Python values, so that a caller reads them without parsing the JSON).
+struct Answered {
+    json: String,
+    text: String,
+    problem_text: String,
+    plan: formats::plan::Plan,
+}
 
-fn answer(a: c3c::query::Answer) -> Result<Planned, QueryError> {
+/// An answer as Python sees it: (JSON, plan text, problem text, status, steps), each step
+/// `(action, {parameter: value}, cost)` with values as `Plan.to_json()` gives them read back
+/// by `json.loads` (poses as tuples).
+type Planned = (
+    String,
+    String,
+    String,
+    &'static str,
+    Vec<(String, Py<PyDict>, f64)>,
+);
+
+fn answer(a: c3c::query::Answer) -> Result<Answered, QueryError> {
     let json = c3c::bench::json_text(&a.plan)
         .map_err(|e| QueryError::Internal(format!("the plan cannot be written: {e}")))?;
     if !a.validation.is_empty() {
@@ -168,7 +189,35 @@ fn answer(a: c3c::query::Answer) -> Result<Planned, QueryError> {
             a.validation.join("; ")
         )));
     }
-    Ok((json, a.text, a.problem_text))
+    Ok(Answered {
+        json,
+        text: a.text,
+        problem_text: a.problem_text,
+        plan: a.plan,
+    })
+}
+
+fn planned(py: Python<'_>, a: Answered) -> PyResult<Planned> {
+    use formats::plan::{Status, Value};
+    let status = match a.plan.status {
+        Status::Solved => "solved",
+        Status::Unsolved => "unsolved",
+        Status::Infeasible => "infeasible",
+    };
+    let mut steps = Vec::with_capacity(a.plan.steps.len());
+    for st in a.plan.steps {
+        let args = PyDict::new(py);
+        for (name, v) in st.args {
+            match v {
+                Some(Value::Object(o)) => args.set_item(name, o)?,
+                Some(Value::Pose([x, y, t])) => args.set_item(name, (x, y, t))?,
+                Some(Value::Real(r)) => args.set_item(name, r)?,
+                None => args.set_item(name, py.None())?,
+            }
+        }
+        steps.push((st.action, args.unbind(), st.cost));
+    }
+    Ok((a.json, a.text, a.problem_text, status, steps))
 }
 
 /// Checks a domain (and a problem): the `c3c-diagnostics/1` JSON of every diagnostic, the
@@ -257,7 +306,7 @@ fn plan(
         let mut w = WarmWorld::new((&domain.0, &domain.1), (&problem.0, &problem.1))?;
         answer(w.query(&Query::default(), &opts)?)
     })?;
-    r.map_err(|e| query_error(py, e))
+    planned(py, r.map_err(|e| query_error(py, e))?)
 }
 
 /// Renders the world (and a `c3c-plan/1` plan) as SVG.
@@ -465,70 +514,61 @@ fn trace_frames(py: Python<'_>, domain: Text, problem: Text, trace: String) -> P
     r.map_err(|e| query_error(py, e))
 }
 
-/// A job for a world's worker thread.
-type Job = Box<dyn FnOnce(&mut WarmWorld) + Send>;
-
-/// A world kept warm on its own thread (see `c3c_search::query`).
+/// A world kept warm (see `c3c_search::query`), answering on its caller's thread.
 #[pyclass(module = "c3c._c3c", name = "World")]
 struct World {
-    jobs: mpsc::Sender<Job>,
+    world: Mutex<WarmWorld>,
 }
 
 impl World {
-    /// Runs `f` on the world's thread, with the GIL released.
-    fn call<T: Send + 'static>(
-        &self,
-        py: Python<'_>,
-        cancel: &Arc<AtomicBool>,
-        f: impl FnOnce(&mut WarmWorld) -> T + Send + 'static,
-    ) -> PyResult<T> {
-        let (tx, rx) = mpsc::channel();
-        self.jobs
-            .send(Box::new(move |w| {
-                let _ = tx.send(f(w));
-            }))
-            .map_err(|_| PyRuntimeError::new_err("internal error: the world's thread stopped"))?;
-        wait(py, cancel, rx)
+    /// The world, locked (a query that panicked left it whole: every change goes through the
+    /// checker before it replaces the world, so a poisoned lock is still a valid world).
+    fn lock(&self) -> MutexGuard<'_, WarmWorld> {
+        self.world.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     fn edit(
         &self,
         py: Python<'_>,
-        f: impl FnOnce(&mut WarmWorld) -> Result<(), QueryError> + Send + 'static,
+        f: impl FnOnce(&mut WarmWorld) -> Result<(), QueryError> + Send,
     ) -> PyResult<()> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.call(py, &cancel, f)?.map_err(|e| query_error(py, e))
+        py.detach(|| f(&mut self.lock()))
+            .map_err(|e| query_error(py, e))
     }
+}
+
+/// An interrupt check for a search run on this thread with the GIL released: at most every
+/// 50 ms it takes the GIL and runs Python's signal handlers; a handler's exception (Ctrl-C's
+/// `KeyboardInterrupt`) stops the search and is kept in `raised`, to be raised once it stopped.
+fn signal_check(raised: &Arc<Mutex<Option<PyErr>>>) -> c3c::planning::Interrupt {
+    let raised = raised.clone();
+    let last = Mutex::new(Instant::now());
+    c3c::planning::Interrupt(Arc::new(move || {
+        let mut at = last.lock().unwrap_or_else(|e| e.into_inner());
+        if at.elapsed() < Duration::from_millis(50) {
+            return false;
+        }
+        *at = Instant::now();
+        Python::attach(|py| match py.check_signals() {
+            Ok(()) => false,
+            Err(e) => {
+                *raised.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+                true
+            }
+        })
+    }))
 }
 
 #[pymethods]
 impl World {
     #[new]
     fn new(py: Python<'_>, domain: Text, problem: Text) -> PyResult<World> {
-        let (jobs, inbox) = mpsc::channel::<Job>();
-        let (ready, started) = mpsc::channel::<Result<(), QueryError>>();
-        std::thread::Builder::new()
-            .name("c3c-world".into())
-            .spawn(move || {
-                let mut w = match WarmWorld::new((&domain.0, &domain.1), (&problem.0, &problem.1)) {
-                    Ok(w) => {
-                        let _ = ready.send(Ok(()));
-                        w
-                    }
-                    Err(e) => {
-                        let _ = ready.send(Err(e));
-                        return;
-                    }
-                };
-                // Ends when the Python object (the one sender) is dropped.
-                while let Ok(job) = inbox.recv() {
-                    job(&mut w);
-                }
-            })
-            .map_err(|e| PyRuntimeError::new_err(format!("cannot start a thread: {e}")))?;
-        let cancel = Arc::new(AtomicBool::new(false));
-        wait(py, &cancel, started)?.map_err(|e| query_error(py, e))?;
-        Ok(World { jobs })
+        let w = py
+            .detach(|| WarmWorld::new((&domain.0, &domain.1), (&problem.0, &problem.1)))
+            .map_err(|e| query_error(py, e))?;
+        Ok(World {
+            world: Mutex::new(w),
+        })
     }
 
     /// Plans a query with the warm caches: (plan JSON, plan text, problem text).
@@ -560,8 +600,16 @@ impl World {
             start: start.map(pose).transpose()?,
             goal,
         };
-        let r = self.call(py, &cancel, move |w| answer(w.query(&q, &opts)?))?;
-        r.map_err(|e| query_error(py, e))
+        let raised = Arc::new(Mutex::new(None));
+        let opts = Options {
+            interrupt: Some(signal_check(&raised)),
+            ..opts
+        };
+        let r = py.detach(|| answer(self.lock().query(&q, &opts)?));
+        if let Some(e) = raised.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(e);
+        }
+        planned(py, r.map_err(|e| query_error(py, e))?)
     }
 
     /// Moves a world entry to a pose (checked; on an error the world is unchanged).
@@ -586,29 +634,26 @@ impl World {
     }
 
     /// The problem's current text.
-    fn problem_text(&self, py: Python<'_>) -> PyResult<String> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.call(py, &cancel, |w| w.problem_text().to_string())
+    fn problem_text(&self) -> String {
+        self.lock().problem_text().to_string()
     }
 
     /// Freespace decompositions and sweep worlds held in the caches.
-    fn cached(&self, py: Python<'_>) -> PyResult<usize> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.call(py, &cancel, |w| w.cached())
+    fn cached(&self) -> usize {
+        self.lock().cached()
     }
 
     /// SVG of the world (its current state).
     #[pyo3(signature = (contracts=None))]
     fn render(&self, py: Python<'_>, contracts: Option<String>) -> PyResult<String> {
-        let cancel = Arc::new(AtomicBool::new(false));
         let contracts = contracts.as_deref().map(mode).transpose()?;
-        let r = self.call(py, &cancel, move |w| {
+        let r = py.detach(|| {
             let opts = render::RenderOptions {
                 contracts,
                 ..Default::default()
             };
-            render::render_svg(w.instance(), None, &opts)
-        })?;
+            render::render_svg(self.lock().instance(), None, &opts)
+        });
         r.map_err(PyValueError::new_err)
     }
 }

@@ -12,7 +12,7 @@ use c3c_geometry::{
 use c3c_model::world::{Role, World};
 use serde::Serialize;
 use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// Tolerance for locating a point in a freespace component (points on a boundary count).
 pub const COMPONENT_TOL: f64 = 1e-6;
@@ -61,31 +61,68 @@ pub fn footprint(world: &World, cfg: &Config, b: usize) -> Polygon {
 /// where the world puts them in every configuration, and a world whose fixed bodies change
 /// drops every entry keyed by an id ([`Caches::forget`]). An id is only meaningful with the map
 /// that gave it (a [`Caches`] carries both).
-#[derive(Clone, Default)]
+#[derive(Clone)]
 pub struct ConfigIds {
     ids: HashMap<Vec<i64>, u32>,
+    /// Which map this is: a number no other map of the process has, so that what is keyed by
+    /// its ids elsewhere (the samplers' certificate verdicts) can tell them apart.
+    token: u64,
 }
 
-impl ConfigIds {
-    fn id(&mut self, world: &World, cfg: &Config) -> u32 {
-        let n = u32::try_from(self.ids.len()).unwrap_or(u32::MAX);
-        *self.ids.entry(config_key(world, cfg)).or_insert(n)
+impl Default for ConfigIds {
+    fn default() -> Self {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        ConfigIds {
+            ids: HashMap::default(),
+            token: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        }
     }
 }
 
-/// `a` and `b` are the same configuration of `world` (the robot and the movable bodies; see
-/// [`ConfigIds`]).
-fn same_config(world: &World, a: &Config, b: &Config) -> bool {
-    a.robot == b.robot
-        && a.robot_on == b.robot_on
-        && a.holding == b.holding
-        && a.poses.len() == b.poses.len()
-        && world
-            .bodies
-            .iter()
-            .enumerate()
-            .filter(|(_, body)| body.role == Role::Movable)
-            .all(|(i, _)| a.poses.get(i) == b.poses.get(i) && a.on.get(i) == b.on.get(i))
+impl ConfigIds {
+    fn id(&mut self, movables: &[usize], cfg: &Config) -> u32 {
+        let n = u32::try_from(self.ids.len()).unwrap_or(u32::MAX);
+        *self.ids.entry(config_key(movables, cfg)).or_insert(n)
+    }
+}
+
+/// What tells configurations of one world apart ([`ConfigIds`]): the robot, and the pose and
+/// support of each movable body (`movables`, in order).
+#[derive(Clone, Debug, PartialEq)]
+struct Fingerprint {
+    robot: Pose,
+    robot_on: usize,
+    holding: Option<usize>,
+    bodies: usize,
+    movables: Vec<(Pose, Option<usize>)>,
+}
+
+impl Fingerprint {
+    fn of(movables: &[usize], cfg: &Config) -> Fingerprint {
+        Fingerprint {
+            robot: cfg.robot,
+            robot_on: cfg.robot_on,
+            holding: cfg.holding,
+            bodies: cfg.poses.len(),
+            movables: movables
+                .iter()
+                .filter_map(|&b| Some((*cfg.poses.get(b)?, *cfg.on.get(b)?)))
+                .collect(),
+        }
+    }
+
+    /// `cfg` has this fingerprint.
+    fn matches(&self, movables: &[usize], cfg: &Config) -> bool {
+        self.robot == cfg.robot
+            && self.robot_on == cfg.robot_on
+            && self.holding == cfg.holding
+            && self.bodies == cfg.poses.len()
+            && self.movables.len() == movables.len()
+            && movables
+                .iter()
+                .zip(&self.movables)
+                .all(|(&b, (p, on))| cfg.poses.get(b) == Some(p) && cfg.on.get(b) == Some(on))
+    }
 }
 
 /// The geometric caches of a context (freespace decompositions and sweep worlds, per obstacle
@@ -94,14 +131,14 @@ fn same_config(world: &World, a: &Config, b: &Config) -> bool {
 /// index and its geometry (polygon, support): poses are part of the keys.
 #[derive(Default)]
 pub struct Caches {
-    freespace: HashMap<ObstacleKey, Rc<Freespace>>,
-    sweeps: HashMap<ObstacleKey, Rc<SweepWorld>>,
-    layered: HashMap<LayeredKey, Rc<LayeredFreespace>>,
+    freespace: HashMap<ObstacleKey, Arc<Freespace>>,
+    sweeps: HashMap<ObstacleKey, Arc<SweepWorld>>,
+    layered: HashMap<LayeredKey, Arc<LayeredFreespace>>,
     /// Contract decisions per (contract, arguments, configuration), when remembered.
     decisions: Option<HashMap<DecisionKey, bool>>,
     /// The ids the keys of `decisions`, `by_config` and `memo` use.
     configs: ConfigIds,
-    by_config: HashMap<FreespaceByConfig, Rc<Freespace>>,
+    by_config: HashMap<FreespaceByConfig, Arc<Freespace>>,
     /// The per-state relaxations' answers (with remembered decisions only: they hold while the
     /// geometry does).
     memo: Option<Memo>,
@@ -137,6 +174,9 @@ impl Caches {
         if let Some(m) = &mut self.memo {
             m.clear();
         }
+        // A new map of ids, with a new token: nothing keyed by the old ids applies any more.
+        self.configs = ConfigIds::default();
+        self.by_config.clear();
     }
 
     /// Drops every entry that involves a body in `changed` (as the support or as an obstacle),
@@ -149,7 +189,6 @@ impl Caches {
         self.layered
             .retain(|k, _| !k.2.iter().any(|(b, _)| changed.contains(b)));
         if !changed.is_empty() {
-            self.by_config.clear();
             self.forget_decisions();
         }
     }
@@ -160,19 +199,21 @@ impl Caches {
 pub struct ContractContext<'w> {
     pub world: &'w World,
     pub mode: Mode,
-    freespace: RefCell<HashMap<ObstacleKey, Rc<Freespace>>>,
-    sweeps: RefCell<HashMap<ObstacleKey, Rc<SweepWorld>>>,
+    freespace: RefCell<HashMap<ObstacleKey, Arc<Freespace>>>,
+    sweeps: RefCell<HashMap<ObstacleKey, Arc<SweepWorld>>>,
     /// The free area among the fixed bodies of a support (its key lists the support and those
     /// bodies), from which each configuration of the movable ones is one difference away.
-    bases: RefCell<HashMap<ObstacleKey, Rc<FreespaceBase>>>,
-    layered: RefCell<HashMap<LayeredKey, Rc<LayeredFreespace>>>,
+    bases: RefCell<HashMap<ObstacleKey, Arc<FreespaceBase>>>,
+    layered: RefCell<HashMap<LayeredKey, Arc<LayeredFreespace>>>,
     memo: RefCell<Memo>,
     decisions: RefCell<Option<HashMap<DecisionKey, bool>>>,
     configs: RefCell<ConfigIds>,
+    /// The world's movable bodies (what tells configurations apart, with the robot).
+    movables: Vec<usize>,
     /// The last two configurations given an id, with their ids (the search alternates between
     /// a state and its successor).
-    recent: RefCell<[Option<(Config, u32)>; 2]>,
-    by_config: RefCell<HashMap<FreespaceByConfig, Rc<Freespace>>>,
+    recent: RefCell<[Option<(Fingerprint, u32)>; 2]>,
+    by_config: RefCell<HashMap<FreespaceByConfig, Arc<Freespace>>>,
     pub stats: RefCell<ContractStats>,
 }
 
@@ -188,6 +229,9 @@ impl<'w> ContractContext<'w> {
             memo: RefCell::new(HashMap::default()),
             decisions: RefCell::new(None),
             configs: RefCell::new(ConfigIds::default()),
+            movables: (0..world.bodies.len())
+                .filter(|b| world.bodies[*b].role == Role::Movable)
+                .collect(),
             recent: RefCell::new([None, None]),
             by_config: RefCell::new(HashMap::default()),
             stats: RefCell::new(ContractStats::default()),
@@ -248,16 +292,37 @@ impl<'w> ContractContext<'w> {
             let seen = recent
                 .iter()
                 .flatten()
-                .find(|(c, _)| same_config(self.world, c, cfg));
+                .find(|(f, _)| f.matches(&self.movables, cfg));
             if let Some((_, id)) = seen {
                 return *id;
             }
         }
-        let id = self.configs.borrow_mut().id(self.world, cfg);
+        let id = self.configs.borrow_mut().id(&self.movables, cfg);
         let mut recent = self.recent.borrow_mut();
         recent[1] = recent[0].take();
-        recent[0] = Some((cfg.clone(), id));
+        recent[0] = Some((Fingerprint::of(&self.movables, cfg), id));
         id
+    }
+
+    /// The token of the map that gives this context's configuration ids ([`ConfigIds`]): two
+    /// ids are comparable only under the same token. A token changes with the map, so it is
+    /// also a change of everything the caches hold (a new `Caches`, or one whose geometry was
+    /// forgotten since is the same map).
+    pub fn config_token(&self) -> u64 {
+        self.configs.borrow().token
+    }
+
+    /// Counts a decision of `contract` as [`ContractContext::check`] does, for a caller that
+    /// remembered the answer itself (the samplers' certificate verdicts), so that the counts
+    /// are those of a run that asked.
+    pub fn count(&self, contract: &'static str, ok: bool) {
+        let mut stats = self.stats.borrow_mut();
+        let c = match stats.per_provider.get_mut(contract) {
+            Some(c) => c,
+            None => stats.per_provider.entry(contract.to_string()).or_default(),
+        };
+        c.calls += 1;
+        c.successes += u64::from(ok);
     }
 
     /// Decides a contract on a configuration (arguments evaluated) and counts the call.
@@ -282,14 +347,7 @@ impl<'w> ContractContext<'w> {
                 ok
             }
         };
-        let mut stats = self.stats.borrow_mut();
-        let name = contract.signature().name;
-        let c = match stats.per_provider.get_mut(name) {
-            Some(c) => c,
-            None => stats.per_provider.entry(name.to_string()).or_default(),
-        };
-        c.calls += 1;
-        c.successes += u64::from(ok);
+        self.count(contract.signature().name, ok);
         ok
     }
 
@@ -330,7 +388,7 @@ impl<'w> ContractContext<'w> {
         support: usize,
         radius: f64,
         except: &[usize],
-    ) -> Rc<Freespace> {
+    ) -> Arc<Freespace> {
         let exact = (
             support,
             radius.to_bits(),
@@ -365,7 +423,7 @@ impl<'w> ContractContext<'w> {
         let base = self.bases.borrow().get(&base_key).cloned();
         let base = base.unwrap_or_else(|| {
             let polys = self.obstacle_polygons(cfg, &base_key.2);
-            let b = Rc::new(FreespaceBase::new(
+            let b = Arc::new(FreespaceBase::new(
                 &FreespaceSpec::contract(radius),
                 &footprint(self.world, cfg, support),
                 &polys,
@@ -377,7 +435,7 @@ impl<'w> ContractContext<'w> {
             .iter()
             .map(|(b, _)| footprint(self.world, cfg, *b))
             .collect();
-        let f = Rc::new(base.with_obstacles(&polys));
+        let f = Arc::new(base.with_obstacles(&polys));
         self.stats.borrow_mut().freespace_computations += 1;
         self.freespace.borrow_mut().insert(key, f.clone());
         self.by_config.borrow_mut().insert(exact, f.clone());
@@ -395,7 +453,7 @@ impl<'w> ContractContext<'w> {
         pair: &PairShape,
         base: f64,
         headings: usize,
-    ) -> Rc<LayeredFreespace> {
+    ) -> Arc<LayeredFreespace> {
         let mut shape = pair.key();
         shape.push((geometry::normalize_angle(base) * 1e9).round() as i64);
         shape.push(headings as i64);
@@ -405,7 +463,7 @@ impl<'w> ContractContext<'w> {
             return f.clone();
         }
         let polys = self.obstacle_polygons(cfg, &key.2);
-        let f = Rc::new(LayeredFreespace::compute(
+        let f = Arc::new(LayeredFreespace::compute(
             &footprint(self.world, cfg, support),
             pair,
             &polys,
@@ -425,13 +483,13 @@ impl<'w> ContractContext<'w> {
 
     /// The swept-collision world of `support` (its obstacles as convex pieces), cached per
     /// obstacle configuration.
-    pub fn sweep_world(&self, cfg: &Config, support: usize, except: &[usize]) -> Rc<SweepWorld> {
+    pub fn sweep_world(&self, cfg: &Config, support: usize, except: &[usize]) -> Arc<SweepWorld> {
         let key = (support, 0, self.obstacle_key(cfg, support, except));
         if let Some(f) = self.sweeps.borrow().get(&key) {
             return f.clone();
         }
         let polys = self.obstacle_polygons(cfg, &key.2);
-        let f = Rc::new(SweepWorld::new(
+        let f = Arc::new(SweepWorld::new(
             &footprint(self.world, cfg, support),
             &polys,
         ));
@@ -481,19 +539,17 @@ fn args_key(args: &[Value]) -> Vec<i64> {
 
 /// A configuration on the caches' 1e-9 grid: the robot's pose, support and grasp, every
 /// movable body's pose and support ([`ConfigIds`]).
-fn config_key(world: &World, cfg: &Config) -> Vec<i64> {
-    let mut k = Vec::with_capacity(8);
+fn config_key(movables: &[usize], cfg: &Config) -> Vec<i64> {
+    let mut k = Vec::with_capacity(6 + 5 * movables.len());
     k.extend(pose_key(&cfg.robot));
     k.push(cfg.robot_on as i64);
     k.push(cfg.holding.map_or(-1, |h| h as i64));
     k.push(cfg.poses.len() as i64);
-    for (b, body) in world.bodies.iter().enumerate() {
-        if body.role == Role::Movable {
-            if let (Some(p), Some(on)) = (cfg.poses.get(b), cfg.on.get(b)) {
-                k.push(b as i64);
-                k.extend(pose_key(p));
-                k.push(on.map_or(-1, |s| s as i64));
-            }
+    for &b in movables {
+        if let (Some(p), Some(on)) = (cfg.poses.get(b), cfg.on.get(b)) {
+            k.push(b as i64);
+            k.extend(pose_key(p));
+            k.push(on.map_or(-1, |s| s as i64));
         }
     }
     k

@@ -282,10 +282,18 @@ impl Registry {
 
     /// The contract provider with this signature.
     pub fn contract_for(&self, sig: &ContractSig) -> Option<&'static dyn Contract> {
-        self.contracts
+        // Signatures are statics: the registered one is found by address, else by name.
+        let by_address = self
+            .contracts
             .iter()
             .copied()
-            .find(|c| c.signature().name == sig.name)
+            .find(|c| std::ptr::eq(c.signature(), sig));
+        by_address.or_else(|| {
+            self.contracts
+                .iter()
+                .copied()
+                .find(|c| c.signature().name == sig.name)
+        })
     }
 
     /// The sampler provider with this signature.

@@ -11,8 +11,8 @@
 
 use super::context::{footprint, ContractContext};
 use super::{same, Instance, State, Value};
+use crate::FastMap as HashMap;
 use c3c_model::{Cond, ContractId, Term};
-use std::collections::HashMap;
 
 /// One goal item: a discrete atom, or a contract test that actions can make true by writing
 /// one of the variables it reads.
@@ -65,7 +65,7 @@ fn vkey(v: &Value) -> i64 {
 impl Relaxation {
     pub fn new(inst: &Instance) -> Relaxation {
         let types = &inst.domain.types;
-        let mut atoms = HashMap::new();
+        let mut atoms = HashMap::default();
         let mut atom_labels = vec![];
         let mut var_atoms = vec![vec![]; inst.vars.len()];
         for (g, gv) in inst.vars.iter().enumerate() {

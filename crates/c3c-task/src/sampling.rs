@@ -76,6 +76,18 @@ struct Stream {
 pub struct Streams {
     seed: u64,
     map: HashMap<Key, Stream>,
+    verdicts: Verdicts,
+}
+
+/// Per (domain sampler, its inputs, stream variant, configuration id), the verdict of the
+/// sampler's certified facts on each candidate of the stream, in order: `None` when every fact
+/// holds, else the index of the first that fails. The ids are those of the contract context's
+/// [`crate::context::ConfigIds`] whose token is `token`; under another token they mean nothing,
+/// and the verdicts are dropped.
+#[derive(Default)]
+struct Verdicts {
+    token: u64,
+    map: HashMap<(String, u8, Vec<i64>, u32), Vec<Option<usize>>>,
 }
 
 /// What one sampler key (a domain sampler and its inputs) gave over a run, for the explanation
@@ -108,6 +120,7 @@ pub struct Samplers<'w> {
     registry: Registry,
     seed: u64,
     streams: RefCell<HashMap<Key, Stream>>,
+    verdicts: RefCell<Verdicts>,
     drawn_total: std::cell::Cell<u64>,
     limit: Option<u64>,
     deadline: Deadline,
@@ -168,6 +181,7 @@ impl<'w> Samplers<'w> {
             registry,
             seed,
             streams: RefCell::new(HashMap::default()),
+            verdicts: RefCell::new(Verdicts::default()),
             drawn_total: std::cell::Cell::new(0),
             limit: None,
             deadline: Deadline::none(),
@@ -192,6 +206,7 @@ impl<'w> Samplers<'w> {
                 stream.run_found = 0;
             }
             *s.streams.get_mut() = map;
+            *s.verdicts.get_mut() = streams.verdicts;
         }
         s
     }
@@ -201,6 +216,7 @@ impl<'w> Samplers<'w> {
         Streams {
             seed: self.seed,
             map: std::mem::take(self.streams.get_mut()),
+            verdicts: std::mem::take(self.verdicts.get_mut()),
         }
     }
 
@@ -217,26 +233,58 @@ impl<'w> Samplers<'w> {
         n: usize,
         cx: &ContractContext,
     ) -> Vec<Sample> {
-        let (mut candidates, mut drawn) = self.stream(name, 0, sampler, inputs, cfg, n);
+        let (own, mut drawn) = self.stream(name, 0, sampler, inputs, cfg, n);
+        let mut streams = vec![(0u8, own)];
         for c in sampler.companions(self.world, inputs, cfg) {
             let (more, d) = self.stream(name, c.variant, c.sampler, &c.inputs, cfg, n);
-            candidates.extend(more);
+            streams.push((c.variant, more));
             drawn += d;
         }
-        let offered = candidates.len() as u64;
+        let offered: u64 = streams.iter().map(|(_, c)| c.len() as u64).sum();
         let mut rejected: BTreeMap<String, u64> = BTreeMap::new();
-        let out: Vec<Sample> = candidates
-            .into_iter()
-            .filter(
-                |c| match self.first_uncertified(sampler, inputs, c, cfg, cx) {
-                    None => true,
-                    Some(name) => {
-                        *rejected.entry(name).or_default() += 1;
-                        false
+        let facts = sampler.signature().certifies;
+        // The verdicts of candidates already checked under this configuration are replayed
+        // (their decisions counted as if asked again); the others are checked and kept.
+        let inputs_key: Vec<i64> = inputs.iter().map(value_key).collect();
+        let cfg_id = cx.config_id(cfg);
+        let mut verdicts = self.verdicts.borrow_mut();
+        if verdicts.token != cx.config_token() {
+            verdicts.token = cx.config_token();
+            verdicts.map.clear();
+        }
+        let mut out: Vec<Sample> = vec![];
+        for (variant, candidates) in streams {
+            let known = verdicts
+                .map
+                .entry((name.to_string(), variant, inputs_key.clone(), cfg_id))
+                .or_default();
+            for (i, c) in candidates.into_iter().enumerate() {
+                let failed = match known.get(i) {
+                    Some(v) => {
+                        let upto = v.map_or(facts.len(), |f| f + 1);
+                        for (k, fact) in facts.iter().enumerate().take(upto) {
+                            cx.count(fact.contract.name, Some(k) != *v);
+                        }
+                        *v
                     }
-                },
-            )
-            .collect();
+                    None => {
+                        let v = self.first_uncertified(sampler, inputs, &c, cfg, cx);
+                        if known.len() == i {
+                            known.push(v);
+                        }
+                        v
+                    }
+                };
+                match failed {
+                    None => out.push(c),
+                    Some(f) => {
+                        let contract = facts.get(f).map_or("?", |fact| fact.contract.name);
+                        *rejected.entry(contract.to_string()).or_default() += 1;
+                    }
+                }
+            }
+        }
+        drop(verdicts);
         {
             let mut keys = self.keys.borrow_mut();
             let of_sampler = match keys.get_mut(name) {
@@ -270,7 +318,7 @@ impl<'w> Samplers<'w> {
         out
     }
 
-    /// The contract of the first fact the sampler's signature certifies that a candidate does
+    /// The index of the first fact the sampler's signature certifies that a candidate does
     /// not satisfy, or `None` when it satisfies them all (a fact whose contract or slot is
     /// missing fails: the check never passes by default).
     fn first_uncertified(
@@ -280,8 +328,8 @@ impl<'w> Samplers<'w> {
         outputs: &[Value],
         cfg: &Config,
         cx: &ContractContext,
-    ) -> Option<String> {
-        let fact = sampler.signature().certifies.iter().find(|fact| {
+    ) -> Option<usize> {
+        sampler.signature().certifies.iter().position(|fact| {
             let Some(contract) = self.registry.contract_for(fact.contract) else {
                 return true;
             };
@@ -294,8 +342,7 @@ impl<'w> Samplers<'w> {
                 })
                 .collect();
             !args.is_some_and(|a| cx.check(contract, &a, cfg))
-        })?;
-        Some(fact.contract.name.to_string())
+        })
     }
 
     /// The first `n` candidates of one stream, in the world frame, and how many were drawn now.

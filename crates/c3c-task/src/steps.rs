@@ -200,6 +200,15 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
             .sqrt()
     };
     let apart = |p: Point, q: Point, gap: f64| p.dist(q) > gap + FAR;
+    // A disk farther than its radius from the box of a body's polygon (in the body's frame)
+    // is clear of the body.
+    let far_from_box = |b: usize, c: Point, radius: f64| {
+        let (lo, hi) = world.bodies[b].polygon.bounding_box();
+        let q = cfg.poses[b].inverse().apply(c);
+        let dx = (lo[0] - q[0]).max(q[0] - hi[0]).max(0.0);
+        let dy = (lo[1] - q[1]).max(q[1] - hi[1]).max(0.0);
+        dx.hypot(dy) > radius + FAR
+    };
     let mut out = vec![];
     let r = world.robot.radius;
     if robot_changed || ch(cfg.robot_on) {
@@ -215,6 +224,7 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
         if cfg.on.get(b).copied().flatten() == Some(cfg.robot_on)
             && (robot_changed || ch(b))
             && !apart(cfg.robot.xy(), cfg.poses[b].xy(), reach(b) + r)
+            && !far_from_box(b, cfg.robot.xy(), r)
             && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &fp(b))
         {
             out.push(format!("the robot overlaps `{}`", body.name));

@@ -2,8 +2,8 @@
 //! [`c3c_task::relaxed`], with the geometric relaxed preconditions of the providers.
 
 use c3c_task::relaxed::Relaxation;
+use c3c_task::FastMap as HashMap;
 use c3c_task::{ContractContext, Instance, Mode, State};
-use std::collections::HashMap;
 
 /// A goal-distance estimate for the search.
 pub trait Heuristic {
@@ -53,7 +53,7 @@ impl<'i> Ff<'i> {
         Ff {
             inst,
             relax,
-            cache: HashMap::new(),
+            cache: HashMap::default(),
         }
     }
 

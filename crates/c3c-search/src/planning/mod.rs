@@ -19,12 +19,13 @@ use c3c_model::{Cond, Term};
 pub use c3c_task::eval::DISTANCE_WEIGHT;
 use c3c_task::relaxed::Relaxation;
 use c3c_task::sampling::Samplers;
+use c3c_task::FastMap as HashMap;
 use c3c_task::{ContractContext, Deadline, Instance, Mode, State, Value};
 pub use heuristic::{Ff, Heuristic};
 use serde::Serialize;
 use std::cell::RefCell;
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BinaryHeap};
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
@@ -49,6 +50,38 @@ pub struct Options {
     /// Set from another thread to stop the search (status unsolved, reason "cancelled"); an
     /// embedder's interrupt (the Python package's `KeyboardInterrupt`).
     pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Asked at every expansion whether to stop (as `cancel`): for an embedder whose
+    /// interrupts are only seen by the thread that runs the search (the Python package checks
+    /// for signals with it, at most every 50 ms).
+    pub interrupt: Option<Interrupt>,
+}
+
+/// A check the search makes at every expansion: `true` stops it ([`Options::interrupt`]).
+#[derive(Clone)]
+pub struct Interrupt(pub std::sync::Arc<dyn Fn() -> bool + Send + Sync>);
+
+impl std::fmt::Debug for Interrupt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Interrupt")
+    }
+}
+
+impl Options {
+    /// Whether the embedder asked the search to stop ([`Options::cancel`], then
+    /// [`Options::interrupt`], which sets `cancel` when it says stop).
+    pub fn cancelled(&self) -> bool {
+        use std::sync::atomic::Ordering::Relaxed;
+        if self.cancel.as_ref().is_some_and(|c| c.load(Relaxed)) {
+            return true;
+        }
+        let stop = self.interrupt.as_ref().is_some_and(|i| (i.0)());
+        if stop {
+            if let Some(c) = &self.cancel {
+                c.store(true, Relaxed);
+            }
+        }
+        stop
+    }
 }
 
 impl Default for Options {
@@ -65,6 +98,7 @@ impl Default for Options {
             max_samples_per_key: 1024,
             trace: false,
             cancel: None,
+            interrupt: None,
         }
     }
 }
@@ -809,7 +843,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
         start: Instant,
     ) -> Result<Option<Vec<Step>>, Stop> {
         let mut nodes: Vec<Node> = vec![];
-        let mut closed: HashMap<State, usize> = HashMap::new();
+        let mut closed: HashMap<State, usize> = HashMap::default();
         let mut pending: Vec<Pending> = vec![];
         let mut open = BinaryHeap::new();
         let mut seq = 0u64;
@@ -828,10 +862,8 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 if self.deadline.passed() {
                     return Err(self.timeout(start, opts));
                 }
-                if let Some(c) = &opts.cancel {
-                    if c.load(std::sync::atomic::Ordering::Relaxed) {
-                        return Err(Stop::Error("cancelled".into()));
-                    }
+                if opts.cancelled() {
+                    return Err(Stop::Error("cancelled".into()));
                 }
                 if let Some(m) = opts.max_samples {
                     if self.samplers.total_drawn() >= m {

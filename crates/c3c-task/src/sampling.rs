@@ -87,8 +87,11 @@ pub struct Streams {
 #[derive(Default)]
 struct Verdicts {
     token: u64,
-    map: HashMap<(String, u8, Vec<i64>, u32), Vec<Option<usize>>>,
+    map: HashMap<VerdictKey, Vec<Option<usize>>>,
 }
+
+/// A domain sampler's name, a stream variant, the sampler's inputs and a configuration id.
+type VerdictKey = (String, u8, Vec<i64>, u32);
 
 /// What one sampler key (a domain sampler and its inputs) gave over a run, for the explanation
 /// of an unsolved run.

@@ -439,6 +439,13 @@ impl World {
     }
 }
 
+// A warm world moves between threads: the Python package runs each query on its caller's
+// thread, the GIL released.
+const _: fn() = || {
+    fn is_send<T: Send>() {}
+    is_send::<World>();
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -551,9 +558,3 @@ mod tests {
         assert_eq!(a.plan.reason.as_deref(), Some("cancelled"));
     }
 }
-// A warm world moves between threads: the Python package runs each query on its caller's
-// thread, the GIL released.
-const _: fn() = || {
-    fn is_send<T: Send>() {}
-    is_send::<World>();
-};

@@ -136,14 +136,16 @@ class Plan:
 
     def __init__(
         self,
-        json_text: str,
+        json_text: Union[str, "_c3c.PlanDocument"],
         text: str,
         domain: Tuple[str, str],
         problem: Tuple[str, str],
         status: Optional[str] = None,
         steps: Optional[List[Tuple[str, Dict[str, Any], float]]] = None,
     ):
-        self._json = json_text
+        # The JSON text, or the native document that writes it when first asked for.
+        self._json: Optional[str] = json_text if isinstance(json_text, str) else None
+        self._native = None if isinstance(json_text, str) else json_text
         self._text = text
         self._domain = domain
         self._problem = problem
@@ -164,7 +166,7 @@ class Plan:
     def document(self) -> Dict[str, Any]:
         """The ``c3c-plan/1`` document, as ``json.loads`` reads :meth:`to_json`."""
         if self._document is None:
-            self._document = json.loads(self._json)
+            self._document = json.loads(self.to_json())
         return self._document
 
     @property
@@ -199,6 +201,8 @@ class Plan:
 
     def to_json(self) -> str:
         """The ``c3c-plan/1`` document, as ``c3c plan --format json`` writes it."""
+        if self._json is None:
+            self._json = self._native.json()
         return self._json
 
     def to_text(self) -> str:
@@ -207,7 +211,7 @@ class Plan:
 
     def render(self, contracts: Optional[str] = None, final: bool = False) -> str:
         """SVG of the world with the plan drawn over it."""
-        return _c3c.render_svg(self._domain, self._problem, self._json, contracts, final)
+        return _c3c.render_svg(self._domain, self._problem, self.to_json(), contracts, final)
 
     def _repr_svg_(self) -> str:
         return self.render()
@@ -222,8 +226,7 @@ class Plan:
         return f"Plan(status={self.status!r}, steps={len(self.steps)}, cost={self.cost:.3f})"
 
 
-def _planned(r: Tuple[str, str, str, str, List[Tuple[str, Dict[str, Any], float]]],
-             domain: Tuple[str, str], name: str) -> Plan:
+def _planned(r: "_c3c.Planned", domain: Tuple[str, str], name: str) -> Plan:
     json_text, text, problem_text, status, steps = r
     return Plan(json_text, text, domain, (name, problem_text), status, steps)
 

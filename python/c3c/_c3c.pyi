@@ -3,8 +3,12 @@
 from typing import Any, Dict, List, Optional, Tuple
 
 Text = Tuple[str, str]
-# (plan JSON, plan text, problem text, status, [(action, {parameter: value}, cost)])
-Planned = Tuple[str, str, str, str, List[Tuple[str, Dict[str, Any], float]]]
+class PlanDocument:
+    """A plan's c3c-plan/1 document, held natively."""
+    def json(self) -> str: ...
+
+# (plan document, plan text, problem text, status, [(action, {parameter: value}, cost)])
+Planned = Tuple[PlanDocument, str, str, str, List[Tuple[str, Dict[str, Any], float]]]
 PoseArg = Tuple[float, float, Optional[float]]
 
 MINITAUR_DOMAIN: str

@@ -159,21 +159,36 @@ fn pose(p: (f64, f64, Option<f64>)) -> PyResult<Pose> {
 
 type Text = (String, String);
 
-/// The answer of a plan or a query, made without the GIL: the c3c-plan/1 JSON, the plan text,
-/// the problem text planned on, and the plan document (whose status and steps also cross as
-/// Python values, so that a caller reads them without parsing the JSON).
+/// The answer of a plan or a query, made without the GIL: the plan text, the problem text
+/// planned on, and the plan document (whose status and steps also cross as Python values, so
+/// that a caller reads them without the document; its JSON is written when asked for).
 struct Answered {
-    json: String,
     text: String,
     problem_text: String,
     plan: formats::plan::Plan,
 }
 
-/// An answer as Python sees it: (JSON, plan text, problem text, status, steps), each step
+/// A plan's `c3c-plan/1` document, held natively until its JSON is asked for.
+#[pyclass(module = "c3c._c3c", name = "PlanDocument", frozen)]
+struct PlanDocument {
+    doc: formats::plan::Plan,
+}
+
+#[pymethods]
+impl PlanDocument {
+    /// The document as `c3c plan --format json` writes it.
+    fn json(&self) -> PyResult<String> {
+        c3c::bench::json_text(&self.doc).map_err(|e| {
+            PyRuntimeError::new_err(format!("internal error: the plan cannot be written: {e}"))
+        })
+    }
+}
+
+/// An answer as Python sees it: (document, plan text, problem text, status, steps), each step
 /// `(action, {parameter: value}, cost)` with values as `Plan.to_json()` gives them read back
 /// by `json.loads` (poses as tuples).
 type Planned = (
-    String,
+    PlanDocument,
     String,
     String,
     &'static str,
@@ -181,8 +196,6 @@ type Planned = (
 );
 
 fn answer(a: c3c::query::Answer) -> Result<Answered, QueryError> {
-    let json = c3c::bench::json_text(&a.plan)
-        .map_err(|e| QueryError::Internal(format!("the plan cannot be written: {e}")))?;
     if !a.validation.is_empty() {
         return Err(QueryError::Internal(format!(
             "the plan found failed re-validation (this is a bug in c3c): {}",
@@ -190,7 +203,6 @@ fn answer(a: c3c::query::Answer) -> Result<Answered, QueryError> {
         )));
     }
     Ok(Answered {
-        json,
         text: a.text,
         problem_text: a.problem_text,
         plan: a.plan,
@@ -205,19 +217,20 @@ fn planned(py: Python<'_>, a: Answered) -> PyResult<Planned> {
         Status::Infeasible => "infeasible",
     };
     let mut steps = Vec::with_capacity(a.plan.steps.len());
-    for st in a.plan.steps {
+    for st in &a.plan.steps {
         let args = PyDict::new(py);
-        for (name, v) in st.args {
+        for (name, v) in &st.args {
             match v {
                 Some(Value::Object(o)) => args.set_item(name, o)?,
-                Some(Value::Pose([x, y, t])) => args.set_item(name, (x, y, t))?,
-                Some(Value::Real(r)) => args.set_item(name, r)?,
+                Some(Value::Pose([x, y, t])) => args.set_item(name, (*x, *y, *t))?,
+                Some(Value::Real(r)) => args.set_item(name, *r)?,
                 None => args.set_item(name, py.None())?,
             }
         }
-        steps.push((st.action, args.unbind(), st.cost));
+        steps.push((st.action.clone(), args.unbind(), st.cost));
     }
-    Ok((a.json, a.text, a.problem_text, status, steps))
+    let doc = PlanDocument { doc: a.plan };
+    Ok((doc, a.text, a.problem_text, status, steps))
 }
 
 /// Checks a domain (and a problem): the `c3c-diagnostics/1` JSON of every diagnostic, the
@@ -664,6 +677,7 @@ fn _c3c(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MINITAUR_DOMAIN", c3c::MINITAUR_DOMAIN)?;
     m.add("PLAN_FORMAT", "c3c-plan/1")?;
     m.add_class::<World>()?;
+    m.add_class::<PlanDocument>()?;
     m.add_function(wrap_pyfunction!(lint, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;

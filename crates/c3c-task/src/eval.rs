@@ -58,10 +58,15 @@ impl Instance {
 
     /// Which goal conditions hold in `s`.
     pub fn goal_holds(&self, cx: &ContractContext, s: &State) -> Vec<bool> {
-        let cfg = self.config(s);
+        self.goal_holds_in(cx, s, &self.config(s))
+    }
+
+    /// [`Instance::goal_holds`] with the configuration of `s` given (`cfg` must be
+    /// `self.config(s)`).
+    pub fn goal_holds_in(&self, cx: &ContractContext, s: &State, cfg: &super::Config) -> Vec<bool> {
         self.goal()
             .iter()
-            .map(|g| self.holds(cx, &g.cond, &[], s, &cfg))
+            .map(|g| self.holds(cx, &g.cond, &[], s, cfg))
             .collect()
     }
 

@@ -110,7 +110,7 @@ pub struct Instance {
     pub domain: Domain,
     pub problem: Problem,
     pub vars: Vec<GroundVar>,
-    pub var_index: HashMap<(VarId, Vec<ObjectId>), usize>,
+    pub var_index: FastMap<(VarId, Vec<ObjectId>), usize>,
     pub actions: Vec<GroundAction>,
     /// Per domain action: the bindings grounding decided (kept or pruned, including those a
     /// provider's [`Contract::static_partners`] ruled out without trying them). The pruned
@@ -271,7 +271,7 @@ impl Instance {
         };
         // Variables.
         let mut vars = vec![];
-        let mut var_index = HashMap::new();
+        let mut var_index = FastMap::default();
         for (vi, v) in domain.variables.iter().enumerate() {
             let choices: Vec<Vec<Value>> = v
                 .params

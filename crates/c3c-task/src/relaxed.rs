@@ -246,7 +246,18 @@ impl Relaxation {
         s: &State,
         providers: Option<&ContractContext>,
     ) -> Vec<Vec<usize>> {
-        let cfg = inst.config(s);
+        self.geometric_pre_in(inst, s, &inst.config(s), providers)
+    }
+
+    /// [`Relaxation::geometric_pre`] with the configuration of `s` given (`cfg` must be
+    /// `inst.config(s)`).
+    pub fn geometric_pre_in(
+        &self,
+        inst: &Instance,
+        s: &State,
+        cfg: &crate::Config,
+        providers: Option<&ContractContext>,
+    ) -> Vec<Vec<usize>> {
         let w = &inst.problem.world;
         let key = |p: &c3c_geometry::Pose| {
             [
@@ -260,7 +271,7 @@ impl Relaxation {
             if let Some(g) = self.gaps.borrow().get(&k) {
                 return *g;
             }
-            let g = c3c_geometry::polygon_distance(&footprint(w, &cfg, a), &footprint(w, &cfg, b));
+            let g = c3c_geometry::polygon_distance(&footprint(w, cfg, a), &footprint(w, cfg, b));
             self.gaps.borrow_mut().insert(k, g);
             g
         };
@@ -269,7 +280,7 @@ impl Relaxation {
             for (gi, k, terms) in &self.goal_checks {
                 let args: Option<Vec<Value>> = terms.iter().map(|t| inst.eval(t, &[], s)).collect();
                 let Some(args) = args else { continue };
-                if let Some(objects) = inst.contract_of[*k].goal_blockers(cx, &args, &cfg) {
+                if let Some(objects) = inst.contract_of[*k].goal_blockers(cx, &args, cfg) {
                     goal_extra[*gi] = objects.iter().filter_map(|o| self.moved[*o]).collect();
                 }
             }

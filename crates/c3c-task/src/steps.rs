@@ -20,9 +20,11 @@
 //! above the `1e-9` grid poses are written on (`c3c-plan/1`), so a plan read back from JSON
 //! classifies as the planner's own states do.
 
-use super::{footprint, Config};
+use super::{footprint, Config, Statics};
+use c3c_geometry::Polygon;
 use c3c_geometry::{self as geometry, normalize_angle, Point, Pose, Vec2};
 use c3c_model::world::{Role, World};
+use std::borrow::Cow;
 
 /// Position (metres) and heading (radians) differences up to this are "unchanged".
 pub const POSE_TOLERANCE: f64 = 1e-6;
@@ -162,14 +164,21 @@ pub fn classify_step(before: &Config, after: &Config) -> Result<StepKind, StepCo
 /// drops every successor that breaks one ([`world_problems_after`]), so a plan the search
 /// returns satisfies them by construction.
 pub fn world_problems(world: &World, cfg: &Config) -> Vec<String> {
-    problems(world, cfg, None)
+    problems(world, None, cfg, None)
 }
 
 /// The world invariants of `after` that can differ from those of `before`: the ones that read
 /// the robot (when its pose or support changed), a body whose pose or support changed, or the
 /// support of either. With `before` satisfying every invariant (the search's states, from a
 /// validated initial state), this is [`world_problems`] of `after`, at the cost of what changed.
-pub fn world_problems_after(world: &World, before: &Config, after: &Config) -> Vec<String> {
+/// `statics` (the instance's, of this world) gives the footprints of the bodies that never
+/// move and an index of them, so that only those near what changed are tested.
+pub fn world_problems_after(
+    world: &World,
+    statics: &Statics,
+    before: &Config,
+    after: &Config,
+) -> Vec<String> {
     let n = world.bodies.len();
     let changed: Vec<bool> = (0..n)
         .map(|b| before.poses.get(b) != after.poses.get(b) || before.on.get(b) != after.on.get(b))
@@ -178,15 +187,41 @@ pub fn world_problems_after(world: &World, before: &Config, after: &Config) -> V
     if !robot && !changed.contains(&true) {
         return vec![];
     }
-    problems(world, after, Some((&changed, robot)))
+    problems(world, Some(statics), after, Some((&changed, robot)))
 }
 
 /// The invariants of [`world_problems`]; with `changed` (per body, and the robot's), only those
-/// that read something changed.
-fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Vec<String> {
+/// that read something changed; with `statics`, the fixed bodies' footprints from it, and only
+/// the fixed bodies whose boxes come near a disk or a body are tested against it (the others
+/// are clear of it, their boxes apart).
+fn problems(
+    world: &World,
+    statics: Option<&Statics>,
+    cfg: &Config,
+    changed: Option<(&[bool], bool)>,
+) -> Vec<String> {
     let ch = |b: usize| changed.is_none_or(|(c, _)| c.get(b).copied().unwrap_or(true));
     let robot_changed = changed.is_none_or(|(_, r)| r);
-    let fp = |b: usize| footprint(world, cfg, b);
+    let fixed = |b: usize| world.bodies[b].role != Role::Movable;
+    let fp = |b: usize| -> Cow<'_, Polygon> {
+        match statics.filter(|_| fixed(b)) {
+            Some(st) => Cow::Borrowed(st.footprint(b)),
+            None => Cow::Owned(footprint(world, cfg, b)),
+        }
+    };
+    // The bodies to test against a box `lo..hi`: with `statics`, the fixed bodies whose boxes
+    // meet it and every movable body, in index order; else every body.
+    let near = |lo: Point, hi: Point| -> Vec<usize> {
+        match statics {
+            Some(st) => {
+                let mut v = st.fixed_near(lo, hi, 0.0);
+                v.extend((0..world.bodies.len()).filter(|b| !fixed(*b)));
+                v.sort_unstable();
+                v
+            }
+            None => (0..world.bodies.len()).collect(),
+        }
+    };
     // A body lies within its reach (its farthest vertex) of its pose: two shapes whose reaches
     // keep them more than `FAR` apart can neither overlap nor touch, and are not compared.
     const FAR: f64 = 1e-6;
@@ -220,14 +255,15 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
             ));
         }
     }
-    for (b, body) in world.bodies.iter().enumerate() {
+    let c = cfg.robot.xy();
+    for b in near([c[0] - r, c[1] - r], [c[0] + r, c[1] + r]) {
         if cfg.on.get(b).copied().flatten() == Some(cfg.robot_on)
             && (robot_changed || ch(b))
-            && !apart(cfg.robot.xy(), cfg.poses[b].xy(), reach(b) + r)
-            && !far_from_box(b, cfg.robot.xy(), r)
-            && !geometry::disk_clear_of_polygon(cfg.robot.xy(), r, &fp(b))
+            && !apart(c, cfg.poses[b].xy(), reach(b) + r)
+            && !far_from_box(b, c, r)
+            && !geometry::disk_clear_of_polygon(c, r, &fp(b))
         {
-            out.push(format!("the robot overlaps `{}`", body.name));
+            out.push(format!("the robot overlaps `{}`", world.bodies[b].name));
         }
     }
     for (b, body) in world.bodies.iter().enumerate() {
@@ -237,7 +273,7 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
         let Some(sup) = cfg.on.get(b).copied().flatten() else {
             continue;
         };
-        let mut own = None;
+        let mut own: Option<Cow<'_, Polygon>> = None;
         if ch(b) || ch(sup) {
             let f = own.get_or_insert_with(|| fp(b));
             if !geometry::polygon_inside_polygon(f, &fp(sup)) {
@@ -247,7 +283,18 @@ fn problems(world: &World, cfg: &Config, changed: Option<(&[bool], bool)>) -> Ve
                 ));
             }
         }
-        for (o, other) in world.bodies.iter().enumerate() {
+        // A body that did not change is tested against the others that did (never a fixed
+        // body); one that changed, against those whose boxes meet its own.
+        let others = if ch(b) {
+            let (lo, hi) = own.get_or_insert_with(|| fp(b)).bounding_box();
+            near(lo, hi)
+        } else {
+            (0..world.bodies.len())
+                .filter(|o| !fixed(*o) && ch(*o))
+                .collect()
+        };
+        for o in others {
+            let other = &world.bodies[o];
             if o != b
                 && cfg.on.get(o).copied().flatten() == Some(sup)
                 && (ch(b) || ch(o))

@@ -3,13 +3,26 @@
 
 use c3c_task::relaxed::Relaxation;
 use c3c_task::FastMap as HashMap;
-use c3c_task::{ContractContext, Instance, Mode, State};
+use c3c_task::{Config, ContractContext, Instance, Mode, State};
 
 /// A goal-distance estimate for the search.
 pub trait Heuristic {
     /// The estimate of `s` (whose goal conditions hold as `goal_holds` says), or `None` if the
     /// state provably cannot reach the goal. `cx` is the run's contract context.
     fn estimate(&mut self, cx: &ContractContext, s: &State, goal_holds: &[bool]) -> Option<f64>;
+
+    /// [`Heuristic::estimate`] with the configuration of `s` given (`cfg` is
+    /// `inst.config(s)`), for a caller that has it already. Default: the configuration is not
+    /// used.
+    fn estimate_in(
+        &mut self,
+        cx: &ContractContext,
+        s: &State,
+        _cfg: &Config,
+        goal_holds: &[bool],
+    ) -> Option<f64> {
+        self.estimate(cx, s, goal_holds)
+    }
 
     /// Per goal condition: the estimate of reaching it alone from `s` (0 when it holds there,
     /// `None` when it provably cannot be reached), for the explanation of an unsolved run.
@@ -85,10 +98,21 @@ pub struct FfParts {
 
 impl Heuristic for Ff<'_> {
     fn estimate(&mut self, cx: &ContractContext, s: &State, goal: &[bool]) -> Option<f64> {
+        let cfg = self.inst.config(s);
+        self.estimate_in(cx, s, &cfg, goal)
+    }
+
+    fn estimate_in(
+        &mut self,
+        cx: &ContractContext,
+        s: &State,
+        cfg: &Config,
+        goal: &[bool],
+    ) -> Option<f64> {
         // The freespace view of a goal (which movable bodies are in the way) is the global
         // contract's knowledge: the local baseline plans without it.
         let view = (cx.mode == Mode::Global).then_some(cx);
-        let extra = self.relax.geometric_pre(self.inst, s, view);
+        let extra = self.relax.geometric_pre_in(self.inst, s, cfg, view);
         // Most entries are empty: the key keeps only the others.
         let sparse: Vec<(usize, Vec<usize>)> = extra
             .iter()

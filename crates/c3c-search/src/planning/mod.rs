@@ -317,7 +317,8 @@ struct ActionInfo {
 }
 
 /// A successor: (grounded action, parameters, cost, next state).
-type Successor = (usize, Vec<Value>, f64, State);
+/// A successor: (ground action, parameters, cost, next state, its configuration).
+type Successor = (usize, Vec<Value>, f64, State, c3c_task::Config);
 
 /// Where the generation of a state's successors stands ([`Planner::next_successor`]).
 struct Successors {
@@ -577,7 +578,8 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                     // that breaks one (e.g. an action that changes the support with no
                     // requirement on where the robot lands) is not a state of the world.
                     let after = inst.config(&next);
-                    if !c3c_task::steps::world_problems_after(&inst.problem.world, cfg, &after)
+                    let (world, statics) = (&inst.problem.world, inst.statics());
+                    if !c3c_task::steps::world_problems_after(world, statics, cfg, &after)
                         .is_empty()
                     {
                         self.refuse(ga.action, "world");
@@ -594,7 +596,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         .step_cost(ga.action, &env, s, &next)
                         .map_err(|e| Some(e.to_string()))?;
                     self.tally.borrow_mut()[ga.action].generated += 1;
-                    return Ok(Some((gi, env, cost, next)));
+                    return Ok(Some((gi, env, cost, next, after)));
                 }
                 it.current = None;
             }
@@ -926,7 +928,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                 // before the others are built (or their actions sampled).
                 let mut successors = self.successors_of(&state);
                 loop {
-                    let (action, params, cost, next) =
+                    let (action, params, cost, next, after) =
                         match self.next_successor(&mut successors, &state, n) {
                             Ok(Some(succ)) => succ,
                             Ok(None) => break,
@@ -938,7 +940,7 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         continue;
                     }
                     let g2 = g + cost;
-                    let goal = self.goal_holds(&next);
+                    let goal = self.inst.goal_holds_in(&self.providers, &next, &after);
                     // Goal test on generation: a successor that reaches the goal through an
                     // edge that holds ends the search (the plan is not optimal, and weighted
                     // A* never promised it).
@@ -953,7 +955,10 @@ impl<'i, H: Heuristic> Planner<'i, H> {
                         });
                         return Ok(Some(self.extract(&nodes, goal_id)));
                     }
-                    let Some(h) = self.h(&next, &goal) else {
+                    let Some(h) = self
+                        .heuristic
+                        .estimate_in(&self.providers, &next, &after, &goal)
+                    else {
                         continue;
                     };
                     pending.push(Pending {

@@ -299,7 +299,7 @@ impl Relaxation {
                     };
                     let args: Vec<Option<Value>> =
                         terms.iter().map(|t| inst.eval(t, &ga.binding, s)).collect();
-                    if let Some(bodies) = inst.contract_of[*k].blockers(&args, w, &cfg, &gap) {
+                    if let Some(bodies) = inst.contract_of[*k].blockers(&args, w, cfg, &gap) {
                         extra.extend(bodies.iter().filter_map(|b| self.moved[*b]));
                     }
                 }

@@ -50,16 +50,19 @@ fn main() {
             start: None,
             goal: goal.clone(),
         };
-        // `WARM_ONLY=1`: only the warm queries (for a profiler).
+        // `WARM_ONLY=1`: only the warm queries; `VARIED_ONLY=1`: only the varied starts (for a
+        // profiler).
         let warm_only = std::env::var_os("WARM_ONLY").is_some();
-        let cold = median_us(if warm_only { 1 } else { repeat.min(50) }, || {
+        let varied_only = std::env::var_os("VARIED_ONLY").is_some();
+        let once = warm_only || varied_only;
+        let cold = median_us(if once { 1 } else { repeat.min(50) }, || {
             let mut w = World::new(("minitaur.c3", DOMAIN), (name, text)).expect("compiles");
             let a = w.query(&q, &opts).expect("plans");
             std::hint::black_box(a);
         });
         let mut w = World::new(("minitaur.c3", DOMAIN), (name, text)).expect("compiles");
         let first = w.query(&q, &opts).expect("plans");
-        let warm = median_us(repeat, || {
+        let warm = median_us(if varied_only { 1 } else { repeat }, || {
             let a = w.query(&q, &opts).expect("plans");
             assert_eq!(a.plan.steps, first.plan.steps);
         });

@@ -57,6 +57,22 @@ pub fn compile_within(
     c3c_task::Instance::compile_within(domain, problem, REGISTRY, deadline)
 }
 
+/// [`compile`] with the static facts of an earlier instance of the same world shared (see
+/// [`c3c_task::Instance::compile_sharing`]).
+pub fn compile_sharing(
+    domain: c3c_model::Domain,
+    problem: c3c_model::problem::Problem,
+    shared: &std::sync::Arc<c3c_task::Statics>,
+) -> Result<c3c_task::Instance, c3c_task::CompileError> {
+    c3c_task::Instance::compile_sharing(
+        domain,
+        problem,
+        REGISTRY,
+        c3c_task::Deadline::none(),
+        Some(shared),
+    )
+}
+
 /// The signatures of the registry, for the checker.
 pub fn catalogue() -> Catalogue {
     REGISTRY.catalogue()

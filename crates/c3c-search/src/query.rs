@@ -232,9 +232,13 @@ impl World {
             let errors: Vec<Diagnostic> = diags.into_iter().filter(|d| d.is_error()).collect();
             return Err(invalid(&errors, &sources));
         };
-        let inst = c3c_providers::builtins::compile(self.domain.clone(), model).map_err(|e| {
-            QueryError::Internal(format!("a checked problem does not compile: {e}"))
-        })?;
+        // Another start or goal of the same world shares its static facts (and the proofs'
+        // freespaces), which are then not computed again.
+        let shared = self.current.inst.shared_statics();
+        let inst = c3c_providers::builtins::compile_sharing(self.domain.clone(), model, shared)
+            .map_err(|e| {
+                QueryError::Internal(format!("a checked problem does not compile: {e}"))
+            })?;
         Ok(Compiled {
             text: text.into(),
             ast,

@@ -118,7 +118,7 @@ pub struct Instance {
     /// them, and their reasons, when asked for.
     settled: Vec<usize>,
     /// The static facts grounding decided with (kept for the reasons asked for later).
-    statics: Statics,
+    statics: std::sync::Arc<Statics>,
     pub init: State,
     /// Per object: the grounded variables holding its pose and support, if any.
     pub pose_var: Vec<Option<usize>>,
@@ -239,6 +239,19 @@ impl Instance {
         registry: Registry,
         deadline: Deadline,
     ) -> Result<Instance, CompileError> {
+        Instance::compile_sharing(domain, problem, registry, deadline, None)
+    }
+
+    /// [`Instance::compile_within`] with the static facts of an earlier instance, `shared`, used
+    /// (not recomputed) when they serve this problem's world ([`Statics::serves`]: the same
+    /// world with another start or goal); a warm world compiles its queries so.
+    pub fn compile_sharing(
+        domain: Domain,
+        problem: Problem,
+        registry: Registry,
+        deadline: Deadline,
+        shared: Option<&std::sync::Arc<Statics>>,
+    ) -> Result<Instance, CompileError> {
         let contract_of = domain
             .contracts
             .iter()
@@ -320,7 +333,7 @@ impl Instance {
         }
         // Initial state: the world, then `:init`.
         let w = &problem.world;
-        let statics = Statics::new(w);
+        let statics = Statics::shared_or_new(w, shared);
         let mut init = vec![Value::Unset; vars.len()];
         for o in 0..nobj {
             let (pose, on) = match w.object_kind(o) {
@@ -661,6 +674,11 @@ impl Instance {
 
     /// The static facts grounding decided with.
     pub fn statics(&self) -> &Statics {
+        &self.statics
+    }
+
+    /// The static facts, shared (for [`Instance::compile_sharing`]).
+    pub fn shared_statics(&self) -> &std::sync::Arc<Statics> {
         &self.statics
     }
 

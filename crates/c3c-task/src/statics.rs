@@ -7,14 +7,17 @@
 //! e.g. `jump`: the bodies within the jump's reach of the take-off body) answers with one
 //! R-tree query instead of a test of every body.
 
-use c3c_geometry::{Point, Polygon};
+use c3c_geometry::{Freespace, Point, Polygon};
 use c3c_model::world::{Role, World};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 type Indexed = GeomWithData<Rectangle<[f64; 2]>, usize>;
+
+/// A support, a radius (its bits) and the bodies standing on it as obstacles.
+type ProofFreespaceKey = (usize, u64, Vec<usize>);
 
 /// Static facts of one world, built once per instance.
 pub struct Statics {
@@ -28,6 +31,51 @@ pub struct Statics {
     shape: Vec<usize>,
     /// Per (fact, body): facts proved once (see [`Statics::body_fact`]).
     facts: Mutex<HashMap<(&'static str, usize), bool>>,
+    /// The freespaces the proofs of no plan computed, per (support, radius, obstacles): they
+    /// read only the bodies where they start (see [`Statics::freespace`]).
+    freespaces: Mutex<crate::FastMap<ProofFreespaceKey, Arc<Freespace>>>,
+    /// The same for regions: per (region, radius), the freespace of a disk inside the region.
+    region_freespaces: Mutex<crate::FastMap<(usize, u64), Arc<Freespace>>>,
+    /// What everything above depends on (see [`Statics::serves`]).
+    key: Vec<u64>,
+}
+
+/// The world as the static facts see it: every body's role, type, height, support, pose and
+/// polygon, every region, and the robot's radius and jump limits, bit for bit (names, spans
+/// and the robot's start are left out).
+fn world_key(w: &World) -> Vec<u64> {
+    let mut k = vec![
+        w.robot.radius.to_bits(),
+        w.robot.max_jump_height.to_bits(),
+        w.robot.max_jump_distance.to_bits(),
+        w.bodies.len() as u64,
+    ];
+    let ring = |k: &mut Vec<u64>, p: &Polygon| {
+        k.push(p.points.len() as u64);
+        k.extend(
+            p.points
+                .iter()
+                .flat_map(|q| [q[0].to_bits(), q[1].to_bits()]),
+        );
+    };
+    for b in &w.bodies {
+        k.extend([
+            b.role as u64,
+            b.ty as u64,
+            b.z.to_bits(),
+            b.on.map_or(0, |o| o as u64 + 1),
+            b.pose.x.to_bits(),
+            b.pose.y.to_bits(),
+            b.pose.theta.to_bits(),
+        ]);
+        ring(&mut k, &b.polygon);
+    }
+    k.push(w.regions.len() as u64);
+    for r in &w.regions {
+        k.push(r.on.map_or(0, |o| o as u64 + 1));
+        ring(&mut k, &r.polygon);
+    }
+    k
 }
 
 impl Statics {
@@ -72,7 +120,54 @@ impl Statics {
             fixed,
             shape,
             facts: Mutex::new(HashMap::new()),
+            freespaces: Mutex::new(crate::FastMap::default()),
+            region_freespaces: Mutex::new(crate::FastMap::default()),
+            key: world_key(world),
         }
+    }
+
+    /// `shared` when it was built for a world that is the same as `world` for everything static
+    /// facts read ([`Statics::serves`]: another start or goal of one world), else new ones.
+    pub fn shared_or_new(world: &World, shared: Option<&Arc<Statics>>) -> Arc<Statics> {
+        match shared {
+            Some(s) if s.serves(world) => s.clone(),
+            _ => Arc::new(Statics::new(world)),
+        }
+    }
+
+    /// Whether these statics hold for `world`: it has the same bodies (role, type, height,
+    /// support, pose, polygon), regions and robot radius and jump limits as the world they
+    /// were built for.
+    pub fn serves(&self, world: &World) -> bool {
+        self.key == world_key(world)
+    }
+
+    /// The freespace `compute` gives for a disk of radius `radius` on body `support` among the
+    /// bodies `obstacles`, all where they start, computed once (the proofs of no plan: a warm
+    /// world asks them again for each start and goal).
+    pub fn freespace(
+        &self,
+        support: usize,
+        radius: f64,
+        obstacles: &[usize],
+        compute: impl FnOnce() -> Freespace,
+    ) -> Arc<Freespace> {
+        memoised(
+            &self.freespaces,
+            (support, radius.to_bits(), obstacles.to_vec()),
+            compute,
+        )
+    }
+
+    /// The freespace `compute` gives for a disk of radius `radius` inside region `region`,
+    /// computed once (as [`Statics::freespace`]).
+    pub fn region_freespace(
+        &self,
+        region: usize,
+        radius: f64,
+        compute: impl FnOnce() -> Freespace,
+    ) -> Arc<Freespace> {
+        memoised(&self.region_freespaces, (region, radius.to_bits()), compute)
     }
 
     /// The footprint of body `b` in the world frame, where it starts (for a body that never
@@ -131,4 +226,26 @@ impl Statics {
         }
         value
     }
+}
+
+/// The entry of `key` in `map`, computed by `compute` the first time. A panic while computing
+/// leaves the map whole (an entry goes in complete).
+fn memoised<K: std::hash::Hash + Eq>(
+    map: &Mutex<crate::FastMap<K, Arc<Freespace>>>,
+    key: K,
+    compute: impl FnOnce() -> Freespace,
+) -> Arc<Freespace> {
+    let known = map
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .get(&key)
+        .cloned();
+    if let Some(f) = known {
+        return f;
+    }
+    let f = Arc::new(compute());
+    map.lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(key, f.clone());
+    f
 }

@@ -36,6 +36,7 @@ use petgraph::visit::Bfs;
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A proof with the text of its reason.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,14 +73,29 @@ fn footprint(w: &World, b: usize) -> Polygon {
 /// convex support whose grown obstacles stand apart inside it (a box top with nothing on it,
 /// a floor of separate boxes) is eroded by half-planes with the obstacles as holes, without
 /// boolean operations ([`Freespace::of_convex_support`]: the same set up to their snapping).
-fn free_of(w: &World, s: usize, radius: f64, obstacles: &[usize]) -> Freespace {
-    let support = footprint(w, s);
-    let Some(spec) = proof_spec(radius, &support) else {
-        return Freespace::empty(radius);
-    };
-    let polys: Vec<Polygon> = obstacles.iter().map(|b| footprint(w, *b)).collect();
-    Freespace::of_convex_support(&spec, &support, &polys)
-        .unwrap_or_else(|| Freespace::with_spec(&spec, &support, &polys))
+/// It reads the bodies where they start only, so the instance's static facts keep it for
+/// every instance of the same world (another start or goal: `Statics::freespace`).
+fn free_of(inst: &Instance, s: usize, radius: f64, obstacles: &[usize]) -> Arc<Freespace> {
+    let w = &inst.problem.world;
+    inst.statics().freespace(s, radius, obstacles, || {
+        let support = footprint(w, s);
+        let Some(spec) = proof_spec(radius, &support) else {
+            return Freespace::empty(radius);
+        };
+        let polys: Vec<Polygon> = obstacles.iter().map(|b| footprint(w, *b)).collect();
+        Freespace::of_convex_support(&spec, &support, &polys)
+            .unwrap_or_else(|| Freespace::with_spec(&spec, &support, &polys))
+    })
+}
+
+/// The freespace of a disk of `radius` inside region `ri`, for proofs (kept by the instance's
+/// static facts, as [`free_of`]); `None` when the proofs' disk has no spec for it.
+fn region_free(inst: &Instance, ri: usize, radius: f64) -> Option<Arc<Freespace>> {
+    let region = &inst.problem.world.regions[ri];
+    let spec = proof_spec(radius, &region.polygon)?;
+    Some(inst.statics().region_freespace(ri, radius, || {
+        Freespace::with_spec(&spec, &region.polygon, &[])
+    }))
 }
 
 /// A node of the abstraction: a component of a static support, or a movable support as a whole.
@@ -92,7 +108,7 @@ enum Place {
 struct Abstraction<'i> {
     inst: &'i Instance,
     /// Per static support the robot can stand on: its freespace for the robot's disk.
-    free: HashMap<usize, Freespace>,
+    free: HashMap<usize, Arc<Freespace>>,
     /// Movable bodies that can never move, with why.
     immovable: Vec<(usize, String)>,
     reached: Vec<Place>,
@@ -320,7 +336,7 @@ impl<'i> Abstraction<'i> {
             }
             let fits = supports
                 .iter()
-                .any(|s| !free_of(w, *s, pair, &statics_on(*s, &[])).is_empty());
+                .any(|s| !free_of(inst, *s, pair, &statics_on(*s, &[])).is_empty());
             // (A movable support keeps its shape wherever it goes, and its statics are none.)
             if !fits {
                 let names: Vec<String> = supports
@@ -345,7 +361,7 @@ impl<'i> Abstraction<'i> {
             }
             if let (true, Some(s)) = (disk_only, w.bodies[b].on) {
                 let centre = w.bodies[b].pose.apply(poly.centroid());
-                let here = free_of(w, s, r_o, &statics_on(s, &[]));
+                let here = free_of(inst, s, r_o, &statics_on(s, &[]));
                 if w.bodies[s].role != Role::Movable && here.component_of(centre, 0.0).is_none() {
                     immovable.push((
                         b,
@@ -381,7 +397,7 @@ impl<'i> Abstraction<'i> {
                     return None;
                 }
                 if w.bodies[*s].role != Role::Movable || fixed.contains(s) {
-                    free.insert(*s, free_of(w, *s, r, &statics_on(*s, &fixed)));
+                    free.insert(*s, free_of(inst, *s, r, &statics_on(*s, &fixed)));
                 }
             }
             let mut ab = Abstraction {
@@ -752,9 +768,8 @@ fn prove_footprints(inst: &Instance) -> Option<Infeasible> {
         if let Some((o, ri)) = in_region_goal(inst, &g.cond) {
             let region = &w.regions[ri];
             if o == 0 {
-                let f = match proof_spec(r, &region.polygon) {
-                    Some(spec) => Freespace::with_spec(&spec, &region.polygon, &[]),
-                    None => continue,
+                let Some(f) = region_free(inst, ri, r) else {
+                    continue;
                 };
                 if f.is_empty() {
                     return Some(proof(
@@ -870,10 +885,9 @@ fn prove_goals(inst: &Instance, ab: &Abstraction) -> Option<Infeasible> {
                     continue;
                 };
                 let region = &w.regions[ri];
-                let Some(spec) = proof_spec(r, &region.polygon) else {
+                let Some(fit) = region_free(inst, ri, r) else {
                     continue;
                 };
-                let fit = Freespace::with_spec(&spec, &region.polygon, &[]);
                 let meets = ab.reached.iter().any(|pl| match pl {
                     // `in-region` looks at the footprint only, not at the support.
                     Place::Component(s, i) => fit

@@ -521,6 +521,59 @@ mod tests {
         }
     }
 
+    /// A query from another start compiles against the world's static facts (shared, not
+    /// recomputed: the same `Statics`) and plans as a cold compile of its problem text does;
+    /// a moved body makes new static facts.
+    #[test]
+    fn another_start_shares_the_static_facts_and_plans_as_a_cold_compile() {
+        let mut w = world(DOORWAYS);
+        let goal = "(in-region minitaur (pose minitaur) goal-area)";
+        for start in [Pose::new(1.0, 1.0, 0.0), Pose::new(1.2, 1.1, 0.5)] {
+            let q = Query {
+                start: Some(start),
+                goal: Some(goal.into()),
+            };
+            let a = w.query(&q, &opts()).expect("plans");
+            let compiled = &w
+                .last_query
+                .as_ref()
+                .expect("the query's problem is kept")
+                .1;
+            assert!(std::sync::Arc::ptr_eq(
+                compiled.inst.shared_statics(),
+                w.current.inst.shared_statics()
+            ));
+            let cold =
+                World::new(("minitaur.c3", DOMAIN), ("p.c3", &a.problem_text)).expect("compiles");
+            let (outcome, _) = driver::plan(cold.instance(), &opts());
+            assert_eq!(outcome.steps.len(), a.plan.steps.len());
+            assert_eq!(outcome.stats.node_expansions, a.plan.stats.node_expansions);
+            assert_eq!(outcome.stats.samples, a.plan.stats.samples);
+            assert_eq!(outcome.stats.generated, a.plan.stats.generated);
+        }
+        let before = w.current.inst.shared_statics().clone();
+        let q = Query {
+            start: Some(Pose::new(1.0, 1.0, 0.0)),
+            goal: Some(goal.into()),
+        };
+        w.query(&q, &opts()).expect("plans");
+        let body = w
+            .instance()
+            .problem
+            .world
+            .bodies
+            .iter()
+            .find(|b| b.role == Role::Movable);
+        if let Some(b) = body.map(|b| (b.name.clone(), b.pose)) {
+            w.set_pose(&b.0, Pose::new(b.1.x + 0.05, b.1.y, b.1.theta))
+                .expect("a small move is valid");
+            assert!(!std::sync::Arc::ptr_eq(
+                &before,
+                w.current.inst.shared_statics()
+            ));
+        }
+    }
+
     /// Moving a body drops nothing; adding one keeps the other supports' entries; a move into
     /// an obstacle is refused and leaves the world as it was.
     #[test]

@@ -36,7 +36,9 @@ type ObstacleKey = (usize, u64, Vec<(usize, [i64; 3])>);
 /// The support, the pair's shape with its base heading and resolution, and the obstacles.
 type LayeredKey = (usize, Vec<i64>, Vec<(usize, [i64; 3])>);
 /// A contract, its arguments (on the 1e-9 grid) and the configuration's id ([`ConfigIds`]).
-type DecisionKey = (&'static str, Vec<i64>, u32);
+type DecisionKey = (&'static str, ArgsKey, u32);
+/// A decision's arguments on the 1e-9 grid (most fit on the stack).
+type ArgsKey = smallvec::SmallVec<[i64; 16]>;
 /// A support, a radius, the bodies left out, and the configuration's id: the freespace of an
 /// exact configuration, found without building its obstacle key.
 type FreespaceByConfig = (usize, u64, Vec<usize>, u32);
@@ -316,13 +318,19 @@ impl<'w> ContractContext<'w> {
     /// remembered the answer itself (the samplers' certificate verdicts), so that the counts
     /// are those of a run that asked.
     pub fn count(&self, contract: &'static str, ok: bool) {
+        self.count_many(contract, 1, u64::from(ok));
+    }
+
+    /// Counts `calls` decisions of `contract`, `successes` of which held (as
+    /// [`ContractContext::count`] that many times).
+    pub fn count_many(&self, contract: &'static str, calls: u64, successes: u64) {
         let mut stats = self.stats.borrow_mut();
         let c = match stats.per_provider.get_mut(contract) {
             Some(c) => c,
             None => stats.per_provider.entry(contract.to_string()).or_default(),
         };
-        c.calls += 1;
-        c.successes += u64::from(ok);
+        c.calls += calls;
+        c.successes += successes;
     }
 
     /// Decides a contract on a configuration (arguments evaluated) and counts the call.
@@ -520,8 +528,8 @@ use super::Value;
 
 /// A contract decision's arguments on the caches' 1e-9 grid (with the configuration's id, what
 /// the decision depends on besides the world).
-fn args_key(args: &[Value]) -> Vec<i64> {
-    let mut k = Vec::with_capacity(4 * args.len());
+fn args_key(args: &[Value]) -> ArgsKey {
+    let mut k = ArgsKey::new();
     for a in args {
         match a {
             Value::Unset => k.push(0),

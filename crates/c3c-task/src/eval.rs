@@ -76,7 +76,7 @@ impl Instance {
     pub fn apply(&self, a: usize, env: &[Value], s: &State) -> Option<State> {
         let mut next = s.clone();
         for e in &self.domain.actions[a].effects {
-            let objs: Option<Vec<usize>> = e
+            let objs: Option<crate::VarArgs> = e
                 .args
                 .iter()
                 .map(|t| self.eval(t, env, s).and_then(|v| v.as_obj()))

@@ -28,6 +28,9 @@ pub use context::{footprint, ContractContext};
 /// decisions, geometric caches, sample streams, the search's closed set. Keys are never
 /// adversarial, and nothing iterates these maps to produce output.
 pub type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
+
+/// The objects a grounded state variable is over (most variables take one or two).
+pub type VarArgs = smallvec::SmallVec<[ObjectId; 2]>;
 pub use deadline::Deadline;
 pub use provider::{Contract, Mode, Registry, Sampler};
 pub use state::{State, Value};
@@ -110,7 +113,7 @@ pub struct Instance {
     pub domain: Domain,
     pub problem: Problem,
     pub vars: Vec<GroundVar>,
-    pub var_index: FastMap<(VarId, Vec<ObjectId>), usize>,
+    pub var_index: FastMap<(VarId, VarArgs), usize>,
     pub actions: Vec<GroundAction>,
     /// Per domain action: the bindings grounding decided (kept or pruned, including those a
     /// provider's [`Contract::static_partners`] ruled out without trying them). The pruned
@@ -311,7 +314,7 @@ impl Instance {
                 } else {
                     format!("({} {})", v.name, names.join(" "))
                 };
-                var_index.insert((vi, args.clone()), vars.len());
+                var_index.insert((vi, VarArgs::from_slice(&args)), vars.len());
                 vars.push(GroundVar {
                     var: vi,
                     args,
@@ -376,7 +379,9 @@ impl Instance {
             .init
             .iter()
             .filter_map(|iv| {
-                let g = *inst.var_index.get(&(iv.var, iv.args.clone()))?;
+                let g = *inst
+                    .var_index
+                    .get(&(iv.var, VarArgs::from_slice(&iv.args)))?;
                 let v = inst.eval(&iv.value, &[], &inst.init)?;
                 Some((g, v))
             })
@@ -754,7 +759,7 @@ impl Instance {
 
     fn atom_of(&self, var: &Term, value: &Term, binding: &[Value]) -> Option<(usize, Value)> {
         let Term::Var(v, args) = var else { return None };
-        let objs: Option<Vec<ObjectId>> = args
+        let objs: Option<VarArgs> = args
             .iter()
             .map(|t| self.static_value(t, binding).and_then(|x| x.as_obj()))
             .collect();
@@ -789,7 +794,7 @@ impl Instance {
             Term::Number(n) => Some(Value::Real(*n)),
             Term::Pose(p) => Some(Value::Pose(*p)),
             Term::Var(v, args) => {
-                let objs: Option<Vec<ObjectId>> = args
+                let objs: Option<VarArgs> = args
                     .iter()
                     .map(|a| self.eval(a, env, s).and_then(|x| x.as_obj()))
                     .collect();

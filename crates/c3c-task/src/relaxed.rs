@@ -105,7 +105,7 @@ impl Relaxation {
         let mut written = vec![false; inst.vars.len()];
         for ga in &inst.actions {
             for e in &inst.domain.actions[ga.action].effects {
-                let objs: Option<Vec<usize>> = e
+                let objs: Option<crate::VarArgs> = e
                     .args
                     .iter()
                     .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
@@ -117,7 +117,7 @@ impl Relaxation {
         }
         let never_set = |t: &Term, binding: &[Value]| -> Option<usize> {
             let Term::Var(v, args) = t else { return None };
-            let objs: Option<Vec<usize>> = args
+            let objs: Option<crate::VarArgs> = args
                 .iter()
                 .map(|a| inst.static_value(a, binding).and_then(|x| x.as_obj()))
                 .collect();
@@ -141,7 +141,7 @@ impl Relaxation {
             let mut w = vec![];
             let mut unset_reads = vec![];
             for e in &a.effects {
-                let objs: Option<Vec<usize>> = e
+                let objs: Option<crate::VarArgs> = e
                     .args
                     .iter()
                     .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
@@ -194,7 +194,7 @@ impl Relaxation {
                 let mut reads = vec![];
                 for t in c.cond.terms() {
                     t.visit_vars(&mut |v, args| {
-                        let objs: Option<Vec<usize>> = args
+                        let objs: Option<crate::VarArgs> = args
                             .iter()
                             .map(|a| inst.static_value(a, &[]).and_then(|x| x.as_obj()))
                             .collect();
@@ -500,7 +500,7 @@ impl Relaxation {
                 continue;
             }
             let writes_g = inst.domain.actions[ga.action].effects.iter().any(|e| {
-                let objs: Option<Vec<usize>> = e
+                let objs: Option<crate::VarArgs> = e
                     .args
                     .iter()
                     .map(|t| inst.static_value(t, &ga.binding).and_then(|v| v.as_obj()))
@@ -608,7 +608,7 @@ fn atom_for(
     atoms: &HashMap<(usize, i64), usize>,
 ) -> Option<usize> {
     let Term::Var(v, args) = var else { return None };
-    let objs: Option<Vec<usize>> = args
+    let objs: Option<crate::VarArgs> = args
         .iter()
         .map(|t| inst.static_value(t, &[]).and_then(|x| x.as_obj()))
         .collect();

@@ -256,6 +256,8 @@ impl<'w> Samplers<'w> {
             verdicts.map.clear();
         }
         let mut out: Vec<Sample> = vec![];
+        // Per certified fact: the replayed decisions (calls, successes), counted at the end.
+        let mut replayed = vec![(0u64, 0u64); facts.len()];
         for (variant, candidates) in streams {
             let known = verdicts
                 .map
@@ -265,8 +267,9 @@ impl<'w> Samplers<'w> {
                 let failed = match known.get(i) {
                     Some(v) => {
                         let upto = v.map_or(facts.len(), |f| f + 1);
-                        for (k, fact) in facts.iter().enumerate().take(upto) {
-                            cx.count(fact.contract.name, Some(k) != *v);
+                        for (k, r) in replayed.iter_mut().enumerate().take(upto) {
+                            r.0 += 1;
+                            r.1 += u64::from(Some(k) != *v);
                         }
                         *v
                     }
@@ -288,6 +291,11 @@ impl<'w> Samplers<'w> {
             }
         }
         drop(verdicts);
+        for (fact, (calls, successes)) in facts.iter().zip(replayed) {
+            if calls > 0 {
+                cx.count_many(fact.contract.name, calls, successes);
+            }
+        }
         {
             let mut keys = self.keys.borrow_mut();
             let of_sampler = match keys.get_mut(name) {
